@@ -1,0 +1,32 @@
+cmake_minimum_required(VERSION 3.25)
+project(semex VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SEMEX_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SEMEX_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(SEMEX_WERROR "Treat warnings as errors (on in CI)" OFF)
+option(SEMEX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  message(STATUS "semex: no CMAKE_BUILD_TYPE given, using Release")
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(SemexDependencies)
+include(SemexWarnings)
+
+add_subdirectory(src/semex)
+add_subdirectory(apps/semex)
+
+if(SEMEX_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SEMEX_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,12 @@
+#pragma once
+// Each group of subcommands registers itself on the CLI11 app.
+
+#include <CLI/CLI.hpp>
+
+namespace semex::app {
+
+void AddWorldCommands(CLI::App& app);
+void AddSimCommands(CLI::App& app);
+void AddConfigCommand(CLI::App& app);
+
+}  // namespace semex::app

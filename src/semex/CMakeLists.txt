@@ -1,0 +1,6 @@
+add_subdirectory(base)
+add_subdirectory(geometry)
+add_subdirectory(world)
+add_subdirectory(robot)
+add_subdirectory(sim)
+add_subdirectory(io)

@@ -1,0 +1,114 @@
+#pragma once
+// Loading and printing `...Config` structs through their VisitConfig() field lists.
+// YAML keys equal field names; an unknown key is an error naming the file and key path.
+
+#include <yaml-cpp/yaml.h>
+
+#include <cstdint>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "semex/base/yaml_util.hpp"
+
+namespace semex::io {
+
+class ConfigReader {
+ public:
+  ConfigReader(YAML::Node node, yaml::Where where) : node_(std::move(node)), where_(std::move(where)) {
+    if (node_ && !node_.IsNull() && !node_.IsMap()) where_.Fail("expected a map of settings");
+  }
+
+  template <typename T>
+  void operator()(const char* name, T& field, const char* /*doc*/) {
+    known_.insert(name);
+    if (!node_ || node_.IsNull()) return;
+    const YAML::Node v = node_[name];
+    if (!v) return;
+    Read(v, where_ / name, &field);
+  }
+
+  template <typename C>
+  void Section(const char* name, C& section) {
+    known_.insert(name);
+    if (!node_ || node_.IsNull() || !node_[name]) return;
+    ConfigReader sub(node_[name], where_ / name);
+    VisitConfig(section, sub);
+    sub.Finish();
+  }
+
+  /// Rejects keys that no field claimed.
+  void Finish() const {
+    if (!node_ || node_.IsNull()) return;
+    for (const auto& kv : node_) {
+      const std::string key = kv.first.as<std::string>();
+      if (known_.count(key) == 0) (where_ / key).Fail("unknown setting");
+    }
+  }
+
+ private:
+  static void Read(const YAML::Node& v, const yaml::Where& w, double* out) { *out = yaml::AsDouble(v, w); }
+  static void Read(const YAML::Node& v, const yaml::Where& w, int* out) { *out = yaml::AsInt(v, w); }
+  static void Read(const YAML::Node& v, const yaml::Where& w, bool* out) { *out = yaml::AsBool(v, w); }
+  static void Read(const YAML::Node& v, const yaml::Where& w, std::string* out) { *out = yaml::AsString(v, w); }
+  static void Read(const YAML::Node& v, const yaml::Where& w, std::uint64_t* out) {
+    const long long x = yaml::As<long long>(v, w, "non-negative integer");
+    if (x < 0) w.Fail("must not be negative");
+    *out = static_cast<std::uint64_t>(x);
+  }
+
+  YAML::Node node_;
+  yaml::Where where_;
+  std::set<std::string> known_;
+};
+
+/// Writes settings as commented YAML.
+class ConfigPrinter {
+ public:
+  explicit ConfigPrinter(int indent = 0) : indent_(indent) {}
+
+  template <typename T>
+  void operator()(const char* name, T& field, const char* doc) {
+    std::ostringstream value;
+    Format(field, value);
+    out_ << std::string(static_cast<size_t>(indent_), ' ') << name << ": " << value.str() << "  # " << doc << "\n";
+  }
+
+  template <typename C>
+  void Section(const char* name, C& section) {
+    out_ << std::string(static_cast<size_t>(indent_), ' ') << name << ":\n";
+    ConfigPrinter sub(indent_ + 2);
+    VisitConfig(section, sub);
+    out_ << sub.str();
+  }
+
+  std::string str() const { return out_.str(); }
+
+ private:
+  static void Format(double v, std::ostream& os) { os.precision(10); os << v; }
+  static void Format(int v, std::ostream& os) { os << v; }
+  static void Format(bool v, std::ostream& os) { os << (v ? "true" : "false"); }
+  static void Format(const std::string& v, std::ostream& os) { os << '"' << v << '"'; }
+  static void Format(std::uint64_t v, std::ostream& os) { os << v; }
+
+  int indent_;
+  std::ostringstream out_;
+};
+
+/// Loads `config` from a YAML file (missing keys keep their defaults).
+template <typename C>
+void LoadConfigFile(const std::string& path, C* config) {
+  const YAML::Node root = yaml::LoadFile(path);
+  ConfigReader reader(root, yaml::Where{path, ""});
+  VisitConfig(*config, reader);
+  reader.Finish();
+}
+
+template <typename C>
+std::string ConfigToYaml(C config) {
+  ConfigPrinter printer;
+  VisitConfig(config, printer);
+  return printer.str();
+}
+
+}  // namespace semex::io

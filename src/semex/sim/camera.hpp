@@ -1,0 +1,83 @@
+#pragma once
+// The simulated camera: a pinhole renderer of 2.5D views of the world (floor, ceiling, walls
+// with decorations, furniture boxes, door frames and lintels) plus a depth image that
+// stands in for stereo. Deterministic for a seed.
+//
+// What makes constructs differ is structure, as in real buildings: rooms are cluttered
+// (shelves of books, desks with screens, cabinets, posters, whiteboards), corridors are long,
+// repetitive (pilasters and ceiling lights at a fixed pitch) and low in texture, and
+// doorways show a dark frame, a lintel and the next space through the opening. Wall and floor
+// materials come from one palette for every region type.
+
+#include <cstdint>
+#include <vector>
+
+#include "semex/geometry/pose2.hpp"
+#include "semex/robot/sensor_data.hpp"
+#include "semex/sim/ray_grid.hpp"
+#include "semex/world/world.hpp"
+
+namespace semex::sim {
+
+struct CameraConfig {
+  int width = 320;                  ///< image width [px]
+  int height = 240;                 ///< image height [px]
+  double hfov_rad = 2.0943951;      ///< horizontal field of view (120 deg: 3 views cover 360) [rad]
+  int views = 3;                    ///< views per node, evenly spread over the full circle
+  double height_m = 1.0;            ///< optical centre above the floor [m]
+  double max_depth_m = 30.0;        ///< depth beyond this reads 0 (no stereo match) [m]
+  double noise_stddev = 2.0;        ///< per-pixel sensor noise [grey levels]
+  double lighting_variation = 0.06; ///< stddev of the per-image brightness factor
+};
+
+template <typename V>
+void VisitConfig(CameraConfig& c, V&& v) {
+  v("width", c.width, "image width [px]");
+  v("height", c.height, "image height [px]");
+  v("hfov_rad", c.hfov_rad, "horizontal field of view [rad]");
+  v("views", c.views, "views per node, evenly spread over the full circle");
+  v("height_m", c.height_m, "optical centre above the floor [m]");
+  v("max_depth_m", c.max_depth_m, "depth beyond this reads 0 [m]");
+  v("noise_stddev", c.noise_stddev, "per-pixel sensor noise [grey levels]");
+  v("lighting_variation", c.lighting_variation, "stddev of the per-image brightness factor");
+}
+
+robot::CameraIntrinsics Intrinsics(const CameraConfig& config);
+
+class Renderer {
+ public:
+  /// Keeps a reference to `world`, which must outlive the renderer.
+  explicit Renderer(const world::World& world);
+
+  /// Renders the view from `T_world_camera` (yaw = optical axis heading) at camera height.
+  /// `depth` may be null.
+  void Render(const Pose2& T_world_camera, const CameraConfig& config, std::uint64_t seed,
+              robot::Image* image, robot::DepthImage* depth) const;
+
+ private:
+  struct RegionLook {
+    float wall[3];
+    float floor[3];
+    int floor_material = 0;
+    std::uint64_t seed = 0;
+    bool corridor_style = false;
+  };
+  struct Texture {
+    int w = 0, h = 0;
+    std::vector<std::uint8_t> rgb;
+  };
+  const RegionLook& LookAt(int region_id) const;
+  void WallColour(const RegionLook& look, double u_w, int face_id, double h, float out[3]) const;
+  void FurnitureColour(int furniture_index, double u_f, double h, bool top, float out[3]) const;
+  void FloorColour(const Eigen::Vector2d& p, float out[3]) const;
+  void CeilingColour(const Eigen::Vector2d& p, float out[3]) const;
+
+  const world::World& world_;
+  RayGrid grid_;
+  std::vector<RegionLook> looks_;   ///< index = region id (0 = default)
+  std::vector<std::uint8_t> noise_; ///< 256 x 256 value noise
+  std::vector<Texture> posters_;
+  std::vector<float> furniture_tint_;
+};
+
+}  // namespace semex::sim

@@ -1,0 +1,188 @@
+#include "semex/sim/sim_robot.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace semex::sim {
+
+SimRobot::SimRobot(const world::World& world, const Pose2& start, const SimConfig& config)
+    : world_(world),
+      config_(config),
+      grid_(world),
+      renderer_(world),
+      laser_rng_(MixSeed(config.seed, 1)),
+      odom_rng_(MixSeed(config.seed, 2)),
+      camera_seed_(MixSeed(config.seed, 3)),
+      T_world_robot_(start),
+      T_odom_robot_(start),
+      T_world_odom_() {
+  if (!(config.dt_s > 0.0)) throw std::invalid_argument("SimConfig.dt_s must be positive");
+  if (!grid_.DiscFree(start.translation(), config.radius_m)) {
+    throw std::invalid_argument("start pose (" + std::to_string(start.x()) + ", " + std::to_string(start.y()) +
+                                ") is not free for a robot of radius " + std::to_string(config.radius_m) + " m");
+  }
+  trajectory_.push_back({time_s_, T_world_robot_, T_odom_robot_});
+}
+
+robot::RobotInfo SimRobot::Info() const {
+  robot::RobotInfo info;
+  info.radius_m = config_.radius_m;
+  info.max_speed_mps = config_.controller.max_speed_mps;
+  info.max_turn_rate_rps = config_.controller.max_turn_rate_rps;
+  info.laser_x_m = config_.laser_x_m;
+  info.camera_height_m = config_.camera.height_m;
+  info.laser_beams = config_.laser.beams;
+  info.laser_fov_rad = config_.laser.fov_rad;
+  info.laser_range_max_m = config_.laser.range_max_m;
+  info.laser_range_stddev_m = config_.laser.range_stddev_m;
+  return info;
+}
+
+robot::Odometry SimRobot::GetOdometry() const { return {time_s_, T_odom_robot_}; }
+
+robot::LaserScan SimRobot::Scan() {
+  const Pose2 T_world_laser = T_world_robot_ * Pose2(config_.laser_x_m, 0.0, 0.0);
+  return SimulateScan(grid_, T_world_laser, config_.laser, &laser_rng_, time_s_);
+}
+
+robot::Frame SimRobot::Sense() {
+  robot::Frame frame;
+  frame.stamp_s = time_s_;
+  frame.scan = Scan();
+  frame.odometry = GetOdometry();
+  const int n = std::max(1, config_.camera.views);
+  for (int k = 0; k < n; ++k) {
+    robot::CameraView view;
+    view.yaw_in_robot = NormalizeAngle(2.0 * M_PI * k / n);
+    view.intrinsics = Intrinsics(config_.camera);
+    const Pose2 T_world_camera = T_world_robot_ * Pose2(0.0, 0.0, view.yaw_in_robot);
+    renderer_.Render(T_world_camera, config_.camera, MixSeed(camera_seed_, frames_ * 16 + static_cast<std::uint64_t>(k)),
+                     &view.image, &view.depth);
+    frame.views.push_back(std::move(view));
+  }
+  ++frames_;
+  return frame;
+}
+
+bool SimRobot::Step(double v, double w) {
+  const double dt = config_.dt_s;
+  const Pose2 prev = T_world_robot_;
+  Pose2 next;
+  if (std::abs(w) < 1e-9) {
+    next = prev * Pose2(v * dt, 0.0, 0.0);
+  } else {
+    const double r = v / w, dth = w * dt;
+    next = prev * Pose2(r * std::sin(dth), r * (1.0 - std::cos(dth)), dth);
+  }
+  time_s_ += dt;
+  bool ok = true;
+  if (!grid_.DiscFree(next.translation(), config_.radius_m)) {
+    // Bumper: the translation is refused; count each new contact once.
+    if (!in_contact_) ++collisions_;
+    in_contact_ = true;
+    next = Pose2(prev.translation(), next.yaw());
+    ok = false;
+  } else {
+    in_contact_ = false;
+  }
+  true_path_m_ += (next.translation() - prev.translation()).norm();
+  T_odom_robot_ = T_odom_robot_ * NoisyOdometryIncrement(prev, next, config_.odometry, &odom_rng_);
+  T_world_robot_ = next;
+  trajectory_.push_back({time_s_, T_world_robot_, T_odom_robot_});
+  return ok;
+}
+
+robot::MotionResult SimRobot::MoveTo(const Eigen::Vector2d& goal, double tolerance_m, double timeout_s) {
+  robot::MotionResult result;
+  const double t_start = time_s_;
+  const Pose2 odom_start = T_odom_robot_;
+  double blocked_s = 0.0;
+  double best_dist = 1e18, last_progress_t = time_s_;
+  while (true) {
+    const Pose2 pose = ControlPose();
+    const Eigen::Vector2d goal_robot = pose.Inverse() * goal;
+    const robot::LaserScan scan = Scan();
+    const VelocityCommand cmd = ComputeCommand(scan, config_.laser_x_m, config_.radius_m, goal_robot,
+                                               config_.controller, tolerance_m);
+    if (cmd.reached) {
+      result.status = robot::MotionStatus::kReached;
+      break;
+    }
+    if (time_s_ - t_start > timeout_s) {
+      result.status = robot::MotionStatus::kTimeout;
+      break;
+    }
+    const double dist = goal_robot.norm();
+    if (dist < best_dist - 0.05) {
+      best_dist = dist;
+      last_progress_t = time_s_;
+    } else if (time_s_ - last_progress_t > 4.0 * config_.stall_time_s) {
+      result.status = robot::MotionStatus::kBlocked;  // circling without getting closer
+      break;
+    }
+    if (cmd.blocked) {
+      blocked_s += config_.dt_s;
+      if (blocked_s > config_.stall_time_s) {
+        result.status = robot::MotionStatus::kBlocked;
+        break;
+      }
+      // Look for a way out: turn towards the goal side in place.
+      const double goal_dir = std::atan2(goal_robot.y(), goal_robot.x());
+      Step(0.0, std::copysign(0.5 * config_.controller.max_turn_rate_rps, goal_dir == 0 ? 1.0 : goal_dir));
+      continue;
+    }
+    blocked_s = 0.0;
+    if (!Step(cmd.v_mps, cmd.w_rps)) {
+      result.status = robot::MotionStatus::kBumped;
+      break;
+    }
+  }
+  result.duration_s = time_s_ - t_start;
+  result.distance_m = (T_odom_robot_.translation() - odom_start.translation()).norm();
+  return result;
+}
+
+robot::MotionResult SimRobot::Move(const Eigen::Vector2d& goal_odom) {
+  return MoveTo(goal_odom, config_.controller.goal_tolerance_m, config_.move_timeout_s);
+}
+
+robot::MotionResult SimRobot::FollowPath(const std::vector<Eigen::Vector2d>& waypoints) {
+  robot::MotionResult total;
+  const double t0 = time_s_;
+  for (size_t i = 0; i < waypoints.size(); ++i) {
+    const bool last = i + 1 == waypoints.size();
+    const double tol = last ? config_.controller.goal_tolerance_m : 0.3;
+    const robot::MotionResult r = MoveTo(waypoints[i], tol, config_.move_timeout_s);
+    total.distance_m += r.distance_m;
+    if (r.status != robot::MotionStatus::kReached) {
+      total.status = r.status;
+      break;
+    }
+  }
+  total.duration_s = time_s_ - t0;
+  return total;
+}
+
+robot::MotionResult SimRobot::Turn(double angle_rad) {
+  robot::MotionResult result;
+  const double t0 = time_s_;
+  const double target = ControlPose().yaw() + angle_rad;
+  double remaining = angle_rad;
+  while (std::abs(remaining) > 0.01) {
+    if (time_s_ - t0 > config_.move_timeout_s) {
+      result.status = robot::MotionStatus::kTimeout;
+      break;
+    }
+    const double w = std::clamp(2.0 * remaining, -config_.controller.max_turn_rate_rps, config_.controller.max_turn_rate_rps);
+    const double w_min = 0.15;
+    Step(0.0, std::abs(w) < w_min ? std::copysign(std::min(w_min, std::abs(remaining) / config_.dt_s), remaining) : w);
+    // Unwrapped remaining angle, so turns beyond pi work.
+    const double err = NormalizeAngle(target - ControlPose().yaw());
+    remaining = std::abs(remaining) > M_PI ? remaining - (remaining > 0 ? 1 : -1) * std::abs(w) * config_.dt_s : err;
+  }
+  result.duration_s = time_s_ - t0;
+  return result;
+}
+
+}  // namespace semex::sim

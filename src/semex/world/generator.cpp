@@ -1,0 +1,244 @@
+#include "semex/world/generator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "semex/geometry/random.hpp"
+#include "semex/world/grid_planning.hpp"
+
+namespace semex::world {
+namespace {
+
+struct RoomBox {
+  double x0, y0, x1, y1;
+  bool faces_up;     ///< corridor above it (rooms below a horizontal spine)
+  bool vertical;     ///< along the vertical corridor (corridor on its west side)
+  int id;
+};
+
+Polygon2 Rect(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}; }
+
+bool Overlaps(const Furniture& a, const Furniture& b, double gap) {
+  // Axis-aligned footprints (the generator only places axis-aligned furniture).
+  const auto ext = [](const Furniture& f) {
+    const bool rot = std::abs(std::sin(f.yaw)) > 0.5;
+    return Eigen::Vector2d(rot ? f.size.y() : f.size.x(), rot ? f.size.x() : f.size.y()) * 0.5;
+  };
+  const Eigen::Vector2d ea = ext(a), eb = ext(b);
+  return std::abs(a.center.x() - b.center.x()) < ea.x() + eb.x() + gap &&
+         std::abs(a.center.y() - b.center.y()) < ea.y() + eb.y() + gap;
+}
+
+// Furniture along the walls of one room, keeping door zones and a free middle.
+void Furnish(const RoomBox& r, const std::vector<DoorSpec>& doors, double density, double wall_t,
+             Rng* rng, std::vector<Furniture>* out) {
+  const double inset = 0.5 * wall_t + 0.04;
+  const double x0 = r.x0 + inset, y0 = r.y0 + inset, x1 = r.x1 - inset, y1 = r.y1 - inset;
+  std::vector<Furniture> placed;
+  auto near_door = [&](const Furniture& f) {
+    for (const DoorSpec& d : doors) {
+      const Eigen::Vector2d m = d.segment.Midpoint();
+      const double reach = 0.5 * d.segment.Length() + 1.0;
+      if ((f.center - m).cwiseAbs().maxCoeff() < reach + 0.5 * f.size.maxCoeff()) return true;
+    }
+    return false;
+  };
+  auto try_place = [&](Furniture f) {
+    const bool rot = std::abs(std::sin(f.yaw)) > 0.5;
+    const double hx = 0.5 * (rot ? f.size.y() : f.size.x()), hy = 0.5 * (rot ? f.size.x() : f.size.y());
+    if (f.center.x() - hx < x0 || f.center.x() + hx > x1 || f.center.y() - hy < y0 || f.center.y() + hy > y1) return false;
+    if (near_door(f)) return false;
+    for (const Furniture& o : placed) {
+      if (Overlaps(f, o, 0.05)) return false;
+    }
+    placed.push_back(f);
+    return true;
+  };
+  struct Kind {
+    const char* name;
+    double w, d, h_lo, h_hi;
+  };
+  const Kind kinds[] = {{"desk", 1.4, 0.7, 0.74, 0.76}, {"shelf", 1.0, 0.4, 1.7, 2.0},
+                        {"cabinet", 0.9, 0.5, 0.9, 1.2}, {"desk", 1.6, 0.8, 0.74, 0.76},
+                        {"shelf", 0.8, 0.35, 1.8, 2.1}, {"counter", 1.8, 0.6, 0.9, 0.95},
+                        {"plant", 0.45, 0.45, 1.0, 1.4}, {"screen", 1.2, 0.08, 1.4, 1.6}};
+  const double perimeter = 2.0 * ((x1 - x0) + (y1 - y0));
+  const int attempts = static_cast<int>(std::round(density * perimeter / 1.3)) + 1;
+  for (int a = 0; a < attempts * 3 && static_cast<int>(placed.size()) < attempts; ++a) {
+    const Kind& k = kinds[rng->UniformInt(0, 7)];
+    Furniture f;
+    f.kind = k.name;
+    f.size = {k.w, k.d};
+    f.height_m = rng->Uniform(k.h_lo, k.h_hi);
+    const int wall = rng->UniformInt(0, 3);  // 0 south, 1 north, 2 west, 3 east
+    if (wall <= 1) {
+      f.yaw = 0.0;
+      f.center.x() = rng->Uniform(x0 + 0.5 * k.w, std::max(x0 + 0.5 * k.w, x1 - 0.5 * k.w));
+      f.center.y() = wall == 0 ? y0 + 0.5 * k.d : y1 - 0.5 * k.d;
+    } else {
+      f.yaw = M_PI / 2;
+      f.center.y() = rng->Uniform(y0 + 0.5 * k.w, std::max(y0 + 0.5 * k.w, y1 - 0.5 * k.w));
+      f.center.x() = wall == 2 ? x0 + 0.5 * k.d : x1 - 0.5 * k.d;
+    }
+    try_place(f);
+  }
+  // A central table in rooms large enough to walk around it.
+  if (x1 - x0 > 4.2 && y1 - y0 > 4.2 && rng->Bernoulli(0.6 * std::min(1.0, density))) {
+    Furniture t;
+    t.kind = "table";
+    t.size = {std::min(2.0, 0.35 * (x1 - x0)), std::min(1.0, 0.25 * (y1 - y0))};
+    t.height_m = 0.75;
+    t.center = {0.5 * (x0 + x1), 0.5 * (y0 + y1)};
+    try_place(t);
+  }
+  out->insert(out->end(), placed.begin(), placed.end());
+}
+
+}  // namespace
+
+WorldSpec GenerateOfficeWorld(const GeneratorConfig& config) {
+  if (config.rooms < 1 || config.rooms > 200) throw std::invalid_argument("rooms must be in 1..200");
+  Rng rng(MixSeed(config.seed, 0x5e3e));
+  WorldSpec spec;
+  spec.name = "office-" + std::to_string(config.seed) + "-" + std::to_string(config.rooms);
+  spec.appearance.seed = MixSeed(config.seed, 7);
+  const double cw = rng.Uniform(1.8, 2.6);  // corridor width
+  const bool l_shape = config.allow_l_shape && config.rooms >= 8 && rng.Bernoulli(0.5);
+  const int n_vertical = l_shape ? std::max(2, config.rooms / 4) : 0;
+  const int n_main = config.rooms - n_vertical;
+  const int n_top = (n_main + 1) / 2, n_bot = n_main - n_top;
+  const double d_top = rng.Uniform(4.0, 7.0), d_bot = rng.Uniform(4.0, 7.0);
+
+  std::vector<RoomBox> boxes;
+  int next_id = 2;  // 1 = the corridor
+  double x = 0.0, top_len = 0.0, bot_len = 0.0;
+  for (int i = 0; i < n_top; ++i) {
+    const double w = rng.Uniform(3.5, 7.0);
+    boxes.push_back({x, cw, x + w, cw + d_top, false, false, next_id++});
+    x += w;
+  }
+  top_len = x;
+  x = 0.0;
+  for (int i = 0; i < n_bot; ++i) {
+    const double w = rng.Uniform(3.5, 7.0);
+    boxes.push_back({x, -d_bot, x + w, 0.0, true, false, next_id++});
+    x += w;
+  }
+  bot_len = x;
+  const double end_pad = rng.Uniform(1.0, 3.0);
+  const double L = std::max({top_len, bot_len, 4.0}) + end_pad;
+  Polygon2 corridor;
+  if (l_shape) {
+    // The vertical leg rises from the east end; its rooms stand east of it.
+    const double d_v = rng.Uniform(4.0, 6.5);
+    double y = 0.0;
+    for (int i = 0; i < n_vertical; ++i) {
+      const double h = rng.Uniform(3.5, 6.0);
+      boxes.push_back({L + cw, y, L + cw + d_v, y + h, false, true, next_id++});
+      y += h;
+    }
+    const double H = std::max(y, cw + d_top) + rng.Uniform(1.0, 2.5);
+    corridor = {{0, 0}, {L + cw, 0}, {L + cw, H}, {L, H}, {L, cw}, {0, cw}};
+  } else {
+    corridor = Rect(0, 0, L, cw);
+  }
+  spec.rooms.push_back({1, "corridor", "Corridor-1", corridor});
+  int labs = 0, offices = 0;
+  for (const RoomBox& b : boxes) {
+    const bool lab = rng.Bernoulli(0.5);
+    const std::string label = lab ? "lab" : "office";
+    const std::string name = (lab ? "Lab-" + std::to_string(++labs) : "Office-" + std::to_string(++offices));
+    spec.rooms.push_back({b.id, label, name, Rect(b.x0, b.y0, b.x1, b.y1)});
+  }
+  // A door from every room to the corridor.
+  std::vector<std::vector<DoorSpec>> room_doors(boxes.size());
+  int door_no = 0;
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    const RoomBox& b = boxes[i];
+    const double dw = rng.Uniform(0.85, 1.2);
+    DoorSpec d;
+    d.name = "D" + std::to_string(++door_no);
+    if (b.vertical) {
+      const double y = rng.Uniform(b.y0 + 0.5 + 0.5 * dw, b.y1 - 0.5 - 0.5 * dw);
+      d.segment = {{b.x0, y - 0.5 * dw}, {b.x0, y + 0.5 * dw}};
+    } else {
+      const double xc = rng.Uniform(b.x0 + 0.5 + 0.5 * dw, b.x1 - 0.5 - 0.5 * dw);
+      const double y = b.faces_up ? b.y1 : b.y0;
+      d.segment = {{xc - 0.5 * dw, y}, {xc + 0.5 * dw, y}};
+    }
+    room_doors[i].push_back(d);
+    spec.doors.push_back(d);
+  }
+  // Doors between neighbours on the same side: loops corridor -> room -> room -> corridor.
+  std::vector<std::pair<size_t, size_t>> neighbours;
+  for (size_t i = 0; i + 1 < boxes.size(); ++i) {
+    const RoomBox& a = boxes[i];
+    const RoomBox& b = boxes[i + 1];
+    if (a.faces_up == b.faces_up && a.vertical == b.vertical) neighbours.push_back({i, i + 1});
+  }
+  std::vector<bool> joined(neighbours.size(), false);
+  for (size_t k = 0; k < neighbours.size(); ++k) joined[k] = rng.Bernoulli(config.loop_probability);
+  if (!neighbours.empty() && std::none_of(joined.begin(), joined.end(), [](bool j) { return j; })) {
+    joined[static_cast<size_t>(rng.UniformInt(0, static_cast<int>(neighbours.size()) - 1))] = true;
+  }
+  for (size_t k = 0; k < neighbours.size(); ++k) {
+    if (!joined[k]) continue;
+    const RoomBox& a = boxes[neighbours[k].first];
+    const RoomBox& b = boxes[neighbours[k].second];
+    const double dw = rng.Uniform(0.85, 1.1);
+    DoorSpec d;
+    d.name = "D" + std::to_string(++door_no);
+    if (a.vertical) {
+      const double xs0 = std::max(a.x0, b.x0), xs1 = std::min(a.x1, b.x1);
+      const double xc = rng.Uniform(xs0 + 1.0 + 0.5 * dw, xs1 - 0.6 - 0.5 * dw);
+      d.segment = {{xc - 0.5 * dw, a.y1}, {xc + 0.5 * dw, a.y1}};
+    } else {
+      const double ys0 = std::max(a.y0, b.y0), ys1 = std::min(a.y1, b.y1);
+      // Away from the corridor wall so it is a distinct doorway.
+      const double yc = a.faces_up ? rng.Uniform(ys0 + 0.6 + 0.5 * dw, ys1 - 1.6 - 0.5 * dw)
+                                   : rng.Uniform(ys0 + 1.6 + 0.5 * dw, ys1 - 0.6 - 0.5 * dw);
+      d.segment = {{a.x1, yc - 0.5 * dw}, {a.x1, yc + 0.5 * dw}};
+    }
+    room_doors[neighbours[k].first].push_back(d);
+    room_doors[neighbours[k].second].push_back(d);
+    spec.doors.push_back(d);
+  }
+  // Furniture, then a reachability check that drops pieces until every room is reachable.
+  std::vector<std::vector<Furniture>> per_room(boxes.size());
+  for (size_t i = 0; i < boxes.size(); ++i) {
+    Furnish(boxes[i], room_doors[i], config.furniture_density, spec.wall_thickness_m, &rng, &per_room[i]);
+  }
+  for (int round = 0; round < 60; ++round) {
+    spec.furniture.clear();
+    for (const auto& f : per_room) spec.furniture.insert(spec.furniture.end(), f.begin(), f.end());
+    const World w = RasterizeWorld(spec, "generated");
+    const std::vector<std::uint8_t> reach = ReachableMask(w, {0.5 * L, 0.5 * cw}, 0.3);
+    bool all = true;
+    for (size_t i = 0; i < boxes.size(); ++i) {
+      const RoomBox& b = boxes[i];
+      // Reachable when some cell of the room's interior is reachable.
+      int hits = 0;
+      const OccupancyGrid& g = w.grid;
+      const Eigen::Vector2i c0 = g.WorldToCell({b.x0 + 0.4, b.y0 + 0.4});
+      const Eigen::Vector2i c1 = g.WorldToCell({b.x1 - 0.4, b.y1 - 0.4});
+      for (int iy = c0.y(); iy <= c1.y() && hits == 0; ++iy) {
+        for (int ix = c0.x(); ix <= c1.x(); ++ix) {
+          if (g.InBounds(ix, iy) && reach[g.Index(ix, iy)]) {
+            ++hits;
+            break;
+          }
+        }
+      }
+      if (hits == 0) {
+        all = false;
+        if (!per_room[i].empty()) per_room[i].pop_back();
+      }
+    }
+    if (all) break;
+  }
+  return spec;
+}
+
+}  // namespace semex::world

@@ -1,0 +1,182 @@
+// HouseExpo JSON plans: `verts` (the wall outline of the whole apartment, metres) and
+// `room_category` (axis-aligned boxes per room category). Rooms -> regions, doors inferred.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <opencv2/imgproc.hpp>
+
+#include "semex/base/error.hpp"
+#include "semex/world/load.hpp"
+#include "semex/world/semantics.hpp"
+
+namespace semex::world {
+namespace {
+
+std::string LabelFromCategory(std::string c) {
+  std::transform(c.begin(), c.end(), c.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  std::replace(c.begin(), c.end(), ' ', '_');
+  return c;
+}
+
+}  // namespace
+
+World LoadHouseExpo(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path, "", "cannot open file");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(path, "", std::string("not valid JSON: ") + e.what());
+  }
+  if (!j.is_object() || !j.contains("verts")) throw Error(path, "verts", "missing: not a HouseExpo plan");
+  const auto& verts = j["verts"];
+  if (!verts.is_array() || verts.size() < 3) throw Error(path, "verts", "expected a list of at least 3 [x, y] points");
+  Polygon2 outline;
+  for (size_t i = 0; i < verts.size(); ++i) {
+    const auto& v = verts[i];
+    if (!v.is_array() || v.size() != 2 || !v[0].is_number() || !v[1].is_number()) {
+      throw Error(path, "verts[" + std::to_string(i) + "]", "expected [x, y]");
+    }
+    outline.emplace_back(v[0].get<double>(), v[1].get<double>());
+    if (!outline.back().allFinite()) throw Error(path, "verts[" + std::to_string(i) + "]", "not finite");
+  }
+  struct Box {
+    std::string label;
+    double x0, y0, x1, y1;
+  };
+  std::vector<Box> boxes;
+  if (j.contains("room_category")) {
+    const auto& rc = j["room_category"];
+    if (!rc.is_object()) throw Error(path, "room_category", "expected an object of category: [boxes]");
+    for (auto it = rc.begin(); it != rc.end(); ++it) {
+      if (!it.value().is_array()) throw Error(path, "room_category." + it.key(), "expected a list of boxes");
+      for (size_t i = 0; i < it.value().size(); ++i) {
+        const auto& b = it.value()[i];
+        const std::string field = "room_category." + it.key() + "[" + std::to_string(i) + "]";
+        if (!b.is_array() || b.size() != 4) throw Error(path, field, "expected [xmin, ymin, xmax, ymax]");
+        for (const auto& x : b) {
+          if (!x.is_number()) throw Error(path, field, "expected numbers");
+        }
+        boxes.push_back({LabelFromCategory(it.key()), b[0].get<double>(), b[1].get<double>(),
+                         b[2].get<double>(), b[3].get<double>()});
+        if (!(boxes.back().x1 > boxes.back().x0 && boxes.back().y1 > boxes.back().y0)) {
+          throw Error(path, field, "max must exceed min");
+        }
+      }
+    }
+  }
+  // Same-box duplicates (e.g. Toilet and Bathroom with one box) become one region.
+  std::vector<Box> unique;
+  for (const Box& b : boxes) {
+    bool dup = false;
+    for (Box& u : unique) {
+      if (std::abs(u.x0 - b.x0) + std::abs(u.y0 - b.y0) + std::abs(u.x1 - b.x1) + std::abs(u.y1 - b.y1) < 1e-6) {
+        u.label += "_" + b.label;
+        dup = true;
+      }
+    }
+    if (!dup) unique.push_back(b);
+  }
+
+  const double res = 0.05, margin = 0.5;
+  Eigen::Vector2d lo(1e18, 1e18), hi(-1e18, -1e18);
+  for (const auto& p : outline) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  lo -= Eigen::Vector2d(margin, margin);
+  hi += Eigen::Vector2d(margin, margin);
+  World world;
+  world.name = std::filesystem::path(path).stem().string();
+  world.source = path;
+  world.grid = OccupancyGrid(static_cast<int>(std::ceil((hi.x() - lo.x()) / res)),
+                             static_cast<int>(std::ceil((hi.y() - lo.y()) / res)), res, lo, Cell::kUnknown);
+  OccupancyGrid& g = world.grid;
+  cv::Mat cells(g.height(), g.width(), CV_8U, g.mutable_cells().data());
+  std::vector<cv::Point> pts;
+  for (const auto& p : outline) {
+    const Eigen::Vector2d q = (p - g.origin()) / res - Eigen::Vector2d(0.5, 0.5);
+    pts.emplace_back(static_cast<int>(std::lround(q.x() * 256)), static_cast<int>(std::lround(q.y() * 256)));
+  }
+  cv::fillPoly(cells, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(static_cast<int>(Cell::kFree)), cv::LINE_8, 8);
+  // The outline is the wall line (PseudoSLAM draws it the same way): two cells thick.
+  cv::polylines(cells, std::vector<std::vector<cv::Point>>{pts}, true, cv::Scalar(static_cast<int>(Cell::kOccupied)), 2, cv::LINE_8, 8);
+
+  // Regions: each free cell joins the smallest box that holds it; stray pieces of a box (beyond
+  // a wall) are handed to the neighbouring region they touch most.
+  world.region_ids.assign(g.cells().size(), 0);
+  for (size_t k = 0; k < unique.size(); ++k) world.regions.push_back({static_cast<int>(k + 1), unique[k].label, ""});
+  for (int iy = 0; iy < g.height(); ++iy) {
+    for (int ix = 0; ix < g.width(); ++ix) {
+      if (g.at(ix, iy) != Cell::kFree) continue;
+      const Eigen::Vector2d c = g.CellCenter(ix, iy);
+      double best = 1e18;
+      int id = 0;
+      for (size_t k = 0; k < unique.size(); ++k) {
+        const Box& b = unique[k];
+        if (c.x() >= b.x0 && c.x() <= b.x1 && c.y() >= b.y0 && c.y() <= b.y1) {
+          const double area = (b.x1 - b.x0) * (b.y1 - b.y0);
+          if (area < best) {
+            best = area;
+            id = static_cast<int>(k + 1);
+          }
+        }
+      }
+      world.region_ids[g.Index(ix, iy)] = static_cast<std::uint16_t>(id);
+    }
+  }
+  for (int pass = 0; pass < 3; ++pass) {
+    for (const Region& r : world.regions) {
+      std::vector<std::uint8_t> mask(g.cells().size(), 0);
+      for (size_t i = 0; i < mask.size(); ++i) mask[i] = world.region_ids[i] == r.id;
+      int n = 0;
+      const std::vector<int> comp = ConnectedComponents(g.width(), g.height(), mask, &n);
+      if (n <= 1) continue;
+      std::vector<int> size(static_cast<size_t>(n) + 1, 0);
+      for (const int c : comp) ++size[static_cast<size_t>(c)];
+      const int keep = static_cast<int>(std::max_element(size.begin() + 1, size.end()) - size.begin());
+      for (int c = 1; c <= n; ++c) {
+        if (c == keep) continue;
+        std::map<int, int> touch;
+        for (int iy = 0; iy < g.height(); ++iy) {
+          for (int ix = 0; ix < g.width(); ++ix) {
+            if (comp[g.Index(ix, iy)] != c) continue;
+            const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
+            for (int q = 0; q < 4; ++q) {
+              const int o = world.RegionAtCell(ix + dx[q], iy + dy[q]);
+              if (o != 0 && o != r.id) ++touch[o];
+            }
+          }
+        }
+        int to = 0, most = 0;
+        for (const auto& [o, cnt] : touch) {
+          if (cnt > most) {
+            most = cnt;
+            to = o;
+          }
+        }
+        for (size_t i = 0; i < comp.size(); ++i) {
+          if (comp[i] == c) world.region_ids[i] = static_cast<std::uint16_t>(to);
+        }
+      }
+    }
+  }
+  std::map<std::string, int> counts;
+  for (Region& r : world.regions) {
+    std::string base = r.label;
+    base[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(base[0])));
+    r.name = base + "-" + std::to_string(++counts[r.label]);
+  }
+  world.doors = InferDoorsWhereRegionsTouch(world, 0.4);
+  for (size_t i = 0; i < world.doors.size(); ++i) world.doors[i].name = "D" + std::to_string(i + 1);
+  world.notes.push_back("HouseExpo: regions from room boxes (smallest box wins), doors inferred where regions touch");
+  FinalizeWorld(&world);
+  return world;
+}
+
+}  // namespace semex::world

@@ -1,0 +1,76 @@
+#include "semex/world/load.hpp"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "semex/base/error.hpp"
+#include "semex/world/builtin_worlds.hpp"
+#include "semex/world/world_spec.hpp"
+
+namespace semex::world {
+namespace fs = std::filesystem;
+namespace {
+
+std::string Lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path, "", "cannot open file");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+}  // namespace
+
+std::vector<std::string> BuiltinWorldNames() {
+  std::vector<std::string> names;
+  for (const BuiltinWorld& b : BuiltinWorlds()) names.push_back(b.name);
+  return names;
+}
+
+std::optional<std::string> BuiltinWorldYaml(const std::string& name) {
+  for (const BuiltinWorld& b : BuiltinWorlds()) {
+    if (name == b.name) return std::string(b.yaml);
+  }
+  return std::nullopt;
+}
+
+World LoadSemexWorldFile(const std::string& path) {
+  const WorldSpec spec = ParseWorldSpec(ReadText(path), path);
+  return RasterizeWorld(spec, path);
+}
+
+World LoadWorld(const std::string& name_or_path, const LoadOptions& options) {
+  if (const auto yaml = BuiltinWorldYaml(name_or_path)) {
+    return RasterizeWorld(ParseWorldSpec(*yaml, "builtin:" + name_or_path), "builtin:" + name_or_path);
+  }
+  const std::string& path = name_or_path;
+  if (!fs::exists(path)) {
+    std::string names;
+    for (const std::string& n : BuiltinWorldNames()) names += (names.empty() ? "" : ", ") + n;
+    throw Error(path, "", "no such file, and not a built-in world (built-in: " + names + ")");
+  }
+  if (fs::is_directory(path)) throw Error(path, "", "is a directory, not a world file");
+  const std::string ext = Lower(fs::path(path).extension().string());
+  if (ext == ".json") return LoadHouseExpo(path);
+  if (ext == ".yaml" || ext == ".yml") {
+    // A semex world says so in its first key; anything else is read as a map_server YAML.
+    const std::string text = ReadText(path);
+    if (text.find("semex_world") != std::string::npos) return LoadSemexWorldFile(path);
+    return LoadRosMapYaml(path);
+  }
+  if (ext == ".png" || ext == ".pgm" || ext == ".ppm" || ext == ".bmp" || ext == ".tif" ||
+      ext == ".tiff" || ext == ".jpg" || ext == ".jpeg") {
+    return LoadMapImage(path, options);
+  }
+  throw Error(path, "", "unsupported world format '" + ext +
+                            "' (semex .yaml, map_server .yaml, .png/.pgm image, HouseExpo .json)");
+}
+
+}  // namespace semex::world
