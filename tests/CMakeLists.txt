@@ -1,1 +1,31 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
 
+# semex_add_test(NAME SOURCES... DEPS...): one executable per module folder.
+function(semex_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main semex_warnings)
+  target_compile_definitions(${name} PRIVATE
+    SEMEX_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
+    SEMEX_BINARY="$<TARGET_FILE:semex>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+semex_add_test(geometry_tests
+  SOURCES geometry/pose2_test.cpp geometry/segment2_test.cpp geometry/gaussian_test.cpp geometry/random_test.cpp
+  DEPS semex::geometry)
+semex_add_test(world_tests
+  SOURCES world/world_spec_test.cpp world/ros_map_test.cpp world/houseexpo_test.cpp world/generator_test.cpp
+          world/grid_planning_test.cpp world/shared_data_test.cpp world/builtin_worlds_test.cpp
+  DEPS semex::world opencv_core opencv_imgcodecs)
+semex_add_test(sim_tests
+  SOURCES sim/ray_grid_test.cpp sim/laser_test.cpp sim/odometry_model_test.cpp sim/controller_test.cpp
+          sim/sim_robot_test.cpp sim/camera_test.cpp
+  DEPS semex::sim opencv_core opencv_imgproc opencv_features2d)
+semex_add_test(io_tests
+  SOURCES io/trajectory_io_test.cpp io/scan_io_test.cpp io/config_yaml_test.cpp io/files_test.cpp io/world_draw_test.cpp
+  DEPS semex::io semex::sim)
+semex_add_test(cli_tests SOURCES apps/cli_test.cpp DEPS semex::world nlohmann_json::nlohmann_json)
+add_dependencies(cli_tests semex)

@@ -65,6 +65,7 @@ std::vector<Eigen::Vector2d> Densify(const std::vector<Eigen::Vector2d>& path, d
   out.push_back(path.front());
   for (size_t i = 1; i < path.size(); ++i) {
     const Eigen::Vector2d a = path[i - 1], b = path[i];
+    if ((b - a).norm() < 1e-6) continue;
     const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / spacing)));
     for (int k = 1; k <= n; ++k) out.push_back(a + (b - a) * (static_cast<double>(k) / n));
   }

@@ -1,6 +1,7 @@
 #pragma once
 // Odometry drift, Probabilistic Robotics (Thrun et al. 2005, Table 5.6) odometry motion
-// model: a motion is split into rot1, trans, rot2, each corrupted by zero-mean Gaussian noise
+// model, applied once per simulation period (SimConfig::dt_s, so drift per metre depends
+// on it): a motion is split into rot1, trans, rot2, each corrupted by zero-mean Gaussian noise
 // with variance alpha1 rot^2 + alpha2 trans^2 (rotations) or alpha3 trans^2 + alpha4
 // (rot1^2 + rot2^2) (translation); plus systematic scale errors (wheel radius, wheel base),
 // which make the drift that loop closure has to remove.
@@ -11,10 +12,10 @@
 namespace semex::sim {
 
 struct OdometryNoiseConfig {
-  double alpha1 = 0.01;      ///< rotation noise from rotation [rad^2/rad^2]
-  double alpha2 = 0.0004;    ///< rotation noise from translation [rad^2/m^2]
-  double alpha3 = 0.04;      ///< translation noise from translation [m^2/m^2]
-  double alpha4 = 0.0005;    ///< translation noise from rotation [m^2/rad^2]
+  double alpha1 = 0.002;     ///< rotation noise from rotation [rad^2/rad^2]
+  double alpha2 = 0.0002;    ///< rotation noise from translation [rad^2/m^2]
+  double alpha3 = 0.01;      ///< translation noise from translation [m^2/m^2]
+  double alpha4 = 0.0002;    ///< translation noise from rotation [m^2/rad^2]
   double trans_scale_error = 0.01;   ///< systematic: odometry reports (1 + e) x true distance
   double rot_scale_error = -0.004;   ///< systematic: odometry reports (1 + e) x true rotation
 };

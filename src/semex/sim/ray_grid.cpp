@@ -79,6 +79,7 @@ RayHit RayGrid::Cast(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir, 
       const double x = ox + t * dx, y = oy + t * dy;
       const double tx = dx > 0 ? (bx1 - x) * inv_dx : (dx < 0 ? (bx0 - x) * inv_dx : kInf);
       const double ty = dy > 0 ? (by1 - y) * inv_dy : (dy < 0 ? (by0 - y) * inv_dy : kInf);
+      const bool jump_x_face = tx < ty;
       t += std::min(tx, ty);
       if (t >= t_max) break;
       const double nx = ox + (t + 1e-7) * dx, ny = oy + (t + 1e-7) * dy;
@@ -91,9 +92,7 @@ RayHit RayGrid::Cast(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir, 
         out.range_m = t * res_;
         out.cell_x = ix;
         out.cell_y = iy;
-        const double fx = nx - std::floor(nx), fy = ny - std::floor(ny);
-        const double ex = std::min(fx, 1.0 - fx), ey = std::min(fy, 1.0 - fy);
-        out.x_face = ex < ey;
+        out.x_face = jump_x_face;
         out.prev_x = out.x_face ? ix - step_x : ix;
         out.prev_y = out.x_face ? iy : iy - step_y;
         return out;

@@ -22,7 +22,7 @@ Polygon2 Rect(double x0, double y0, double x1, double y1) { return {{x0, y0}, {x
 
 bool Overlaps(const Furniture& a, const Furniture& b, double gap) {
   // Axis-aligned footprints (the generator only places axis-aligned furniture).
-  const auto ext = [](const Furniture& f) {
+  const auto ext = [](const Furniture& f) -> Eigen::Vector2d {
     const bool rot = std::abs(std::sin(f.yaw)) > 0.5;
     return Eigen::Vector2d(rot ? f.size.y() : f.size.x(), rot ? f.size.x() : f.size.y()) * 0.5;
   };
@@ -108,7 +108,8 @@ WorldSpec GenerateOfficeWorld(const GeneratorConfig& config) {
   const bool l_shape = config.allow_l_shape && config.rooms >= 8 && rng.Bernoulli(0.5);
   const int n_vertical = l_shape ? std::max(2, config.rooms / 4) : 0;
   const int n_main = config.rooms - n_vertical;
-  const int n_top = (n_main + 1) / 2, n_bot = n_main - n_top;
+  // Small buildings keep all rooms on one side, so that neighbours (and a loop) exist.
+  const int n_top = n_main <= 3 ? n_main : (n_main + 1) / 2, n_bot = n_main - n_top;
   const double d_top = rng.Uniform(4.0, 7.0), d_bot = rng.Uniform(4.0, 7.0);
 
   std::vector<RoomBox> boxes;

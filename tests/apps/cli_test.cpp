@@ -1,0 +1,108 @@
+// End-to-end tests of the semex binary, as a user runs it.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "support/eigen_testing.hpp"
+
+namespace {
+
+struct CliResult {
+  int code;
+  std::string out;
+};
+
+CliResult Semex(const std::string& args) {
+  const std::string cmd = std::string(SEMEX_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = pclose(p);
+  return {WEXITSTATUS(status), out};
+}
+
+TEST(Cli, HelpOnEverySubcommand) {
+  for (const char* sub : {"", "world", "world show", "world generate", "render", "simulate", "config"}) {
+    const CliResult r = Semex(std::string(sub) + " --help");
+    EXPECT_EQ(r.code, 0) << sub << "\n" << r.out;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
+  }
+}
+
+TEST(Cli, WorldShowDrawsBuiltinWorlds) {
+  semex::testing::TempDir dir;
+  for (const char* w : {"paper-floor", "l-office", "small-house", "two-rooms"}) {
+    const CliResult r = Semex(std::string("world show ") + w + " --out " + (dir / (std::string(w) + ".png")));
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_TRUE(std::filesystem::file_size(dir / (std::string(w) + ".png")) > 1000);
+  }
+}
+
+TEST(Cli, BadWorldFileExitsNonZeroWithMessage) {
+  semex::testing::TempDir dir;
+  std::ofstream(dir / "bad.yaml") << "semex_world: 1\nregions:\n  - {id: 1, rect: [0, 0, 1, 1]}\n";
+  const CliResult r = Semex("world show " + (dir / "bad.yaml") + " --out " + (dir / "x.png"));
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.out.find("bad.yaml"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("label"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.png"));
+  const CliResult missing = Semex("world show no-such-world --out " + (dir / "y.png"));
+  EXPECT_NE(missing.code, 0);
+  EXPECT_NE(missing.out.find("built-in"), std::string::npos) << missing.out;
+}
+
+TEST(Cli, GenerateIsDeterministicAndLoadable) {
+  semex::testing::TempDir dir;
+  ASSERT_EQ(Semex("world generate --seed 3 --rooms 6 --out " + (dir / "a.yaml")).code, 0);
+  ASSERT_EQ(Semex("world generate --seed 3 --rooms 6 --out " + (dir / "b.yaml")).code, 0);
+  std::ifstream a(dir / "a.yaml"), b(dir / "b.yaml");
+  std::stringstream sa, sb;
+  sa << a.rdbuf();
+  sb << b.rdbuf();
+  EXPECT_EQ(sa.str(), sb.str());
+  const CliResult show = Semex("world show " + (dir / "a.yaml") + " --out " + (dir / "a.png"));
+  EXPECT_EQ(show.code, 0) << show.out;
+  EXPECT_NE(show.out.find("7 regions"), std::string::npos) << show.out;
+}
+
+TEST(Cli, RenderWritesImageAndDepth) {
+  semex::testing::TempDir dir;
+  const CliResult r = Semex("render paper-floor --pose 7,5,1.57 --out " + (dir / "v.png") + " --depth " + (dir / "d.png"));
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "v.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "d.png"));
+  EXPECT_NE(Semex("render paper-floor --pose 7,five --out " + (dir / "w.png")).code, 0);
+}
+
+TEST(Cli, SimulateWritesAllOutputs) {
+  semex::testing::TempDir dir;
+  const CliResult r = Semex("simulate two-rooms --out " + dir.str() + " --seed 2");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"scans.txt", "stops.csv", "ground_truth.tum", "odometry.tum", "summary.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  }
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["collisions"], 0);
+  // Lab-1's middle to the corridor's middle through the door: about 3 m.
+  EXPECT_GT(s["path_length_m"].get<double>(), 2.5);
+  EXPECT_GE(s["stops"].get<int>(), 3);
+  EXPECT_EQ(s["stops_not_reached"], 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "images/stop_0000_view_2.png"));
+}
+
+TEST(Cli, ConfigPrintsEverySection) {
+  const CliResult r = Semex("config");
+  EXPECT_EQ(r.code, 0);
+  for (const char* key : {"laser:", "odometry:", "camera:", "controller:", "alpha1", "range_max_m"}) {
+    EXPECT_NE(r.out.find(key), std::string::npos) << key;
+  }
+}
+
+}  // namespace

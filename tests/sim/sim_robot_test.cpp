@@ -1,0 +1,97 @@
+#include "semex/sim/sim_robot.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "semex/world/load.hpp"
+#include "sim/test_worlds.hpp"
+
+namespace semex::sim {
+namespace {
+
+TEST(SimRobot, DrivesToGoalWithoutCollisionAndOdometryDrifts) {
+  const world::World w = testing::BoxWorld();
+  SimConfig c;
+  SimRobot robot(w, Pose2(1.0, 1.0, 0.0), c);
+  const robot::MotionResult r = robot.Move({8.0, 4.5});
+  EXPECT_EQ(r.status, robot::MotionStatus::kReached);
+  EXPECT_EQ(robot.Collisions(), 0);
+  // Odometry believes it is at the goal; the truth is near, not exactly there.
+  EXPECT_LT((robot.GetOdometry().T_odom_robot.translation() - Eigen::Vector2d(8.0, 4.5)).norm(), 0.15);
+  const double err = (robot.TruePose().translation() - Eigen::Vector2d(8.0, 4.5)).norm();
+  EXPECT_GT(err, 1e-4);
+  EXPECT_LT(err, 0.5);
+  EXPECT_GT(robot.Now(), 10.0);
+  EXPECT_NEAR(robot.TruePathLength(), 7.6, 1.5);
+}
+
+TEST(SimRobot, DeterministicForASeed) {
+  const world::World w = world::LoadWorld("two-rooms");
+  SimConfig c;
+  c.seed = 4;
+  SimRobot a(w, Pose2(1.5, 2.5, 0.0), c), b(w, Pose2(1.5, 2.5, 0.0), c);
+  a.Move({4.5, 2.0});
+  b.Move({4.5, 2.0});
+  EXPECT_EQ(a.TruePose().Vector(), b.TruePose().Vector());
+  EXPECT_EQ(a.GetOdometry().T_odom_robot.Vector(), b.GetOdometry().T_odom_robot.Vector());
+  c.seed = 5;
+  SimRobot d(w, Pose2(1.5, 2.5, 0.0), c);
+  d.Move({4.5, 2.0});
+  EXPECT_NE(a.GetOdometry().T_odom_robot.Vector(), d.GetOdometry().T_odom_robot.Vector());
+}
+
+TEST(SimRobot, GoalBehindAWallIsNotReachedAndNothingIsHit) {
+  const world::World w = world::LoadWorld("two-rooms");
+  SimConfig c;
+  c.move_timeout_s = 60;
+  SimRobot robot(w, Pose2(1.5, 2.5, 0.0), c);
+  const robot::MotionResult r = robot.Move({8.0, 2.5});  // outside the lab, east of its wall
+  EXPECT_NE(r.status, robot::MotionStatus::kReached);
+  EXPECT_EQ(robot.Collisions(), 0);
+  EXPECT_TRUE(robot.Grid().DiscFree(robot.TruePose().translation(), c.radius_m));
+}
+
+TEST(SimRobot, BumperCountsContactWhenAvoidanceIsOff) {
+  const world::World w = testing::BoxWorld();
+  SimConfig c;
+  c.controller.safety_margin_m = -0.3;  // lets the controller aim into the wall
+  c.move_timeout_s = 30;
+  SimRobot robot(w, Pose2(8.0, 3.0, 0.0), c);
+  const robot::MotionResult r = robot.Move({11.0, 3.0});
+  EXPECT_EQ(r.status, robot::MotionStatus::kBumped);
+  EXPECT_EQ(robot.Collisions(), 1);
+  EXPECT_TRUE(robot.Grid().DiscFree(robot.TruePose().translation(), c.radius_m));
+}
+
+TEST(SimRobot, TurnInPlace) {
+  const world::World w = testing::BoxWorld();
+  SimConfig c;
+  c.odometry = OdometryNoiseConfig{0, 0, 0, 0, 0, 0};
+  SimRobot robot(w, Pose2(5.0, 3.0, 0.0), c);
+  robot.Turn(M_PI / 2);
+  EXPECT_NEAR(robot.TruePose().yaw(), M_PI / 2, 0.02);
+  EXPECT_NEAR(robot.TruePose().x(), 5.0, 1e-9);
+  robot.Turn(-M_PI);
+  EXPECT_NEAR(robot.TruePose().yaw(), -M_PI / 2, 0.03);
+}
+
+TEST(SimRobot, SenseCoversTheFullCircle) {
+  const world::World w = world::LoadWorld("two-rooms");
+  SimRobot robot(w, Pose2(1.5, 2.5, 0.0), SimConfig{});
+  const robot::Frame f = robot.Sense();
+  ASSERT_EQ(f.views.size(), 3u);
+  EXPECT_NEAR(f.views[1].yaw_in_robot, 2 * M_PI / 3, 1e-9);
+  EXPECT_NEAR(f.views[2].yaw_in_robot, -2 * M_PI / 3, 1e-9);
+  EXPECT_EQ(f.views[0].image.width, 320);
+  EXPECT_EQ(f.views[0].depth.depth_m.size(), 320u * 240u);
+  EXPECT_EQ(f.scan.ranges.size(), 361u);
+}
+
+TEST(SimRobot, RejectsStartInsideAWall) {
+  const world::World w = testing::BoxWorld();
+  EXPECT_THROW(SimRobot(w, Pose2(0.0, 3.0, 0.0), SimConfig{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace semex::sim
