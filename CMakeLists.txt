@@ -8,12 +8,22 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(SEMEX_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SEMEX_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
-option(SEMEX_WERROR "Treat warnings as errors (on in CI)" OFF)
+# Warnings are errors in CI (the CI environment sets CI) or when SEMEX_WERROR is set.
+set(SEMEX_WERROR_DEFAULT OFF)
+if(DEFINED ENV{CI} OR DEFINED ENV{SEMEX_WERROR})
+  set(SEMEX_WERROR_DEFAULT ON)
+endif()
+option(SEMEX_WERROR "Treat warnings as errors" ${SEMEX_WERROR_DEFAULT})
 option(SEMEX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   message(STATUS "semex: no CMAKE_BUILD_TYPE given, using Release")
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+find_program(SEMEX_CCACHE ccache)
+if(SEMEX_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${SEMEX_CCACHE})
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)

@@ -22,19 +22,22 @@ class Rng {
     return lo + static_cast<int>(engine_() % span);
   }
   bool Bernoulli(double p) { return Uniform() < p; }
-  /// Standard normal by Box-Muller (both halves used).
+  /// Standard normal by Marsaglia's polar method (both values of a pair are used).
   double Normal() {
     if (has_spare_) {
       has_spare_ = false;
       return spare_;
     }
-    double u1 = Uniform();
-    while (u1 <= 1e-300) u1 = Uniform();
-    const double u2 = Uniform();
-    const double r = std::sqrt(-2.0 * std::log(u1));
-    spare_ = r * std::sin(2.0 * M_PI * u2);
+    double u, v, s;
+    do {
+      u = 2.0 * Uniform() - 1.0;
+      v = 2.0 * Uniform() - 1.0;
+      s = u * u + v * v;
+    } while (s >= 1.0 || s == 0.0);
+    const double f = std::sqrt(-2.0 * std::log(s) / s);
+    spare_ = v * f;
     has_spare_ = true;
-    return r * std::cos(2.0 * M_PI * u2);
+    return u * f;
   }
   double Normal(double mean, double stddev) { return mean + stddev * Normal(); }
 

@@ -325,6 +325,7 @@ void Renderer::Render(const Pose2& T, const CameraConfig& cfg, std::uint64_t see
     bool x_face;
   };
   std::vector<Run> runs;
+  std::vector<std::pair<double, const world::Door*>> crossings;
   for (int u = 0; u < W; ++u) {
     const double off = std::atan2(K.cx - (u + 0.5), K.fx);
     const double ang = T.yaw() + off;
@@ -419,7 +420,7 @@ void Renderer::Render(const Pose2& T, const CameraConfig& cfg, std::uint64_t see
       }
     }
     // 2. Lintels above the doors the ray passes through (far to near).
-    std::vector<std::pair<double, const world::Door*>> crossings;
+    crossings.clear();
     for (const world::Door& d : world_.doors) {
       const auto td = RaySegmentIntersection(o, dir, d.segment);
       if (td && *td < t_wall && *td > 0.05) crossings.push_back({*td, &d});
@@ -493,15 +494,17 @@ void Renderer::Render(const Pose2& T, const CameraConfig& cfg, std::uint64_t see
       zbuf[static_cast<size_t>(v * W + u)] = z;
     }
   }
-  // Lighting and sensor noise, deterministic for the seed.
+  // Lighting and sensor noise (uniform, of the configured stddev), deterministic for the seed.
   Rng rng(seed);
-  const double gain = std::clamp(1.0 + cfg.lighting_variation * rng.Normal(), 0.6, 1.4);
-  const double sigma = cfg.noise_stddev;
-  const std::uint64_t base = rng.Bits();
+  const float gain = static_cast<float>(std::clamp(1.0 + cfg.lighting_variation * rng.Normal(), 0.6, 1.4));
+  const float amp = static_cast<float>(cfg.noise_stddev * 1.7320508 / 2147483648.0);
+  std::uint64_t x = rng.Bits() | 1;  // xorshift64 stream: cheap per pixel
   for (size_t i = 0; i < image->rgb.size(); ++i) {
-    double v = image->rgb[i] * gain;
-    if (sigma > 0) v += sigma * 1.7320508 * (2.0 * Unit(Hash(base, i)) - 1.0);
-    image->rgb[i] = static_cast<std::uint8_t>(std::clamp(v, 0.0, 255.0));
+    x ^= x << 13;
+    x ^= x >> 7;
+    x ^= x << 17;
+    const float n = static_cast<float>(static_cast<std::int32_t>(x >> 32)) * amp;
+    image->rgb[i] = static_cast<std::uint8_t>(std::clamp(image->rgb[i] * gain + n, 0.f, 255.f));
   }
   if (depth != nullptr) {
     depth->width = W;

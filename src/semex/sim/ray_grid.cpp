@@ -62,47 +62,48 @@ RayHit RayGrid::Cast(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir, 
   constexpr double kInf = std::numeric_limits<double>::infinity();
   const double inv_dx = dx != 0.0 ? 1.0 / dx : kInf, inv_dy = dy != 0.0 ? 1.0 / dy : kInf;
   const int step_x = dx > 0 ? 1 : -1, step_y = dy > 0 ? 1 : -1;
-  int ix = static_cast<int>(std::floor(ox)), iy = static_cast<int>(std::floor(oy));
-  if (Blocked(ix, iy)) {
-    out.hit = true;
-    out.range_m = 0.0;
-    out.cell_x = out.prev_x = ix;
-    out.cell_y = out.prev_y = iy;
+  // Offsets of the far cell edge (in cells) along each axis, by direction.
+  const double edge_x = dx > 0 ? 1.0 : 0.0, edge_y = dy > 0 ? 1.0 : 0.0;
+  if (ox < 0 || oy < 0 || ox >= width_ || oy >= height_) {
+    out.range_m = max_range_m;
     return out;
   }
+  int ix = static_cast<int>(ox), iy = static_cast<int>(oy);
+  auto hit = [&](double t, bool x_face, int px, int py) {
+    out.hit = true;
+    out.range_m = t * res_;
+    out.cell_x = ix;
+    out.cell_y = iy;
+    out.x_face = x_face;
+    out.prev_x = px;
+    out.prev_y = py;
+    return out;
+  };
+  if (cheb_[Index(ix, iy)] == 0) return hit(0.0, false, ix, iy);
   double t = 0.0;
   while (true) {
     const int d = cheb_[Index(ix, iy)];
+    const double x = ox + t * dx, y = oy + t * dy;
     if (d >= 2) {
       // Cells within d-1 of (ix, iy) are free: jump to where the ray leaves that box.
-      const double bx0 = ix - (d - 1), bx1 = ix + d, by0 = iy - (d - 1), by1 = iy + d;
-      const double x = ox + t * dx, y = oy + t * dy;
-      const double tx = dx > 0 ? (bx1 - x) * inv_dx : (dx < 0 ? (bx0 - x) * inv_dx : kInf);
-      const double ty = dy > 0 ? (by1 - y) * inv_dy : (dy < 0 ? (by0 - y) * inv_dy : kInf);
-      const bool jump_x_face = tx < ty;
-      t += std::min(tx, ty);
+      const double tx = dx != 0.0 ? (ix + step_x * (d - 1) + edge_x - x) * inv_dx : kInf;
+      const double ty = dy != 0.0 ? (iy + step_y * (d - 1) + edge_y - y) * inv_dy : kInf;
+      const bool x_face = tx < ty;
+      t += x_face ? tx : ty;
       if (t >= t_max) break;
       const double nx = ox + (t + 1e-7) * dx, ny = oy + (t + 1e-7) * dy;
-      ix = static_cast<int>(std::floor(nx));
-      iy = static_cast<int>(std::floor(ny));
-      if (ix < 0 || iy < 0 || ix >= width_ || iy >= height_) break;
-      if (blocked_[Index(ix, iy)] != 0) {
+      if (nx < 0 || ny < 0 || nx >= width_ || ny >= height_) break;
+      ix = static_cast<int>(nx);
+      iy = static_cast<int>(ny);
+      if (cheb_[Index(ix, iy)] == 0) {
         // Entered an obstacle cell exactly at the box boundary.
-        out.hit = true;
-        out.range_m = t * res_;
-        out.cell_x = ix;
-        out.cell_y = iy;
-        out.x_face = jump_x_face;
-        out.prev_x = out.x_face ? ix - step_x : ix;
-        out.prev_y = out.x_face ? iy : iy - step_y;
-        return out;
+        return hit(t, x_face, x_face ? ix - step_x : ix, x_face ? iy : iy - step_y);
       }
       continue;
     }
     // One exact DDA step from the current point.
-    const double x = ox + t * dx, y = oy + t * dy;
-    const double tx = dx > 0 ? (ix + 1 - x) * inv_dx : (dx < 0 ? (ix - x) * inv_dx : kInf);
-    const double ty = dy > 0 ? (iy + 1 - y) * inv_dy : (dy < 0 ? (iy - y) * inv_dy : kInf);
+    const double tx = dx != 0.0 ? (ix + edge_x - x) * inv_dx : kInf;
+    const double ty = dy != 0.0 ? (iy + edge_y - y) * inv_dy : kInf;
     const int px = ix, py = iy;
     bool x_face;
     if (tx < ty) {
@@ -116,16 +117,7 @@ RayHit RayGrid::Cast(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir, 
     }
     if (t >= t_max) break;
     if (ix < 0 || iy < 0 || ix >= width_ || iy >= height_) break;
-    if (blocked_[Index(ix, iy)] != 0) {
-      out.hit = true;
-      out.range_m = t * res_;
-      out.cell_x = ix;
-      out.cell_y = iy;
-      out.x_face = x_face;
-      out.prev_x = px;
-      out.prev_y = py;
-      return out;
-    }
+    if (cheb_[Index(ix, iy)] == 0) return hit(t, x_face, px, py);
   }
   out.hit = false;
   out.range_m = max_range_m;

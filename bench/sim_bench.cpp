@@ -1,0 +1,60 @@
+// Simulator speed: laser scans (361 beams) and rendered 320x240 views, one core.
+// Targets (issue 2): >= 20,000 scans/s and >= 300 views/s.
+#include <benchmark/benchmark.h>
+
+#include "semex/geometry/random.hpp"
+#include "semex/sim/camera.hpp"
+#include "semex/sim/laser.hpp"
+#include "semex/world/load.hpp"
+
+namespace {
+
+using semex::Pose2;
+
+std::vector<Pose2> FreePoses(const semex::world::World& w, int n) {
+  semex::Rng rng(1);
+  std::vector<Pose2> poses;
+  const Eigen::Vector2d lo = w.grid.origin(), hi = lo + w.grid.Size();
+  while (static_cast<int>(poses.size()) < n) {
+    const Eigen::Vector2d p(rng.Uniform(lo.x(), hi.x()), rng.Uniform(lo.y(), hi.y()));
+    if (w.RegionAt(p) != 0 && !w.IsBlocked(p)) poses.emplace_back(p, rng.Uniform(-M_PI, M_PI));
+  }
+  return poses;
+}
+
+void BM_LaserScan361(benchmark::State& state, const char* world_name) {
+  const semex::world::World w = semex::world::LoadWorld(world_name);
+  const semex::sim::RayGrid grid(w);
+  const auto poses = FreePoses(w, 256);
+  semex::sim::LaserConfig config;
+  semex::Rng rng(2);
+  size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(semex::sim::SimulateScan(grid, poses[i++ % poses.size()], config, &rng));
+  }
+  state.counters["scans_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(BM_LaserScan361, paper_floor, "paper-floor");
+BENCHMARK_CAPTURE(BM_LaserScan361, l_office, "l-office");
+
+void BM_RenderView320x240(benchmark::State& state, const char* world_name) {
+  const semex::world::World w = semex::world::LoadWorld(world_name);
+  const semex::sim::Renderer renderer(w);
+  const auto poses = FreePoses(w, 64);
+  const semex::sim::CameraConfig config;
+  semex::robot::Image image;
+  semex::robot::DepthImage depth;
+  size_t i = 0;
+  for (auto _ : state) {
+    renderer.Render(poses[i % poses.size()], config, i, &image, &depth);
+    ++i;
+    benchmark::DoNotOptimize(image.rgb.data());
+  }
+  state.counters["views_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK_CAPTURE(BM_RenderView320x240, paper_floor, "paper-floor");
+BENCHMARK_CAPTURE(BM_RenderView320x240, l_office, "l-office");
+
+}  // namespace
+
+BENCHMARK_MAIN();
