@@ -25,6 +25,7 @@ template <typename A, typename B>
 
 // Temporary directory for one test, removed afterwards.
 #include <filesystem>
+#include <cstdlib>
 #include <random>
 #include <string>
 namespace semex::testing {
@@ -46,7 +47,11 @@ class TempDir {
   std::filesystem::path path_;
 };
 
-inline std::string SharedData(const std::string& rel) { return std::string(SEMEX_SHARED_DATA_DIR) + "/" + rel; }
+/// A file of the shared datasets: $SEMEX_SHARED_DATA if set, else ../shared/data beside the repo.
+inline std::string SharedData(const std::string& rel) {
+  const char* env = std::getenv("SEMEX_SHARED_DATA");
+  return std::string(env != nullptr && *env != 0 ? env : SEMEX_SHARED_DATA_DIR) + "/" + rel;
+}
 }  // namespace semex::testing
 
 #define SKIP_IF_NO_SHARED(path) \
