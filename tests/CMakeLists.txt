@@ -24,6 +24,10 @@ semex_add_test(sim_tests
   SOURCES sim/ray_grid_test.cpp sim/laser_test.cpp sim/odometry_model_test.cpp sim/controller_test.cpp
           sim/sim_robot_test.cpp sim/camera_test.cpp
   DEPS semex::sim opencv_core opencv_imgproc opencv_features2d)
+semex_add_test(perception_tests
+  SOURCES perception/gaps_test.cpp
+  DEPS semex::perception semex::sim)
+semex_add_test(eval_tests SOURCES perception/gap_eval_test.cpp DEPS semex::eval)
 semex_add_test(io_tests
   SOURCES io/trajectory_io_test.cpp io/scan_io_test.cpp io/config_yaml_test.cpp io/files_test.cpp io/world_draw_test.cpp
   DEPS semex::io semex::sim)

@@ -2,17 +2,22 @@
 // The whole configuration the CLI works with: every module's Config, loadable from one YAML
 // file (--config FILE) and printed by `semex config`.
 
+#include "semex/perception/gaps.hpp"
 #include "semex/sim/sim_robot.hpp"
 
 namespace semex::app {
 
 struct AppConfig {
   sim::SimConfig sim;
+  perception::GapConfig gaps;
+  perception::GapTrackerConfig gap_tracker;
 };
 
 template <typename V>
 void VisitConfig(AppConfig& c, V&& v) {
   v.Section("sim", c.sim);
+  v.Section("gaps", c.gaps);
+  v.Section("gap_tracker", c.gap_tracker);
 }
 
 }  // namespace semex::app

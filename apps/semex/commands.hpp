@@ -8,5 +8,6 @@ namespace semex::app {
 void AddWorldCommands(CLI::App& app);
 void AddSimCommands(CLI::App& app);
 void AddConfigCommand(CLI::App& app);
+void AddGapsCommand(CLI::App& app);
 
 }  // namespace semex::app

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "semex 0.1.0");
   semex::app::AddWorldCommands(app);
   semex::app::AddSimCommands(app);
+  semex::app::AddGapsCommand(app);
   semex::app::AddConfigCommand(app);
   try {
     app.parse(argc, argv);

@@ -26,7 +26,9 @@ TEST_P(GeneratorInvariants, AllRoomsReachableWithDoorsAndALoop) {
   c.seed = static_cast<std::uint64_t>(GetParam());
   c.rooms = 2 + GetParam() % 11;
   const WorldSpec spec = GenerateOfficeWorld(c);
-  const World w = RasterizeWorld(spec, "generated");
+  // What `semex world generate` writes loads back as the same world.
+  const World w = RasterizeWorld(ParseWorldSpec(WorldSpecToYaml(spec), "generated.yaml"), "generated");
+  EXPECT_EQ(w.grid.cells(), RasterizeWorld(spec, "direct").grid.cells());
   EXPECT_EQ(static_cast<int>(w.regions.size()), c.rooms + 1);  // + corridor
   // Every room has a door to the corridor (region 1).
   for (const Region& r : w.regions) {

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <cstdint>
 #include <initializer_list>
 #include <string>
 #include <vector>
@@ -58,6 +59,10 @@ inline double AsDouble(const YAML::Node& node, const Where& where) {
 inline int AsInt(const YAML::Node& node, const Where& where) { return As<int>(node, where, "integer"); }
 inline std::string AsString(const YAML::Node& node, const Where& where) {
   return As<std::string>(node, where, "string");
+}
+inline std::uint64_t AsUint64(const YAML::Node& node, const Where& where) {
+  if (node.IsScalar() && !node.Scalar().empty() && node.Scalar()[0] == '-') where.Fail("must not be negative");
+  return As<std::uint64_t>(node, where, "non-negative integer");
 }
 inline bool AsBool(const YAML::Node& node, const Where& where) { return As<bool>(node, where, "boolean"); }
 

@@ -52,9 +52,7 @@ class ConfigReader {
   static void Read(const YAML::Node& v, const yaml::Where& w, bool* out) { *out = yaml::AsBool(v, w); }
   static void Read(const YAML::Node& v, const yaml::Where& w, std::string* out) { *out = yaml::AsString(v, w); }
   static void Read(const YAML::Node& v, const yaml::Where& w, std::uint64_t* out) {
-    const long long x = yaml::As<long long>(v, w, "non-negative integer");
-    if (x < 0) w.Fail("must not be negative");
-    *out = static_cast<std::uint64_t>(x);
+    *out = yaml::AsUint64(v, w);
   }
 
   YAML::Node node_;

@@ -29,7 +29,9 @@ double FreeDistance(const std::vector<Eigen::Vector2d>& pts, double theta, doubl
     // Coordinates of the point along / across the heading.
     const double along = px * c + py * s, across = -px * s + py * c;
     if (std::abs(across) >= radius_m) continue;
-    if (along < -radius_m) continue;
+    // Behind the line through the centre across the heading: moving on only increases the
+    // distance (this lets a robot that is already inside the margin move away).
+    if (along <= 0.0) continue;
     // The disc centre at distance d along the heading touches the point when
     // (along - d)^2 + across^2 = radius^2.
     const double d = along - std::sqrt(radius_m * radius_m - across * across);

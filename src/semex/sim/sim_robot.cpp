@@ -103,6 +103,7 @@ robot::MotionResult SimRobot::MoveTo(const Eigen::Vector2d& goal, double toleran
     const Pose2 pose = ControlPose();
     const Eigen::Vector2d goal_robot = pose.Inverse() * goal;
     const robot::LaserScan scan = Scan();
+    if (observer_) observer_(scan, GetOdometry());
     const VelocityCommand cmd = ComputeCommand(scan, config_.laser_x_m, config_.radius_m, goal_robot,
                                                config_.controller, tolerance_m);
     if (cmd.reached) {
@@ -170,6 +171,7 @@ robot::MotionResult SimRobot::Turn(double angle_rad) {
   const double target = ControlPose().yaw() + angle_rad;
   double remaining = angle_rad;
   while (std::abs(remaining) > 0.01) {
+    if (observer_) observer_(Scan(), GetOdometry());
     if (time_s_ - t0 > config_.move_timeout_s) {
       result.status = robot::MotionStatus::kTimeout;
       break;

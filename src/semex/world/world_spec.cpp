@@ -36,7 +36,7 @@ Furniture ParseFurniture(const YAML::Node& n, const Where& w) {
 Appearance ParseAppearance(const YAML::Node& n, const Where& w) {
   yaml::CheckKeys(n, {"seed", "ceiling_height", "door_height", "regions"}, w);
   Appearance a;
-  if (n["seed"]) a.seed = static_cast<std::uint64_t>(yaml::As<long long>(n["seed"], w / "seed", "integer"));
+  if (n["seed"]) a.seed = yaml::AsUint64(n["seed"], w / "seed");
   if (n["ceiling_height"]) a.ceiling_height_m = yaml::AsDouble(n["ceiling_height"], w / "ceiling_height");
   if (n["door_height"]) a.door_height_m = yaml::AsDouble(n["door_height"], w / "door_height");
   if (!(a.door_height_m > 0 && a.door_height_m < a.ceiling_height_m)) {
@@ -52,7 +52,7 @@ Appearance ParseAppearance(const YAML::Node& n, const Where& w) {
       if (rs[i]["wall_material"]) r.wall_material = yaml::AsInt(rs[i]["wall_material"], wi / "wall_material");
       if (rs[i]["floor_material"]) r.floor_material = yaml::AsInt(rs[i]["floor_material"], wi / "floor_material");
       if (rs[i]["brightness"]) r.brightness = yaml::AsDouble(rs[i]["brightness"], wi / "brightness");
-      if (rs[i]["seed"]) r.seed = static_cast<std::uint64_t>(yaml::As<long long>(rs[i]["seed"], wi / "seed", "integer"));
+      if (rs[i]["seed"]) r.seed = yaml::AsUint64(rs[i]["seed"], wi / "seed");
       if (r.wall_material < 0 || r.wall_material >= kWallMaterialCount) (wi / "wall_material").Fail("out of range");
       if (r.floor_material < 0 || r.floor_material >= kFloorMaterialCount) (wi / "floor_material").Fail("out of range");
       a.regions.push_back(r);
@@ -185,7 +185,7 @@ std::string WorldSpecToYaml(const WorldSpec& spec) {
     for (const RegionAppearance& r : a.regions) {
       os << "    - {region: " << r.region_id << ", wall_material: " << r.wall_material
          << ", floor_material: " << r.floor_material << ", brightness: " << Num(r.brightness)
-         << ", seed: " << static_cast<long long>(r.seed) << "}\n";
+         << ", seed: " << r.seed << "}\n";
     }
   }
   return os.str();

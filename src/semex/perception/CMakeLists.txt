@@ -1,0 +1,1 @@
+semex_add_module(perception SOURCES gaps.cpp DEPS semex::robot)

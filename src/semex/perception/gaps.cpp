@@ -1,0 +1,397 @@
+#include "semex/perception/gaps.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace semex::perception {
+namespace {
+
+struct LineFit {
+  Eigen::Vector2d centroid;
+  Eigen::Vector2d direction;
+  double rms = 0.0;
+  double max_dist = 0.0;
+};
+
+// Total least squares: the principal axis of the points.
+LineFit FitLine(const std::vector<Eigen::Vector2d>& pts, int first, int last) {
+  LineFit f;
+  const int n = last - first + 1;
+  Eigen::Vector2d c = Eigen::Vector2d::Zero();
+  for (int i = first; i <= last; ++i) c += pts[static_cast<size_t>(i)];
+  c /= n;
+  Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+  for (int i = first; i <= last; ++i) {
+    const Eigen::Vector2d d = pts[static_cast<size_t>(i)] - c;
+    cov += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
+  f.centroid = c;
+  f.direction = es.eigenvectors().col(1);
+  // Orient along the point order.
+  if ((pts[static_cast<size_t>(last)] - pts[static_cast<size_t>(first)]).dot(f.direction) < 0) f.direction = -f.direction;
+  const Eigen::Vector2d normal(-f.direction.y(), f.direction.x());
+  double sum2 = 0.0;
+  for (int i = first; i <= last; ++i) {
+    const double d = std::abs((pts[static_cast<size_t>(i)] - c).dot(normal));
+    sum2 += d * d;
+    f.max_dist = std::max(f.max_dist, d);
+  }
+  f.rms = std::sqrt(sum2 / n);
+  return f;
+}
+
+// Iterative end-point fit: split where the farthest point from the chord exceeds the threshold.
+void Split(const std::vector<Eigen::Vector2d>& pts, int first, int last, double threshold, int min_points,
+           std::vector<std::pair<int, int>>* pieces) {
+  if (last - first + 1 < std::max(3, min_points)) {
+    pieces->push_back({first, last});
+    return;
+  }
+  const Eigen::Vector2d a = pts[static_cast<size_t>(first)], b = pts[static_cast<size_t>(last)];
+  const Eigen::Vector2d d = (b - a).normalized();
+  const Eigen::Vector2d n(-d.y(), d.x());
+  double best = -1.0;
+  int at = -1;
+  for (int i = first + 1; i < last; ++i) {
+    const double dist = std::abs((pts[static_cast<size_t>(i)] - a).dot(n));
+    if (dist > best) {
+      best = dist;
+      at = i;
+    }
+  }
+  if (best > threshold) {
+    // Split exactly at the corner, even if one piece becomes tiny (a door jamb seen at a
+    // grazing angle): tiny pieces are dropped later, and the wall keeps its true end.
+    Split(pts, first, at, threshold, min_points, pieces);
+    Split(pts, at, last, threshold, min_points, pieces);
+  } else {
+    pieces->push_back({first, last});
+  }
+}
+
+LineSegment MakeSegment(const std::vector<Eigen::Vector2d>& pts, int first, int last, const LineFit& f) {
+  LineSegment s;
+  const auto project = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d {
+    return f.centroid + f.direction * (p - f.centroid).dot(f.direction);
+  };
+  s.segment = {project(pts[static_cast<size_t>(first)]), project(pts[static_cast<size_t>(last)])};
+  s.direction = f.direction;
+  s.first_point = first;
+  s.last_point = last;
+  s.support = last - first + 1;
+  s.residual_m = f.rms;
+  return s;
+}
+
+int Find(std::vector<int>& parent, int i) {
+  while (parent[static_cast<size_t>(i)] != i) {
+    parent[static_cast<size_t>(i)] = parent[static_cast<size_t>(parent[static_cast<size_t>(i)])];
+    i = parent[static_cast<size_t>(i)];
+  }
+  return i;
+}
+
+// Covariance of a point measured at range r, bearing phi (laser frame).
+Eigen::Matrix2d PointCovariance(double r, double phi, double sr, double sphi) {
+  Eigen::Matrix2d J;
+  J << std::cos(phi), -r * std::sin(phi), std::sin(phi), r * std::cos(phi);
+  return J * Eigen::Vector2d(sr * sr, sphi * sphi).asDiagonal() * J.transpose();
+}
+
+}  // namespace
+
+std::vector<LineSegment> FitSegments(const std::vector<Eigen::Vector2d>& points, int first, int last,
+                                     const GapConfig& config) {
+  std::vector<std::pair<int, int>> pieces;
+  Split(points, first, last, config.split_threshold_m, std::max(2, config.min_segment_points), &pieces);
+  // Merge adjacent pieces that are one line after all.
+  std::vector<std::pair<int, int>> merged;
+  for (const auto& p : pieces) {
+    if (!merged.empty()) {
+      const auto& q = merged.back();
+      const LineFit a = FitLine(points, q.first, q.second), b = FitLine(points, p.first, p.second);
+      const double angle = std::acos(std::min(1.0, std::abs(a.direction.dot(b.direction))));
+      if (angle < config.merge_angle_rad) {
+        const LineFit m = FitLine(points, q.first, p.second);
+        if (m.max_dist <= config.split_threshold_m) {
+          merged.back().second = p.second;
+          continue;
+        }
+      }
+    }
+    merged.push_back(p);
+  }
+  std::vector<LineSegment> out;
+  for (auto [a, b] : merged) {
+    if (b - a + 1 < config.min_segment_points) continue;
+    // Grow the piece over neighbouring points that lie on its line: a split next to a
+    // corner can cut a few of them off, and the segment's ends are where doors begin.
+    const LineFit f0 = FitLine(points, a, b);
+    const Eigen::Vector2d n0(-f0.direction.y(), f0.direction.x());
+    auto on_line = [&](int i) { return std::abs((points[static_cast<size_t>(i)] - f0.centroid).dot(n0)) <= config.split_threshold_m; };
+    while (a > first && on_line(a - 1)) --a;
+    while (b < last && on_line(b + 1)) ++b;
+    const LineFit f = FitLine(points, a, b);
+    LineSegment s = MakeSegment(points, a, b, f);
+    if (s.segment.Length() < config.min_segment_length_m) continue;
+    out.push_back(s);
+  }
+  return out;
+}
+
+GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, const Eigen::Matrix3d& pose_cov,
+                        const GapConfig& config) {
+  GapDetection det;
+  const size_t n = scan.ranges.size();
+  if (n < 2) {
+    det.diagnostics.push_back("empty scan (" + std::to_string(n) + " beams)");
+    return det;
+  }
+  if (!std::isfinite(scan.angle_min) || !std::isfinite(scan.angle_increment) || scan.angle_increment <= 0.0) {
+    det.diagnostics.push_back("bad scan geometry: angle_min / angle_increment not finite or increment <= 0");
+    return det;
+  }
+  if (!(scan.range_max > 0.0) || !std::isfinite(scan.range_max)) {
+    det.diagnostics.push_back("bad scan geometry: range_max must be a positive finite number");
+    return det;
+  }
+  // 1. Readings -> points (robot frame); invalid readings break clusters.
+  std::vector<int> point_of_beam(n, -1);
+  const Eigen::Vector2d laser(config.laser_x_m, 0.0);
+  for (size_t i = 0; i < n; ++i) {
+    const float r = scan.ranges[i];
+    if (std::isnan(r) || r <= 0.0f || r < scan.range_min) {
+      ++det.invalid_beams;
+      continue;
+    }
+    if (std::isinf(r) || r >= scan.range_max) {
+      ++det.no_return_beams;
+      continue;
+    }
+    const double a = scan.AngleOf(i);
+    point_of_beam[i] = static_cast<int>(det.points.size());
+    det.points.push_back(laser + static_cast<double>(r) * Eigen::Vector2d(std::cos(a), std::sin(a)));
+    det.beam_of_point.push_back(static_cast<int>(i));
+  }
+  if (det.invalid_beams > 0) {
+    det.diagnostics.push_back(std::to_string(det.invalid_beams) + " invalid readings (NaN, zero, negative or below range_min) ignored");
+  }
+  if (det.points.empty()) {
+    det.diagnostics.push_back("no valid readings (all beams without return or invalid): no gaps");
+    return det;
+  }
+  // 2. Clusters: consecutive beams whose points are closer than the range-adaptive breakpoint.
+  det.cluster_of_point.assign(det.points.size(), -1);
+  std::vector<std::pair<int, int>> clusters;
+  int start = 0;
+  for (size_t p = 1; p <= det.points.size(); ++p) {
+    bool brk = p == det.points.size();
+    if (!brk) {
+      const int b0 = det.beam_of_point[p - 1], b1 = det.beam_of_point[p];
+      const double r = (det.points[p] - laser).norm();
+      const double thr = config.cluster_break_m + config.cluster_break_per_m * r;
+      brk = b1 != b0 + 1 || (det.points[p] - det.points[p - 1]).norm() > thr;
+    }
+    if (brk) {
+      const int last = static_cast<int>(p) - 1;
+      if (last - start + 1 >= config.min_cluster_points) clusters.push_back({start, last});
+      start = static_cast<int>(p);
+    }
+  }
+  det.clusters = static_cast<int>(clusters.size());
+  // 3. Line segments per cluster.
+  for (size_t c = 0; c < clusters.size(); ++c) {
+    for (int p = clusters[c].first; p <= clusters[c].second; ++p) det.cluster_of_point[static_cast<size_t>(p)] = static_cast<int>(c);
+    for (LineSegment s : FitSegments(det.points, clusters[c].first, clusters[c].second, config)) {
+      s.cluster = static_cast<int>(c);
+      det.segments.push_back(s);
+    }
+  }
+  // 4. Group segments of similar slope and near-collinear offset (union-find).
+  const int m = static_cast<int>(det.segments.size());
+  std::vector<int> parent(static_cast<size_t>(m));
+  std::iota(parent.begin(), parent.end(), 0);
+  for (int i = 0; i < m; ++i) {
+    for (int j = i + 1; j < m; ++j) {
+      const LineSegment& a = det.segments[static_cast<size_t>(i)];
+      const LineSegment& b = det.segments[static_cast<size_t>(j)];
+      const double angle = std::acos(std::min(1.0, std::abs(a.direction.dot(b.direction))));
+      if (angle > config.group_angle_rad) continue;
+      const Eigen::Vector2d na(-a.direction.y(), a.direction.x()), nb(-b.direction.y(), b.direction.x());
+      // Offsets of each segment's midpoint from the other's line.
+      const double off = std::max(std::abs((b.segment.Midpoint() - a.segment.Midpoint()).dot(na)),
+                                  std::abs((a.segment.Midpoint() - b.segment.Midpoint()).dot(nb)));
+      if (off > config.group_offset_m) continue;
+      parent[static_cast<size_t>(Find(parent, i))] = Find(parent, j);
+    }
+  }
+  std::vector<int> group_id(static_cast<size_t>(m), -1);
+  for (int i = 0; i < m; ++i) {
+    const int root = Find(parent, i);
+    if (group_id[static_cast<size_t>(root)] < 0) group_id[static_cast<size_t>(root)] = det.groups++;
+    det.segments[static_cast<size_t>(i)].group = group_id[static_cast<size_t>(root)];
+  }
+  // 5. Connecting segments between adjacent members of each group.
+  const double cos_t = std::cos(T_map_robot.yaw()), sin_t = std::sin(T_map_robot.yaw());
+  Eigen::Matrix2d R;
+  R << cos_t, -sin_t, sin_t, cos_t;
+  const double sphi = std::sqrt(config.bearing_stddev_rad * config.bearing_stddev_rad +
+                                scan.angle_increment * scan.angle_increment / 12.0);
+  for (int g = 0; g < det.groups; ++g) {
+    std::vector<int> members;
+    Eigen::Vector2d dir = Eigen::Vector2d::Zero();
+    for (int i = 0; i < m; ++i) {
+      const LineSegment& s = det.segments[static_cast<size_t>(i)];
+      if (s.group != g) continue;
+      members.push_back(i);
+      const Eigen::Vector2d d = (dir.dot(s.direction) < 0 ? -1.0 : 1.0) * s.direction;
+      dir += d * s.segment.Length();
+    }
+    if (members.size() < 2) continue;
+    dir.normalize();
+    struct Span {
+      int seg;
+      double lo, hi;
+      Eigen::Vector2d p_lo, p_hi;
+      int beam_lo, beam_hi;
+    };
+    std::vector<Span> spans;
+    for (const int i : members) {
+      const LineSegment& s = det.segments[static_cast<size_t>(i)];
+      const double ta = s.segment.a.dot(dir), tb = s.segment.b.dot(dir);
+      const int beam_a = det.beam_of_point[static_cast<size_t>(s.first_point)];
+      const int beam_b = det.beam_of_point[static_cast<size_t>(s.last_point)];
+      if (ta <= tb) spans.push_back({i, ta, tb, s.segment.a, s.segment.b, beam_a, beam_b});
+      else spans.push_back({i, tb, ta, s.segment.b, s.segment.a, beam_b, beam_a});
+    }
+    std::sort(spans.begin(), spans.end(), [](const Span& a, const Span& b) { return a.lo < b.lo; });
+    for (size_t k = 0; k + 1 < spans.size(); ++k) {
+      const Span& a = spans[k];
+      const Span& b = spans[k + 1];
+      if (b.lo <= a.hi) continue;  // overlapping along the line: no opening between them
+      GapCandidate cand;
+      // The last wall hits lie up to one beam spacing outside the opening: move each end in
+      // by half the spacing of the beams along the wall there.
+      const Eigen::Vector2d gap_dir = (b.p_lo - a.p_hi).normalized();
+      auto half_spacing = [&](const Eigen::Vector2d& e) {
+        const Eigen::Vector2d u = (e - laser).normalized();
+        const double sin_inc = std::max(0.2, std::abs(u.x() * gap_dir.y() - u.y() * gap_dir.x()));
+        return std::min(0.1, 0.5 * (e - laser).norm() * scan.angle_increment / sin_inc);
+      };
+      const double open = (b.p_lo - a.p_hi).norm();
+      const double ca = std::min(half_spacing(a.p_hi), 0.25 * open), cb = std::min(half_spacing(b.p_lo), 0.25 * open);
+      cand.segment = {a.p_hi + ca * gap_dir, b.p_lo - cb * gap_dir};
+      cand.segment_a = a.seg;
+      cand.segment_b = b.seg;
+      cand.width_m = cand.segment.Length();
+      cand.width_ok = cand.width_m >= config.min_width_m && cand.width_m <= config.max_width_m;
+      if (cand.width_ok) {
+        // 6. Visibility check: every sample must lie in front of the actual reading. Next to
+        // an end the opening is bounded by the jamb, whose face a ray can meet behind the
+        // wall line; that end zone is not checked.
+        const Eigen::Vector2d w_dir = (cand.segment.b - cand.segment.a) / cand.width_m;
+        auto end_zone = [&](const Eigen::Vector2d& e) {
+          const Eigen::Vector2d u = (e - laser).normalized();
+          const double sin_inc = std::abs(u.x() * w_dir.y() - u.y() * w_dir.x());
+          const double cos_inc = std::abs(u.dot(w_dir));
+          return config.visibility_end_margin_m + config.jamb_depth_m * cos_inc / std::max(sin_inc, 0.15);
+        };
+        // A jamb turns its face to the robot when the laser stands on the opening's side of
+        // that end (both ends when seen head-on, only the far end when seen obliquely).
+        const bool face_a = (laser - cand.segment.a).dot(w_dir) > 0.0;
+        const bool face_b = (laser - cand.segment.b).dot(-w_dir) > 0.0;
+        const double z0 = face_a ? end_zone(cand.segment.a) : config.visibility_end_margin_m;
+        const double z1 = face_b ? end_zone(cand.segment.b) : config.visibility_end_margin_m;
+        const double usable = cand.width_m - z0 - z1;
+        cand.visible = usable >= config.min_checked_width_m;
+        const int ns = static_cast<int>(std::floor(cand.width_m / config.visibility_spacing_m)) + 1;
+        for (int q = 0; q < ns; ++q) {
+          const double along = ns == 1 ? 0.5 * cand.width_m : cand.width_m * q / (ns - 1);
+          const Eigen::Vector2d p = cand.segment.a + along * w_dir;
+          if (along < z0 || along > cand.width_m - z1) {
+            cand.skipped.push_back(p);
+            continue;
+          }
+          const Eigen::Vector2d pl = p - laser;
+          const double r = pl.norm(), theta = std::atan2(pl.y(), pl.x());
+          const double fi = (theta - scan.angle_min) / scan.angle_increment;
+          const long beam = std::lround(fi);
+          bool ok = false;
+          if (beam >= 0 && beam < static_cast<long>(n)) {
+            const float rr = scan.ranges[static_cast<size_t>(beam)];
+            if (std::isinf(rr) || (!std::isnan(rr) && rr >= scan.range_max)) ok = true;  // nothing up to max range
+            else if (!std::isnan(rr) && rr >= scan.range_min) ok = rr - r > config.visibility_margin_m;
+          }
+          cand.samples.push_back(p);
+          cand.sample_visible.push_back(ok);
+          cand.visible = cand.visible && ok;
+        }
+      }
+      if (cand.width_ok && cand.visible) {
+        Gap gap;
+        const Eigen::Vector2d mid_r = cand.segment.Midpoint();
+        gap.midpoint = T_map_robot * mid_r;
+        gap.endpoints = {T_map_robot * cand.segment.a, T_map_robot * cand.segment.b};
+        gap.width_m = cand.width_m;
+        Eigen::Vector2d nr = cand.segment.Normal();
+        if (nr.dot(mid_r) < 0) nr = -nr;  // points away from the robot, through the gap
+        gap.normal = R * nr;
+        gap.T_map_robot = T_map_robot;
+        gap.range_m = mid_r.norm();
+        // Covariance: the endpoints' range/bearing noise, then the pose.
+        const auto endpoint_cov = [&](int beam) {
+          const double rr = scan.ranges[static_cast<size_t>(beam)];
+          return PointCovariance(rr, scan.AngleOf(static_cast<size_t>(beam)), config.range_stddev_m, sphi);
+        };
+        const Eigen::Matrix2d cov_r = 0.25 * (endpoint_cov(a.beam_hi) + endpoint_cov(b.beam_lo));
+        Eigen::Matrix<double, 2, 3> Jp;
+        const Eigen::Vector2d rot_mid = R * mid_r;
+        Jp << 1, 0, -rot_mid.y(), 0, 1, rot_mid.x();
+        gap.covariance = Jp * pose_cov * Jp.transpose() + R * cov_r * R.transpose();
+        det.gaps.push_back(gap);
+      }
+      det.candidates.push_back(std::move(cand));
+    }
+  }
+  return det;
+}
+
+std::vector<int> GapTracker::Update(const std::vector<Gap>& gaps, int node_id) {
+  std::vector<int> ids;
+  for (const Gap& g : gaps) {
+    int best = -1;
+    double best_d = config_.gate_m;
+    for (size_t k = 0; k < tracks_.size(); ++k) {
+      const Gap& t = tracks_[k].best;
+      const double d = (t.midpoint - g.midpoint).norm();
+      if (d >= best_d) continue;
+      if (std::abs(t.width_m - g.width_m) > config_.max_width_diff_m) continue;
+      if (std::abs(t.normal.dot(g.normal)) < config_.min_normal_cos) continue;
+      best = static_cast<int>(k);
+      best_d = d;
+    }
+    Gap obs = g;
+    obs.node_id = node_id;
+    if (best < 0) {
+      TrackedGap t;
+      t.id = static_cast<int>(tracks_.size());
+      t.best = obs;
+      t.observations = 1;
+      t.nodes.push_back(node_id);
+      tracks_.push_back(t);
+      ids.push_back(t.id);
+      continue;
+    }
+    TrackedGap& t = tracks_[static_cast<size_t>(best)];
+    ++t.observations;
+    if (std::find(t.nodes.begin(), t.nodes.end(), node_id) == t.nodes.end()) t.nodes.push_back(node_id);
+    if (obs.range_m < t.best.range_m) t.best = obs;
+    ids.push_back(t.id);
+  }
+  return ids;
+}
+
+}  // namespace semex::perception
