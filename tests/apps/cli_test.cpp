@@ -97,6 +97,45 @@ TEST(Cli, SimulateWritesAllOutputs) {
   EXPECT_TRUE(std::filesystem::exists(dir / "images/stop_0000_view_2.png"));
 }
 
+TEST(Cli, GapsTableJsonAndOverlays) {
+  semex::testing::TempDir dir;
+  const CliResult r = Semex("gaps two-rooms --runs 2 --out " + dir.str() + " --json " + (dir / "g.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("Table II"), std::string::npos);
+  std::ifstream in(dir / "g.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  ASSERT_EQ(j["constructs"].size(), 2u);
+  for (const auto& c : j["constructs"]) {
+    for (const char* k : {"name", "label", "runs", "true_trs", "detected", "false_gaps"}) EXPECT_TRUE(c.contains(k)) << k;
+    EXPECT_EQ(c["detected"], c["true_trs"]);
+  }
+  EXPECT_DOUBLE_EQ(j["recall"].get<double>(), 1.0);
+  EXPECT_TRUE(j.contains("precision"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "Lab_1.png"));
+  const CliResult pose = Semex("gaps paper-floor --pose 5,4,1.57 --out " + dir.str());
+  EXPECT_EQ(pose.code, 0) << pose.out;
+  EXPECT_TRUE(std::filesystem::exists(dir / "gaps.png"));
+  EXPECT_NE(Semex("gaps").code, 0);
+}
+
+TEST(Cli, GapsOnACarmenLog) {
+  semex::testing::TempDir dir;
+  {
+    std::ofstream log(dir / "l.log");
+    for (int k = 0; k < 5; ++k) {
+      log << "FLASER 181";
+      for (int i = 0; i < 181; ++i) log << (std::abs(i - 90) < 8 ? " 6.0" : " 3.0");
+      log << " 0 0 0 0 0 0 " << k << " host " << k << "\n";
+    }
+  }
+  const CliResult r = Semex("gaps --carmen " + (dir / "l.log") + " --out " + (dir / "o") + " --json " + (dir / "c.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(dir / "c.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["scans"], 5);
+  EXPECT_TRUE(std::filesystem::exists(dir / "o/gaps_per_scan.csv"));
+}
+
 TEST(Cli, ConfigPrintsEverySection) {
   const CliResult r = Semex("config");
   EXPECT_EQ(r.code, 0);
