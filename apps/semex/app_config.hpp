@@ -3,6 +3,7 @@
 // file (--config FILE) and printed by `semex config`.
 
 #include "semex/perception/gaps.hpp"
+#include "semex/perception/place_classifier.hpp"
 #include "semex/sim/sim_robot.hpp"
 
 namespace semex::app {
@@ -11,6 +12,7 @@ struct AppConfig {
   sim::SimConfig sim;
   perception::GapConfig gaps;
   perception::GapTrackerConfig gap_tracker;
+  perception::ClassifierConfig classifier;
 };
 
 template <typename V>
@@ -18,6 +20,7 @@ void VisitConfig(AppConfig& c, V&& v) {
   v.Section("sim", c.sim);
   v.Section("gaps", c.gaps);
   v.Section("gap_tracker", c.gap_tracker);
+  v.Section("classifier", c.classifier);
 }
 
 }  // namespace semex::app

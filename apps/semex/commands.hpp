@@ -9,5 +9,6 @@ void AddWorldCommands(CLI::App& app);
 void AddSimCommands(CLI::App& app);
 void AddConfigCommand(CLI::App& app);
 void AddGapsCommand(CLI::App& app);
+void AddClassifierCommands(CLI::App& app);
 
 }  // namespace semex::app

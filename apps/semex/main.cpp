@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   semex::app::AddWorldCommands(app);
   semex::app::AddSimCommands(app);
   semex::app::AddGapsCommand(app);
+  semex::app::AddClassifierCommands(app);
   semex::app::AddConfigCommand(app);
   try {
     app.parse(argc, argv);

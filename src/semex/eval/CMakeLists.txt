@@ -1,1 +1,4 @@
-semex_add_module(eval SOURCES gap_eval.cpp DEPS semex::sim semex::perception)
+semex_add_module(eval
+  SOURCES gap_eval.cpp place_dataset.cpp place_eval.cpp
+  DEPS semex::sim semex::perception
+  PRIVATE_DEPS TBB::tbb)

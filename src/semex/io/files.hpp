@@ -1,14 +1,11 @@
 #pragma once
-// Atomic file writing: content goes to a temporary file beside the target, then a rename
-// replaces the target, so a reader never sees a half-written file.
+// Atomic file writing (see semex/base/atomic_file.hpp), under the io namespace.
 
-#include <string>
+#include "semex/base/atomic_file.hpp"
 
 namespace semex::io {
 
-/// Throws semex::Error naming the path when writing fails.
-void WriteFileAtomic(const std::string& path, const std::string& content);
-/// Creates a directory and its parents; throws semex::Error when it cannot.
-void EnsureDirectory(const std::string& path);
+using semex::EnsureDirectory;
+using semex::WriteFileAtomic;
 
 }  // namespace semex::io

@@ -1,0 +1,505 @@
+#include "semex/perception/place_classifier.hpp"
+
+#include <libsvm/svm.h>
+#include <tbb/parallel_for.h>
+#include <zlib.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <stdexcept>
+
+#include "semex/base/atomic_file.hpp"
+#include "semex/base/error.hpp"
+
+namespace semex::perception {
+namespace {
+
+constexpr char kMagic[8] = {'S', 'E', 'M', 'E', 'X', 'M', 'D', 'L'};
+
+void Quiet(const char*) {}
+
+// Distance under the kernel's metric (rbf: squared Euclidean; chi2: chi-square), or the
+// kernel value itself for histogram intersection.
+double KernelBase(const std::string& kernel, const float* a, const float* b, int n) {
+  double s = 0.0;
+  if (kernel == "rbf") {
+    for (int i = 0; i < n; ++i) {
+      const double d = a[i] - b[i];
+      s += d * d;
+    }
+  } else if (kernel == "chi2") {
+    for (int i = 0; i < n; ++i) {
+      const double t = a[i] + b[i];
+      if (t > 0) {
+        const double d = a[i] - b[i];
+        s += d * d / t;
+      }
+    }
+  } else {
+    for (int i = 0; i < n; ++i) s += std::min(a[i], b[i]);
+  }
+  return s;
+}
+
+double KernelValue(const std::string& kernel, double base, double gamma) {
+  return kernel == "intersection" ? base : std::exp(-gamma * base);
+}
+
+void CheckConfig(const ClassifierConfig& c) {
+  CheckFeatureConfig(c.features);
+  if (c.kernel != "chi2" && c.kernel != "rbf" && c.kernel != "intersection") {
+    throw std::invalid_argument("kernel '" + c.kernel + "' is not one of chi2, rbf, intersection");
+  }
+  if (c.c_grid.empty() || c.gamma_grid.empty()) throw std::invalid_argument("empty C or gamma grid");
+  if (c.cv_folds < 2) throw std::invalid_argument("cv_folds must be at least 2");
+}
+
+template <typename T>
+void PutBlob(std::string* out, const T* data, size_t n) {
+  const std::uint64_t bytes = n * sizeof(T);
+  out->append(reinterpret_cast<const char*>(&bytes), sizeof(bytes));
+  out->append(reinterpret_cast<const char*>(data), bytes);
+}
+
+template <typename T>
+std::vector<T> GetBlob(const std::string& in, size_t* pos, size_t expected, const std::string& path, const char* what) {
+  std::uint64_t bytes = 0;
+  if (*pos + sizeof(bytes) > in.size()) throw Error(path, what, "truncated model file");
+  std::memcpy(&bytes, in.data() + *pos, sizeof(bytes));
+  *pos += sizeof(bytes);
+  if (bytes != expected * sizeof(T) || *pos + bytes > in.size()) {
+    throw Error(path, what, "block size " + std::to_string(bytes) + " does not match the header");
+  }
+  std::vector<T> v(expected);
+  if (bytes > 0) std::memcpy(v.data(), in.data() + *pos, bytes);
+  *pos += bytes;
+  return v;
+}
+
+}  // namespace
+
+std::vector<float> ImageHistogram(const Vocabulary& vocabulary, const ImageFeatures& f, bool spatial_pyramid) {
+  const cv::Mat d = DescriptorsAsFloat(f);
+  std::vector<float> whole = vocabulary.Histogram(d);
+  if (!spatial_pyramid) return whole;
+  // Level 0 (the whole image) weighs one half; the cells of a 2 x 3 grid (upper and lower
+  // halves of the left, middle and right thirds) share the other half.
+  const int K = vocabulary.size();
+  constexpr int kCells = kPyramidCells;
+  std::vector<float> out(static_cast<size_t>((kCells + 1) * K), 0.f);
+  for (int k = 0; k < K; ++k) out[static_cast<size_t>(k)] = 0.5f * whole[static_cast<size_t>(k)];
+  if (d.empty()) return out;
+  const std::vector<int> words = vocabulary.Assign(d);
+  const double w = std::max(1, f.image_width), h = std::max(1, f.image_height);
+  std::vector<std::vector<float>> cell(kCells, std::vector<float>(static_cast<size_t>(K), 0.f));
+  for (size_t i = 0; i < words.size(); ++i) {
+    const int col = std::clamp(static_cast<int>(3.0 * f.keypoints[i].pt.x / w), 0, 2);
+    const int row = std::clamp(static_cast<int>(2.0 * f.keypoints[i].pt.y / h), 0, 1);
+    cell[static_cast<size_t>(row * 3 + col)][static_cast<size_t>(words[i])] +=
+        vocabulary.tf_idf() ? vocabulary.idf()[static_cast<size_t>(words[i])] : 1.f;
+  }
+  for (int t = 0; t < kCells; ++t) {
+    double sum = 0.0;
+    for (const float x : cell[static_cast<size_t>(t)]) sum += x;
+    if (sum <= 0) continue;
+    for (int k = 0; k < K; ++k) {
+      out[static_cast<size_t>((t + 1) * K + k)] = static_cast<float>(cell[static_cast<size_t>(t)][static_cast<size_t>(k)] / sum / (2.0 * kCells));
+    }
+  }
+  return out;
+}
+
+struct PlaceClassifier::Impl {
+  std::vector<std::string> classes;
+  ClassifierConfig config;
+  Vocabulary vocabulary;
+  TrainingSummary summary;
+  double gamma = 1.0, c = 1.0;
+  // SVM (one-vs-one), in libsvm's layout.
+  int nr_class = 0;
+  std::vector<int> labels, n_sv;
+  std::vector<double> rho, prob_a, prob_b;
+  std::vector<std::vector<double>> sv_coef;      // [nr_class - 1][l]
+  std::vector<std::vector<float>> sv_hist;       // [l][K]
+  // The libsvm view of it (points into the vectors above).
+  std::vector<svm_node> sv_nodes;                // 2 per SV: {0, i+1}, {-1, 0}
+  std::vector<svm_node*> sv_ptrs;
+  std::vector<double*> coef_ptrs;
+  svm_model model{};
+
+  void BuildModel() {
+    const int l = static_cast<int>(sv_hist.size());
+    sv_nodes.assign(static_cast<size_t>(2 * l), svm_node{-1, 0.0});
+    sv_ptrs.resize(static_cast<size_t>(l));
+    for (int i = 0; i < l; ++i) {
+      sv_nodes[static_cast<size_t>(2 * i)] = {0, static_cast<double>(i + 1)};
+      sv_ptrs[static_cast<size_t>(i)] = &sv_nodes[static_cast<size_t>(2 * i)];
+    }
+    coef_ptrs.clear();
+    for (auto& row : sv_coef) coef_ptrs.push_back(row.data());
+    std::memset(&model, 0, sizeof(model));
+    model.param.svm_type = C_SVC;
+    model.param.kernel_type = PRECOMPUTED;
+    model.param.C = c;
+    model.nr_class = nr_class;
+    model.l = l;
+    model.SV = sv_ptrs.data();
+    model.sv_coef = coef_ptrs.data();
+    model.rho = rho.data();
+    model.probA = prob_a.data();
+    model.probB = prob_b.data();
+    model.label = labels.data();
+    model.nSV = n_sv.data();
+    model.free_sv = 0;
+  }
+};
+
+PlaceClassifier::PlaceClassifier() : impl_(std::make_unique<Impl>()) {}
+PlaceClassifier::~PlaceClassifier() = default;
+PlaceClassifier::PlaceClassifier(PlaceClassifier&&) noexcept = default;
+PlaceClassifier& PlaceClassifier::operator=(PlaceClassifier&&) noexcept = default;
+
+const std::vector<std::string>& PlaceClassifier::classes() const { return impl_->classes; }
+const ClassifierConfig& PlaceClassifier::config() const { return impl_->config; }
+const Vocabulary& PlaceClassifier::vocabulary() const { return impl_->vocabulary; }
+TrainingSummary& PlaceClassifier::summary() { return impl_->summary; }
+const TrainingSummary& PlaceClassifier::summary() const { return impl_->summary; }
+
+PlaceClassifier PlaceClassifier::Train(const std::vector<TrainingImage>& images, const std::vector<std::string>& classes,
+                                       const ClassifierConfig& config,
+                                       const std::function<void(const std::string&, int, int)>& progress) {
+  CheckConfig(config);
+  const auto t0 = std::chrono::steady_clock::now();
+  if (classes.size() < 2) throw std::invalid_argument("a classifier needs at least two classes");
+  // Training uses the images that have features (featureless ones are HTC by rule).
+  std::vector<const TrainingImage*> used;
+  for (const TrainingImage& im : images) {
+    if (im.class_index < 0 || im.class_index >= static_cast<int>(classes.size())) {
+      throw std::invalid_argument("training image with class index " + std::to_string(im.class_index));
+    }
+    if (static_cast<int>(im.features.size()) >= std::max(1, config.min_keypoints)) used.push_back(&im);
+  }
+  std::vector<int> per_class(classes.size(), 0);
+  for (const TrainingImage* im : used) ++per_class[static_cast<size_t>(im->class_index)];
+  int present = 0;
+  for (const int n : per_class) present += n > 0;
+  if (present < 2) throw std::invalid_argument("training images cover fewer than two classes");
+  PlaceClassifier out;
+  Impl& m = *out.impl_;
+  m.classes = classes;
+  m.config = config;
+  if (progress) progress("vocabulary", 0, 1);
+  std::vector<cv::Mat> sets;
+  for (const TrainingImage* im : used) sets.push_back(DescriptorsAsFloat(im->features));
+  m.vocabulary = Vocabulary::Train(sets, config.vocabulary);
+  if (progress) progress("vocabulary", 1, 1);
+  const int l = static_cast<int>(used.size());
+  std::vector<std::vector<float>> hist(static_cast<size_t>(l));
+  tbb::parallel_for(0, l, [&](int i) {
+    hist[static_cast<size_t>(i)] = ImageHistogram(m.vocabulary, used[static_cast<size_t>(i)]->features, config.spatial_pyramid);
+  });
+  const int K = static_cast<int>(hist.front().size());
+  // Pairwise kernel bases.
+  std::vector<double> base(static_cast<size_t>(l) * l);
+  tbb::parallel_for(0, l, [&](int i) {
+    for (int j = 0; j <= i; ++j) {
+      const double b = KernelBase(config.kernel, hist[static_cast<size_t>(i)].data(), hist[static_cast<size_t>(j)].data(), K);
+      base[static_cast<size_t>(i) * l + j] = b;
+      base[static_cast<size_t>(j) * l + i] = b;
+    }
+  });
+  double mean = 0.0;
+  for (const double b : base) mean += b;
+  mean /= static_cast<double>(base.size());
+  if (!(mean > 0)) mean = 1.0;
+  // The libsvm problem over a precomputed kernel matrix.
+  std::vector<svm_node> x_space(static_cast<size_t>(l) * (l + 2));
+  std::vector<svm_node*> x(static_cast<size_t>(l));
+  std::vector<double> y(static_cast<size_t>(l));
+  auto fill = [&](double gamma) {
+    for (int i = 0; i < l; ++i) {
+      svm_node* row = &x_space[static_cast<size_t>(i) * (l + 2)];
+      row[0] = {0, static_cast<double>(i + 1)};
+      for (int j = 0; j < l; ++j) row[j + 1] = {j + 1, KernelValue(config.kernel, base[static_cast<size_t>(i) * l + j], gamma)};
+      row[l + 1] = {-1, 0.0};
+      x[static_cast<size_t>(i)] = row;
+      y[static_cast<size_t>(i)] = used[static_cast<size_t>(i)]->class_index;
+    }
+  };
+  svm_problem prob;
+  prob.l = l;
+  prob.x = x.data();
+  prob.y = y.data();
+  svm_parameter param{};
+  param.svm_type = C_SVC;
+  param.kernel_type = PRECOMPUTED;
+  param.cache_size = 200;
+  param.eps = 1e-3;
+  param.shrinking = 1;
+  svm_set_print_string_function(&Quiet);
+  const std::vector<double> gammas = config.kernel == "intersection" ? std::vector<double>{1.0} : config.gamma_grid;
+  double best_acc = -1.0, best_c = config.c_grid.front(), best_gamma = gammas.front() / mean;
+  const int total = static_cast<int>(gammas.size() * config.c_grid.size());
+  int done = 0;
+  std::vector<double> target(static_cast<size_t>(l));
+  for (const double g : gammas) {
+    const double gamma = g / mean;
+    fill(gamma);
+    for (const double cval : config.c_grid) {
+      param.C = cval;
+      param.probability = 0;
+      std::srand(static_cast<unsigned>(config.seed));  // libsvm shuffles folds with rand()
+      svm_cross_validation(&prob, &param, config.cv_folds, target.data());
+      int correct = 0;
+      for (int i = 0; i < l; ++i) correct += target[static_cast<size_t>(i)] == y[static_cast<size_t>(i)];
+      const double acc = static_cast<double>(correct) / l;
+      if (acc > best_acc + 1e-12) {
+        best_acc = acc;
+        best_c = cval;
+        best_gamma = gamma;
+      }
+      if (progress) progress("svm", ++done, total);
+    }
+  }
+  fill(best_gamma);
+  param.C = best_c;
+  param.probability = 1;
+  std::srand(static_cast<unsigned>(config.seed));
+  svm_model* trained = svm_train(&prob, &param);
+  m.gamma = best_gamma;
+  m.c = best_c;
+  m.nr_class = trained->nr_class;
+  m.labels.assign(trained->label, trained->label + trained->nr_class);
+  m.n_sv.assign(trained->nSV, trained->nSV + trained->nr_class);
+  const int pairs = trained->nr_class * (trained->nr_class - 1) / 2;
+  m.rho.assign(trained->rho, trained->rho + pairs);
+  m.prob_a.assign(trained->probA, trained->probA + pairs);
+  m.prob_b.assign(trained->probB, trained->probB + pairs);
+  m.sv_coef.assign(static_cast<size_t>(trained->nr_class - 1), {});
+  for (int k = 0; k < trained->nr_class - 1; ++k) m.sv_coef[static_cast<size_t>(k)].assign(trained->sv_coef[k], trained->sv_coef[k] + trained->l);
+  for (int i = 0; i < trained->l; ++i) m.sv_hist.push_back(hist[static_cast<size_t>(trained->sv_indices[i] - 1)]);
+  svm_free_and_destroy_model(&trained);
+  m.BuildModel();
+  TrainingSummary& s = m.summary;
+  s.images_per_class = per_class;
+  s.vocabulary_words = m.vocabulary.size();
+  s.kernel = config.kernel;
+  s.c = best_c;
+  s.gamma = best_gamma;
+  s.cv_accuracy = best_acc;
+  s.support_vectors = static_cast<int>(m.sv_hist.size());
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+std::vector<double> PlaceClassifier::Probabilities(const std::vector<float>& h) const {
+  const Impl& m = *impl_;
+  const int l = static_cast<int>(m.sv_hist.size());
+  const int K = m.vocabulary.size() * (m.config.spatial_pyramid ? kPyramidCells + 1 : 1);
+  if (static_cast<int>(h.size()) != K) throw std::invalid_argument("histogram size differs from the model's");
+  std::vector<svm_node> x(static_cast<size_t>(l) + 2);
+  x[0] = {0, 0.0};
+  for (int i = 0; i < l; ++i) {
+    x[static_cast<size_t>(i) + 1] = {i + 1, KernelValue(m.config.kernel, KernelBase(m.config.kernel, h.data(), m.sv_hist[static_cast<size_t>(i)].data(), K), m.gamma)};
+  }
+  x[static_cast<size_t>(l) + 1] = {-1, 0.0};
+  std::vector<double> p(static_cast<size_t>(m.nr_class));
+  svm_predict_probability(&m.model, x.data(), p.data());
+  std::vector<double> out(m.classes.size(), 0.0);
+  for (int k = 0; k < m.nr_class; ++k) out[static_cast<size_t>(m.labels[static_cast<size_t>(k)])] = p[static_cast<size_t>(k)];
+  double sum = 0;
+  for (const double v : out) sum += v;
+  if (sum > 0) {
+    for (double& v : out) v /= sum;
+  }
+  return out;
+}
+
+Classification PlaceClassifier::ClassifyFeatures(const ImageFeatures& f) const {
+  const Impl& m = *impl_;
+  Classification c;
+  c.keypoints = static_cast<int>(f.size());
+  c.probabilities.assign(m.classes.size(), 0.0);
+  if (c.keypoints < m.config.min_keypoints || f.descriptors.empty()) {
+    // Too little to go on: hard to classify, said so, not guessed.
+    c.reason = f.image_width < 16 || f.image_height < 16 ? "image too small or empty"
+                                                         : "too few keypoints (" + std::to_string(c.keypoints) + ")";
+    const auto it = std::find(m.classes.begin(), m.classes.end(), m.config.htc_class);
+    if (it != m.classes.end()) {
+      c.class_index = static_cast<int>(it - m.classes.begin());
+      c.probabilities[static_cast<size_t>(c.class_index)] = 1.0;
+      c.label = *it;
+    } else {
+      for (double& p : c.probabilities) p = 1.0 / static_cast<double>(m.classes.size());
+      c.label = m.config.htc_class;
+    }
+    return c;
+  }
+  c.probabilities = Probabilities(ImageHistogram(m.vocabulary, f, m.config.spatial_pyramid));
+  c.class_index = static_cast<int>(std::max_element(c.probabilities.begin(), c.probabilities.end()) - c.probabilities.begin());
+  c.label = m.classes[static_cast<size_t>(c.class_index)];
+  return c;
+}
+
+Classification PlaceClassifier::Classify(const robot::Image& image) const {
+  return ClassifyFeatures(ExtractFeatures(image, impl_->config.features));
+}
+
+void PlaceClassifier::Save(const std::string& path) const {
+  const Impl& m = *impl_;
+  nlohmann::json h;
+  h["format"] = "semex place classifier";
+  h["classes"] = m.classes;
+  const ClassifierConfig& c = m.config;
+  h["features"] = {{"type", c.features.type}, {"max_features", c.features.max_features},
+                   {"sift_contrast", c.features.sift_contrast}, {"akaze_threshold", c.features.akaze_threshold}};
+  h["vocabulary"] = {{"words", m.vocabulary.size()}, {"dims", m.vocabulary.dims()},
+                     {"normalization", m.vocabulary.normalization()}, {"tf_idf", m.vocabulary.tf_idf()},
+                     {"seed", c.vocabulary.seed}, {"iterations", c.vocabulary.iterations}};
+  h["svm"] = {{"kernel", c.kernel}, {"spatial_pyramid", c.spatial_pyramid}, {"C", m.c}, {"gamma", m.gamma}, {"nr_class", m.nr_class}, {"labels", m.labels},
+              {"n_sv", m.n_sv}, {"rho", m.rho}, {"prob_a", m.prob_a}, {"prob_b", m.prob_b},
+              {"support_vectors", m.sv_hist.size()}};
+  h["classifier"] = {{"min_keypoints", c.min_keypoints}, {"htc_class", c.htc_class}, {"cv_folds", c.cv_folds}, {"seed", c.seed}};
+  const TrainingSummary& s = m.summary;
+  h["training"] = {{"images_per_class", s.images_per_class}, {"cv_accuracy", s.cv_accuracy}, {"seconds", s.seconds},
+                   {"worlds", s.worlds}, {"dataset_seed", s.dataset_seed}};
+  const std::string header = h.dump();
+  std::string payload;
+  const std::uint64_t hl = header.size();
+  payload.append(reinterpret_cast<const char*>(&hl), sizeof(hl));
+  payload += header;
+  const RowMatrixXf& centers = m.vocabulary.centers();
+  PutBlob(&payload, centers.data(), static_cast<size_t>(centers.size()));
+  PutBlob(&payload, m.vocabulary.idf().data(), m.vocabulary.idf().size());
+  std::vector<float> hist;
+  for (const auto& r : m.sv_hist) hist.insert(hist.end(), r.begin(), r.end());
+  PutBlob(&payload, hist.data(), hist.size());
+  std::vector<double> coef;
+  for (const auto& r : m.sv_coef) coef.insert(coef.end(), r.begin(), r.end());
+  PutBlob(&payload, coef.data(), coef.size());
+  std::string file(kMagic, sizeof(kMagic));
+  const std::uint32_t version = kModelVersion;
+  const std::uint64_t size = payload.size();
+  const std::uint32_t crc = static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(payload.data()), static_cast<uInt>(payload.size())));
+  file.append(reinterpret_cast<const char*>(&version), sizeof(version));
+  file.append(reinterpret_cast<const char*>(&size), sizeof(size));
+  file.append(reinterpret_cast<const char*>(&crc), sizeof(crc));
+  file += payload;
+  WriteFileAtomic(path, file);
+}
+
+PlaceClassifier PlaceClassifier::Load(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(path, "", "cannot open model file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string data = ss.str();
+  const size_t head = sizeof(kMagic) + 4 + 8 + 4;
+  if (data.size() < head || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0) {
+    throw Error(path, "", "not a semex model file (bad magic)");
+  }
+  std::uint32_t version = 0, crc = 0;
+  std::uint64_t size = 0;
+  std::memcpy(&version, data.data() + 8, 4);
+  std::memcpy(&size, data.data() + 12, 8);
+  std::memcpy(&crc, data.data() + 20, 4);
+  if (version != kModelVersion) {
+    throw Error(path, "version", "model format version " + std::to_string(version) + ", this semex reads " + std::to_string(kModelVersion) + ": retrain with `semex train`");
+  }
+  if (data.size() - head != size) throw Error(path, "", "truncated model file (" + std::to_string(data.size() - head) + " of " + std::to_string(size) + " bytes)");
+  const std::string payload = data.substr(head);
+  if (static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(payload.data()), static_cast<uInt>(payload.size()))) != crc) {
+    throw Error(path, "", "corrupt model file (checksum mismatch)");
+  }
+  PlaceClassifier out;
+  Impl& m = *out.impl_;
+  try {
+    size_t pos = 0;
+    std::uint64_t hl = 0;
+    std::memcpy(&hl, payload.data(), sizeof(hl));
+    pos += sizeof(hl);
+    if (hl > payload.size() - pos) throw Error(path, "header", "truncated");
+    const nlohmann::json h = nlohmann::json::parse(payload.substr(pos, hl));
+    pos += hl;
+    m.classes = h.at("classes").get<std::vector<std::string>>();
+    ClassifierConfig& c = m.config;
+    c.features.type = h.at("features").at("type").get<std::string>();
+    c.features.max_features = h.at("features").at("max_features").get<int>();
+    c.features.sift_contrast = h.at("features").at("sift_contrast").get<double>();
+    c.features.akaze_threshold = h.at("features").at("akaze_threshold").get<double>();
+    const int words = h.at("vocabulary").at("words").get<int>(), dims = h.at("vocabulary").at("dims").get<int>();
+    c.vocabulary.words = words;
+    c.vocabulary.normalization = h.at("vocabulary").at("normalization").get<std::string>();
+    c.vocabulary.tf_idf = h.at("vocabulary").at("tf_idf").get<bool>();
+    c.vocabulary.seed = h.at("vocabulary").at("seed").get<std::uint64_t>();
+    c.vocabulary.iterations = h.at("vocabulary").at("iterations").get<int>();
+    const nlohmann::json& sv = h.at("svm");
+    c.kernel = sv.at("kernel").get<std::string>();
+    c.spatial_pyramid = sv.at("spatial_pyramid").get<bool>();
+    const size_t hist_dims = static_cast<size_t>(words) * (c.spatial_pyramid ? kPyramidCells + 1 : 1);
+    m.c = sv.at("C").get<double>();
+    m.gamma = sv.at("gamma").get<double>();
+    m.nr_class = sv.at("nr_class").get<int>();
+    m.labels = sv.at("labels").get<std::vector<int>>();
+    m.n_sv = sv.at("n_sv").get<std::vector<int>>();
+    m.rho = sv.at("rho").get<std::vector<double>>();
+    m.prob_a = sv.at("prob_a").get<std::vector<double>>();
+    m.prob_b = sv.at("prob_b").get<std::vector<double>>();
+    const size_t l = sv.at("support_vectors").get<size_t>();
+    c.min_keypoints = h.at("classifier").at("min_keypoints").get<int>();
+    c.htc_class = h.at("classifier").at("htc_class").get<std::string>();
+    c.cv_folds = h.at("classifier").at("cv_folds").get<int>();
+    c.seed = h.at("classifier").at("seed").get<std::uint64_t>();
+    const nlohmann::json& t = h.at("training");
+    m.summary.images_per_class = t.at("images_per_class").get<std::vector<int>>();
+    m.summary.cv_accuracy = t.at("cv_accuracy").get<double>();
+    m.summary.seconds = t.at("seconds").get<double>();
+    m.summary.worlds = t.at("worlds").get<std::vector<std::string>>();
+    m.summary.dataset_seed = t.at("dataset_seed").get<std::uint64_t>();
+    m.summary.kernel = c.kernel;
+    m.summary.c = m.c;
+    m.summary.gamma = m.gamma;
+    m.summary.vocabulary_words = words;
+    m.summary.support_vectors = static_cast<int>(l);
+    const int pairs = m.nr_class * (m.nr_class - 1) / 2;
+    if (m.classes.size() < 2 || m.nr_class < 2 || m.nr_class > static_cast<int>(m.classes.size()) ||
+        static_cast<int>(m.labels.size()) != m.nr_class || static_cast<int>(m.n_sv.size()) != m.nr_class ||
+        static_cast<int>(m.rho.size()) != pairs || static_cast<int>(m.prob_a.size()) != pairs ||
+        static_cast<int>(m.prob_b.size()) != pairs || words < 2 || dims < 1) {
+      throw Error(path, "svm", "inconsistent model header");
+    }
+    size_t nsv = 0;
+    for (const int n : m.n_sv) nsv += static_cast<size_t>(std::max(0, n));
+    if (nsv != l) throw Error(path, "svm", "support vector counts do not add up");
+    for (const int lab : m.labels) {
+      if (lab < 0 || lab >= static_cast<int>(m.classes.size())) throw Error(path, "svm.labels", "label out of range");
+    }
+    CheckConfig(c);
+    std::vector<float> centers = GetBlob<float>(payload, &pos, static_cast<size_t>(words) * dims, path, "vocabulary");
+    std::vector<float> idf = GetBlob<float>(payload, &pos, static_cast<size_t>(words), path, "idf");
+    std::vector<float> hist = GetBlob<float>(payload, &pos, l * hist_dims, path, "support vectors");
+    std::vector<double> coef = GetBlob<double>(payload, &pos, static_cast<size_t>(m.nr_class - 1) * l, path, "coefficients");
+    RowMatrixXf C = Eigen::Map<RowMatrixXf>(centers.data(), words, dims);
+    m.vocabulary = Vocabulary::FromParts(C, idf, c.vocabulary.normalization, c.vocabulary.tf_idf);
+    for (size_t i = 0; i < l; ++i) {
+      m.sv_hist.emplace_back(hist.begin() + static_cast<long>(i * hist_dims), hist.begin() + static_cast<long>((i + 1) * hist_dims));
+    }
+    for (int k = 0; k < m.nr_class - 1; ++k) {
+      m.sv_coef.emplace_back(coef.begin() + static_cast<long>(k * l), coef.begin() + static_cast<long>((k + 1) * l));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(path, "header", std::string("bad model header: ") + e.what());
+  } catch (const std::invalid_argument& e) {
+    throw Error(path, "", std::string("bad model: ") + e.what());
+  }
+  m.BuildModel();
+  return out;
+}
+
+}  // namespace semex::perception

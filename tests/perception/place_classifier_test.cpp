@@ -1,0 +1,184 @@
+#include "semex/perception/place_classifier.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <numeric>
+
+#include "semex/base/error.hpp"
+#include "semex/eval/place_eval.hpp"
+#include "semex/geometry/random.hpp"
+#include "semex/world/load.hpp"
+#include "support/eigen_testing.hpp"
+
+namespace semex::perception {
+namespace {
+
+cv::Mat Blobs(int n, int dims, double spread, std::uint64_t seed, std::vector<Eigen::VectorXf>* centres_out = nullptr) {
+  // n points around 3 well separated centres.
+  Rng rng(seed);
+  std::vector<Eigen::VectorXf> centres;
+  for (int c = 0; c < 3; ++c) {
+    Eigen::VectorXf v = Eigen::VectorXf::Zero(dims);
+    v(c) = 10.0f;
+    centres.push_back(v);
+  }
+  cv::Mat m(n, dims, CV_32F);
+  for (int i = 0; i < n; ++i) {
+    for (int d = 0; d < dims; ++d) m.at<float>(i, d) = centres[static_cast<size_t>(i % 3)](d) + static_cast<float>(rng.Normal(0, spread));
+  }
+  if (centres_out) *centres_out = centres;
+  return m;
+}
+
+TEST(Vocabulary, KMeansFindsSeparatedClustersAndIsDeterministic) {
+  std::vector<Eigen::VectorXf> centres;
+  const cv::Mat pts = Blobs(600, 8, 0.3, 5, &centres);
+  VocabularyConfig c;
+  c.words = 3;
+  c.seed = 9;
+  const Vocabulary a = Vocabulary::Train({pts}, c), b = Vocabulary::Train({pts}, c);
+  EXPECT_EQ(a.centers(), b.centers());
+  for (const Eigen::VectorXf& t : centres) {
+    double best = 1e9;
+    for (int k = 0; k < 3; ++k) best = std::min<double>(best, (a.centers().row(k).transpose() - t).norm());
+    EXPECT_LT(best, 0.1);
+  }
+  c.seed = 10;
+  const Vocabulary other = Vocabulary::Train({pts}, c);
+  EXPECT_EQ(other.size(), 3);
+}
+
+TEST(Vocabulary, HistogramOfHandBuiltDescriptors) {
+  RowMatrixXf centres(3, 2);
+  centres << 0, 0, 10, 0, 0, 10;
+  const Vocabulary v = Vocabulary::FromParts(centres, {1.f, 1.f, 1.f}, "l1", false);
+  cv::Mat d = (cv::Mat_<float>(4, 2) << 0.1, 0.2, 9.5, 0.1, 9.9, -0.3, 0.2, 11.0);
+  EXPECT_EQ(v.Assign(d), std::vector<int>({0, 1, 1, 2}));
+  const std::vector<float> h = v.Histogram(d);
+  EXPECT_FLOAT_EQ(h[0], 0.25f);
+  EXPECT_FLOAT_EQ(h[1], 0.5f);
+  EXPECT_FLOAT_EQ(h[2], 0.25f);
+  const Vocabulary l2 = Vocabulary::FromParts(centres, {1.f, 2.f, 1.f}, "l2", true);
+  const std::vector<float> g = l2.Histogram(d);  // tf-idf: (1, 4, 1) / sqrt(18)
+  EXPECT_NEAR(g[1], 4.0 / std::sqrt(18.0), 1e-6);
+  EXPECT_EQ(v.Histogram(cv::Mat()), std::vector<float>(3, 0.f));
+  EXPECT_THROW(v.Assign(cv::Mat::zeros(2, 5, CV_32F)), std::invalid_argument);
+}
+
+TEST(Features, EmptyTinyAndFlatImagesGiveNoFeatures) {
+  FeatureConfig c;
+  EXPECT_EQ(ExtractFeatures(robot::Image{}, c).size(), 0u);
+  robot::Image tiny;
+  tiny.width = tiny.height = 1;
+  tiny.rgb = {1, 2, 3};
+  EXPECT_EQ(ExtractFeatures(tiny, c).size(), 0u);
+  robot::Image flat;
+  flat.width = 320;
+  flat.height = 240;
+  flat.rgb.assign(320 * 240 * 3, 128);
+  EXPECT_EQ(ExtractFeatures(flat, c).size(), 0u);
+  c.type = "surf";
+  EXPECT_THROW(ExtractFeatures(flat, c), std::invalid_argument);
+}
+
+// A small end-to-end train / evaluate on rendered views: far better than chance, probabilities
+// that sum to one, and a model that survives a save / load round trip unchanged.
+class SmallModel : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    worlds_ = new std::vector<world::World>{world::LoadWorld("l-office"), world::LoadWorld("small-house")};
+    std::vector<const world::World*> ptrs{&(*worlds_)[0], &(*worlds_)[1]};
+    eval::PlaceDatasetConfig dc;
+    dc.views_per_world = 120;
+    dc.seed = 3;
+    ClassifierConfig cc;
+    cc.vocabulary.words = 200;
+    cc.c_grid = {10.0};
+    cc.gamma_grid = {1.0};
+    model_ = new PlaceClassifier(eval::TrainOnViews(eval::GeneratePlaceDataset(ptrs, dc), dc, cc));
+    const world::World test = world::LoadWorld("paper-floor");
+    dc.seed = 101;
+    test_ = new std::vector<eval::LabeledView>(eval::GeneratePlaceDataset({&test}, dc));
+  }
+  static void TearDownTestSuite() {
+    delete model_;
+    delete test_;
+    delete worlds_;
+  }
+  static std::vector<world::World>* worlds_;
+  static PlaceClassifier* model_;
+  static std::vector<eval::LabeledView>* test_;
+};
+std::vector<world::World>* SmallModel::worlds_ = nullptr;
+PlaceClassifier* SmallModel::model_ = nullptr;
+std::vector<eval::LabeledView>* SmallModel::test_ = nullptr;
+
+TEST_F(SmallModel, BeatsChanceByAWideMargin) {
+  const eval::ClassifierEvalReport r = eval::EvaluateClassifier(*model_, *test_);
+  EXPECT_GT(r.overall_accuracy, 0.6);  // chance with 4 classes is at most ~0.35 here
+  EXPECT_GT(r.lab_vs_corridor_accuracy, 0.85);
+  EXPECT_LT(r.brier, 0.6);
+}
+
+TEST_F(SmallModel, ProbabilitiesSumToOne) {
+  for (size_t i = 0; i < 20; ++i) {
+    const Classification c = model_->Classify((*test_)[i].image);
+    EXPECT_NEAR(std::accumulate(c.probabilities.begin(), c.probabilities.end(), 0.0), 1.0, 1e-9);
+    EXPECT_EQ(c.label, model_->classes()[static_cast<size_t>(c.class_index)]);
+  }
+}
+
+TEST_F(SmallModel, SaveLoadRoundTripGivesIdenticalPredictions) {
+  semex::testing::TempDir dir;
+  model_->Save(dir / "m.semex");
+  const PlaceClassifier back = PlaceClassifier::Load(dir / "m.semex");
+  EXPECT_EQ(back.classes(), model_->classes());
+  for (size_t i = 0; i < 15; ++i) {
+    const Classification a = model_->Classify((*test_)[i].image), b = back.Classify((*test_)[i].image);
+    EXPECT_EQ(a.label, b.label);
+    for (size_t k = 0; k < a.probabilities.size(); ++k) EXPECT_DOUBLE_EQ(a.probabilities[k], b.probabilities[k]);
+  }
+  EXPECT_EQ(back.summary().worlds, model_->summary().worlds);
+}
+
+TEST_F(SmallModel, CorruptTruncatedAndWrongVersionFilesAreRejected) {
+  semex::testing::TempDir dir;
+  model_->Save(dir / "m.semex");
+  std::ifstream in(dir / "m.semex", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto write = [&](const std::string& name, const std::string& content) {
+    std::ofstream(dir / name, std::ios::binary) << content;
+    return dir / name;
+  };
+  EXPECT_THROW(PlaceClassifier::Load(write("trunc.semex", bytes.substr(0, bytes.size() / 2))), Error);
+  std::string flipped = bytes;
+  flipped[bytes.size() - 100] ^= 0x5a;
+  EXPECT_THROW(PlaceClassifier::Load(write("flip.semex", flipped)), Error);
+  std::string version = bytes;
+  version[8] = 9;
+  try {
+    PlaceClassifier::Load(write("ver.semex", version));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("version"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(PlaceClassifier::Load(write("junk.semex", "hello")), Error);
+  EXPECT_THROW(PlaceClassifier::Load(write("empty.semex", "")), Error);
+  EXPECT_THROW(PlaceClassifier::Load(dir / "missing.semex"), Error);
+}
+
+TEST_F(SmallModel, FeaturelessImagesAreHardToClassifyWithAReason) {
+  robot::Image flat;
+  flat.width = 320;
+  flat.height = 240;
+  flat.rgb.assign(320 * 240 * 3, 90);
+  const Classification c = model_->Classify(flat);
+  EXPECT_EQ(c.label, "HTC");
+  EXPECT_FALSE(c.reason.empty());
+  EXPECT_NEAR(std::accumulate(c.probabilities.begin(), c.probabilities.end(), 0.0), 1.0, 1e-12);
+  EXPECT_EQ(model_->Classify(robot::Image{}).label, "HTC");
+}
+
+}  // namespace
+}  // namespace semex::perception
