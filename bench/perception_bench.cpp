@@ -2,6 +2,7 @@
 // grouping, visibility) on 361-beam scans of the paper's floor. Target: >= 20,000 scans/s.
 #include <benchmark/benchmark.h>
 
+#include "semex/eval/place_eval.hpp"
 #include "semex/geometry/random.hpp"
 #include "semex/perception/gaps.hpp"
 #include "semex/sim/laser.hpp"
@@ -36,6 +37,23 @@ void BM_DetectGaps361(benchmark::State& state, const char* world_name) {
 }
 BENCHMARK_CAPTURE(BM_DetectGaps361, paper_floor, "paper-floor");
 BENCHMARK_CAPTURE(BM_DetectGaps361, l_office, "l-office");
+
+// Place classification of one 320x240 view: SIFT, word assignment, pyramid histogram, SVM
+// probabilities, with the default model (trained into the cache on first use). Target <= 30 ms.
+void BM_ClassifyView320x240(benchmark::State& state) {
+  const semex::perception::PlaceClassifier model =
+      semex::eval::LoadOrTrainDefaultModel(semex::eval::DefaultCacheDir());
+  const semex::world::World w = semex::world::LoadWorld("paper-floor");
+  semex::eval::PlaceDatasetConfig dc;
+  dc.views_per_world = 32;
+  dc.seed = 7;
+  const auto views = semex::eval::GeneratePlaceDataset({&w}, dc);
+  size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(model.Classify(views[i++ % views.size()].image).class_index);
+  }
+}
+BENCHMARK(BM_ClassifyView320x240)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 
