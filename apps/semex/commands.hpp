@@ -10,5 +10,6 @@ void AddSimCommands(CLI::App& app);
 void AddConfigCommand(CLI::App& app);
 void AddGapsCommand(CLI::App& app);
 void AddClassifierCommands(CLI::App& app);
+void AddRelaxCommand(CLI::App& app);
 
 }  // namespace semex::app

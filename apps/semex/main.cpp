@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   semex::app::AddSimCommands(app);
   semex::app::AddGapsCommand(app);
   semex::app::AddClassifierCommands(app);
+  semex::app::AddRelaxCommand(app);
   semex::app::AddConfigCommand(app);
   try {
     app.parse(argc, argv);

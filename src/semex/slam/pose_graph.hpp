@@ -1,0 +1,90 @@
+#pragma once
+// A 2D pose graph (SE(2) vertices, relative-pose edges with information matrices), its
+// g2o text format, and two ways to optimise it:
+//  - full SE(2) Gauss-Newton / Levenberg-Marquardt over all poses with sparse Cholesky
+//    (CHOLMOD), correcting orientation too (the direction of the paper's ref. [17]);
+//  - relaxation after Duckett, Marsland & Shapiro 2002 (the paper's ref. [13]): positions
+//    re-estimated node by node from their neighbours with full 2x2 covariances, the
+//    orientations kept as they are (the paper's mode: "corrects only displacement error").
+// The error of an edge i->j with measurement Z is g2o's: e = toVector(Z^-1 (X_i^-1 X_j)).
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "semex/geometry/pose2.hpp"
+
+namespace semex::slam {
+
+struct PoseGraphVertex {
+  int id = 0;
+  Pose2 pose;
+  bool fixed = false;
+};
+
+struct PoseGraphEdge {
+  int from = 0, to = 0;        ///< vertex ids
+  Pose2 measurement;           ///< pose of `to` in the frame of `from`
+  Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
+};
+
+struct OptimizerConfig {
+  std::string method = "gn";       ///< gn, lm or relaxation
+  int max_iterations = 50;
+  double relative_tolerance = 1e-6;///< stop when chi2 improves by less than this fraction
+  double absolute_tolerance = 1e-12; ///< or when chi2 falls below this
+  double relaxation_tolerance_m = 1e-4;  ///< relaxation: stop when no position moves more [m]
+  int relaxation_max_sweeps = 5000;
+  double relaxation_omega = 1.6;   ///< successive over-relaxation factor, in (0, 2); 1 = Gauss-Seidel
+};
+
+struct OptimizationReport {
+  bool converged = false;
+  int iterations = 0;
+  double chi2_initial = 0.0;
+  double chi2_final = 0.0;
+  double seconds = 0.0;
+  std::string message;
+};
+
+class PoseGraph {
+ public:
+  /// Adds a vertex; ids need not be contiguous. Returns its index.
+  int AddVertex(int id, const Pose2& pose, bool fixed = false);
+  void AddEdge(int from, int to, const Pose2& measurement, const Eigen::Matrix3d& information);
+  void SetFixed(int id, bool fixed);
+
+  const std::vector<PoseGraphVertex>& vertices() const { return vertices_; }
+  const std::vector<PoseGraphEdge>& edges() const { return edges_; }
+  /// Index of a vertex id, or -1.
+  int IndexOf(int id) const;
+  const Pose2& Pose(int id) const;
+
+  /// Sum over edges of e^T Omega e.
+  double Chi2() const;
+  /// Optimises in place. At least one vertex is held fixed (the first, when none is).
+  OptimizationReport Optimize(const OptimizerConfig& config);
+
+  /// Reads g2o 2D (VERTEX_SE2, EDGE_SE2 with upper-triangular information, FIX). When the
+  /// file has edges but no vertices, the initial guess composes the odometry edges (j = i + 1)
+  /// from the origin. Throws semex::Error naming the line on malformed input.
+  static PoseGraph ReadG2o(const std::string& path);
+  static PoseGraph ParseG2o(const std::string& text, const std::string& name);
+  std::string ToG2o() const;
+  /// Relaxation only: each vertex's position covariance (Duckett's C_i), by vertex index.
+  const std::vector<Eigen::Matrix2d>& position_covariances() const { return position_covariances_; }
+
+ private:
+  OptimizationReport OptimizeGaussNewton(const OptimizerConfig& config, bool levenberg);
+  OptimizationReport Relax(const OptimizerConfig& config);
+
+  std::vector<PoseGraphVertex> vertices_;
+  std::vector<PoseGraphEdge> edges_;
+  std::vector<int> index_of_id_;  ///< id -> index (ids are small non-negative integers)
+  std::vector<Eigen::Matrix2d> position_covariances_;
+};
+
+/// The g2o SE(2) error of one edge.
+Eigen::Vector3d EdgeError(const Pose2& Xi, const Pose2& Xj, const Pose2& Z);
+
+}  // namespace semex::slam

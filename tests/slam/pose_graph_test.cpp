@@ -1,0 +1,164 @@
+#include "semex/slam/pose_graph.hpp"
+
+#include <gtest/gtest.h>
+
+#include "semex/base/error.hpp"
+#include "semex/geometry/random.hpp"
+#include "support/eigen_testing.hpp"
+
+namespace semex::slam {
+namespace {
+
+Eigen::Vector2d Rot2(double yaw, const Eigen::Vector2d& v) {
+  return Pose2(0, 0, yaw) * v;
+}
+
+// A square loop of 4 poses 2 m apart with consistent measurements, and perturbed initial
+// poses: the optimum is the true square with chi2 = 0.
+PoseGraph Square(double noise, std::uint64_t seed) {
+  const std::vector<Pose2> truth = {Pose2(0, 0, 0), Pose2(2, 0, M_PI / 2), Pose2(2, 2, M_PI), Pose2(0, 2, -M_PI / 2)};
+  Rng rng(seed);
+  PoseGraph g;
+  for (int i = 0; i < 4; ++i) {
+    const Pose2& t = truth[static_cast<size_t>(i)];
+    g.AddVertex(i, i == 0 ? t : Pose2(t.x() + rng.Normal(0, noise), t.y() + rng.Normal(0, noise), t.yaw() + rng.Normal(0, 0.1 * noise)));
+  }
+  for (int i = 0; i < 4; ++i) {
+    const int j = (i + 1) % 4;
+    g.AddEdge(i, j, truth[static_cast<size_t>(i)].Between(truth[static_cast<size_t>(j)]), Eigen::Vector3d(100, 100, 1000).asDiagonal());
+  }
+  return g;
+}
+
+TEST(PoseGraph, EdgeErrorIsZeroForAConsistentMeasurement) {
+  const Pose2 a(1, 2, 0.3), b(-1, 4, 2.0);
+  EXPECT_EIGEN_NEAR(EdgeError(a, b, a.Between(b)), Eigen::Vector3d::Zero(), 1e-12);
+  // Translation error in the measurement's frame.
+  const Eigen::Vector3d e = EdgeError(Pose2(0, 0, 0), Pose2(1, 0, 0), Pose2(0, 0, M_PI / 2));
+  EXPECT_EIGEN_NEAR(e, Eigen::Vector3d(0, -1, -M_PI / 2), 1e-12);
+}
+
+class Methods : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(Methods, RecoverTheAnalyticOptimumOfASquare) {
+  PoseGraph g = Square(0.3, 4);
+  OptimizerConfig c;
+  c.method = GetParam();
+  const OptimizationReport r = g.Optimize(c);
+  EXPECT_GT(r.chi2_initial, 1.0);
+  EXPECT_TRUE(r.converged);
+  EXPECT_LT(r.chi2_final, 1e-8);
+  EXPECT_EIGEN_NEAR(g.Pose(2).translation(), Eigen::Vector2d(2, 2), 1e-5);
+  EXPECT_NEAR(NormalizeAngle(g.Pose(2).yaw() - M_PI), 0.0, 1e-5);
+  EXPECT_EIGEN_NEAR(g.Pose(3).Vector(), Eigen::Vector3d(0, 2, -M_PI / 2), 1e-5);
+}
+
+INSTANTIATE_TEST_SUITE_P(GnAndLm, Methods, ::testing::Values("gn", "lm"));
+
+TEST(PoseGraph, WeightedMeanOfConflictingMeasurements) {
+  // Two measurements of vertex 1 from vertex 0 (fixed): the optimum is the information-weighted mean.
+  PoseGraph g;
+  g.AddVertex(0, Pose2(), true);
+  g.AddVertex(1, Pose2(0.5, 0.5, 0));
+  g.AddEdge(0, 1, Pose2(1.0, 0, 0), Eigen::Vector3d(1, 1, 1).asDiagonal());
+  g.AddEdge(0, 1, Pose2(2.0, 0, 0), Eigen::Vector3d(3, 3, 3).asDiagonal());
+  g.Optimize(OptimizerConfig{});
+  EXPECT_NEAR(g.Pose(1).x(), 1.75, 1e-9);
+  EXPECT_NEAR(g.Pose(1).y(), 0.0, 1e-9);
+  EXPECT_NEAR(g.Chi2(), 1 * 0.75 * 0.75 + 3 * 0.25 * 0.25, 1e-9);
+}
+
+TEST(PoseGraph, RelaxationClosesASyntheticLoopInPosition) {
+  // A loop of 20 poses around a square with known orientations; odometry positions drift,
+  // one loop edge closes it. Relaxation corrects displacement only, as the paper's [13].
+  PoseGraph g;
+  std::vector<Pose2> truth;
+  for (int i = 0; i < 20; ++i) {
+    const int side = i / 5, k = i % 5;
+    const double yaw = side * M_PI / 2;
+    Eigen::Vector2d p = side == 0 ? Eigen::Vector2d(k, 0) : side == 1 ? Eigen::Vector2d(5, k) : side == 2 ? Eigen::Vector2d(5 - k, 5) : Eigen::Vector2d(0, 5 - k);
+    truth.emplace_back(p, yaw);
+  }
+  Pose2 odom = truth[0];
+  g.AddVertex(0, odom, true);
+  for (int i = 1; i < 20; ++i) {
+    const Pose2 z = truth[static_cast<size_t>(i - 1)].Between(truth[static_cast<size_t>(i)]);
+    odom = Pose2(odom.translation() + Eigen::Vector2d(0.05, 0.03) + Rot2(odom.yaw(), z.translation()), truth[static_cast<size_t>(i)].yaw());
+    g.AddVertex(i, odom);
+    g.AddEdge(i - 1, i, z, Eigen::Vector3d(10, 10, 100).asDiagonal());
+  }
+  g.AddEdge(19, 0, truth[19].Between(truth[0]), Eigen::Vector3d(10, 10, 100).asDiagonal());
+  double before = 0.0, after = 0.0;
+  for (int i = 0; i < 20; ++i) before = std::max(before, (g.Pose(i).translation() - truth[static_cast<size_t>(i)].translation()).norm());
+  OptimizerConfig c;
+  c.method = "relaxation";
+  const OptimizationReport r = g.Optimize(c);
+  EXPECT_TRUE(r.converged);
+  for (int i = 0; i < 20; ++i) after = std::max(after, (g.Pose(i).translation() - truth[static_cast<size_t>(i)].translation()).norm());
+  EXPECT_GT(before, 0.9);
+  EXPECT_LT(after, 1e-3);
+  EXPECT_LT(r.chi2_final, 1e-5);
+  ASSERT_EQ(g.position_covariances().size(), 20u);
+  EXPECT_GT(g.position_covariances()[10].trace(), g.position_covariances()[1].trace());  // farther from the fixed node
+}
+
+TEST(PoseGraph, G2oRoundTripAndOdometryInitialGuess) {
+  PoseGraph g = Square(0.2, 9);
+  g.SetFixed(0, true);
+  const PoseGraph back = PoseGraph::ParseG2o(g.ToG2o(), "square.g2o");
+  ASSERT_EQ(back.vertices().size(), 4u);
+  ASSERT_EQ(back.edges().size(), 4u);
+  EXPECT_TRUE(back.vertices()[0].fixed);
+  EXPECT_NEAR(back.Chi2(), g.Chi2(), 1e-6 * g.Chi2());
+  EXPECT_EIGEN_NEAR(back.edges()[2].information, g.edges()[2].information, 1e-9);
+  // Edges only: the initial guess composes the odometry chain.
+  const PoseGraph chain = PoseGraph::ParseG2o(
+      "EDGE_SE2 0 1 1 0 1.5707963 1 0 0 1 0 1\nEDGE_SE2 1 2 1 0 0 1 0 0 1 0 1\n", "chain.g2o");
+  ASSERT_EQ(chain.vertices().size(), 3u);
+  EXPECT_EIGEN_NEAR(chain.Pose(2).Vector(), Eigen::Vector3d(1, 1, 1.5707963), 1e-6);
+}
+
+TEST(PoseGraph, MalformedG2oNamesTheLine) {
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"VERTEX_SE2 0 0 0\n", "line 1"},
+      {"VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0\n", "line 2"},
+      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 0 1 0 0\n", "defined twice"},
+      {"VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 7 1 0 0 1 0 0 1 0 1\n", "undefined vertex"},
+      {"VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n", "unsupported"},
+      {"VERTEX_SE2 0 nan 0 0\n", "line 1"},
+      {"EDGE_SE2 0 2 1 0 0 1 0 0 1 0 1\n", "no odometry edge"},
+  };
+  for (const auto& [text, needle] : bad) {
+    try {
+      PoseGraph::ParseG2o(text, "bad.g2o");
+      FAIL() << text;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("bad.g2o"), std::string::npos);
+    }
+  }
+  EXPECT_THROW(PoseGraph::ReadG2o("/nonexistent.g2o"), Error);
+}
+
+struct Reference {
+  const char* file;
+  double chi2;
+};
+
+// The real benchmark graphs reach g2o's optima (issue 6 table), within 0.5 %.
+TEST(PoseGraph, RealGraphsReachTheReferenceOptima) {
+  const std::vector<Reference> refs = {{"dpgo/M3500.g2o", 137.913}, {"vertigo_manhattan_olson/manhattanOlson3500.g2o", 146.077},
+                                       {"dpgo/intel.g2o", 45.0047}, {"dpgo/FR079.g2o", 37.5985},
+                                       {"dpgo/FRH.g2o", 1.93137e-4}, {"dpgo/MITb.g2o", 770.664},
+                                       {"vertigo_ring/ring.g2o", 11.1631}, {"dpgo/CSAIL.g2o", 40.5551}};
+  const std::string dir = semex::testing::SharedData("pose_graphs_2d");
+  SKIP_IF_NO_SHARED(dir);
+  for (const Reference& r : refs) {
+    PoseGraph g = PoseGraph::ReadG2o(dir + "/" + r.file);
+    const OptimizationReport rep = g.Optimize(OptimizerConfig{});
+    EXPECT_NEAR(rep.chi2_final, r.chi2, 0.005 * r.chi2) << r.file;
+  }
+}
+
+}  // namespace
+}  // namespace semex::slam
