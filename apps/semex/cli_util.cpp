@@ -1,5 +1,8 @@
 #include "apps/semex/cli_util.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <fstream>
 #include <sstream>
 #include <vector>
 
@@ -33,5 +36,43 @@ AppConfig LoadAppConfig(const std::string& path) {
 }
 
 void WriteJson(const std::string& path, const std::string& json_text) { io::WriteFileAtomic(path, json_text + "\n"); }
+
+std::vector<Eigen::Vector2d> ReadWaypoints(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path, "", "cannot open waypoint file");
+  std::vector<Eigen::Vector2d> out;
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) {
+    ++n;
+    const auto hash = line.find('#');
+    if (hash != std::string::npos) line = line.substr(0, hash);
+    for (char& c : line) {
+      if (c == ',') c = ' ';
+    }
+    std::istringstream is(line);
+    double x, y;
+    if (!(is >> x)) continue;
+    if (!(is >> y)) throw Error(path, "line " + std::to_string(n), "expected 'x y' (metres, world frame)");
+    out.emplace_back(x, y);
+  }
+  if (out.empty()) throw Error(path, "", "no waypoints (one 'x y' per line)");
+  return out;
+}
+
+// Splits a polyline into stops at most `spacing` apart (keeping the corners).
+std::vector<Eigen::Vector2d> Densify(const std::vector<Eigen::Vector2d>& path, double spacing) {
+  std::vector<Eigen::Vector2d> out;
+  if (path.empty()) return out;
+  out.push_back(path.front());
+  for (size_t i = 1; i < path.size(); ++i) {
+    const Eigen::Vector2d a = path[i - 1], b = path[i];
+    if ((b - a).norm() < 1e-6) continue;
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / spacing)));
+    for (int k = 1; k <= n; ++k) out.push_back(a + (b - a) * (static_cast<double>(k) / n));
+  }
+  return out;
+}
+
 
 }  // namespace semex::app

@@ -1,7 +1,9 @@
 #pragma once
 // Small helpers shared by the CLI commands.
 
+#include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "apps/semex/app_config.hpp"
 #include "semex/geometry/pose2.hpp"
@@ -14,5 +16,9 @@ Pose2 ParsePose(const std::string& text, const std::string& what);
 AppConfig LoadAppConfig(const std::string& path);
 /// Writes a JSON document atomically (pretty-printed).
 void WriteJson(const std::string& path, const std::string& json_text);
+/// Waypoints from a file: one "x y" per line (world frame, metres; '#' comments, commas allowed).
+std::vector<Eigen::Vector2d> ReadWaypoints(const std::string& path);
+/// Splits a polyline into stops at most `spacing` apart (keeping the corners).
+std::vector<Eigen::Vector2d> Densify(const std::vector<Eigen::Vector2d>& path, double spacing);
 
 }  // namespace semex::app

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "apps/semex/cli_util.hpp"
@@ -15,13 +16,14 @@
 #include "semex/io/gap_draw.hpp"
 #include "semex/io/image_io.hpp"
 #include "semex/sim/laser.hpp"
+#include "semex/sim/sim_robot.hpp"
 #include "semex/world/load.hpp"
 
 namespace semex::app {
 namespace {
 
 struct GapsArgs {
-  std::string world, pose, carmen, out = "gaps_out", json, config;
+  std::string world, pose, path, carmen, out = "gaps_out", json, config;
   int runs = 5;
   std::uint64_t seed = 1;
   int overlays = 12;
@@ -52,6 +54,55 @@ void RunPose(const GapsArgs& a, const AppConfig& config) {
   io::EnsureDirectory(a.out);
   io::WritePng(a.out + "/gaps.png", io::DrawGapDetection(det, {800, 0, w.name + " @ " + a.pose}));
   std::printf("wrote %s/gaps.png\n", a.out.c_str());
+}
+
+// Drives a waypoint path (true pose control, like `semex simulate`), runs gap identification
+// on every scan with the odometry pose, writes an overlay at every stop and scores the tracks.
+void RunPath(const GapsArgs& a, const AppConfig& config) {
+  const world::World w = world::LoadWorld(a.world);
+  std::vector<Eigen::Vector2d> route = ReadWaypoints(a.path);
+  const Eigen::Vector2d heading = route.size() > 1 ? Eigen::Vector2d(route[1] - route[0]) : Eigen::Vector2d::UnitX();
+  sim::SimConfig sc = config.sim;
+  sc.seed = a.seed;
+  sim::SimRobot robot(w, Pose2(route.front(), std::atan2(heading.y(), heading.x())), sc);
+  robot.SetControlOnGroundTruth(true);
+  perception::GapConfig gc = config.gaps;
+  gc.laser_x_m = sc.laser_x_m;
+  perception::GapTracker tracker(config.gap_tracker);
+  std::vector<Pose2> T_true_odom;
+  int scans = 0;
+  robot.SetStepObserver([&](const robot::LaserScan& scan, const robot::Odometry& odom) {
+    T_true_odom.push_back(robot.TruePose() * odom.T_odom_robot.Inverse());
+    tracker.Update(perception::DetectGaps(scan, odom.T_odom_robot, Eigen::Matrix3d::Zero(), gc).gaps, scans++);
+  });
+  io::EnsureDirectory(a.out);
+  const std::vector<Eigen::Vector2d> stops = Densify(route, 1.5);
+  for (size_t i = 0; i < stops.size(); ++i) {
+    if (i > 0) robot.Move(stops[i]);
+    const robot::LaserScan scan = robot.Scan();
+    const perception::GapDetection det = perception::DetectGaps(scan, robot.GetOdometry().T_odom_robot, Eigen::Matrix3d::Zero(), gc);
+    char name[64];
+    std::snprintf(name, sizeof(name), "/stop_%04zu.png", i);
+    io::WritePng(a.out + name, io::DrawGapDetection(det, {800, 0, w.name + " stop " + std::to_string(i)}));
+  }
+  nlohmann::json j = {{"world", w.name}, {"scans", scans}, {"stops", stops.size()}, {"collisions", robot.Collisions()}};
+  std::printf("%s: %d scans along %.1f m, %zu tracked gaps\n", w.name.c_str(), scans, robot.TruePathLength(), tracker.tracks().size());
+  int false_gaps = 0;
+  std::set<std::string> found;
+  for (const perception::TrackedGap& t : tracker.tracks()) {
+    const Eigen::Vector2d mid = T_true_odom[static_cast<size_t>(t.best.node_id)] * t.best.midpoint;
+    const world::Door* d = eval::MatchDoor(w, mid, 0.6);
+    std::printf("  gap %2d at (%.2f, %.2f) width %.2f m, seen %d times, closest %.2f m: %s\n", t.id, mid.x(), mid.y(),
+                t.best.width_m, t.observations, t.best.range_m, d ? ("door " + d->name).c_str() : "no door (false gap)");
+    if (d) found.insert(d->name);
+    else ++false_gaps;
+    j["gaps"].push_back({{"midpoint", {mid.x(), mid.y()}}, {"width", t.best.width_m}, {"observations", t.observations},
+                         {"door", d ? d->name : ""}});
+  }
+  j["doors_detected"] = std::vector<std::string>(found.begin(), found.end());
+  j["false_gaps"] = false_gaps;
+  std::printf("doors detected: %zu, false gaps: %d, overlays in %s/\n", found.size(), false_gaps, a.out.c_str());
+  if (!a.json.empty()) WriteJson(a.json, j.dump(2));
 }
 
 void RunCarmen(const GapsArgs& a, const AppConfig& config) {
@@ -163,6 +214,7 @@ void AddGapsCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("gaps", "Gap identification (paper Sec. III-B): overlays and a Table II-like report");
   cmd->add_option("world", a->world, "built-in name or world file");
   cmd->add_option("--pose", a->pose, "one scan from this pose x,y,yaw");
+  cmd->add_option("--path", a->path, "drive this waypoint file ('x y' per line, world frame) and detect on every scan");
   cmd->add_option("--runs", a->runs, "start poses per construct (Table II protocol)")->capture_default_str();
   cmd->add_option("--carmen", a->carmen, "run on every scan of a CARMEN log (.log or .log.gz; FLASER / ROBOTLASER1)");
   cmd->add_option("--max-range", a->max_range, "CARMEN readings at or beyond this are no return [m]")->capture_default_str();
@@ -176,6 +228,7 @@ void AddGapsCommand(CLI::App& app) {
     if (!a->carmen.empty()) return RunCarmen(*a, config);
     if (a->world.empty()) throw Error("", "gaps", "give a WORLD or --carmen LOG");
     if (!a->pose.empty()) return RunPose(*a, config);
+    if (!a->path.empty()) return RunPath(*a, config);
     RunTable(*a, config);
   });
 }

@@ -1,6 +1,7 @@
 // End-to-end tests of the semex binary, as a user runs it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <filesystem>
@@ -116,6 +117,19 @@ TEST(Cli, GapsTableJsonAndOverlays) {
   EXPECT_EQ(pose.code, 0) << pose.out;
   EXPECT_TRUE(std::filesystem::exists(dir / "gaps.png"));
   EXPECT_NE(Semex("gaps").code, 0);
+}
+
+TEST(Cli, GapsAlongAPath) {
+  semex::testing::TempDir dir;
+  std::ofstream(dir / "path.txt") << "# corridor then into Lab-2\n2 1.1\n14 1.1\n16.9 1.1\n16.9 4\n";
+  const CliResult r = Semex("gaps paper-floor --path " + (dir / "path.txt") + " --out " + (dir / "o") + " --json " + (dir / "p.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(dir / "p.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const auto doors = j["doors_detected"].get<std::vector<std::string>>();
+  for (const char* d : {"TR2", "TR3"}) EXPECT_NE(std::find(doors.begin(), doors.end(), d), doors.end()) << d;
+  EXPECT_EQ(j["collisions"], 0);
+  EXPECT_TRUE(std::filesystem::exists(dir / "o/stop_0000.png"));
 }
 
 TEST(Cli, GapsOnACarmenLog) {

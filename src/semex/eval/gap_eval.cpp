@@ -100,15 +100,7 @@ GapRunResult RunOnce(const world::World& w, const world::Region& region, int run
   for (const perception::TrackedGap& t : tracker.tracks()) {
     ++res.tracks;
     const Eigen::Vector2d mid = T_true_odom[static_cast<size_t>(t.best.node_id)] * t.best.midpoint;
-    const world::Door* nearest = nullptr;
-    double best_d = config.match_radius_m;
-    for (const world::Door& d : w.doors) {
-      const double dist = (d.segment.Midpoint() - mid).norm();
-      if (dist < best_d) {
-        best_d = dist;
-        nearest = &d;
-      }
-    }
+    const world::Door* nearest = MatchDoor(w, mid, config.match_radius_m);
     if (nearest == nullptr) {
       // Gaps seen through a door deep in another construct belong to that construct.
       if (w.RegionAt(mid) != region.id) {
@@ -130,6 +122,19 @@ GapRunResult RunOnce(const world::World& w, const world::Region& region, int run
 }
 
 }  // namespace
+
+const world::Door* MatchDoor(const world::World& world, const Eigen::Vector2d& midpoint, double radius_m) {
+  const world::Door* nearest = nullptr;
+  double best = radius_m;
+  for (const world::Door& d : world.doors) {
+    const double dist = (d.segment.Midpoint() - midpoint).norm();
+    if (dist < best) {
+      best = dist;
+      nearest = &d;
+    }
+  }
+  return nearest;
+}
 
 GapEvalReport EvaluateGaps(const world::World& world, const GapEvalConfig& config,
                            const std::function<void(int, int)>& progress) {

@@ -67,6 +67,9 @@ struct GapEvalReport {
   int collisions = 0;
 };
 
+/// The door whose midpoint is nearest `midpoint` within `radius_m`, or null.
+const world::Door* MatchDoor(const world::World& world, const Eigen::Vector2d& midpoint, double radius_m);
+
 /// Runs the protocol on every region of the world that has free space (regions whose
 /// drive cannot start are skipped and reported with runs = 0). `progress` (may be empty)
 /// is called after each run with (done, total).
