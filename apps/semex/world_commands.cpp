@@ -7,6 +7,7 @@
 #include "semex/base/error.hpp"
 #include "semex/io/files.hpp"
 #include "semex/io/image_io.hpp"
+#include "semex/io/map_io.hpp"
 #include "semex/io/world_draw.hpp"
 #include "semex/world/generator.hpp"
 #include "semex/world/load.hpp"
@@ -120,6 +121,24 @@ void AddWorldCommands(CLI::App& app) {
       io::WritePng(*gen_png, io::DrawWorld(w));
       std::printf("wrote %s\n", gen_png->c_str());
     }
+  });
+
+  CLI::App* map_cmd = app.add_subcommand("map", "Hybrid maps saved by the explorer");
+  map_cmd->require_subcommand(1);
+  auto map_in = std::make_shared<std::string>();
+  auto map_out = std::make_shared<std::string>("map.png");
+  CLI::App* map_show = map_cmd->add_subcommand("show", "Re-draw a saved map (map.json) as PNG, or SVG when --out ends in .svg");
+  map_show->add_option("map", *map_in, "map.json")->required();
+  map_show->add_option("--out", *map_out, "picture to write")->capture_default_str();
+  map_show->callback([map_in, map_out]() {
+    const map::HybridMap m = io::LoadMap(*map_in);
+    const std::string& out = *map_out;
+    if (out.size() > 4 && out.substr(out.size() - 4) == ".svg") io::WriteFileAtomic(out, io::MapToSvg(m));
+    else io::WritePng(out, io::DrawMap(m));
+    size_t visited = 0;
+    for (const map::TransitionRegion& t : m.trs) visited += t.visited;
+    std::printf("%s: %zu constructs, %zu nodes, %zu edges, %zu TRs (%zu visited); wrote %s\n", map_in->c_str(), m.constructs.size(),
+                m.nodes.size(), m.edges.size(), m.trs.size(), visited, out.c_str());
   });
 
   CLI::App* list = world_cmd->add_subcommand("list", "List the built-in worlds");

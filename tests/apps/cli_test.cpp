@@ -29,7 +29,8 @@ CliResult Semex(const std::string& args) {
 }
 
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"", "world", "world show", "world generate", "render", "simulate", "config"}) {
+  for (const char* sub : {"", "world", "world show", "world generate", "render", "simulate", "config", "gaps", "dataset",
+                          "train", "classify", "eval-classifier", "relax", "map", "map show"}) {
     const CliResult r = Semex(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub << "\n" << r.out;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;

@@ -1,0 +1,420 @@
+#include "semex/io/map_io.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "semex/base/error.hpp"
+#include "semex/geometry/gaussian.hpp"
+#include "semex/io/files.hpp"
+#include "semex/io/image_io.hpp"
+#include "semex/io/world_draw.hpp"
+
+namespace semex::io {
+namespace {
+
+using nlohmann::json;
+
+json PoseJson(const Pose2& p) { return json::array({p.x(), p.y(), p.yaw()}); }
+template <int R, int C>
+json MatJson(const Eigen::Matrix<double, R, C>& m) {
+  json a = json::array();
+  for (int r = 0; r < R; ++r) {
+    for (int c = 0; c < C; ++c) a.push_back(m(r, c));
+  }
+  return a;
+}
+
+struct Reader {
+  const std::string& source;
+  [[noreturn]] void Fail(const std::string& field, const std::string& what) const { throw Error(source, field, what); }
+  const json& At(const json& j, const char* key, const std::string& where) const {
+    if (!j.is_object() || !j.contains(key)) Fail(where + "." + key, "missing");
+    return j.at(key);
+  }
+  double Num(const json& j, const std::string& where) const {
+    if (!j.is_number()) Fail(where, "expected a number");
+    return j.get<double>();
+  }
+  int Int(const json& j, const std::string& where) const {
+    if (!j.is_number_integer()) Fail(where, "expected an integer");
+    return j.get<int>();
+  }
+  std::vector<double> Nums(const json& j, size_t n, const std::string& where) const {
+    if (!j.is_array() || (n != 0 && j.size() != n)) Fail(where, "expected " + std::to_string(n) + " numbers");
+    std::vector<double> v;
+    for (size_t i = 0; i < j.size(); ++i) v.push_back(Num(j[i], where + "[" + std::to_string(i) + "]"));
+    return v;
+  }
+  std::vector<int> Ints(const json& j, const std::string& where) const {
+    if (!j.is_array()) Fail(where, "expected a list of integers");
+    std::vector<int> v;
+    for (size_t i = 0; i < j.size(); ++i) v.push_back(Int(j[i], where + "[" + std::to_string(i) + "]"));
+    return v;
+  }
+  std::string Str(const json& j, const std::string& where) const {
+    if (!j.is_string()) Fail(where, "expected a string");
+    return j.get<std::string>();
+  }
+  Pose2 PoseOf(const json& j, const std::string& where) const {
+    const std::vector<double> v = Nums(j, 3, where);
+    return Pose2(v[0], v[1], v[2]);
+  }
+  template <int R, int C>
+  Eigen::Matrix<double, R, C> Mat(const json& j, const std::string& where) const {
+    const std::vector<double> v = Nums(j, static_cast<size_t>(R * C), where);
+    Eigen::Matrix<double, R, C> m;
+    for (int r = 0; r < R; ++r) {
+      for (int c = 0; c < C; ++c) m(r, c) = v[static_cast<size_t>(r * C + c)];
+    }
+    return m;
+  }
+};
+
+}  // namespace
+
+std::string MapToJson(const map::HybridMap& m) {
+  json j;
+  j["format"] = "semex hybrid map";
+  j["version"] = 1;
+  j["classes"] = m.classes;
+  j["constructs"] = json::array();
+  for (const map::Construct& c : m.constructs) {
+    j["constructs"].push_back({{"id", c.id}, {"label", c.label}, {"name", c.name}, {"probabilities", c.probabilities}, {"nodes", c.nodes}});
+  }
+  j["nodes"] = json::array();
+  for (const map::ImageNode& n : m.nodes) {
+    json views = json::array();
+    for (const map::NodeView& v : n.views) {
+      views.push_back({{"image", v.image}, {"yaw_in_robot", v.yaw_in_robot}, {"keypoints", v.keypoints},
+                       {"probabilities", v.probabilities}, {"label", v.label}});
+    }
+    j["nodes"].push_back({{"id", n.id}, {"construct", n.construct}, {"pose", PoseJson(n.T_map_node)},
+                          {"covariance", MatJson<3, 3>(n.covariance)}, {"stamp", n.stamp_s},
+                          {"probabilities", n.probabilities}, {"views", views}});
+  }
+  j["edges"] = json::array();
+  for (const map::MapEdge& e : m.edges) {
+    j["edges"].push_back({{"from", e.from}, {"to", e.to}, {"transform", PoseJson(e.T_from_to)},
+                          {"information", MatJson<3, 3>(e.information)}, {"kind", map::ToString(e.kind)}});
+  }
+  j["trs"] = json::array();
+  for (const map::TransitionRegion& t : m.trs) {
+    j["trs"].push_back({{"id", t.id}, {"midpoint", {t.midpoint.x(), t.midpoint.y()}}, {"covariance", MatJson<2, 2>(t.covariance)},
+                        {"endpoints", {{t.endpoints.a.x(), t.endpoints.a.y()}, {t.endpoints.b.x(), t.endpoints.b.y()}}},
+                        {"width", t.width_m}, {"normal", {t.normal.x(), t.normal.y()}},
+                        {"constructs", {t.construct_a, t.construct_b}}, {"seen_from", t.seen_from},
+                        {"closest_node", t.closest_node}, {"status", map::ToString(t.status)}, {"visited", t.visited},
+                        {"far_side_image", t.far_side_image}, {"verification_image", t.verification_image},
+                        {"verification_probabilities", t.verification_probabilities}});
+  }
+  return j.dump(1);
+}
+
+map::HybridMap MapFromJson(const std::string& text, const std::string& source) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    throw Error(source, "", std::string("not valid JSON: ") + e.what());
+  }
+  const Reader r{source};
+  if (!j.is_object() || !j.contains("format") || j["format"] != "semex hybrid map") r.Fail("format", "not a semex hybrid map");
+  if (r.Int(r.At(j, "version", ""), "version") != 1) r.Fail("version", "unsupported version (this semex reads 1)");
+  map::HybridMap m;
+  const json& classes = r.At(j, "classes", "");
+  if (!classes.is_array()) r.Fail("classes", "expected a list");
+  for (size_t i = 0; i < classes.size(); ++i) m.classes.push_back(r.Str(classes[i], "classes[" + std::to_string(i) + "]"));
+  auto list = [&](const char* key) -> const json& {
+    const json& l = r.At(j, key, "");
+    if (!l.is_array()) r.Fail(key, "expected a list");
+    return l;
+  };
+  const json& cs = list("constructs");
+  for (size_t i = 0; i < cs.size(); ++i) {
+    const std::string w = "constructs[" + std::to_string(i) + "]";
+    map::Construct c;
+    c.id = r.Int(r.At(cs[i], "id", w), w + ".id");
+    c.label = r.Str(r.At(cs[i], "label", w), w + ".label");
+    c.name = r.Str(r.At(cs[i], "name", w), w + ".name");
+    c.probabilities = r.Nums(r.At(cs[i], "probabilities", w), 0, w + ".probabilities");
+    c.nodes = r.Ints(r.At(cs[i], "nodes", w), w + ".nodes");
+    m.constructs.push_back(c);
+  }
+  const json& ns = list("nodes");
+  for (size_t i = 0; i < ns.size(); ++i) {
+    const std::string w = "nodes[" + std::to_string(i) + "]";
+    map::ImageNode n;
+    n.id = r.Int(r.At(ns[i], "id", w), w + ".id");
+    n.construct = r.Int(r.At(ns[i], "construct", w), w + ".construct");
+    n.T_map_node = r.PoseOf(r.At(ns[i], "pose", w), w + ".pose");
+    n.covariance = r.Mat<3, 3>(r.At(ns[i], "covariance", w), w + ".covariance");
+    n.stamp_s = r.Num(r.At(ns[i], "stamp", w), w + ".stamp");
+    n.probabilities = r.Nums(r.At(ns[i], "probabilities", w), 0, w + ".probabilities");
+    const json& vs = r.At(ns[i], "views", w);
+    if (!vs.is_array()) r.Fail(w + ".views", "expected a list");
+    for (size_t k = 0; k < vs.size(); ++k) {
+      const std::string wv = w + ".views[" + std::to_string(k) + "]";
+      map::NodeView v;
+      v.image = r.Str(r.At(vs[k], "image", wv), wv + ".image");
+      v.yaw_in_robot = r.Num(r.At(vs[k], "yaw_in_robot", wv), wv + ".yaw_in_robot");
+      v.keypoints = r.Int(r.At(vs[k], "keypoints", wv), wv + ".keypoints");
+      v.probabilities = r.Nums(r.At(vs[k], "probabilities", wv), 0, wv + ".probabilities");
+      v.label = r.Str(r.At(vs[k], "label", wv), wv + ".label");
+      n.views.push_back(v);
+    }
+    m.nodes.push_back(n);
+  }
+  const json& es = list("edges");
+  for (size_t i = 0; i < es.size(); ++i) {
+    const std::string w = "edges[" + std::to_string(i) + "]";
+    map::MapEdge e;
+    e.from = r.Int(r.At(es[i], "from", w), w + ".from");
+    e.to = r.Int(r.At(es[i], "to", w), w + ".to");
+    e.T_from_to = r.PoseOf(r.At(es[i], "transform", w), w + ".transform");
+    e.information = r.Mat<3, 3>(r.At(es[i], "information", w), w + ".information");
+    if (!map::ParseEdgeKind(r.Str(r.At(es[i], "kind", w), w + ".kind"), &e.kind)) r.Fail(w + ".kind", "must be odometry or loop");
+    m.edges.push_back(e);
+  }
+  const json& ts = list("trs");
+  for (size_t i = 0; i < ts.size(); ++i) {
+    const std::string w = "trs[" + std::to_string(i) + "]";
+    map::TransitionRegion t;
+    t.id = r.Int(r.At(ts[i], "id", w), w + ".id");
+    const std::vector<double> mid = r.Nums(r.At(ts[i], "midpoint", w), 2, w + ".midpoint");
+    t.midpoint = {mid[0], mid[1]};
+    t.covariance = r.Mat<2, 2>(r.At(ts[i], "covariance", w), w + ".covariance");
+    const json& ep = r.At(ts[i], "endpoints", w);
+    if (!ep.is_array() || ep.size() != 2) r.Fail(w + ".endpoints", "expected [[x, y], [x, y]]");
+    const std::vector<double> a = r.Nums(ep[0], 2, w + ".endpoints[0]"), b = r.Nums(ep[1], 2, w + ".endpoints[1]");
+    t.endpoints = {{a[0], a[1]}, {b[0], b[1]}};
+    t.width_m = r.Num(r.At(ts[i], "width", w), w + ".width");
+    const std::vector<double> nv = r.Nums(r.At(ts[i], "normal", w), 2, w + ".normal");
+    t.normal = {nv[0], nv[1]};
+    const std::vector<int> c = r.Ints(r.At(ts[i], "constructs", w), w + ".constructs");
+    if (c.size() != 2) r.Fail(w + ".constructs", "expected [a, b]");
+    t.construct_a = c[0];
+    t.construct_b = c[1];
+    t.seen_from = r.Ints(r.At(ts[i], "seen_from", w), w + ".seen_from");
+    t.closest_node = r.Int(r.At(ts[i], "closest_node", w), w + ".closest_node");
+    if (!map::ParseTrStatus(r.Str(r.At(ts[i], "status", w), w + ".status"), &t.status)) r.Fail(w + ".status", "unknown status");
+    const json& vis = r.At(ts[i], "visited", w);
+    if (!vis.is_boolean()) r.Fail(w + ".visited", "expected true or false");
+    t.visited = vis.get<bool>();
+    t.far_side_image = r.Str(r.At(ts[i], "far_side_image", w), w + ".far_side_image");
+    t.verification_image = r.Str(r.At(ts[i], "verification_image", w), w + ".verification_image");
+    t.verification_probabilities = r.Nums(r.At(ts[i], "verification_probabilities", w), 0, w + ".verification_probabilities");
+    m.trs.push_back(t);
+  }
+  const std::vector<std::string> problems = m.Validate();
+  if (!problems.empty()) throw Error(source, "", "inconsistent map: " + problems.front() + (problems.size() > 1 ? " (and " + std::to_string(problems.size() - 1) + " more)" : ""));
+  return m;
+}
+
+map::HybridMap LoadMap(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path, "", "cannot open map file");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return MapFromJson(os.str(), path);
+}
+
+std::string MapToG2o(const map::HybridMap& m) {
+  // Node ids first; TR midpoints follow as extra vertices would need landmark edges, which
+  // g2o 2D pose graphs do not carry: the pose graph holds the nodes and their edges.
+  std::ostringstream os;
+  os.precision(10);
+  for (const map::ImageNode& n : m.nodes) {
+    os << "VERTEX_SE2 " << n.id << " " << n.T_map_node.x() << " " << n.T_map_node.y() << " " << n.T_map_node.yaw() << "\n";
+  }
+  if (!m.nodes.empty()) os << "FIX " << m.nodes.front().id << "\n";
+  for (const map::MapEdge& e : m.edges) {
+    const Eigen::Matrix3d& I = e.information;
+    os << "EDGE_SE2 " << e.from << " " << e.to << " " << e.T_from_to.x() << " " << e.T_from_to.y() << " " << e.T_from_to.yaw()
+       << " " << I(0, 0) << " " << I(0, 1) << " " << I(0, 2) << " " << I(1, 1) << " " << I(1, 2) << " " << I(2, 2) << "\n";
+  }
+  return os.str();
+}
+
+std::string SemanticDot(const map::HybridMap& m) {
+  std::ostringstream os;
+  os << "graph semantic {\n  node [shape=box, style=rounded];\n";
+  for (const map::Construct& c : m.constructs) {
+    os << "  c" << c.id << " [label=\"" << c.name << "\\n" << c.label << " (" << c.nodes.size() << " nodes)\"];\n";
+  }
+  os << "  unexplored [shape=plaintext, label=\"unexplored\"];\n";
+  for (const map::TransitionRegion& t : m.trs) {
+    if (t.status == map::TrStatus::kRejected) continue;
+    const std::string a = t.construct_a >= 0 ? "c" + std::to_string(t.construct_a) : "unexplored";
+    const std::string b = t.construct_b >= 0 ? "c" + std::to_string(t.construct_b) : "unexplored";
+    os << "  " << a << " -- " << b << " [label=\"TR" << t.id << (t.visited ? "" : " (unvisited)") << "\"];\n";
+  }
+  os << "}\n";
+  return os.str();
+}
+
+std::string TopologicalDot(const map::HybridMap& m) {
+  std::ostringstream os;
+  os << "graph topological {\n";
+  for (const map::Construct& c : m.constructs) {
+    os << "  subgraph cluster_" << c.id << " {\n    label=\"" << c.name << "\";\n";
+    for (const int n : c.nodes) os << "    n" << n << ";\n";
+    os << "  }\n";
+  }
+  for (const map::MapEdge& e : m.edges) {
+    os << "  n" << e.from << " -- n" << e.to << (e.kind == map::EdgeKind::kLoop ? " [style=dashed, color=red]" : "") << ";\n";
+  }
+  os << "}\n";
+  return os.str();
+}
+
+namespace {
+
+// Map extent and a world -> pixel transform shared by the PNG and SVG drawings.
+struct Frame2 {
+  Eigen::Vector2d lo, hi;
+  double scale;
+  int w, h;
+  Eigen::Vector2d Px(const Eigen::Vector2d& p) const { return {(p.x() - lo.x()) * scale + 20, (hi.y() - p.y()) * scale + 20}; }
+};
+
+Frame2 MakeFrame(const map::HybridMap& m, int max_side) {
+  Eigen::Vector2d lo(1e18, 1e18), hi(-1e18, -1e18);
+  auto grow = [&](const Eigen::Vector2d& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  };
+  for (const map::ImageNode& n : m.nodes) grow(n.T_map_node.translation());
+  for (const map::TransitionRegion& t : m.trs) {
+    grow(t.endpoints.a);
+    grow(t.endpoints.b);
+  }
+  if (lo.x() > hi.x()) lo = hi = Eigen::Vector2d::Zero();
+  lo -= Eigen::Vector2d(1, 1);
+  hi += Eigen::Vector2d(1, 1);
+  const double scale = (max_side - 40) / std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  return {lo, hi, scale, static_cast<int>((hi.x() - lo.x()) * scale) + 40, static_cast<int>((hi.y() - lo.y()) * scale) + 40};
+}
+
+std::array<std::uint8_t, 3> ConstructColour(const map::HybridMap& m, int construct) {
+  std::array<std::uint8_t, 3> c{{128, 128, 128}};
+  if (const map::Construct* k = m.FindConstruct(construct)) {
+    std::string label = k->label;
+    std::transform(label.begin(), label.end(), label.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    LabelColour(label, c.data());
+  }
+  return c;
+}
+
+}  // namespace
+
+robot::Image DrawMap(const map::HybridMap& m, int max_side_px) {
+  const Frame2 f = MakeFrame(m, max_side_px);
+  cv::Mat img(f.h, f.w, CV_8UC3, cv::Scalar(255, 255, 255));
+  auto P = [&](const Eigen::Vector2d& p) {
+    const Eigen::Vector2d q = f.Px(p);
+    return cv::Point(static_cast<int>(q.x()), static_cast<int>(q.y()));
+  };
+  for (const map::MapEdge& e : m.edges) {
+    const map::ImageNode* a = m.FindNode(e.from);
+    const map::ImageNode* b = m.FindNode(e.to);
+    if (!a || !b) continue;
+    const bool loop = e.kind == map::EdgeKind::kLoop;
+    cv::line(img, P(a->T_map_node.translation()), P(b->T_map_node.translation()), loop ? cv::Scalar(0, 0, 220) : cv::Scalar(90, 90, 90),
+             loop ? 2 : 1, cv::LINE_AA);
+  }
+  for (const map::ImageNode& n : m.nodes) {
+    const auto c = ConstructColour(m, n.construct);
+    cv::circle(img, P(n.T_map_node.translation()), 5, cv::Scalar(c[2], c[1], c[0]), cv::FILLED, cv::LINE_AA);
+    cv::circle(img, P(n.T_map_node.translation()), 5, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
+  }
+  for (const map::TransitionRegion& t : m.trs) {
+    const bool rejected = t.status == map::TrStatus::kRejected;
+    const cv::Scalar col = rejected ? cv::Scalar(160, 160, 160) : (t.visited ? cv::Scalar(0, 140, 0) : cv::Scalar(0, 120, 230));
+    cv::line(img, P(t.endpoints.a), P(t.endpoints.b), col, rejected ? 1 : 3, cv::LINE_AA);
+    const Ellipse2 e = CovarianceEllipse(t.covariance, 3.0);
+    cv::ellipse(img, P(t.midpoint), cv::Size(std::max(1, static_cast<int>(e.major * f.scale)), std::max(1, static_cast<int>(e.minor * f.scale))),
+                -e.angle * 180.0 / M_PI, 0, 360, col, 1, cv::LINE_AA);
+    cv::putText(img, "TR" + std::to_string(t.id), P(t.midpoint) + cv::Point(6, -6), cv::FONT_HERSHEY_SIMPLEX, 0.4, col, 1, cv::LINE_AA);
+  }
+  for (const map::Construct& c : m.constructs) {
+    if (c.nodes.empty()) continue;
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (const int id : c.nodes) sum += m.FindNode(id)->T_map_node.translation();
+    cv::putText(img, c.name + " (" + c.label + ")", P(sum / static_cast<double>(c.nodes.size())) + cv::Point(8, 16),
+                cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
+  }
+  cv::Mat rgb;
+  cv::cvtColor(img, rgb, cv::COLOR_BGR2RGB);
+  robot::Image out;
+  out.width = rgb.cols;
+  out.height = rgb.rows;
+  out.rgb.assign(rgb.data, rgb.data + rgb.total() * 3);
+  return out;
+}
+
+std::string MapToSvg(const map::HybridMap& m) {
+  const Frame2 f = MakeFrame(m, 1400);
+  std::ostringstream os;
+  os.precision(6);
+  os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << f.w << "\" height=\"" << f.h << "\" viewBox=\"0 0 " << f.w << " " << f.h
+     << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  for (const map::MapEdge& e : m.edges) {
+    const map::ImageNode* a = m.FindNode(e.from);
+    const map::ImageNode* b = m.FindNode(e.to);
+    if (!a || !b) continue;
+    const Eigen::Vector2d p = f.Px(a->T_map_node.translation()), q = f.Px(b->T_map_node.translation());
+    const bool loop = e.kind == map::EdgeKind::kLoop;
+    os << "<line x1=\"" << p.x() << "\" y1=\"" << p.y() << "\" x2=\"" << q.x() << "\" y2=\"" << q.y() << "\" stroke=\""
+       << (loop ? "#d00" : "#555") << "\"" << (loop ? " stroke-dasharray=\"6,4\" stroke-width=\"2\"" : "") << "/>\n";
+  }
+  for (const map::ImageNode& n : m.nodes) {
+    const auto c = ConstructColour(m, n.construct);
+    const Eigen::Vector2d p = f.Px(n.T_map_node.translation());
+    char fill[16];
+    std::snprintf(fill, sizeof(fill), "#%02x%02x%02x", c[0], c[1], c[2]);
+    os << "<circle cx=\"" << p.x() << "\" cy=\"" << p.y() << "\" r=\"5\" fill=\"" << fill << "\" stroke=\"#333\"><title>node " << n.id
+       << "</title></circle>\n";
+  }
+  for (const map::TransitionRegion& t : m.trs) {
+    const bool rejected = t.status == map::TrStatus::kRejected;
+    const char* col = rejected ? "#aaa" : (t.visited ? "#080" : "#e70");
+    const Eigen::Vector2d a = f.Px(t.endpoints.a), b = f.Px(t.endpoints.b), mid = f.Px(t.midpoint);
+    const Ellipse2 e = CovarianceEllipse(t.covariance, 3.0);
+    os << "<line x1=\"" << a.x() << "\" y1=\"" << a.y() << "\" x2=\"" << b.x() << "\" y2=\"" << b.y() << "\" stroke=\"" << col
+       << "\" stroke-width=\"" << (rejected ? 1 : 3) << "\"/>\n";
+    os << "<ellipse cx=\"" << mid.x() << "\" cy=\"" << mid.y() << "\" rx=\"" << std::max(0.5, e.major * f.scale) << "\" ry=\""
+       << std::max(0.5, e.minor * f.scale) << "\" transform=\"rotate(" << -e.angle * 180.0 / M_PI << " " << mid.x() << " " << mid.y()
+       << ")\" fill=\"none\" stroke=\"" << col << "\"/>\n";
+    os << "<text x=\"" << mid.x() + 6 << "\" y=\"" << mid.y() - 6 << "\" fill=\"" << col << "\">TR" << t.id << "</text>\n";
+  }
+  for (const map::Construct& c : m.constructs) {
+    if (c.nodes.empty()) continue;
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (const int id : c.nodes) sum += m.FindNode(id)->T_map_node.translation();
+    const Eigen::Vector2d p = f.Px(sum / static_cast<double>(c.nodes.size()));
+    os << "<text x=\"" << p.x() + 8 << "\" y=\"" << p.y() + 16 << "\">" << c.name << " (" << c.label << ")</text>\n";
+  }
+  os << "</svg>\n";
+  return os.str();
+}
+
+void SaveMap(const map::HybridMap& m, const std::string& dir) {
+  EnsureDirectory(dir);
+  WriteFileAtomic(dir + "/map.json", MapToJson(m) + "\n");
+  WriteFileAtomic(dir + "/pose_graph.g2o", MapToG2o(m));
+  std::vector<StampedPose> traj;
+  for (const map::ImageNode& n : m.nodes) traj.push_back({n.stamp_s, n.T_map_node});
+  WriteTum(dir + "/trajectory_estimated.tum", traj);
+  WriteFileAtomic(dir + "/semantic.dot", SemanticDot(m));
+  WriteFileAtomic(dir + "/topological.dot", TopologicalDot(m));
+  WriteFileAtomic(dir + "/map.svg", MapToSvg(m));
+  WritePng(dir + "/map.png", DrawMap(m));
+}
+
+}  // namespace semex::io

@@ -1,0 +1,29 @@
+#pragma once
+// Files of a hybrid map (docs/formats.md): map.json (lossless), pose_graph.g2o,
+// trajectory_estimated.tum, semantic.dot, topological.dot, map.svg and map.png.
+// Every file is written atomically.
+
+#include <string>
+#include <vector>
+
+#include "semex/io/trajectory_io.hpp"
+#include "semex/map/hybrid_map.hpp"
+#include "semex/robot/sensor_data.hpp"
+
+namespace semex::io {
+
+std::string MapToJson(const map::HybridMap& m);
+/// Parses map.json; throws semex::Error naming `source` and the field.
+map::HybridMap MapFromJson(const std::string& text, const std::string& source);
+map::HybridMap LoadMap(const std::string& path);
+
+std::string MapToG2o(const map::HybridMap& m);
+std::string SemanticDot(const map::HybridMap& m);
+std::string TopologicalDot(const map::HybridMap& m);
+std::string MapToSvg(const map::HybridMap& m);
+robot::Image DrawMap(const map::HybridMap& m, int max_side_px = 1400);
+
+/// Writes all of the above into `dir` (created if needed).
+void SaveMap(const map::HybridMap& m, const std::string& dir);
+
+}  // namespace semex::io

@@ -1,0 +1,107 @@
+#pragma once
+// The hybrid map (paper Sec. I, III-A): three levels in one structure.
+//   semantic    constructs (lab, corridor, ...) joined by transition regions (TRs);
+//   topological inside each construct, a graph of image nodes;
+//   metric      each node's pose T_map_node with covariance; each edge a relative SE(2)
+//               transform with information matrix.
+// Validate() lists every broken invariant; io/map_io writes and reads it.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "semex/geometry/pose2.hpp"
+#include "semex/geometry/segment2.hpp"
+
+namespace semex::map {
+
+/// One camera view stored at a node.
+struct NodeView {
+  std::string image;                 ///< file, relative to the map directory (images/...)
+  double yaw_in_robot = 0.0;         ///< optical axis in the robot frame [rad]
+  int keypoints = 0;
+  std::vector<double> probabilities; ///< per class (HybridMap::classes)
+  std::string label;                 ///< the winning class
+};
+
+struct ImageNode {
+  int id = 0;
+  int construct = -1;                ///< the construct it belongs to
+  Pose2 T_map_node;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+  double stamp_s = 0.0;
+  std::vector<NodeView> views;       ///< the paper's 3 images covering the full circle
+  std::vector<double> probabilities; ///< mean over the views
+};
+
+enum class EdgeKind { kOdometry, kLoop };
+
+struct MapEdge {
+  int from = 0, to = 0;              ///< node ids
+  Pose2 T_from_to;
+  Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
+  EdgeKind kind = EdgeKind::kOdometry;
+};
+
+struct Construct {
+  int id = 0;
+  std::string label;                 ///< the winning class of its images (lab, corridor, ...)
+  std::string name;                  ///< e.g. "Lab-1"
+  std::vector<double> probabilities; ///< accumulated over its images
+  std::vector<int> nodes;
+};
+
+enum class TrStatus { kCandidate, kVerified, kRejected, kUnreachable };
+
+/// A transition region: a gap in the laser that image verification accepted (or rejected,
+/// kept with the evidence), with what loop detection needs.
+struct TransitionRegion {
+  int id = 0;
+  Eigen::Vector2d midpoint = Eigen::Vector2d::Zero();    ///< map frame
+  Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+  Segment2 endpoints;
+  double width_m = 0.0;
+  Eigen::Vector2d normal = Eigen::Vector2d::UnitX();
+  int construct_a = -1, construct_b = -1;  ///< the constructs it joins; -1 = unexplored
+  std::vector<int> seen_from;              ///< node ids
+  int closest_node = -1;                   ///< the node it was seen from at the closest range
+  TrStatus status = TrStatus::kCandidate;
+  bool visited = false;
+  std::string far_side_image;              ///< taken after crossing and turning 180 deg
+  std::string verification_image;
+  std::vector<double> verification_probabilities;
+};
+
+class HybridMap {
+ public:
+  std::vector<std::string> classes;  ///< class names the probability vectors refer to
+  std::vector<Construct> constructs;
+  std::vector<ImageNode> nodes;
+  std::vector<MapEdge> edges;
+  std::vector<TransitionRegion> trs;
+
+  int AddConstruct(const std::string& label, const std::string& name);
+  /// Adds a node to a construct; returns its id.
+  int AddNode(int construct, const Pose2& T_map_node, const Eigen::Matrix3d& covariance, double stamp_s);
+  void AddEdge(int from, int to, const Pose2& T_from_to, const Eigen::Matrix3d& information, EdgeKind kind);
+  int AddTr(const TransitionRegion& tr);
+
+  const ImageNode* FindNode(int id) const;
+  ImageNode* FindNode(int id);
+  const Construct* FindConstruct(int id) const;
+  Construct* FindConstruct(int id);
+
+  /// Every broken invariant, in words; empty when the map is consistent: unique ids, every
+  /// node in exactly one construct (and listed there), edges join existing nodes, TRs join
+  /// one or two existing constructs (or "unexplored"), TR nodes exist, probability vectors
+  /// sized like `classes` and summing to 1, finite poses and positive semi-definite covariances.
+  std::vector<std::string> Validate() const;
+};
+
+const char* ToString(EdgeKind kind);
+const char* ToString(TrStatus status);
+/// Inverse of ToString; false when the text is not a known value.
+bool ParseEdgeKind(const std::string& text, EdgeKind* out);
+bool ParseTrStatus(const std::string& text, TrStatus* out);
+
+}  // namespace semex::map

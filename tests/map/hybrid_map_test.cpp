@@ -1,0 +1,122 @@
+#include "semex/map/hybrid_map.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "semex/base/error.hpp"
+#include "semex/io/map_io.hpp"
+#include "support/eigen_testing.hpp"
+
+namespace semex::map {
+namespace {
+
+// Two constructs (a lab and a corridor) joined by a visited TR, plus a rejected false gap.
+HybridMap Example() {
+  HybridMap m;
+  m.classes = {"LAB", "CORRIDOR", "TR", "HTC"};
+  const int lab = m.AddConstruct("lab", "Lab-1"), cor = m.AddConstruct("corridor", "Corridor");
+  m.FindConstruct(lab)->probabilities = {0.7, 0.1, 0.15, 0.05};
+  const int n0 = m.AddNode(lab, Pose2(1, 2, 0.1), Eigen::Matrix3d::Zero(), 0.0);
+  const int n1 = m.AddNode(lab, Pose2(2.5, 2.2, 0.3), Eigen::Vector3d(0.01, 0.01, 0.001).asDiagonal(), 5.0);
+  const int n2 = m.AddNode(cor, Pose2(2.6, 0.5, -1.5), Eigen::Vector3d(0.02, 0.02, 0.002).asDiagonal(), 12.5);
+  m.FindNode(n1)->views.push_back({"images/node_0001_view_0.png", 0.0, 231, {0.6, 0.2, 0.1, 0.1}, "LAB"});
+  m.FindNode(n1)->probabilities = {0.6, 0.2, 0.1, 0.1};
+  m.AddEdge(n0, n1, Pose2(1.5, 0.0, 0.2), Eigen::Vector3d(100, 100, 1000).asDiagonal(), EdgeKind::kOdometry);
+  m.AddEdge(n1, n2, Pose2(0.0, -1.7, -1.8), Eigen::Vector3d(50, 50, 500).asDiagonal(), EdgeKind::kOdometry);
+  m.AddEdge(n0, n2, Pose2(1.6, -1.5, -1.6), Eigen::Vector3d(10, 10, 100).asDiagonal(), EdgeKind::kLoop);
+  TransitionRegion t;
+  t.midpoint = {2.6, 1.2};
+  t.covariance << 0.02, 0.001, 0.001, 0.01;
+  t.endpoints = {{2.1, 1.2}, {3.1, 1.2}};
+  t.width_m = 1.0;
+  t.normal = {0, -1};
+  t.construct_a = lab;
+  t.construct_b = cor;
+  t.seen_from = {n0, n1};
+  t.closest_node = n1;
+  t.status = TrStatus::kVerified;
+  t.visited = true;
+  t.far_side_image = "images/tr_0000_far.png";
+  t.verification_probabilities = {0.2, 0.1, 0.65, 0.05};
+  m.AddTr(t);
+  TransitionRegion f = t;
+  f.midpoint = {1.0, 3.5};
+  f.construct_b = -1;
+  f.status = TrStatus::kRejected;
+  f.visited = false;
+  m.AddTr(f);
+  return m;
+}
+
+TEST(HybridMap, ExampleIsValid) { EXPECT_EQ(Example().Validate(), std::vector<std::string>{}); }
+
+TEST(HybridMap, ValidateCatchesBrokenInvariants) {
+  auto broken = [](const std::function<void(HybridMap&)>& f) {
+    HybridMap m = Example();
+    f(m);
+    return m.Validate();
+  };
+  EXPECT_FALSE(broken([](HybridMap& m) { m.nodes[1].construct = 7; }).empty());
+  EXPECT_FALSE(broken([](HybridMap& m) { m.constructs[1].nodes.push_back(0); }).empty());  // node in two constructs
+  EXPECT_FALSE(broken([](HybridMap& m) { m.edges[0].to = 99; }).empty());
+  EXPECT_FALSE(broken([](HybridMap& m) { m.trs[0].construct_a = m.trs[0].construct_b = -1; }).empty());
+  EXPECT_FALSE(broken([](HybridMap& m) { m.trs[0].construct_b = m.trs[0].construct_a; }).empty());
+  EXPECT_FALSE(broken([](HybridMap& m) { m.trs[0].seen_from.push_back(42); }).empty());
+  EXPECT_FALSE(broken([](HybridMap& m) { m.nodes[1].probabilities = {0.5, 0.5, 0.5, 0.5}; }).empty());
+  EXPECT_FALSE(broken([](HybridMap& m) { m.nodes[1].probabilities = {1.0}; }).empty());
+  EXPECT_FALSE(broken([](HybridMap& m) { m.nodes[1].covariance(0, 0) = -1.0; }).empty());
+  EXPECT_FALSE(broken([](HybridMap& m) { m.trs[1].visited = true; }).empty());  // rejected yet visited
+  EXPECT_FALSE(broken([](HybridMap& m) { m.nodes.push_back(m.nodes[0]); }).empty());  // duplicate id
+}
+
+TEST(MapIo, JsonRoundTripIsLossless) {
+  const HybridMap a = Example();
+  const std::string text = io::MapToJson(a);
+  const HybridMap b = io::MapFromJson(text, "map.json");
+  EXPECT_EQ(io::MapToJson(b), text);
+  EXPECT_EQ(b.nodes[1].T_map_node.Vector(), a.nodes[1].T_map_node.Vector());
+  EXPECT_EQ(b.trs[0].covariance, a.trs[0].covariance);
+  EXPECT_EQ(b.nodes[1].views[0].image, a.nodes[1].views[0].image);
+  EXPECT_EQ(b.edges[2].kind, EdgeKind::kLoop);
+  EXPECT_EQ(b.trs[1].status, TrStatus::kRejected);
+}
+
+TEST(MapIo, SaveWritesEveryFileAndLoadValidates) {
+  semex::testing::TempDir dir;
+  io::SaveMap(Example(), dir.str());
+  for (const char* f : {"map.json", "pose_graph.g2o", "trajectory_estimated.tum", "semantic.dot", "topological.dot", "map.svg", "map.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  }
+  const HybridMap back = io::LoadMap(dir / "map.json");
+  EXPECT_EQ(back.Validate(), std::vector<std::string>{});
+  std::ifstream dot(dir / "semantic.dot");
+  const std::string text((std::istreambuf_iterator<char>(dot)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("c0 -- c1"), std::string::npos) << text;
+  EXPECT_EQ(text.find("TR1"), std::string::npos);  // rejected gaps are not semantic edges
+}
+
+TEST(MapIo, MalformedMapsAreErrorsNamingTheField) {
+  std::string text = io::MapToJson(Example());
+  auto expect_error = [](const std::string& t, const std::string& needle) {
+    try {
+      io::MapFromJson(t, "bad.json");
+      FAIL() << needle;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expect_error("{oops", "JSON");
+  expect_error("{\"format\": \"something else\"}", "format");
+  std::string bad_kind = text;
+  bad_kind.replace(bad_kind.find("\"loop\""), 6, "\"teleport\"");
+  expect_error(bad_kind, "edges[2].kind");
+  std::string bad_node = text;
+  bad_node.replace(bad_node.find("\"construct\": 1"), 14, "\"construct\": 9");
+  expect_error(bad_node, "inconsistent map");
+  EXPECT_THROW(io::LoadMap("/nonexistent/map.json"), Error);
+}
+
+}  // namespace
+}  // namespace semex::map
