@@ -8,6 +8,7 @@
 
 #include "semex/base/error.hpp"
 #include "semex/io/files.hpp"
+#include "semex/io/cv_convert.hpp"
 
 namespace semex::io {
 
@@ -45,13 +46,7 @@ robot::Image ReadImage(const std::string& path) {
     throw Error(path, "", std::string("cannot decode image: ") + e.what());
   }
   if (bgr.empty()) throw Error(path, "", "cannot decode image (empty, truncated or not an image)");
-  cv::Mat rgb;
-  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
-  robot::Image out;
-  out.width = rgb.cols;
-  out.height = rgb.rows;
-  out.rgb.assign(rgb.data, rgb.data + rgb.total() * 3);
-  return out;
+  return ImageFromBgr(bgr);
 }
 
 }  // namespace semex::io

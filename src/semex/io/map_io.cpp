@@ -14,6 +14,7 @@
 #include "semex/io/files.hpp"
 #include "semex/io/image_io.hpp"
 #include "semex/io/world_draw.hpp"
+#include "semex/io/cv_convert.hpp"
 
 namespace semex::io {
 namespace {
@@ -301,6 +302,12 @@ Frame2 MakeFrame(const map::HybridMap& m, int max_side) {
   return {lo, hi, scale, static_cast<int>((hi.x() - lo.x()) * scale) + 40, static_cast<int>((hi.y() - lo.y()) * scale) + 40};
 }
 
+Eigen::Vector2d NodeCentroid(const map::HybridMap& m, const map::Construct& c) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  for (const int id : c.nodes) sum += m.FindNode(id)->T_map_node.translation();
+  return sum / static_cast<double>(c.nodes.size());
+}
+
 std::array<std::uint8_t, 3> ConstructColour(const map::HybridMap& m, int construct) {
   std::array<std::uint8_t, 3> c{{128, 128, 128}};
   if (const map::Construct* k = m.FindConstruct(construct)) {
@@ -344,18 +351,10 @@ robot::Image DrawMap(const map::HybridMap& m, int max_side_px) {
   }
   for (const map::Construct& c : m.constructs) {
     if (c.nodes.empty()) continue;
-    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-    for (const int id : c.nodes) sum += m.FindNode(id)->T_map_node.translation();
-    cv::putText(img, c.name + " (" + c.label + ")", P(sum / static_cast<double>(c.nodes.size())) + cv::Point(8, 16),
+    cv::putText(img, c.name + " (" + c.label + ")", P(NodeCentroid(m, c)) + cv::Point(8, 16),
                 cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
   }
-  cv::Mat rgb;
-  cv::cvtColor(img, rgb, cv::COLOR_BGR2RGB);
-  robot::Image out;
-  out.width = rgb.cols;
-  out.height = rgb.rows;
-  out.rgb.assign(rgb.data, rgb.data + rgb.total() * 3);
-  return out;
+  return ImageFromBgr(img);
 }
 
 std::string MapToSvg(const map::HybridMap& m) {
@@ -395,9 +394,7 @@ std::string MapToSvg(const map::HybridMap& m) {
   }
   for (const map::Construct& c : m.constructs) {
     if (c.nodes.empty()) continue;
-    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-    for (const int id : c.nodes) sum += m.FindNode(id)->T_map_node.translation();
-    const Eigen::Vector2d p = f.Px(sum / static_cast<double>(c.nodes.size()));
+    const Eigen::Vector2d p = f.Px(NodeCentroid(m, c));
     os << "<text x=\"" << p.x() + 8 << "\" y=\"" << p.y() + 16 << "\">" << c.name << " (" << c.label << ")</text>\n";
   }
   os << "</svg>\n";

@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "semex/geometry/random.hpp"
+#include "semex/io/cv_convert.hpp"
 
 namespace semex::io {
 
@@ -120,13 +121,7 @@ robot::Image DrawWorld(const world::World& world, const WorldDrawOptions& option
       x += 24 + static_cast<int>(label.size()) * 8;
     }
   }
-  cv::Mat rgb;
-  cv::cvtColor(canvas, rgb, cv::COLOR_BGR2RGB);
-  robot::Image out;
-  out.width = rgb.cols;
-  out.height = rgb.rows;
-  out.rgb.assign(rgb.data, rgb.data + rgb.total() * 3);
-  return out;
+  return ImageFromBgr(canvas);
 }
 
 }  // namespace semex::io
