@@ -1,0 +1,62 @@
+#include "semex/map/occupancy_mapper.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "semex/sim/laser.hpp"
+#include "semex/world/world_spec.hpp"
+
+namespace semex::map {
+namespace {
+
+world::World Box() {
+  world::WorldSpec s;
+  s.name = "box";
+  s.wall_thickness_m = 0.1;
+  s.rooms.push_back({1, "lab", "Box", {{0, 0}, {10, 0}, {10, 6}, {0, 6}}});
+  s.furniture.push_back({"cabinet", {5.0, 3.0}, {1.0, 1.0}, 0.0, 1.0});
+  return world::RasterizeWorld(s, "box");
+}
+
+TEST(OccupancyMapper, ScansFromAFewPosesMapTheRoom) {
+  const world::World w = Box();
+  const sim::RayGrid grid(w);
+  OccupancyMapper mapper;
+  for (const Pose2& p : {Pose2(2, 3, 0), Pose2(2, 3, M_PI), Pose2(8, 3, M_PI), Pose2(8, 3, 0), Pose2(5, 1, M_PI / 2),
+                         Pose2(5, 5, -M_PI / 2), Pose2(5, 1, -M_PI / 2), Pose2(5, 5, M_PI / 2)}) {
+    mapper.Integrate(sim::SimulateScan(grid, p, sim::LaserConfig{}, nullptr), p);
+  }
+  const world::OccupancyGrid g = mapper.Grid();
+  auto cell = [&](double x, double y) {
+    const Eigen::Vector2i c = g.WorldToCell({x, y});
+    return g.InBounds(c.x(), c.y()) ? g.at(c.x(), c.y()) : world::Cell::kUnknown;
+  };
+  EXPECT_EQ(cell(2, 3), world::Cell::kFree);
+  EXPECT_EQ(cell(8.5, 1.5), world::Cell::kFree);
+  EXPECT_EQ(cell(9.98, 3), world::Cell::kOccupied);   // east wall face
+  EXPECT_EQ(cell(4.52, 3), world::Cell::kOccupied);   // cabinet face
+  EXPECT_EQ(cell(5.0, 3.0), world::Cell::kUnknown);   // inside the cabinet: never seen
+  EXPECT_EQ(cell(12, 3), world::Cell::kUnknown);      // outside the building
+  // Free area close to the room's free area (60 m^2 minus walls and the cabinet).
+  EXPECT_GT(mapper.FreeArea(), 45.0);
+  EXPECT_LT(mapper.FreeArea(), 59.0);
+}
+
+TEST(OccupancyMapper, BeamsWithoutReturnClearAndTheGridGrows) {
+  robot::LaserScan s;
+  s.range_max = 4.0;
+  s.ranges.assign(361, std::numeric_limits<float>::infinity());
+  s.ranges[100] = std::numeric_limits<float>::quiet_NaN();
+  OccupancyMapper mapper;
+  mapper.Integrate(s, Pose2(0, 0, 0));
+  EXPECT_LT(mapper.LogOdds({3.0, 0.0}), 0.0);
+  EXPECT_EQ(mapper.LogOdds({5.0, 0.0}), 0.0);
+  mapper.Integrate(s, Pose2(40, -30, 1.0));  // far away: the grid grows, old cells are kept
+  EXPECT_LT(mapper.LogOdds({3.0, 0.0}), 0.0);
+  EXPECT_LT(mapper.LogOdds(Pose2(40, -30, 1.0) * Eigen::Vector2d(2.0, 0.0)), 0.0);
+}
+
+}  // namespace
+}  // namespace semex::map
