@@ -32,6 +32,6 @@ semex_add_test(map_tests SOURCES map/hybrid_map_test.cpp map/occupancy_mapper_te
 semex_add_test(slam_tests SOURCES slam/pose_graph_test.cpp DEPS semex::slam)
 semex_add_test(io_tests
   SOURCES io/trajectory_io_test.cpp io/scan_io_test.cpp io/config_yaml_test.cpp io/files_test.cpp io/world_draw_test.cpp io/carmen_test.cpp
-  DEPS semex::io semex::sim ZLIB::ZLIB)
+  DEPS semex::io semex::sim semex::perception ZLIB::ZLIB)
 semex_add_test(cli_tests SOURCES apps/cli_test.cpp DEPS semex::world nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests semex)

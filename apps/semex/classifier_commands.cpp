@@ -33,13 +33,15 @@ std::vector<world::World> LoadWorlds(const std::vector<std::string>& names) {
   return worlds;
 }
 
-std::vector<eval::LabeledView> RenderViews(const std::vector<std::string>& names, int views, std::uint64_t seed) {
+std::vector<eval::LabeledView> RenderViews(const std::vector<std::string>& names, int views, std::uint64_t seed,
+                                           double tr_fraction = eval::PlaceDatasetConfig{}.tr_fraction) {
   const std::vector<world::World> worlds = LoadWorlds(names);
   std::vector<const world::World*> ptrs;
   for (const world::World& w : worlds) ptrs.push_back(&w);
   eval::PlaceDatasetConfig dc;
   dc.views_per_world = views;
   dc.seed = seed;
+  dc.tr_fraction = tr_fraction;
   return eval::GeneratePlaceDataset(ptrs, dc, [](int d, int t) { Progress("render", d, t); });
 }
 
@@ -133,6 +135,7 @@ void AddClassifierCommands(CLI::App& app) {
     std::string out = "model.semex", config;
     int views = 200;
     std::uint64_t seed = 1;
+    double tr_fraction = eval::PlaceDatasetConfig{}.tr_fraction;
   };
   auto t = std::make_shared<TrainArgs>();
   CLI::App* train = app.add_subcommand("train", "Train the place classifier (vocabulary + probabilistic SVM)");
@@ -140,11 +143,12 @@ void AddClassifierCommands(CLI::App& app) {
   train->add_option("--out", t->out, "model file")->capture_default_str();
   train->add_option("--views", t->views, "views per world when rendering")->capture_default_str();
   train->add_option("--seed", t->seed, "dataset seed")->capture_default_str();
+  train->add_option("--tr-fraction", t->tr_fraction, "share of rendered views placed before doors")->capture_default_str();
   train->add_option("--config", t->config, "YAML config (classifier section)");
   train->callback([t]() {
     const AppConfig config = LoadAppConfig(t->config);
     const bool is_dataset = t->inputs.size() == 1 && fs::is_directory(t->inputs[0]);
-    const auto views = is_dataset ? ReadDataset(t->inputs[0]) : RenderViews(t->inputs, t->views, t->seed);
+    const auto views = is_dataset ? ReadDataset(t->inputs[0]) : RenderViews(t->inputs, t->views, t->seed, t->tr_fraction);
     eval::PlaceDatasetConfig dc;
     dc.seed = t->seed;
     perception::PlaceClassifier model = eval::TrainOnViews(views, dc, config.classifier, Progress);

@@ -4,6 +4,7 @@
 
 #include <fstream>
 
+#include "semex/perception/place_classifier.hpp"
 #include "semex/sim/sim_robot.hpp"
 #include "support/eigen_testing.hpp"
 
@@ -21,6 +22,19 @@ TEST(ConfigYaml, PrintedDefaultsLoadBackUnchanged) {
   EXPECT_EQ(back.laser.beams, 181);
   EXPECT_DOUBLE_EQ(back.odometry.alpha3, 0.123);
   EXPECT_DOUBLE_EQ(back.camera.hfov_rad, c.camera.hfov_rad);
+}
+
+TEST(ConfigYaml, ListsOfNumbers) {
+  semex::testing::TempDir dir;
+  std::ofstream(dir / "c.yaml") << "c_grid: [0.5, 5]\n";
+  perception::ClassifierConfig c;
+  LoadConfigFile(dir / "c.yaml", &c);
+  EXPECT_EQ(c.c_grid, std::vector<double>({0.5, 5.0}));
+  EXPECT_NE(ConfigToYaml(c).find("c_grid: [0.5, 5]"), std::string::npos);
+  std::ofstream(dir / "d.yaml") << "c_grid: []\n";
+  EXPECT_THROW(LoadConfigFile(dir / "d.yaml", &c), Error);
+  std::ofstream(dir / "e.yaml") << "gamma_grid: [1, x]\n";
+  EXPECT_THROW(LoadConfigFile(dir / "e.yaml", &c), Error);
 }
 
 TEST(ConfigYaml, UnknownKeyAndBadValueAreErrors) {

@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "semex/base/yaml_util.hpp"
 
@@ -51,6 +52,10 @@ class ConfigReader {
   static void Read(const YAML::Node& v, const yaml::Where& w, int* out) { *out = yaml::AsInt(v, w); }
   static void Read(const YAML::Node& v, const yaml::Where& w, bool* out) { *out = yaml::AsBool(v, w); }
   static void Read(const YAML::Node& v, const yaml::Where& w, std::string* out) { *out = yaml::AsString(v, w); }
+  static void Read(const YAML::Node& v, const yaml::Where& w, std::vector<double>* out) {
+    *out = yaml::AsDoubles(v, w);
+    if (out->empty()) w.Fail("must not be empty");
+  }
   static void Read(const YAML::Node& v, const yaml::Where& w, std::uint64_t* out) {
     *out = yaml::AsUint64(v, w);
   }
@@ -88,6 +93,12 @@ class ConfigPrinter {
   static void Format(bool v, std::ostream& os) { os << (v ? "true" : "false"); }
   static void Format(const std::string& v, std::ostream& os) { os << '"' << v << '"'; }
   static void Format(std::uint64_t v, std::ostream& os) { os << v; }
+  static void Format(const std::vector<double>& v, std::ostream& os) {
+    os.precision(10);
+    os << "[";
+    for (size_t i = 0; i < v.size(); ++i) os << (i ? ", " : "") << v[i];
+    os << "]";
+  }
 
   int indent_;
   std::ostringstream out_;

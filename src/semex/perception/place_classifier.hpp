@@ -37,6 +37,8 @@ void VisitConfig(ClassifierConfig& c, V&& v) {
   v.Section("vocabulary", c.vocabulary);
   v("kernel", c.kernel, "SVM kernel: chi2, rbf or intersection");
   v("spatial_pyramid", c.spatial_pyramid, "also histogram a 2 x 3 grid of image cells");
+  v("c_grid", c.c_grid, "SVM C values tried by cross-validation");
+  v("gamma_grid", c.gamma_grid, "kernel gamma values tried, as multiples of 1 / mean kernel distance");
   v("cv_folds", c.cv_folds, "cross-validation folds for the C/gamma search");
   v("min_keypoints", c.min_keypoints, "fewer keypoints: hard to classify (HTC)");
   v("htc_class", c.htc_class, "class given to featureless images");
