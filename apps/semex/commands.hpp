@@ -11,5 +11,6 @@ void AddConfigCommand(CLI::App& app);
 void AddGapsCommand(CLI::App& app);
 void AddClassifierCommands(CLI::App& app);
 void AddRelaxCommand(CLI::App& app);
+void AddExploreCommand(CLI::App& app);
 
 }  // namespace semex::app

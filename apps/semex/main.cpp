@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   semex::app::AddGapsCommand(app);
   semex::app::AddClassifierCommands(app);
   semex::app::AddRelaxCommand(app);
+  semex::app::AddExploreCommand(app);
   semex::app::AddConfigCommand(app);
   try {
     app.parse(argc, argv);

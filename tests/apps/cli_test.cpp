@@ -30,7 +30,7 @@ CliResult Semex(const std::string& args) {
 
 TEST(Cli, HelpOnEverySubcommand) {
   for (const char* sub : {"", "world", "world show", "world generate", "render", "simulate", "config", "gaps", "dataset",
-                          "train", "classify", "eval-classifier", "relax", "map", "map show"}) {
+                          "train", "classify", "eval-classifier", "relax", "map", "map show", "explore"}) {
     const CliResult r = Semex(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub << "\n" << r.out;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
@@ -149,6 +149,27 @@ TEST(Cli, GapsOnACarmenLog) {
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_EQ(j["scans"], 5);
   EXPECT_TRUE(std::filesystem::exists(dir / "o/gaps_per_scan.csv"));
+}
+
+TEST(Cli, ExploreWritesTheMapAndSummary) {
+  semex::testing::TempDir dir;
+  const CliResult r = Semex("explore two-rooms --seed 1 --out " + dir.str());
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"map.json", "map.png", "map.svg", "semantic.dot", "topological.dot", "pose_graph.g2o",
+                        "trajectory_estimated.tum", "trajectory_ground_truth.tum", "summary.json"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  }
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  for (const char* k : {"world", "seed", "constructs", "trs_found", "trs_true", "false_gaps_rejected", "nodes",
+                        "path_length_m", "coverage", "sim_time_s", "wall_time_s", "terminated", "collisions"}) {
+    EXPECT_TRUE(s.contains(k)) << k;
+  }
+  EXPECT_EQ(s["terminated"], "all_trs_visited");
+  EXPECT_EQ(s["collisions"], 0);
+  EXPECT_GT(s["coverage"].get<double>(), 0.9);
+  const CliResult show = Semex("map show " + (dir / "map.json") + " --out " + (dir / "again.png"));
+  EXPECT_EQ(show.code, 0) << show.out;
 }
 
 TEST(Cli, ConfigPrintsEverySection) {

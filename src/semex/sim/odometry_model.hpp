@@ -12,12 +12,12 @@
 namespace semex::sim {
 
 struct OdometryNoiseConfig {
-  double alpha1 = 0.002;     ///< rotation noise from rotation [rad^2/rad^2]
+  double alpha1 = 0.0005;    ///< rotation noise from rotation [rad^2/rad^2]
   double alpha2 = 0.0002;    ///< rotation noise from translation [rad^2/m^2]
   double alpha3 = 0.01;      ///< translation noise from translation [m^2/m^2]
   double alpha4 = 0.0002;    ///< translation noise from rotation [m^2/rad^2]
   double trans_scale_error = 0.01;   ///< systematic: odometry reports (1 + e) x true distance
-  double rot_scale_error = -0.004;   ///< systematic: odometry reports (1 + e) x true rotation
+  double rot_scale_error = -0.002;   ///< systematic: odometry reports (1 + e) x true rotation
 };
 
 template <typename V>

@@ -1,0 +1,111 @@
+// semex explore: the main job (paper Sec. III-A, IV).
+#include <chrono>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "apps/semex/cli_util.hpp"
+#include "apps/semex/commands.hpp"
+#include "semex/eval/place_eval.hpp"
+#include "semex/explore/explorer.hpp"
+#include "semex/io/files.hpp"
+#include "semex/io/image_io.hpp"
+#include "semex/io/map_io.hpp"
+#include "semex/io/trajectory_io.hpp"
+#include "semex/sim/ray_grid.hpp"
+#include "semex/sim/sim_robot.hpp"
+#include "semex/sim/tour.hpp"
+#include "semex/world/load.hpp"
+
+namespace semex::app {
+namespace {
+
+// Fraction of the reachable free area that came within laser range and line of sight of the
+// robot (ground truth, for the summary only).
+double Coverage(const world::World& w, const sim::SimRobot& robot, double range) {
+  const std::vector<std::uint8_t> reach = world::ReachableMask(w, robot.Trajectory().front().T_world_robot.translation(), 1e-3);
+  std::vector<std::uint8_t> seen(reach.size(), 0);
+  const world::OccupancyGrid& g = w.grid;
+  const auto& traj = robot.Trajectory();
+  for (size_t k = 0; k < traj.size(); k += 5) {
+    const Eigen::Vector2d o = traj[k].T_world_robot.translation();
+    for (int b = 0; b < 180; ++b) {
+      const double a = b * M_PI / 90;
+      const Eigen::Vector2d d(std::cos(a), std::sin(a));
+      const sim::RayHit h = robot.Grid().Cast(o, d, range);
+      for (double t = 0; t < h.range_m; t += 0.5 * g.resolution()) {
+        const Eigen::Vector2i c = g.WorldToCell(o + t * d);
+        if (g.InBounds(c.x(), c.y())) seen[g.Index(c.x(), c.y())] = 1;
+      }
+    }
+  }
+  size_t total = 0, covered = 0;
+  for (size_t i = 0; i < reach.size(); ++i) {
+    if (!reach[i]) continue;
+    ++total;
+    covered += seen[i];
+  }
+  return total ? static_cast<double>(covered) / static_cast<double>(total) : 0.0;
+}
+
+}  // namespace
+
+void AddExploreCommand(CLI::App& app) {
+  struct Args {
+    std::string world = "paper-floor", out = "explore_out", config, json;
+    std::uint64_t seed = 1;
+  };
+  auto a = std::make_shared<Args>();
+  CLI::App* cmd = app.add_subcommand("explore", "Explore a world construct by construct and build the hybrid map");
+  cmd->add_option("world", a->world, "built-in name or world file")->capture_default_str();
+  cmd->add_option("--out", a->out, "output directory")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "noise seed")->capture_default_str();
+  cmd->add_option("--config", a->config, "YAML config");
+  cmd->add_option("--json", a->json, "also write summary.json here");
+  cmd->callback([a]() {
+    const auto wall0 = std::chrono::steady_clock::now();
+    AppConfig config = LoadAppConfig(a->config);
+    config.sim.seed = a->seed;
+    const world::World w = world::LoadWorld(a->world);
+    const perception::PlaceClassifier model = eval::LoadOrTrainDefaultModel(eval::DefaultCacheDir(), [](const std::string& stage, int d, int t) {
+      std::fprintf(stderr, "\r  first run: training the place classifier (%s %d/%d)   ", stage.c_str(), d, t);
+      if (d >= t && stage == "svm") std::fprintf(stderr, "\n");
+    });
+    sim::SimRobot robot(w, sim::DefaultStartPose(w), config.sim);
+    const explore::ExploreResult r = explore::Explore(robot, model, explore::ExplorerConfig{}, config.gaps, true,
+                                                      [](const explore::ExploreProgress& p) {
+      std::fprintf(stderr, "\r  %-14s nodes %3d  TRs %2d  sim %5.0f s  %-24s", p.construct.c_str(), p.nodes, p.trs, p.sim_time_s, p.activity.c_str());
+    });
+    std::fprintf(stderr, "\n");
+    io::SaveMap(r.map, a->out);
+    io::EnsureDirectory(a->out + "/images");
+    for (const auto& [path, image] : r.images) io::WritePng(a->out + "/" + path, image);
+    std::vector<io::StampedPose> truth;
+    for (const sim::TrajectorySample& s : robot.Trajectory()) truth.push_back({s.stamp_s, s.T_world_robot});
+    io::WriteTum(a->out + "/trajectory_ground_truth.tum", truth);
+    // Score the TRs against the world's doors (ground truth, for the summary only).
+    std::set<std::string> found;
+    for (const map::TransitionRegion& t : r.map.trs) {
+      if (t.status != map::TrStatus::kVerified) continue;
+      for (const world::Door& d : w.doors) {
+        if ((d.segment.Midpoint() - t.midpoint).norm() < 0.8) found.insert(d.name);
+      }
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    nlohmann::json s = {{"world", w.name}, {"seed", a->seed}, {"trs_found", found.size()}, {"trs_true", w.doors.size()},
+                        {"false_gaps_rejected", r.false_gaps_rejected}, {"nodes", r.map.nodes.size()},
+                        {"path_length_m", robot.TruePathLength()}, {"coverage", Coverage(w, robot, config.sim.laser.range_max_m)},
+                        {"sim_time_s", robot.Now()}, {"wall_time_s", wall}, {"terminated", r.terminated},
+                        {"collisions", robot.Collisions()}};
+    for (const map::Construct& c : r.map.constructs) s["constructs"].push_back({{"name", c.name}, {"label", c.label}, {"nodes", c.nodes.size()}});
+    s["log"] = r.log;
+    WriteJson(a->out + "/summary.json", s.dump(2));
+    if (!a->json.empty()) WriteJson(a->json, s.dump(2));
+    std::printf("explored %s: %zu constructs, %zu nodes, TRs %zu/%zu, %d false gaps rejected, coverage %.1f%%, %.0f m, %.0f s sim in %.1f s, %d collisions, %s\n",
+                w.name.c_str(), r.map.constructs.size(), r.map.nodes.size(), found.size(), w.doors.size(), r.false_gaps_rejected,
+                100 * s["coverage"].get<double>(), robot.TruePathLength(), robot.Now(), wall, robot.Collisions(), r.terminated.c_str());
+    std::printf("wrote %s/ (map.json, map.png, summary.json, ...)\n", a->out.c_str());
+  });
+}
+
+}  // namespace semex::app

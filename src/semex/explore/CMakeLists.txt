@@ -1,0 +1,3 @@
+semex_add_module(explore SOURCES explorer.cpp
+  DEPS semex::robot semex::perception semex::map semex::world
+  PRIVATE_DEPS opencv_core)

@@ -1,0 +1,71 @@
+#include "semex/explore/explorer.hpp"
+
+#include <gtest/gtest.h>
+
+#include "semex/eval/place_eval.hpp"
+#include "semex/io/map_io.hpp"
+#include "semex/sim/sim_robot.hpp"
+#include "semex/sim/tour.hpp"
+#include "semex/world/load.hpp"
+#include "support/eigen_testing.hpp"
+
+namespace semex::explore {
+namespace {
+
+perception::PlaceClassifier SmallModel() {
+  const world::World a = world::LoadWorld("l-office"), b = world::LoadWorld("small-house");
+  eval::PlaceDatasetConfig dc;
+  dc.views_per_world = 150;
+  dc.seed = 3;
+  perception::ClassifierConfig cc;
+  cc.vocabulary.words = 300;
+  cc.c_grid = {10.0};
+  cc.gamma_grid = {1.0};
+  return eval::TrainOnViews(eval::GeneratePlaceDataset({&a, &b}, dc), dc, cc);
+}
+
+// The whole loop on the smallest world: a lab and a corridor joined by one door. The robot
+// explores the lab, verifies its gaps by image, crosses the door, explores the corridor and
+// stops with every TR visited, without touching anything, and the map is consistent.
+TEST(Explorer, TwoRoomsEndToEnd) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = world::LoadWorld("two-rooms");
+  sim::SimConfig sc;
+  sc.seed = 2;
+  sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
+  const ExploreResult r = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, true);
+  EXPECT_EQ(r.terminated, "all_trs_visited");
+  EXPECT_EQ(robot.Collisions(), 0);
+  EXPECT_EQ(r.map.Validate(), std::vector<std::string>{});
+  ASSERT_GE(r.map.constructs.size(), 2u);
+  // The door is a verified, visited TR joining the first two constructs, near the true door.
+  bool door = false;
+  for (const map::TransitionRegion& t : r.map.trs) {
+    if (t.status == map::TrStatus::kVerified && t.visited && (t.midpoint - w.doors[0].segment.Midpoint()).norm() < 0.8) {
+      door = t.construct_a == r.map.constructs[0].id && t.construct_b == r.map.constructs[1].id && !t.far_side_image.empty();
+    }
+  }
+  EXPECT_TRUE(door);
+  EXPECT_GT(r.map.nodes.size(), 5u);
+  // Every image the map names is in the result, and the map round-trips through its files.
+  for (const map::ImageNode& n : r.map.nodes) {
+    for (const map::NodeView& v : n.views) EXPECT_TRUE(r.images.count(v.image)) << v.image;
+  }
+  semex::testing::TempDir dir;
+  io::SaveMap(r.map, dir.str());
+  EXPECT_EQ(io::MapToJson(io::LoadMap(dir / "map.json")), io::MapToJson(r.map));
+}
+
+TEST(Explorer, DeterministicForASeed) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = world::LoadWorld("two-rooms");
+  sim::SimConfig sc;
+  sc.seed = 5;
+  sim::SimRobot a(w, sim::DefaultStartPose(w), sc), b(w, sim::DefaultStartPose(w), sc);
+  const ExploreResult ra = Explore(a, model, ExplorerConfig{}, perception::GapConfig{}, false);
+  const ExploreResult rb = Explore(b, model, ExplorerConfig{}, perception::GapConfig{}, false);
+  EXPECT_EQ(io::MapToJson(ra.map), io::MapToJson(rb.map));
+}
+
+}  // namespace
+}  // namespace semex::explore
