@@ -67,10 +67,19 @@ void AddExploreCommand(CLI::App& app) {
     AppConfig config = LoadAppConfig(a->config);
     config.sim.seed = a->seed;
     const world::World w = world::LoadWorld(a->world);
-    const perception::PlaceClassifier model = eval::LoadOrTrainDefaultModel(eval::DefaultCacheDir(), [](const std::string& stage, int d, int t) {
-      std::fprintf(stderr, "\r  first run: training the place classifier (%s %d/%d)   ", stage.c_str(), d, t);
-      if (d >= t && stage == "svm") std::fprintf(stderr, "\n");
-    });
+    std::string last_stage;
+    int last_pct = -1;
+    const perception::PlaceClassifier model =
+        eval::LoadOrTrainDefaultModel(eval::DefaultCacheDir(), [&](const std::string& stage, int d, int t) {
+          // One line per stage, updated in 5 % steps.
+          const int pct = t > 0 ? 100 * d / t : 100;
+          if (stage == last_stage && pct / 5 == last_pct / 5) return;
+          if (stage != last_stage && !last_stage.empty()) std::fprintf(stderr, "\n");
+          last_stage = stage;
+          last_pct = pct;
+          std::fprintf(stderr, "\r  first run: training the place classifier: %-10s %3d%%", stage.c_str(), pct);
+          if (stage == "svm" && d >= t) std::fprintf(stderr, "\n");
+        });
     sim::SimRobot robot(w, sim::DefaultStartPose(w), config.sim);
     const explore::ExploreResult r = explore::Explore(robot, model, explore::ExplorerConfig{}, config.gaps, true,
                                                       [](const explore::ExploreProgress& p) {

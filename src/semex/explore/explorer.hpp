@@ -20,7 +20,7 @@ namespace semex::explore {
 
 struct ExplorerConfig {
   double far_depth_m = 2.5;          ///< a view column whose depth exceeds this sees "far"
-  double explained_radius_m = 2.2;   ///< a far point within this of a node is explained
+  double explained_radius_m = 3.0;   ///< a far point within this of a node is explained
   int saturation_columns = 6;        ///< a node with fewer unexplained far columns is saturated
   double step_m = 1.8;               ///< length of a local step [m]
   double node_spacing_m = 1.0;       ///< a step shorter than this makes no new node [m]
