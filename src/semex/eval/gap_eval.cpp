@@ -1,8 +1,6 @@
 #include "semex/eval/gap_eval.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -87,9 +85,7 @@ GapRunResult RunOnce(const world::World& w, const world::Region& region, int run
   robot.Turn(2 * M_PI);  // look around first: the laser sees only the front half
   for (size_t i = 1; i < route.size() && robot.Now() < config.max_run_time_s; ++i) {
     ++res.waypoints;
-    const auto st = robot.Move(route[i]).status;
-    if (std::getenv("SEMEX_DEBUG")) std::fprintf(stderr, "move %zu (%.2f %.2f) %s t=%.1f true (%.2f %.2f)\n", i, route[i].x(), route[i].y(), robot::ToString(st), robot.Now(), robot.TruePose().x(), robot.TruePose().y());
-    if (st == robot::MotionStatus::kReached) ++res.waypoints_reached;
+    if (robot.Move(route[i]).status == robot::MotionStatus::kReached) ++res.waypoints_reached;
     if (is_target[i] && config.look_around) robot.Turn(2 * M_PI);
   }
   res.collisions = robot.Collisions();

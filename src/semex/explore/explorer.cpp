@@ -4,8 +4,6 @@
 #include <cmath>
 #include <map>
 #include <set>
-#include <cstdio>
-#include <cstdlib>
 #include <optional>
 
 #include "semex/world/grid_planning.hpp"
@@ -16,11 +14,6 @@ namespace {
 struct FarPoint {
   Eigen::Vector2d p;
   double bearing;  // map frame [rad]
-};
-
-struct Gap2 {
-  perception::Gap gap;
-  int track = -1;
 };
 
 class Explorer {
@@ -44,7 +37,7 @@ class Explorer {
       if (IsCorridor(c.label)) ExploreCorridor(construct, &node);
       else ExploreRoom(construct, &node);
       if (Budget()) break;
-      VerifyGaps(construct, &node);
+      VerifyGaps(construct);
       // Cross the nearest unvisited verified TR.
       map::TransitionRegion* next = NearestUnvisited();
       if (next == nullptr) {
@@ -118,7 +111,6 @@ class Explorer {
     mapper_.Integrate(scan, T_laser);
     const perception::GapDetection det = perception::DetectGaps(scan, T_odom_robot, NodeCovariance(node).topLeftCorner<3, 3>(), gap_cfg_);
     const std::vector<int> ids = tracker_.Update(det.gaps, node);
-    if (std::getenv("SEMEX_DEBUG")) std::fprintf(stderr, "integrate node %d construct %d: %zu gaps, %zu segments, pose %.2f %.2f %.2f\n", node, current_construct_, det.gaps.size(), det.segments.size(), T_odom_robot.x(), T_odom_robot.y(), T_odom_robot.yaw());
     for (const int id : ids) {
       if (track_construct_.size() <= static_cast<size_t>(id)) track_construct_.resize(static_cast<size_t>(id) + 1, -1);
       if (track_construct_[static_cast<size_t>(id)] < 0) track_construct_[static_cast<size_t>(id)] = current_construct_;
@@ -395,7 +387,7 @@ class Explorer {
     return -1;
   }
 
-  void VerifyGaps(int construct, int* node) {
+  void VerifyGaps(int construct) {
     const bool corridor = IsCorridor(result_.map.FindConstruct(construct)->label);
     for (size_t k = 0; k < tracker_.tracks().size() && !Budget(); ++k) {
       if (k >= track_construct_.size() || track_construct_[k] != construct) continue;
@@ -439,7 +431,6 @@ class Explorer {
       const int id = result_.map.AddTr(tr);
       Log("gap at (" + std::to_string(g.midpoint.x()) + ", " + std::to_string(g.midpoint.y()) + ") -> TR" + std::to_string(id) + " " + map::ToString(tr.status));
     }
-    (void)node;
   }
 
   map::TransitionRegion* NearestUnvisited() {

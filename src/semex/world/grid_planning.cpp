@@ -64,12 +64,10 @@ bool GridPlanner::LineAdmissible(const Eigen::Vector2d& a, const Eigen::Vector2d
   const int n = std::max(1, static_cast<int>(std::ceil(len / (0.5 * grid_.resolution()))));
   for (int i = 0; i <= n; ++i) {
     const Eigen::Vector2d p = a + (b - a) * (static_cast<double>(i) / n);
-    if (Clearance(p) < config_.robot_radius_m) return false;
-    // Shortcuts must not cut closer to walls than the preferred clearance unless the
-    // original path did: keep them at least at 90% of the preferred margin or the endpoints'.
-    const double floor_clear = std::min(config_.preferred_clearance_m,
-                                        std::min(Clearance(a), Clearance(b))) * 0.9;
-    if (Clearance(p) < std::min(floor_clear, config_.preferred_clearance_m)) return false;
+    // Shortcuts keep 90 % of the preferred clearance, or of the endpoints' when they have
+    // less (a path next to a door), and never less than the robot radius.
+    const double floor_clear = 0.9 * std::min({config_.preferred_clearance_m, Clearance(a), Clearance(b)});
+    if (Clearance(p) < std::max(floor_clear, config_.robot_radius_m)) return false;
   }
   return true;
 }
