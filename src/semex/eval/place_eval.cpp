@@ -3,7 +3,6 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -20,12 +19,9 @@ perception::PlaceClassifier TrainOnViews(const std::vector<LabeledView>& views, 
                                          const perception::ClassifierConfig& config,
                                          const std::function<void(const std::string&, int, int)>& progress) {
   std::vector<perception::TrainingImage> images(views.size());
-  std::atomic<int> done{0};
   tbb::parallel_for(size_t{0}, views.size(), [&](size_t i) {
     images[i].features = perception::ExtractFeatures(views[i].image, config.features);
     images[i].class_index = ClassIndex(dataset, views[i].cls);
-    const int d = ++done;
-    (void)d;
   });
   if (progress) progress("features", static_cast<int>(views.size()), static_cast<int>(views.size()));
   std::vector<perception::TrainingImage> labelled;

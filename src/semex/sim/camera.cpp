@@ -458,7 +458,7 @@ void Renderer::Render(const Pose2& T, const CameraConfig& cfg, std::uint64_t see
         const int b = std::min(H, static_cast<int>(std::ceil(K.cy + (cam_h - fh) * K.fy / z0 - 0.5)));
         for (int v = a; v < b; ++v) {
           FurnitureColour(it->index, u_f, fh, true, &col[static_cast<size_t>(v * 3)]);
-          colz[static_cast<size_t>(v)] = static_cast<float>(cam_h * 0 + (cam_h - fh) * K.fy / (v + 0.5 - K.cy));
+          colz[static_cast<size_t>(v)] = static_cast<float>((cam_h - fh) * K.fy / (v + 0.5 - K.cy));
         }
       }
       const int a = std::max(0, static_cast<int>(std::ceil(K.cy - (fh - cam_h) * K.fy / z0 - 0.5)));

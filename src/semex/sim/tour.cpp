@@ -34,8 +34,9 @@ std::vector<Eigen::Vector2d> DefaultTour(const world::World& world, const Eigen:
   pc.robot_radius_m = radius_m + 0.05;
   const world::GridPlanner planner(ObstacleGrid(world), pc);
   std::vector<std::pair<int, Eigen::Vector2d>> targets;
+  const std::vector<std::optional<Eigen::Vector2d>> interior = world::InteriorPoints(world);
   for (const world::Region& r : world.regions) {
-    if (const auto p = world::InteriorPoint(world, r.id)) targets.push_back({r.id, *p});
+    if (const auto& p = interior[static_cast<size_t>(r.id)]) targets.push_back({r.id, *p});
   }
   std::vector<Eigen::Vector2d> tour{start};
   Eigen::Vector2d here = start;

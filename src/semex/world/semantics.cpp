@@ -133,12 +133,6 @@ std::vector<Door> DoorsFromMask(const World& world, const std::vector<std::uint8
 
 void LabelRegionsByShape(World* world, double corridor_elongation) {
   const OccupancyGrid& g = world->grid;
-  cv::Mat free_mask(g.height(), g.width(), CV_8U);
-  for (int iy = 0; iy < g.height(); ++iy) {
-    for (int ix = 0; ix < g.width(); ++ix) {
-      free_mask.at<std::uint8_t>(iy, ix) = world->RegionAtCell(ix, iy) != 0 ? 255 : 0;
-    }
-  }
   for (Region& r : world->regions) {
     if (!r.label.empty()) continue;
     cv::Mat mine(g.height(), g.width(), CV_8U, cv::Scalar(0));

@@ -146,7 +146,7 @@ std::vector<std::uint8_t> ReachableMask(const World& world, const Eigen::Vector2
   return mask;
 }
 
-std::optional<Eigen::Vector2d> InteriorPoint(const World& world, int region_id) {
+std::vector<std::optional<Eigen::Vector2d>> InteriorPoints(const World& world) {
   const OccupancyGrid& g = world.grid;
   cv::Mat free(g.height(), g.width(), CV_8U);
   for (int iy = 0; iy < g.height(); ++iy) {
@@ -154,19 +154,28 @@ std::optional<Eigen::Vector2d> InteriorPoint(const World& world, int region_id) 
   }
   cv::Mat dist;
   cv::distanceTransform(free, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  float best = 0.f;
-  std::optional<Eigen::Vector2d> out;
+  int max_id = 0;
+  for (const Region& r : world.regions) max_id = std::max(max_id, r.id);
+  std::vector<std::optional<Eigen::Vector2d>> out(static_cast<size_t>(max_id) + 1);
+  std::vector<float> best(out.size(), 0.f);
   for (int iy = 0; iy < g.height(); ++iy) {
     for (int ix = 0; ix < g.width(); ++ix) {
-      if (world.RegionAtCell(ix, iy) != region_id) continue;
+      const int r = world.RegionAtCell(ix, iy);
+      if (r > max_id) continue;
       const float d = dist.at<float>(iy, ix);
-      if (d > best) {
-        best = d;
-        out = g.CellCenter(ix, iy);
+      if (d > best[static_cast<size_t>(r)]) {
+        best[static_cast<size_t>(r)] = d;
+        out[static_cast<size_t>(r)] = g.CellCenter(ix, iy);
       }
     }
   }
   return out;
+}
+
+std::optional<Eigen::Vector2d> InteriorPoint(const World& world, int region_id) {
+  const std::vector<std::optional<Eigen::Vector2d>> all = InteriorPoints(world);
+  if (region_id < 0 || static_cast<size_t>(region_id) >= all.size()) return std::nullopt;
+  return all[static_cast<size_t>(region_id)];
 }
 
 }  // namespace semex::world

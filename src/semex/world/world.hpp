@@ -105,5 +105,8 @@ std::vector<std::uint8_t> ReachableMask(const World& world, const Eigen::Vector2
 /// The point of a region farthest from any obstacle (walls and furniture), or nullopt when
 /// the region has no free cell.
 std::optional<Eigen::Vector2d> InteriorPoint(const World& world, int region_id);
+/// InteriorPoint for every region at once (one distance transform): index = region id,
+/// nullopt for ids without free cells.
+std::vector<std::optional<Eigen::Vector2d>> InteriorPoints(const World& world);
 
 }  // namespace semex::world
