@@ -2,6 +2,7 @@
 // The whole configuration the CLI works with: every module's Config, loadable from one YAML
 // file (--config FILE) and printed by `semex config`.
 
+#include "semex/explore/explorer.hpp"
 #include "semex/perception/gaps.hpp"
 #include "semex/perception/place_classifier.hpp"
 #include "semex/sim/sim_robot.hpp"
@@ -13,6 +14,7 @@ struct AppConfig {
   perception::GapConfig gaps;
   perception::GapTrackerConfig gap_tracker;
   perception::ClassifierConfig classifier;
+  explore::ExplorerConfig explore;
 };
 
 template <typename V>
@@ -21,6 +23,7 @@ void VisitConfig(AppConfig& c, V&& v) {
   v.Section("gaps", c.gaps);
   v.Section("gap_tracker", c.gap_tracker);
   v.Section("classifier", c.classifier);
+  v.Section("explore", c.explore);
 }
 
 }  // namespace semex::app

@@ -1,5 +1,7 @@
 // semex explore: the main job (paper Sec. III-A, IV).
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -48,6 +50,46 @@ double Coverage(const world::World& w, const sim::SimRobot& robot, double range)
   return total ? static_cast<double>(covered) / static_cast<double>(total) : 0.0;
 }
 
+// The true pose at a time: the last trajectory sample at or before it (the robot may start
+// turning in the very next step).
+Pose2 TruePoseAt(const sim::SimRobot& robot, double stamp) {
+  const auto& traj = robot.Trajectory();
+  const auto it = std::upper_bound(traj.begin(), traj.end(), stamp + 1e-6, [](double t, const sim::TrajectorySample& s) { return t < s.stamp_s; });
+  return (it == traj.begin() ? traj.front() : *(it - 1)).T_world_robot;
+}
+
+// Position RMSE over all nodes against ground truth. The odometry frame starts at the true
+// start pose and the first node is held fixed, so map, odometry and world frames coincide
+// and no alignment is applied.
+double Ate(const map::HybridMap& m, const sim::SimRobot& robot, bool optimised) {
+  double sum = 0.0;
+  for (const map::ImageNode& n : m.nodes) {
+    const Pose2& est = optimised ? n.T_map_node : n.T_odom_node;
+    sum += (est.translation() - TruePoseAt(robot, n.stamp_s).translation()).squaredNorm();
+  }
+  return m.nodes.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(m.nodes.size()));
+}
+
+// A closed loop is false when its two observations, placed with the true poses of the nodes
+// they were made from, are not the same door.
+int FalseLoops(const map::HybridMap& m, const sim::SimRobot& robot, const world::World& w) {
+  int false_loops = 0;
+  for (const map::TransitionRegion& t : m.trs) {
+    if (!t.loop_closed) continue;
+    std::set<std::string> doors;
+    for (const map::TrObservation& o : t.observations) {
+      const Eigen::Vector2d p = TruePoseAt(robot, m.FindNode(o.node)->stamp_s) * o.T_node_tr.translation();
+      std::string best = "none";
+      for (const world::Door& d : w.doors) {
+        if ((d.segment.Midpoint() - p).norm() < 0.8) best = d.name;
+      }
+      doors.insert(best);
+    }
+    false_loops += doors.size() != 1 || doors.count("none");
+  }
+  return false_loops;
+}
+
 }  // namespace
 
 void AddExploreCommand(CLI::App& app) {
@@ -81,7 +123,7 @@ void AddExploreCommand(CLI::App& app) {
           if (stage == "svm" && d >= t) std::fprintf(stderr, "\n");
         });
     sim::SimRobot robot(w, sim::DefaultStartPose(w), config.sim);
-    const explore::ExploreResult r = explore::Explore(robot, model, explore::ExplorerConfig{}, config.gaps, true,
+    const explore::ExploreResult r = explore::Explore(robot, model, config.explore, config.gaps, true,
                                                       [](const explore::ExploreProgress& p) {
       std::fprintf(stderr, "\r  %-14s nodes %3d  TRs %2d  sim %5.0f s  %-24s", p.construct.c_str(), p.nodes, p.trs, p.sim_time_s, p.activity.c_str());
     });
@@ -105,7 +147,10 @@ void AddExploreCommand(CLI::App& app) {
                         {"false_gaps_rejected", r.false_gaps_rejected}, {"nodes", r.map.nodes.size()},
                         {"path_length_m", robot.TruePathLength()}, {"coverage", Coverage(w, robot, config.sim.laser.range_max_m)},
                         {"sim_time_s", robot.Now()}, {"wall_time_s", wall}, {"terminated", r.terminated},
-                        {"collisions", robot.Collisions()}};
+                        {"collisions", robot.Collisions()}, {"loops_closed", r.loops_closed},
+                        {"false_loops", FalseLoops(r.map, robot, w)}, {"ate_before_m", Ate(r.map, robot, false)},
+                        {"ate_after_m", Ate(r.map, robot, true)}, {"image_comparisons", r.image_comparisons},
+                        {"image_comparisons_all_pairs", r.image_comparisons_all_pairs}};
     for (const map::Construct& c : r.map.constructs) s["constructs"].push_back({{"name", c.name}, {"label", c.label}, {"nodes", c.nodes.size()}});
     s["log"] = r.log;
     WriteJson(a->out + "/summary.json", s.dump(2));
@@ -113,6 +158,9 @@ void AddExploreCommand(CLI::App& app) {
     std::printf("explored %s: %zu constructs, %zu nodes, TRs %zu/%zu, %d false gaps rejected, coverage %.1f%%, %.0f m, %.0f s sim in %.1f s, %d collisions, %s\n",
                 w.name.c_str(), r.map.constructs.size(), r.map.nodes.size(), found.size(), w.doors.size(), r.false_gaps_rejected,
                 100 * s["coverage"].get<double>(), robot.TruePathLength(), robot.Now(), wall, robot.Collisions(), r.terminated.c_str());
+    std::printf("loops closed %d (false %d), ATE %.2f m -> %.2f m, image comparisons %d (all-pairs: %lld)\n", r.loops_closed,
+                s["false_loops"].get<int>(), s["ate_before_m"].get<double>(), s["ate_after_m"].get<double>(), r.image_comparisons,
+                r.image_comparisons_all_pairs);
     std::printf("wrote %s/ (map.json, map.png, summary.json, ...)\n", a->out.c_str());
   });
 }

@@ -1,3 +1,3 @@
 semex_add_module(explore SOURCES explorer.cpp
-  DEPS semex::robot semex::perception semex::map semex::world
+  DEPS semex::robot semex::perception semex::map semex::world semex::slam
   PRIVATE_DEPS opencv_core)

@@ -1,11 +1,13 @@
 #include "semex/explore/explorer.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <set>
 #include <optional>
 
+#include "semex/geometry/gaussian.hpp"
 #include "semex/world/grid_planning.hpp"
 
 namespace semex::explore {
@@ -28,6 +30,7 @@ class Explorer {
 
   ExploreResult Run() {
     const robot::Frame first = robot_.Sense();
+    last_yaw_ = first.odometry.T_odom_robot.yaw();
     int construct = OpenConstruct(first, -1);
     int node = MakeNode(construct, first);
     while (true) {
@@ -111,12 +114,39 @@ class Explorer {
     mapper_.Integrate(scan, T_laser);
     const perception::GapDetection det = perception::DetectGaps(scan, T_odom_robot, NodeCovariance(node).topLeftCorner<3, 3>(), gap_cfg_);
     const std::vector<int> ids = tracker_.Update(det.gaps, node);
-    for (const int id : ids) {
+    for (size_t k = 0; k < ids.size() && k < det.gaps.size(); ++k) {
+      const int id = ids[k];
       if (track_construct_.size() <= static_cast<size_t>(id)) track_construct_.resize(static_cast<size_t>(id) + 1, -1);
+      // A gap seen through another opening belongs to the space beyond it: it waits
+      // (kSeenThrough) until a construct sees it directly.
+      if (SeenThrough(T_odom_robot.translation(), det.gaps[k].midpoint, id)) {
+        if (track_construct_[static_cast<size_t>(id)] == -1) track_construct_[static_cast<size_t>(id)] = kSeenThrough;
+        continue;
+      }
       if (track_construct_[static_cast<size_t>(id)] < 0) track_construct_[static_cast<size_t>(id)] = current_construct_;
+      // What this construct saw of it, latest sighting (loop detection compares it with the
+      // TR mapped from another construct).
+      seen_by_[{id, current_construct_}] = det.gaps[k];
     }
     planner_dirty_ = true;
   }
+
+  // Every motion goes through these three, which add up how far and how much the robot
+  // turned since the last node: the odometry edge's covariance grows with both.
+  robot::MotionResult Drive(const Eigen::Vector2d& goal) { return Account(robot_.Move(goal)); }
+  robot::MotionResult Rotate(double angle) { return Account(robot_.Turn(angle)); }
+  robot::MotionResult Follow(const std::vector<Eigen::Vector2d>& path) { return Account(robot_.FollowPath(path)); }
+  robot::MotionResult Account(const robot::MotionResult& r) {
+    const double yaw = robot_.GetOdometry().T_odom_robot.yaw();
+    turned_since_node_ += std::abs(NormalizeAngle(yaw - last_yaw_));
+    driven_since_node_ += r.distance_m;
+    last_yaw_ = yaw;
+    return r;
+  }
+
+  // Navigation works in the odometry frame (what the robot's goals are in); the map's poses
+  // may have been moved by loop closure.
+  const Pose2& OdomPose(int node) const { return result_.map.FindNode(node)->T_odom_node; }
 
   Eigen::Matrix3d NodeCovariance(int node) const {
     const map::ImageNode* n = result_.map.FindNode(node);
@@ -133,26 +163,36 @@ class Explorer {
   int MakeNode(int construct, const robot::Frame& f) {
     current_construct_ = construct;
     const Pose2 T = f.odometry.T_odom_robot;
-    // Covariance grows with the distance travelled since the last node (1 % of it, and a
-    // heading term), composed along the chain.
+    // Odometry edges follow the robot's own path: from the node made before this one (not
+    // the node the robot last stood at), with a covariance that grows with the distance
+    // driven and the angle turned since then, composed along the chain.
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    Eigen::Matrix3d Q = Eigen::Matrix3d::Identity();
     Pose2 rel;
-    const int prev = last_node_;
+    const int prev = chain_node_;
     if (prev >= 0) {
       const map::ImageNode* p = result_.map.FindNode(prev);
-      rel = p->T_map_node.Between(T);
-      const double d = rel.translation().norm();
-      Eigen::Matrix3d Q = Eigen::Vector3d(std::pow(0.02 * d + 0.01, 2), std::pow(0.02 * d + 0.01, 2), std::pow(0.005 * d + 0.005, 2)).asDiagonal();
+      rel = p->T_odom_node.Between(T);
+      const double d = std::max(driven_since_node_, rel.translation().norm());
+      const double s_xy = cfg_.odom_sigma_per_m * d + 0.01;
+      const double s_th = cfg_.odom_sigma_rad_per_m * d + cfg_.odom_sigma_rad_per_rad * turned_since_node_ + 0.005;
+      Q = Eigen::Vector3d(s_xy * s_xy, s_xy * s_xy, s_th * s_th).asDiagonal();
       Eigen::Matrix3d Ja, Jb;
-      ComposeJacobians(p->T_map_node, rel, &Ja, &Jb);
+      ComposeJacobians(p->T_odom_node, rel, &Ja, &Jb);
       cov = Ja * p->covariance * Ja.transpose() + Jb * Q * Jb.transpose();
     }
+    driven_since_node_ = turned_since_node_ = 0.0;
     const int id = result_.map.AddNode(construct, T, cov, f.stamp_s);
     map::ImageNode& n = *result_.map.FindNode(id);
     std::vector<double> mean(classifier_.classes().size(), 0.0);
     for (size_t k = 0; k < f.views.size(); ++k) {
       const robot::CameraView& v = f.views[k];
-      const perception::Classification c = classifier_.Classify(v.image);
+      perception::ImageFeatures features = perception::ExtractFeatures(v.image, classifier_.config().features);
+      const perception::Classification c = classifier_.ClassifyFeatures(features);
+      // The all-images alternative to loop detection at TRs compares every new image with
+      // every stored one (paper Sec. I): count what that would cost.
+      result_.image_comparisons_all_pairs += stored_images_++;
+      if (k == 0) front_features_ = std::move(features);
       map::NodeView nv;
       nv.image = SaveImage(v.image, "node_" + std::to_string(id) + "_view_" + std::to_string(k) + ".png");
       nv.yaw_in_robot = v.yaw_in_robot;
@@ -180,18 +220,26 @@ class Explorer {
       const double w = 1.0 / static_cast<double>(c.nodes.size());
       for (size_t i = 0; i < mean.size(); ++i) c.probabilities[i] = (1 - w) * c.probabilities[i] + w * mean[i];
     }
-    if (prev >= 0) {
-      const double d = rel.translation().norm();
-      const Eigen::Matrix3d info = Eigen::Vector3d(1.0 / std::pow(0.02 * d + 0.01, 2), 1.0 / std::pow(0.02 * d + 0.01, 2),
-                                                   1.0 / std::pow(0.005 * d + 0.005, 2)).asDiagonal();
-      result_.map.AddEdge(prev, id, rel, info, map::EdgeKind::kOdometry);
-    }
-    last_node_ = id;
+    if (prev >= 0) result_.map.AddEdge(prev, id, rel, Q.inverse(), map::EdgeKind::kOdometry);
+    last_node_ = chain_node_ = id;
     // The laser sees the front half; no half turn at every node: each turn adds rotation
     // drift (odometry's systematic turn error), and the robot keeps moving on anyway.
     Integrate(f.scan, T, id);
     Report(c.name, "node " + std::to_string(id));
     return id;
+  }
+
+  static constexpr int kSeenThrough = -2;
+
+  // Whether the sight line a -> b passes through another tracked gap (not `self`) first.
+  bool SeenThrough(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int self) const {
+    const Eigen::Vector2d d = b - a;
+    for (size_t k = 0; k < tracker_.tracks().size(); ++k) {
+      if (static_cast<int>(k) == self) continue;
+      const auto hit = RaySegmentIntersection(a, d, tracker_.tracks()[k].best.endpoints);
+      if (hit && *hit < 0.9) return true;
+    }
+    return false;
   }
 
   bool CrossesGap(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
@@ -209,11 +257,11 @@ class Explorer {
     std::vector<FarPoint> out;
     const auto it = far_.find(node);
     if (it == far_.end()) return out;
-    const Eigen::Vector2d o = result_.map.FindNode(node)->T_map_node.translation();
+    const Eigen::Vector2d o = OdomPose(node).translation();
     for (const FarPoint& fp : it->second) {
       bool explained = false;
       for (const map::ImageNode& n : result_.map.nodes) {
-        if ((n.T_map_node.translation() - fp.p).norm() < cfg_.explained_radius_m) {
+        if ((n.T_odom_node.translation() - fp.p).norm() < cfg_.explained_radius_m) {
           explained = true;
           break;
         }
@@ -258,7 +306,7 @@ class Explorer {
     const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
     const auto path = Planner().Plan(here, goal);
     if (!path) return false;
-    const robot::MotionResult r = robot_.FollowPath(std::vector<Eigen::Vector2d>(path->begin() + 1, path->end()));
+    const robot::MotionResult r = Follow(std::vector<Eigen::Vector2d>(path->begin() + 1, path->end()));
     result_.path_length_m += r.distance_m;
     // What the laser sees on arrival joins the map and the gap tracker.
     Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
@@ -285,7 +333,7 @@ class Explorer {
   void Face(const Eigen::Vector2d& target) {
     const Pose2 T = robot_.GetOdometry().T_odom_robot;
     const Eigen::Vector2d d = target - T.translation();
-    robot_.Turn(NormalizeAngle(std::atan2(d.y(), d.x()) - T.yaw()));
+    Rotate(NormalizeAngle(std::atan2(d.y(), d.x()) - T.yaw()));
   }
 
   void ExploreRoom(int construct, int* node) {
@@ -299,15 +347,16 @@ class Explorer {
         Eigen::Vector2d mean = Eigen::Vector2d::Zero();
         for (const FarPoint* f : best->second) mean += f->p;
         mean /= static_cast<double>(best->second.size());
-        const Eigen::Vector2d o = result_.map.FindNode(*node)->T_map_node.translation();
+        const Eigen::Vector2d o = OdomPose(*node).translation();
         const Eigen::Vector2d dir = (mean - o).normalized();
         const Eigen::Vector2d target = o + std::min(cfg_.step_m, 0.7 * (mean - o).norm()) * dir;
-        const bool ok = GoTo(target);
+        GoTo(target);
         const Eigen::Vector2d now = robot_.GetOdometry().T_odom_robot.translation();
-        if (!ok || (now - o).norm() < cfg_.node_spacing_m) {
-          for (const FarPoint* f : best->second) blocked_[*node].push_back(f->p);
-          if ((now - o).norm() < cfg_.node_spacing_m) continue;
-        }
+        // Either way this sector has been tried from this node: the new node (if any) sees
+        // its far points again from closer and carries them on, so the same step is never
+        // repeated (a global decision would otherwise lead back here).
+        for (const FarPoint* f : best->second) blocked_[*node].push_back(f->p);
+        if ((now - o).norm() < cfg_.node_spacing_m) continue;
         *node = MakeNode(construct, robot_.Sense());
         continue;
       }
@@ -319,7 +368,7 @@ class Explorer {
       for (const int n : result_.map.FindConstruct(construct)->nodes) {
         const double w = static_cast<double>(Unexplained(n).size());
         if (w < cfg_.saturation_columns) continue;
-        const double d = (result_.map.FindNode(n)->T_map_node.translation() - here).norm();
+        const double d = (OdomPose(n).translation() - here).norm();
         const double score = w / (1.0 + d / 5.0);
         if (score > best_score) {
           best_score = score;
@@ -327,7 +376,7 @@ class Explorer {
         }
       }
       if (best_node < 0) return;  // every node saturated: the construct is explored
-      if (!GoTo(result_.map.FindNode(best_node)->T_map_node.translation())) {
+      if (!GoTo(OdomPose(best_node).translation())) {
         for (const FarPoint& f : Unexplained(best_node)) blocked_[best_node].push_back(f.p);
         continue;
       }
@@ -370,29 +419,107 @@ class Explorer {
           if (s.Valid(i)) ahead = std::min<double>(ahead, s.ranges[i]);
         }
         if (ahead < 1.2) break;  // an end of the corridor
-        const robot::MotionResult r = robot_.Move(P.translation() + std::min(cfg_.corridor_node_spacing_m, ahead - 0.8) * dir);
-        result_.path_length_m += r.distance_m;
-        if (r.distance_m < 0.5) break;
+        // In short legs, with a scan into gap identification after each: doors in the side
+        // walls are seen from several angles, not only at the nodes' grazing ones.
+        const double leg = std::min(cfg_.corridor_node_spacing_m, ahead - 0.8);
+        const int pieces = std::max(1, static_cast<int>(std::ceil(leg / cfg_.corridor_scan_spacing_m)));
+        double moved = 0.0;
+        bool stopped = false;
+        for (int k = 1; k <= pieces && !stopped; ++k) {
+          const robot::MotionResult r = Drive(P.translation() + (leg * k / pieces) * dir);
+          result_.path_length_m += r.distance_m;
+          moved += r.distance_m;
+          stopped = r.status != robot::MotionStatus::kReached;
+          if (k < pieces && !stopped) Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
+        }
+        if (moved < 0.5) break;
         *node = MakeNode(construct, robot_.Sense());
       }
-      axis = -dir;  // the way back
-      axis = -axis;
+      axis = dir;  // the second pass goes the other way: -axis
     }
   }
 
-  int FindTr(const Eigen::Vector2d& mid) const {
+  // A TR the current construct already knows (it was mapped here, or we came through it).
+  // Within tr_gate_m, or (drift grows) within twice that and inside the NIS gate.
+  int KnownHere(const perception::Gap& g, int construct) const {
     for (const map::TransitionRegion& t : result_.map.trs) {
-      if ((t.midpoint - mid).norm() < cfg_.tr_gate_m) return t.id;
+      if (t.construct_a != construct && t.construct_b != construct) continue;
+      const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
+      const double d = (o.midpoint - g.midpoint).norm();
+      if (d < cfg_.tr_gate_m || (d < 2 * cfg_.tr_gate_m && Nis(g.midpoint - o.midpoint, g.covariance + o.covariance) < cfg_.loop_gate_high)) {
+        return t.id;
+      }
     }
     return -1;
+  }
+
+  // Loop detection, first step (paper Sec. III-D): the TR mapped from another construct,
+  // still open on its far side and with a far-side image, that is closest to the gap by NIS,
+  // if gate1 < NIS < gate2. S is the gap's covariance (robot pose uncertainty projected onto
+  // the midpoint plus laser noise) plus the mapped TR's.
+  int LoopCandidate(const perception::Gap& g, int construct, double* nis_out) const {
+    int best = -1;
+    double best_nis = 0.0;
+    for (const map::TransitionRegion& t : result_.map.trs) {
+      if (t.construct_a == construct || t.construct_b >= 0 || t.status != map::TrStatus::kVerified) continue;
+      if (far_features_.count(t.id) == 0) continue;
+      const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
+      const double nis = Nis(g.midpoint - o.midpoint, g.covariance + o.covariance);
+      if (best < 0 || nis < best_nis) {
+        best = t.id;
+        best_nis = nis;
+      }
+    }
+    *nis_out = best_nis;
+    if (best < 0 || !(best_nis > cfg_.loop_gate_low && best_nis < cfg_.loop_gate_high)) return -1;
+    return best;
+  }
+
+  // Goes in front of a gap, re-measures it with the laser from there, stands square to it at
+  // the verification distance and faces it. Returns the re-measured gap (odometry frame), or
+  // nothing when the gap cannot be reached.
+  std::optional<perception::Gap> Approach(const perception::Gap& g) {
+    if (!GoTo(g.midpoint - cfg_.verify_distance_m * g.normal)) return std::nullopt;
+    return StandBefore(g);
+  }
+
+  // Re-measures the gap expected at `g` from where the robot is, stands square to it at the
+  // verification distance, faces it and measures it once more: images of a TR taken this way
+  // (verification, far side, loop check) all come from the same pose relative to the door.
+  perception::Gap StandBefore(const perception::Gap& g) {
+    Face(g.midpoint);
+    perception::Gap measured = g;
+    if (const auto again = Remeasure(g.midpoint)) {
+      const robot::MotionResult m = Drive(again->midpoint - cfg_.verify_distance_m * again->normal);
+      result_.path_length_m += m.distance_m;
+      Face(again->midpoint);
+      measured = *again;
+      if (const auto third = Remeasure(again->midpoint)) measured = *third;
+    }
+    return measured;
+  }
+
+  // The door's pose in a node's frame, from a gap measured where the node stands.
+  map::TrObservation Observe(int node, const perception::Gap& g) const {
+    map::TrObservation o;
+    o.node = node;
+    o.T_node_tr = OdomPose(node).Inverse() * Pose2(g.midpoint.x(), g.midpoint.y(), std::atan2(g.normal.y(), g.normal.x()));
+    o.information = Eigen::Vector3d(1 / std::pow(cfg_.tr_sigma_m, 2), 1 / std::pow(cfg_.tr_sigma_m, 2), 1 / std::pow(cfg_.tr_sigma_rad, 2)).asDiagonal();
+    return o;
   }
 
   void VerifyGaps(int construct) {
     const bool corridor = IsCorridor(result_.map.FindConstruct(construct)->label);
     for (size_t k = 0; k < tracker_.tracks().size() && !Budget(); ++k) {
-      if (k >= track_construct_.size() || track_construct_[k] != construct) continue;
-      const perception::Gap g = tracker_.tracks()[k].best;
-      if (FindTr(g.midpoint) >= 0) continue;  // a TR already (e.g. the one we came through)
+      const auto seen = seen_by_.find({static_cast<int>(k), construct});
+      if (seen == seen_by_.end()) continue;
+      const bool own = track_construct_[k] == construct;
+      const perception::Gap g = own ? tracker_.tracks()[k].best : seen->second;
+      if (KnownHere(g, construct) >= 0) continue;  // e.g. the TR we came through
+      double nis = 0.0;
+      const int candidate = LoopCandidate(seen->second, construct, &nis);
+      // A gap first seen from another construct is that construct's, unless it may close a loop.
+      if (!own && candidate < 0) continue;
       map::TransitionRegion tr;
       tr.midpoint = g.midpoint;
       tr.covariance = g.covariance;
@@ -402,23 +529,34 @@ class Explorer {
       tr.construct_a = construct;
       tr.seen_from = tracker_.tracks()[k].nodes;
       tr.closest_node = g.node_id;
-      if (corridor) {
-        tr.status = map::TrStatus::kVerified;  // corridors skip verification (paper Sec. IV-A)
+      // Corridors skip verification (paper Sec. IV-A), but the robot still measures the TR up
+      // close when loop detection needs its far-side image or the gap may close a loop.
+      const bool approach = !corridor || cfg_.peek_far_side || candidate >= 0;
+      std::optional<perception::Gap> measured;
+      int node = -1;
+      if (approach) {
+        Report(result_.map.FindConstruct(construct)->name, candidate >= 0 ? "loop check" : "verifying a gap");
+        measured = Approach(g);
+        if (measured) node = MakeNode(construct, robot_.Sense());  // view 0 faces the gap
+      }
+      if (approach && !measured) {
+        tr.status = map::TrStatus::kUnreachable;
       } else {
-        Report(result_.map.FindConstruct(construct)->name, "verifying a gap");
-        if (!GoTo(g.midpoint - cfg_.verify_distance_m * g.normal)) {
-          tr.status = map::TrStatus::kUnreachable;
-        } else {
-          Face(g.midpoint);
-          if (const auto again = Remeasure(g.midpoint)) {
-            // Stand square in front of it, at the verification distance, and face it.
-            const robot::MotionResult m = robot_.Move(again->midpoint - cfg_.verify_distance_m * again->normal);
-            result_.path_length_m += m.distance_m;
-            Face(again->midpoint);
+        if (candidate >= 0) {
+          // Loop detection, second step: the image facing the gap against the TR's far-side image.
+          ++result_.image_comparisons;
+          const double sim = perception::ImageSimilarity(front_features_, far_features_.at(candidate), cfg_.matching);
+          Log("gap at (" + Fmt(g.midpoint) + ") NIS " + Fmt(nis) + " to TR" + std::to_string(candidate) + ", similarity " + Fmt(sim));
+          if (sim >= cfg_.loop_similarity) {
+            CloseLoop(candidate, construct, node, *measured, sim, static_cast<int>(k));
+            continue;
           }
-          const robot::Frame f = robot_.Sense();
-          const perception::Classification c = classifier_.Classify(f.views[0].image);
-          tr.verification_image = SaveImage(f.views[0].image, "gap_" + std::to_string(result_.map.trs.size()) + "_verify.png");
+        }
+        if (corridor) {
+          tr.status = map::TrStatus::kVerified;
+        } else {
+          const perception::Classification c = classifier_.ClassifyFeatures(front_features_);
+          tr.verification_image = result_.map.FindNode(node)->views.front().image;
           tr.verification_probabilities = c.probabilities;
           tr.status = c.label == "TR" ? map::TrStatus::kVerified : map::TrStatus::kRejected;
           if (tr.status == map::TrStatus::kRejected) {
@@ -428,9 +566,94 @@ class Explorer {
           }
         }
       }
+      if (measured) {
+        tr.midpoint = measured->midpoint;
+        tr.endpoints = measured->endpoints;
+        tr.normal = measured->normal;
+        tr.width_m = measured->width_m;
+        tr.observations.push_back(Observe(node, *measured));
+        tr.seen_from.push_back(node);
+      }
       const int id = result_.map.AddTr(tr);
-      Log("gap at (" + std::to_string(g.midpoint.x()) + ", " + std::to_string(g.midpoint.y()) + ") -> TR" + std::to_string(id) + " " + map::ToString(tr.status));
+      tr_odom_.push_back({tr.midpoint, tr.normal, tr.covariance});
+      Log("gap at (" + Fmt(g.midpoint) + ") -> TR" + std::to_string(id) + " " + map::ToString(tr.status));
+      if (tr.status == map::TrStatus::kVerified && measured && cfg_.peek_far_side) Peek(id, *measured);
     }
+  }
+
+  // Paper Sec. III-B: "the robot moves through the gap (TR), turns 180 deg and takes an image
+  // from the other side": the image a later visit from that side is compared with. The robot
+  // then comes back; the TR stays unvisited.
+  void Peek(int tr_id, const perception::Gap& g) {
+    Report(result_.map.FindConstruct(current_construct_)->name, "far side of TR" + std::to_string(tr_id));
+    const robot::MotionResult r = Drive(g.midpoint + cfg_.verify_distance_m * g.normal);
+    result_.path_length_m += r.distance_m;
+    if (r.status == robot::MotionStatus::kReached) {
+      perception::Gap far = g;  // the same door seen from the other side: normal reversed
+      far.normal = -g.normal;
+      const perception::Gap other = StandBefore(far);
+      TakeFarSideImage(tr_id, robot_.Sense());
+      // The laser sees each side's opening in that side's wall face: the two are the wall's
+      // thickness apart. Measured now, seconds apart (no drift between), it moves every
+      // observation of this TR to the middle of the wall, where both sides agree.
+      const double depth = (other.midpoint - g.midpoint).dot(g.normal);
+      if (depth > 0.0 && depth < 0.6) {
+        map::TransitionRegion& t = result_.map.trs[static_cast<size_t>(tr_id)];
+        t.depth_m = depth;
+        for (map::TrObservation& o : t.observations) o.T_node_tr = o.T_node_tr * Pose2(0.5 * depth, 0, 0);
+      }
+    } else {
+      Log("TR" + std::to_string(tr_id) + ": no far-side image (" + robot::ToString(r.status) + ")");
+    }
+    const robot::MotionResult back = Drive(g.midpoint - cfg_.verify_distance_m * g.normal);
+    result_.path_length_m += back.distance_m;
+  }
+
+  void TakeFarSideImage(int tr_id, const robot::Frame& f) {
+    map::TransitionRegion& t = result_.map.trs[static_cast<size_t>(tr_id)];
+    t.far_side_image = SaveImage(f.views[0].image, "tr_" + std::to_string(tr_id) + "_far_side.png");
+    far_features_[tr_id] = perception::ExtractFeatures(f.views[0].image, classifier_.config().features);
+    result_.image_comparisons_all_pairs += stored_images_++;
+  }
+
+  // A loop through TR `tr_id` (paper Sec. III-D): the TR is visited, joins this construct, is
+  // linked to the node it is now measured from (seen from the other side: its x axis turned
+  // by 180 deg), and the graph is optimised.
+  void CloseLoop(int tr_id, int construct, int node, const perception::Gap& measured, double similarity, int track) {
+    map::TransitionRegion& t = result_.map.trs[static_cast<size_t>(tr_id)];
+    t.visited = true;
+    t.loop_closed = true;
+    t.loop_similarity = similarity;
+    t.construct_b = construct;
+    t.seen_from.push_back(node);
+    map::TrObservation o = Observe(node, measured);
+    o.T_node_tr = o.T_node_tr * Pose2(0.5 * t.depth_m, 0, M_PI);
+    const map::TrObservation first = t.observations.front();
+    t.observations.push_back(o);
+    // The loop edge node -> node, for the map's topological layer (the optimiser uses the
+    // two observations through the TR vertex instead).
+    const Pose2 T_a_b = first.T_node_tr * o.T_node_tr.Inverse();
+    const Eigen::Matrix3d cov = first.information.inverse() + o.information.inverse();
+    result_.map.AddEdge(first.node, node, T_a_b, cov.inverse(), map::EdgeKind::kLoop);
+    passable_tracks_.erase(track);
+    ++result_.loops_closed;
+    slam::PoseGraph graph = MapPoseGraph(result_.map);
+    const slam::OptimizationReport rep = graph.Optimize(cfg_.optimizer);
+    ApplyPoseGraph(graph, &result_.map);
+    result_.optimizations.push_back(rep);
+    Log("loop closed at TR" + std::to_string(tr_id) + " (similarity " + Fmt(similarity) + "): " + cfg_.optimizer.method + " chi2 " +
+        Fmt(rep.chi2_initial) + " -> " + Fmt(rep.chi2_final));
+  }
+
+  static std::string Fmt(double v) {
+    char b[32];
+    std::snprintf(b, sizeof(b), "%.3g", v);
+    return b;
+  }
+  static std::string Fmt(const Eigen::Vector2d& p) {
+    char b[48];
+    std::snprintf(b, sizeof(b), "%.2f, %.2f", p.x(), p.y());
+    return b;
   }
 
   map::TransitionRegion* NearestUnvisited() {
@@ -439,7 +662,7 @@ class Explorer {
     const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
     for (map::TransitionRegion& t : result_.map.trs) {
       if (t.visited || t.status != map::TrStatus::kVerified) continue;
-      const double d = (t.midpoint - here).norm();
+      const double d = (tr_odom_[static_cast<size_t>(t.id)].midpoint - here).norm();
       if (d < best_d) {
         best_d = d;
         best = &t;
@@ -450,36 +673,43 @@ class Explorer {
 
   bool Cross(map::TransitionRegion* tr, int* construct, int* node) {
     const int tr_id = tr->id;
-    const Eigen::Vector2d mid = tr->midpoint, n = tr->normal;
+    const Eigen::Vector2d mid = tr_odom_[static_cast<size_t>(tr_id)].midpoint, n = tr_odom_[static_cast<size_t>(tr_id)].normal;
     Report(result_.map.FindConstruct(*construct)->name, "crossing TR" + std::to_string(tr_id));
     if (!GoTo(mid - 0.8 * n)) return false;
     Face(mid);
     Eigen::Vector2d through = mid + cfg_.cross_distance_m * n;
     if (const auto again = Remeasure(mid)) {
-      const robot::MotionResult m = robot_.Move(again->midpoint - 0.8 * again->normal);
+      const robot::MotionResult m = Drive(again->midpoint - 0.8 * again->normal);
       result_.path_length_m += m.distance_m;
       Face(again->midpoint);
       through = again->midpoint + cfg_.cross_distance_m * again->normal;
     }
-    const robot::MotionResult r = robot_.Move(through);
+    const robot::MotionResult r = Drive(through);
     result_.path_length_m += r.distance_m;
     if (r.status != robot::MotionStatus::kReached) return false;
-    robot_.Turn(M_PI);
-    const robot::Frame back = robot_.Sense();
+    Rotate(M_PI);
+    // The peek's image, taken at the verification distance like the one a loop check takes,
+    // stays the far-side image.
+    if (far_features_.count(tr_id) == 0) TakeFarSideImage(tr_id, robot_.Sense());
     map::TransitionRegion& t = result_.map.trs[static_cast<size_t>(tr_id)];
-    t.far_side_image = SaveImage(back.views[0].image, "tr_" + std::to_string(tr_id) + "_far_side.png");
     t.visited = true;
     for (size_t k = 0; k < tracker_.tracks().size(); ++k) {
       if ((tracker_.tracks()[k].best.midpoint - mid).norm() < cfg_.tr_gate_m) passable_tracks_.insert(static_cast<int>(k));
     }
     planner_dirty_ = true;
-    robot_.Turn(M_PI);
+    Rotate(M_PI);
     const robot::Frame f = robot_.Sense();
     *construct = OpenConstruct(f, tr_id);
     t.construct_b = *construct;
     *node = MakeNode(*construct, f);
     return true;
   }
+
+  struct TrOdom {
+    Eigen::Vector2d midpoint;  ///< odometry frame, as last measured
+    Eigen::Vector2d normal;
+    Eigen::Matrix2d covariance;
+  };
 
   robot::Robot& robot_;
   const perception::PlaceClassifier& classifier_;
@@ -500,9 +730,48 @@ class Explorer {
   bool planner_dirty_ = true;
   int last_node_ = -1;
   int current_construct_ = -1;
+  std::vector<TrOdom> tr_odom_;                           ///< by TR id
+  std::map<int, perception::ImageFeatures> far_features_; ///< far-side image features by TR id
+  std::map<std::pair<int, int>, perception::Gap> seen_by_;  ///< (track, construct) -> latest direct sighting
+  perception::ImageFeatures front_features_;              ///< view 0 of the newest node
+  long long stored_images_ = 0;
+  int chain_node_ = -1;             ///< the node made last (odometry edges chain in time)
+  double driven_since_node_ = 0.0;  ///< [m] since chain_node_
+  double turned_since_node_ = 0.0;  ///< [rad] since chain_node_
+  double last_yaw_ = 0.0;
 };
 
 }  // namespace
+
+slam::PoseGraph MapPoseGraph(const map::HybridMap& m) {
+  slam::PoseGraph g;
+  for (const map::ImageNode& n : m.nodes) g.AddVertex(n.id, n.T_map_node, &n == &m.nodes.front());
+  for (const map::MapEdge& e : m.edges) {
+    if (e.kind == map::EdgeKind::kOdometry) g.AddEdge(e.from, e.to, e.T_from_to, e.information);
+  }
+  for (const map::TransitionRegion& t : m.trs) {
+    if (t.observations.empty()) continue;
+    const int v = map::kTrVertexOffset + t.id;
+    g.AddVertex(v, m.FindNode(t.observations.front().node)->T_map_node * t.observations.front().T_node_tr);
+    for (const map::TrObservation& o : t.observations) g.AddEdge(o.node, v, o.T_node_tr, o.information);
+  }
+  return g;
+}
+
+void ApplyPoseGraph(const slam::PoseGraph& g, map::HybridMap* m) {
+  for (map::ImageNode& n : m->nodes) {
+    if (g.IndexOf(n.id) >= 0) n.T_map_node = g.Pose(n.id);
+  }
+  for (map::TransitionRegion& t : m->trs) {
+    const int v = map::kTrVertexOffset + t.id;
+    if (t.observations.empty() || g.IndexOf(v) < 0) continue;
+    const Pose2& P = g.Pose(v);
+    t.midpoint = P.translation();
+    t.normal = Eigen::Vector2d(std::cos(P.yaw()), std::sin(P.yaw()));
+    const Eigen::Vector2d along(-t.normal.y(), t.normal.x());
+    t.endpoints = {t.midpoint - 0.5 * t.width_m * along, t.midpoint + 0.5 * t.width_m * along};
+  }
+}
 
 ExploreResult Explore(robot::Robot& robot, const perception::PlaceClassifier& classifier, const ExplorerConfig& config,
                       const perception::GapConfig& gap_config, bool keep_images,

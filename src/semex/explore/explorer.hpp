@@ -12,9 +12,12 @@
 
 #include "semex/map/hybrid_map.hpp"
 #include "semex/map/occupancy_mapper.hpp"
+#include "semex/geometry/gaussian.hpp"
 #include "semex/perception/gaps.hpp"
+#include "semex/perception/image_matching.hpp"
 #include "semex/perception/place_classifier.hpp"
 #include "semex/robot/robot.hpp"
+#include "semex/slam/pose_graph.hpp"
 
 namespace semex::explore {
 
@@ -25,15 +28,59 @@ struct ExplorerConfig {
   double step_m = 1.8;               ///< length of a local step [m]
   double node_spacing_m = 1.0;       ///< a step shorter than this makes no new node [m]
   double corridor_node_spacing_m = 2.5;
+  double corridor_scan_spacing_m = 0.6;  ///< corridors: a scan for gap identification this often [m]
   double verify_distance_m = 1.1;    ///< gap verification: image taken this far before the gap [m]
   double cross_distance_m = 1.0;     ///< crossing: drive this far beyond the TR [m]
+  double odom_sigma_per_m = 0.02;       ///< odometry position noise per metre driven (1 sigma)
+  double odom_sigma_rad_per_m = 0.005;  ///< odometry heading noise per metre driven [rad/m]
+  double odom_sigma_rad_per_rad = 0.015;///< odometry heading noise per radian turned
   double tr_gate_m = 1.0;            ///< a gap within this of a mapped TR is that TR (plus NIS gating)
   double far_reach_m = 5.0;          ///< far points are taken at most this far along their ray [m]
   int max_nodes_per_construct = 45;  ///< a construct counts as explored after this many nodes
   int max_nodes = 400;
   double max_sim_time_s = 3000.0;
   int column_stride = 8;             ///< image columns sampled for far features
+
+  // Loop detection at TRs (paper Sec. III-D) and closure; docs/exploration.md explains each.
+  bool peek_far_side = true;         ///< after verifying a TR, step through, turn 180 deg, take its far-side image
+  double loop_gate_low = ChiSquare2Quantile(0.001);  ///< NIS must exceed this (gate1)...
+  double loop_gate_high = ChiSquare2Quantile(0.99);  ///< ...and stay below this (gate2)
+  double loop_similarity = 0.25;     ///< S(I1, I2) at or above this confirms a loop (calibrated, see docs)
+  double tr_sigma_m = 0.05;          ///< laser measurement of a door's midpoint, per axis [m]
+  double tr_sigma_rad = 0.03;        ///< laser measurement of a door's orientation (its wall line) [rad]
+  perception::MatchConfig matching;  ///< descriptor matching for the similarity
+  slam::OptimizerConfig optimizer;   ///< run after every loop closure
 };
+
+template <typename V>
+void VisitConfig(ExplorerConfig& c, V&& v) {
+  v("far_depth_m", c.far_depth_m, "a view column deeper than this sees far [m]");
+  v("explained_radius_m", c.explained_radius_m, "a far point within this of a node is explained [m]");
+  v("saturation_columns", c.saturation_columns, "a node with fewer unexplained far columns is saturated");
+  v("step_m", c.step_m, "length of a local step [m]");
+  v("node_spacing_m", c.node_spacing_m, "a step shorter than this makes no new node [m]");
+  v("corridor_node_spacing_m", c.corridor_node_spacing_m, "node spacing along a corridor [m]");
+  v("corridor_scan_spacing_m", c.corridor_scan_spacing_m, "corridors: a scan for gap identification this often [m]");
+  v("verify_distance_m", c.verify_distance_m, "gap verification image taken this far before the gap [m]");
+  v("cross_distance_m", c.cross_distance_m, "crossing: drive this far beyond the TR [m]");
+  v("odom_sigma_per_m", c.odom_sigma_per_m, "odometry position noise per metre driven (1 sigma)");
+  v("odom_sigma_rad_per_m", c.odom_sigma_rad_per_m, "odometry heading noise per metre driven [rad/m]");
+  v("odom_sigma_rad_per_rad", c.odom_sigma_rad_per_rad, "odometry heading noise per radian turned");
+  v("tr_gate_m", c.tr_gate_m, "a gap this close to a TR of the same construct is that TR [m]");
+  v("far_reach_m", c.far_reach_m, "far points taken at most this far along their ray [m]");
+  v("max_nodes_per_construct", c.max_nodes_per_construct, "a construct counts as explored after this many nodes");
+  v("max_nodes", c.max_nodes, "node budget of the whole exploration");
+  v("max_sim_time_s", c.max_sim_time_s, "time budget of the whole exploration [s]");
+  v("column_stride", c.column_stride, "image columns sampled for far features");
+  v("peek_far_side", c.peek_far_side, "take the far-side image of every verified TR (loop detection)");
+  v("loop_gate_low", c.loop_gate_low, "gate1: NIS must exceed this for a loop check");
+  v("loop_gate_high", c.loop_gate_high, "gate2: NIS must stay below this for a loop check");
+  v("loop_similarity", c.loop_similarity, "image similarity that confirms a loop");
+  v("tr_sigma_m", c.tr_sigma_m, "door midpoint measurement noise [m]");
+  v("tr_sigma_rad", c.tr_sigma_rad, "door orientation measurement noise [rad]");
+  v.Section("matching", c.matching);
+  v.Section("optimizer", c.optimizer);
+}
 
 struct ExploreProgress {
   std::string construct;
@@ -50,7 +97,18 @@ struct ExploreResult {
   int false_gaps_rejected = 0;
   std::vector<std::string> log;
   std::map<std::string, robot::Image> images;  ///< node views and TR images by map-relative path
+  int loops_closed = 0;
+  int image_comparisons = 0;            ///< similarity evaluations made by loop detection at TRs
+  long long image_comparisons_all_pairs = 0;  ///< had every new image been compared with every stored one
+  std::vector<slam::OptimizationReport> optimizations;  ///< one per loop closure
 };
+
+/// The pose graph of a map: nodes (initial guess `T_map_node`), odometry edges, and every
+/// measured TR as a door-pose vertex (id map::kTrVertexOffset + TR id) linked to the nodes
+/// it was measured from; the first node is fixed.
+slam::PoseGraph MapPoseGraph(const map::HybridMap& map);
+/// Writes optimised poses back: nodes' T_map_node, TRs' midpoint, normal and endpoints.
+void ApplyPoseGraph(const slam::PoseGraph& graph, map::HybridMap* map);
 
 /// Runs the exploration; with `keep_images` the result holds every image the map refers to.
 /// `progress` may be empty.

@@ -96,7 +96,7 @@ std::string MapToJson(const map::HybridMap& m) {
                        {"probabilities", v.probabilities}, {"label", v.label}});
     }
     j["nodes"].push_back({{"id", n.id}, {"construct", n.construct}, {"pose", PoseJson(n.T_map_node)},
-                          {"covariance", MatJson<3, 3>(n.covariance)}, {"stamp", n.stamp_s},
+                          {"odometry_pose", PoseJson(n.T_odom_node)}, {"covariance", MatJson<3, 3>(n.covariance)}, {"stamp", n.stamp_s},
                           {"probabilities", n.probabilities}, {"views", views}});
   }
   j["edges"] = json::array();
@@ -106,13 +106,18 @@ std::string MapToJson(const map::HybridMap& m) {
   }
   j["trs"] = json::array();
   for (const map::TransitionRegion& t : m.trs) {
+    json observations = json::array();
+    for (const map::TrObservation& o : t.observations) {
+      observations.push_back({{"node", o.node}, {"transform", PoseJson(o.T_node_tr)}, {"information", MatJson<3, 3>(o.information)}});
+    }
     j["trs"].push_back({{"id", t.id}, {"midpoint", {t.midpoint.x(), t.midpoint.y()}}, {"covariance", MatJson<2, 2>(t.covariance)},
                         {"endpoints", {{t.endpoints.a.x(), t.endpoints.a.y()}, {t.endpoints.b.x(), t.endpoints.b.y()}}},
                         {"width", t.width_m}, {"normal", {t.normal.x(), t.normal.y()}},
                         {"constructs", {t.construct_a, t.construct_b}}, {"seen_from", t.seen_from},
                         {"closest_node", t.closest_node}, {"status", map::ToString(t.status)}, {"visited", t.visited},
                         {"far_side_image", t.far_side_image}, {"verification_image", t.verification_image},
-                        {"verification_probabilities", t.verification_probabilities}});
+                        {"verification_probabilities", t.verification_probabilities},
+                        {"observations", observations}, {"depth", t.depth_m}, {"loop_closed", t.loop_closed}, {"loop_similarity", t.loop_similarity}});
   }
   return j.dump(1);
 }
@@ -154,6 +159,7 @@ map::HybridMap MapFromJson(const std::string& text, const std::string& source) {
     n.id = r.Int(r.At(ns[i], "id", w), w + ".id");
     n.construct = r.Int(r.At(ns[i], "construct", w), w + ".construct");
     n.T_map_node = r.PoseOf(r.At(ns[i], "pose", w), w + ".pose");
+    n.T_odom_node = r.PoseOf(r.At(ns[i], "odometry_pose", w), w + ".odometry_pose");
     n.covariance = r.Mat<3, 3>(r.At(ns[i], "covariance", w), w + ".covariance");
     n.stamp_s = r.Num(r.At(ns[i], "stamp", w), w + ".stamp");
     n.probabilities = r.Nums(r.At(ns[i], "probabilities", w), 0, w + ".probabilities");
@@ -210,6 +216,21 @@ map::HybridMap MapFromJson(const std::string& text, const std::string& source) {
     t.far_side_image = r.Str(r.At(ts[i], "far_side_image", w), w + ".far_side_image");
     t.verification_image = r.Str(r.At(ts[i], "verification_image", w), w + ".verification_image");
     t.verification_probabilities = r.Nums(r.At(ts[i], "verification_probabilities", w), 0, w + ".verification_probabilities");
+    const json& obs = r.At(ts[i], "observations", w);
+    if (!obs.is_array()) r.Fail(w + ".observations", "expected a list");
+    for (size_t k = 0; k < obs.size(); ++k) {
+      const std::string wo = w + ".observations[" + std::to_string(k) + "]";
+      map::TrObservation o;
+      o.node = r.Int(r.At(obs[k], "node", wo), wo + ".node");
+      o.T_node_tr = r.PoseOf(r.At(obs[k], "transform", wo), wo + ".transform");
+      o.information = r.Mat<3, 3>(r.At(obs[k], "information", wo), wo + ".information");
+      t.observations.push_back(o);
+    }
+    t.depth_m = r.Num(r.At(ts[i], "depth", w), w + ".depth");
+    const json& lc = r.At(ts[i], "loop_closed", w);
+    if (!lc.is_boolean()) r.Fail(w + ".loop_closed", "expected true or false");
+    t.loop_closed = lc.get<bool>();
+    t.loop_similarity = r.Num(r.At(ts[i], "loop_similarity", w), w + ".loop_similarity");
     m.trs.push_back(t);
   }
   const std::vector<std::string> problems = m.Validate();
@@ -226,18 +247,28 @@ map::HybridMap LoadMap(const std::string& path) {
 }
 
 std::string MapToG2o(const map::HybridMap& m) {
-  // Node ids first; TR midpoints follow as extra vertices would need landmark edges, which
-  // g2o 2D pose graphs do not carry: the pose graph holds the nodes and their edges.
+  // Nodes, then every measured TR as a door-pose vertex (id map::kTrVertexOffset + TR id) with an
+  // EDGE_SE2 from each node it was measured from: the graph that loop closure optimises.
   std::ostringstream os;
   os.precision(10);
-  for (const map::ImageNode& n : m.nodes) {
-    os << "VERTEX_SE2 " << n.id << " " << n.T_map_node.x() << " " << n.T_map_node.y() << " " << n.T_map_node.yaw() << "\n";
+  auto vertex = [&](int id, const Pose2& p) { os << "VERTEX_SE2 " << id << " " << p.x() << " " << p.y() << " " << p.yaw() << "\n"; };
+  auto edge = [&](int from, int to, const Pose2& z, const Eigen::Matrix3d& I) {
+    os << "EDGE_SE2 " << from << " " << to << " " << z.x() << " " << z.y() << " " << z.yaw() << " " << I(0, 0) << " " << I(0, 1)
+       << " " << I(0, 2) << " " << I(1, 1) << " " << I(1, 2) << " " << I(2, 2) << "\n";
+  };
+  for (const map::ImageNode& n : m.nodes) vertex(n.id, n.T_map_node);
+  for (const map::TransitionRegion& t : m.trs) {
+    if (t.observations.empty()) continue;
+    const map::ImageNode* n = m.FindNode(t.observations.front().node);
+    vertex(map::kTrVertexOffset + t.id, n->T_map_node * t.observations.front().T_node_tr);
   }
   if (!m.nodes.empty()) os << "FIX " << m.nodes.front().id << "\n";
   for (const map::MapEdge& e : m.edges) {
-    const Eigen::Matrix3d& I = e.information;
-    os << "EDGE_SE2 " << e.from << " " << e.to << " " << e.T_from_to.x() << " " << e.T_from_to.y() << " " << e.T_from_to.yaw()
-       << " " << I(0, 0) << " " << I(0, 1) << " " << I(0, 2) << " " << I(1, 1) << " " << I(1, 2) << " " << I(2, 2) << "\n";
+    // A loop edge is the composition of two TR observations below: writing both would count it twice.
+    if (e.kind == map::EdgeKind::kOdometry) edge(e.from, e.to, e.T_from_to, e.information);
+  }
+  for (const map::TransitionRegion& t : m.trs) {
+    for (const map::TrObservation& o : t.observations) edge(o.node, map::kTrVertexOffset + t.id, o.T_node_tr, o.information);
   }
   return os.str();
 }

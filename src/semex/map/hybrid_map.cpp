@@ -56,6 +56,7 @@ int HybridMap::AddNode(int construct, const Pose2& T, const Eigen::Matrix3d& cov
   n.id = nodes.empty() ? 0 : nodes.back().id + 1;
   n.construct = construct;
   n.T_map_node = T;
+  n.T_odom_node = T;
   n.covariance = covariance;
   n.stamp_s = stamp_s;
   nodes.push_back(n);
@@ -135,7 +136,7 @@ std::vector<std::string> HybridMap::Validate() const {
     if (c == nullptr) out.push_back(w + ": construct " + std::to_string(n.construct) + " does not exist");
     else if (std::find(c->nodes.begin(), c->nodes.end(), n.id) == c->nodes.end()) out.push_back(w + ": not listed by its construct");
     if (listed[n.id] != 1) out.push_back(w + ": listed by " + std::to_string(listed[n.id]) + " constructs (must be exactly 1)");
-    if (!n.T_map_node.Vector().allFinite()) out.push_back(w + ": pose not finite");
+    if (!n.T_map_node.Vector().allFinite() || !n.T_odom_node.Vector().allFinite()) out.push_back(w + ": pose not finite");
     if (!PsdFinite(n.covariance)) out.push_back(w + ": covariance not symmetric positive semi-definite");
     CheckProbabilities(n.probabilities, classes.size(), w, &out);
     for (size_t k = 0; k < n.views.size(); ++k) CheckProbabilities(n.views[k].probabilities, classes.size(), w + " view " + std::to_string(k), &out);
@@ -167,6 +168,11 @@ std::vector<std::string> HybridMap::Validate() const {
     if (t.closest_node >= 0 && node_ids.count(t.closest_node) == 0) out.push_back(w + ": closest node missing");
     if (!t.midpoint.allFinite() || !PsdFinite(t.covariance)) out.push_back(w + ": midpoint or covariance invalid");
     if (t.visited && t.status == TrStatus::kRejected) out.push_back(w + ": rejected but marked visited");
+    if (t.loop_closed && !t.visited) out.push_back(w + ": loop closed but not visited");
+    for (const TrObservation& o : t.observations) {
+      if (node_ids.count(o.node) == 0) out.push_back(w + ": observed from missing node " + std::to_string(o.node));
+      if (!o.T_node_tr.Vector().allFinite() || !PsdFinite(o.information)) out.push_back(w + ": observation invalid");
+    }
     CheckProbabilities(t.verification_probabilities, classes.size(), w + " verification", &out);
   }
   return out;

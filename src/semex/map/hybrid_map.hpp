@@ -15,6 +15,9 @@
 
 namespace semex::map {
 
+/// In pose graphs built from a map (g2o export, loop closure), TR t is vertex kTrVertexOffset + t.
+constexpr int kTrVertexOffset = 100000;
+
 /// One camera view stored at a node.
 struct NodeView {
   std::string image;                 ///< file, relative to the map directory (images/...)
@@ -27,7 +30,8 @@ struct NodeView {
 struct ImageNode {
   int id = 0;
   int construct = -1;                ///< the construct it belongs to
-  Pose2 T_map_node;
+  Pose2 T_map_node;                  ///< estimate (after loop closure, the optimised pose)
+  Pose2 T_odom_node;                 ///< the robot's raw odometry pose when the node was made
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   double stamp_s = 0.0;
   std::vector<NodeView> views;       ///< the paper's 3 images covering the full circle
@@ -53,6 +57,15 @@ struct Construct {
 
 enum class TrStatus { kCandidate, kVerified, kRejected, kUnreachable };
 
+/// A TR measured by the laser from a node: the door's pose in the node frame (origin at the
+/// midpoint, x along the normal pointing away from the node's side). Two observations from
+/// different constructs close a loop through the TR (paper Sec. III-D).
+struct TrObservation {
+  int node = -1;
+  Pose2 T_node_tr;
+  Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
+};
+
 /// A transition region: a gap in the laser that image verification accepted (or rejected,
 /// kept with the evidence), with what loop detection needs.
 struct TransitionRegion {
@@ -70,6 +83,10 @@ struct TransitionRegion {
   std::string far_side_image;              ///< taken after crossing and turning 180 deg
   std::string verification_image;
   std::vector<double> verification_probabilities;
+  std::vector<TrObservation> observations;  ///< from each side it was measured from (door centre, mid-wall)
+  double depth_m = 0.0;                    ///< wall thickness at the opening, measured from both sides
+  bool loop_closed = false;                ///< visited by loop detection, not by crossing
+  double loop_similarity = 0.0;            ///< image similarity that confirmed the loop
 };
 
 class HybridMap {

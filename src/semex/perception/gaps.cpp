@@ -336,7 +336,9 @@ GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, 
         gap.midpoint = T_map_robot * mid_r;
         gap.endpoints = {T_map_robot * cand.segment.a, T_map_robot * cand.segment.b};
         gap.width_m = cand.width_m;
-        Eigen::Vector2d nr = cand.segment.Normal();
+        // The normal of the wall line the opening lies in (fitted over all its segments), not
+        // of the two end points: seen at an angle, one end is the jamb's far corner.
+        Eigen::Vector2d nr(-dir.y(), dir.x());
         if (nr.dot(mid_r) < 0) nr = -nr;  // points away from the robot, through the gap
         gap.normal = R * nr;
         gap.T_map_robot = T_map_robot;

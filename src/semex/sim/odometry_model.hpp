@@ -12,7 +12,7 @@
 namespace semex::sim {
 
 struct OdometryNoiseConfig {
-  double alpha1 = 0.0005;    ///< rotation noise from rotation [rad^2/rad^2]
+  double alpha1 = 0.0001;    ///< rotation noise from rotation [rad^2/rad^2] (1 % of a turn, 1 sigma)
   double alpha2 = 0.0002;    ///< rotation noise from translation [rad^2/m^2]
   double alpha3 = 0.01;      ///< translation noise from translation [m^2/m^2]
   double alpha4 = 0.0002;    ///< translation noise from rotation [m^2/rad^2]

@@ -38,6 +38,17 @@ struct OptimizerConfig {
   double relaxation_omega = 1.6;   ///< successive over-relaxation factor, in (0, 2); 1 = Gauss-Seidel
 };
 
+template <typename V>
+void VisitConfig(OptimizerConfig& c, V&& v) {
+  v("method", c.method, "gn, lm or relaxation");
+  v("max_iterations", c.max_iterations, "Gauss-Newton / LM iterations at most");
+  v("relative_tolerance", c.relative_tolerance, "stop when chi2 improves by less than this fraction");
+  v("absolute_tolerance", c.absolute_tolerance, "or when chi2 falls below this");
+  v("relaxation_tolerance_m", c.relaxation_tolerance_m, "relaxation: stop when no position moves more [m]");
+  v("relaxation_max_sweeps", c.relaxation_max_sweeps, "relaxation: sweeps at most");
+  v("relaxation_omega", c.relaxation_omega, "relaxation: over-relaxation factor in (0, 2)");
+}
+
 struct OptimizationReport {
   bool converged = false;
   int iterations = 0;

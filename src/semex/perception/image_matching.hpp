@@ -1,0 +1,41 @@
+#pragma once
+// Descriptor matching between two images and the paper's image similarity (Sec. III-D):
+//   S(I1, I2) = matching descriptors / min(count(I1), count(I2)).
+// A match passes Lowe's ratio test, optionally the mutual (cross) check, and optionally a
+// geometric check (inliers of a RANSAC fundamental matrix), so repeated textures and chance
+// matches do not count. Loop detection and localization both use it.
+
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "semex/perception/features.hpp"
+
+namespace semex::perception {
+
+struct MatchConfig {
+  double ratio = 0.8;              ///< Lowe ratio: best / second best distance below this
+  bool mutual = true;              ///< keep a match only if it is also the best the other way
+  bool geometric_check = true;     ///< keep only inliers of a RANSAC fundamental matrix
+  double ransac_threshold_px = 3.0;///< epipolar distance for an inlier [px]
+  int min_matches_for_geometry = 8;///< fewer ratio-test matches than this: similarity 0
+  std::uint64_t seed = 7;          ///< RANSAC seed (OpenCV's RNG is set from it)
+};
+
+template <typename V>
+void VisitConfig(MatchConfig& c, V&& v) {
+  v("ratio", c.ratio, "Lowe ratio test threshold");
+  v("mutual", c.mutual, "require mutual best matches");
+  v("geometric_check", c.geometric_check, "keep only RANSAC fundamental-matrix inliers");
+  v("ransac_threshold_px", c.ransac_threshold_px, "epipolar inlier distance [px]");
+  v("min_matches_for_geometry", c.min_matches_for_geometry, "fewer matches than this: no match at all");
+  v("seed", c.seed, "RANSAC seed");
+}
+
+/// Matches of query descriptors (queryIdx into `a`) to train descriptors (trainIdx into `b`).
+/// Features of different types, or empty ones, give no matches.
+std::vector<cv::DMatch> MatchFeatures(const ImageFeatures& a, const ImageFeatures& b, const MatchConfig& config);
+
+/// The paper's similarity in [0, 1]; 0 when either image has no features.
+double ImageSimilarity(const ImageFeatures& a, const ImageFeatures& b, const MatchConfig& config);
+
+}  // namespace semex::perception
