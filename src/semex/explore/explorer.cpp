@@ -387,15 +387,18 @@ class Explorer {
 
   // The corridor axis from the current scan: the direction of the longest laser segment,
   // oriented like `prefer` (re-measured at every step, so drift does not steer into a wall).
-  Eigen::Vector2d CorridorAxis(const Eigen::Vector2d& prefer) {
+  Eigen::Vector2d CorridorAxis(const Eigen::Vector2d& prefer, bool initial = false) {
     const Pose2 T = robot_.GetOdometry().T_odom_robot;
     const perception::GapDetection det = perception::DetectGaps(robot_.Scan(), T, Eigen::Matrix3d::Zero(), gap_cfg_);
     double best_len = 0.0;
     Eigen::Vector2d axis = prefer;
     for (const perception::LineSegment& s : det.segments) {
-      if (s.segment.Length() > best_len) {
+      const Eigen::Vector2d d = Pose2(0, 0, T.yaw()) * s.direction;
+      // Within 35 degrees of the way we are going: a wall seen through a doorway at the side
+      // does not turn the corridor.
+      if (s.segment.Length() > best_len && (initial || std::abs(d.dot(prefer.normalized())) > std::cos(35.0 * M_PI / 180.0))) {
         best_len = s.segment.Length();
-        axis = Pose2(0, 0, T.yaw()) * s.direction;
+        axis = d;
       }
     }
     return axis.dot(prefer) < 0 ? Eigen::Vector2d(-axis) : axis;
@@ -404,7 +407,7 @@ class Explorer {
   // Corridor strategy (paper Sec. III-A): drive to both ends along the corridor axis.
   void ExploreCorridor(int construct, int* node) {
     const Pose2 T0 = robot_.GetOdometry().T_odom_robot;
-    Eigen::Vector2d axis = CorridorAxis({std::cos(T0.yaw()), std::sin(T0.yaw())});
+    Eigen::Vector2d axis = CorridorAxis({std::cos(T0.yaw()), std::sin(T0.yaw())}, true);
     for (const double sign : {1.0, -1.0}) {
       Eigen::Vector2d dir = sign * axis;
       for (int guard = 0; guard < 40 && !Budget(); ++guard) {
@@ -422,6 +425,8 @@ class Explorer {
         // In short legs, with a scan into gap identification after each: doors in the side
         // walls are seen from several angles, not only at the nodes' grazing ones.
         const double leg = std::min(cfg_.corridor_node_spacing_m, ahead - 0.8);
+        // Never through an opening: the corridor's TRs are crossed only as TRs.
+        if (CrossesGap(P.translation(), P.translation() + (leg + 0.5) * dir)) break;
         const int pieces = std::max(1, static_cast<int>(std::ceil(leg / cfg_.corridor_scan_spacing_m)));
         double moved = 0.0;
         bool stopped = false;
