@@ -136,15 +136,21 @@ void AddExploreCommand(CLI::App& app) {
     io::WriteTum(a->out + "/trajectory_ground_truth.tum", truth);
     // Score the TRs against the world's doors (ground truth, for the summary only).
     std::set<std::string> found;
+    int false_trs = 0;  // verified TRs at no door
     for (const map::TransitionRegion& t : r.map.trs) {
       if (t.status != map::TrStatus::kVerified) continue;
+      bool door = false;
       for (const world::Door& d : w.doors) {
-        if ((d.segment.Midpoint() - t.midpoint).norm() < 0.8) found.insert(d.name);
+        if ((d.segment.Midpoint() - t.midpoint).norm() < 0.8) {
+          found.insert(d.name);
+          door = true;
+        }
       }
+      false_trs += !door;
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     nlohmann::json s = {{"world", w.name}, {"seed", a->seed}, {"trs_found", found.size()}, {"trs_true", w.doors.size()},
-                        {"false_gaps_rejected", r.false_gaps_rejected}, {"nodes", r.map.nodes.size()},
+                        {"false_gaps_rejected", r.false_gaps_rejected}, {"false_trs", false_trs}, {"nodes", r.map.nodes.size()},
                         {"path_length_m", robot.TruePathLength()}, {"coverage", Coverage(w, robot, config.sim.laser.range_max_m)},
                         {"sim_time_s", robot.Now()}, {"wall_time_s", wall}, {"terminated", r.terminated},
                         {"collisions", robot.Collisions()}, {"loops_closed", r.loops_closed},

@@ -172,10 +172,39 @@ TEST(Cli, ExploreWritesTheMapAndSummary) {
   EXPECT_EQ(show.code, 0) << show.out;
 }
 
+// The paper's experiment (Sec. IV) end to end, with a fixed seed: Lab-1, the corridor and
+// Lab-2; TR1-TR3 found and visited; the loop at TR1 detected and closed (no false loop); the
+// map after closure is more accurate than odometry; far fewer image comparisons than the
+// all-images alternative.
+TEST(Cli, ExplorePaperFloorMeetsThePapersFigures) {
+  semex::testing::TempDir dir;
+  const CliResult r = Semex("explore paper-floor --seed 3 --out " + dir.str());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  ASSERT_EQ(s["constructs"].size(), 3u) << s.dump(1);
+  EXPECT_EQ(s["constructs"][0]["label"], "lab");
+  EXPECT_EQ(s["constructs"][1]["label"], "corridor");
+  EXPECT_EQ(s["constructs"][2]["label"], "lab");
+  EXPECT_EQ(s["trs_found"], 3);
+  EXPECT_EQ(s["terminated"], "all_trs_visited");
+  EXPECT_EQ(s["collisions"], 0);
+  EXPECT_GE(s["coverage"].get<double>(), 0.95);
+  EXPECT_GE(s["false_gaps_rejected"].get<int>(), 1);
+  EXPECT_EQ(s["loops_closed"], 1);
+  EXPECT_EQ(s["false_loops"], 0);
+  EXPECT_LT(s["ate_after_m"].get<double>(), 0.5 * s["ate_before_m"].get<double>());
+  EXPECT_GE(s["image_comparisons"].get<int>(), 1);
+  EXPECT_GE(s["image_comparisons_all_pairs"].get<double>(), 10.0 * s["image_comparisons"].get<double>());
+  // Every saved map is consistent: map show re-reads (and validates) it.
+  EXPECT_EQ(Semex("map show " + (dir / "map.json") + " --out " + (dir / "again.png")).code, 0);
+}
+
 TEST(Cli, ConfigPrintsEverySection) {
   const CliResult r = Semex("config");
   EXPECT_EQ(r.code, 0);
-  for (const char* key : {"laser:", "odometry:", "camera:", "controller:", "alpha1", "range_max_m"}) {
+  for (const char* key : {"laser:", "odometry:", "camera:", "controller:", "alpha1", "range_max_m", "explore:", "loop_similarity",
+                          "optimizer:"}) {
     EXPECT_NE(r.out.find(key), std::string::npos) << key;
   }
 }

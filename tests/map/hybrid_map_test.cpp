@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "semex/base/error.hpp"
 #include "semex/io/map_io.hpp"
@@ -40,12 +41,19 @@ HybridMap Example() {
   t.visited = true;
   t.far_side_image = "images/tr_0000_far.png";
   t.verification_probabilities = {0.2, 0.1, 0.65, 0.05};
+  t.observations.push_back({n1, Pose2(1.1, -0.02, -1.4), Eigen::Vector3d(400, 400, 1100).asDiagonal()});
+  t.observations.push_back({n2, Pose2(0.9, 0.05, 1.6), Eigen::Vector3d(300, 300, 900).asDiagonal()});
+  t.depth_m = 0.16;
+  t.loop_closed = true;
+  t.loop_similarity = 0.31;
   m.AddTr(t);
   TransitionRegion f = t;
   f.midpoint = {1.0, 3.5};
   f.construct_b = -1;
   f.status = TrStatus::kRejected;
   f.visited = false;
+  f.loop_closed = false;
+  f.observations.resize(1);
   m.AddTr(f);
   return m;
 }
@@ -69,6 +77,35 @@ TEST(HybridMap, ValidateCatchesBrokenInvariants) {
   EXPECT_FALSE(broken([](HybridMap& m) { m.nodes[1].covariance(0, 0) = -1.0; }).empty());
   EXPECT_FALSE(broken([](HybridMap& m) { m.trs[1].visited = true; }).empty());  // rejected yet visited
   EXPECT_FALSE(broken([](HybridMap& m) { m.nodes.push_back(m.nodes[0]); }).empty());  // duplicate id
+  EXPECT_FALSE(broken([](HybridMap& m) { m.trs[0].observations[0].node = 77; }).empty());
+  EXPECT_FALSE(broken([](HybridMap& m) { m.trs[0].visited = false; }).empty());  // loop closed yet unvisited
+  EXPECT_FALSE(broken([](HybridMap& m) { m.nodes[2].T_odom_node = Pose2(NAN, 0, 0); }).empty());
+}
+
+// g2o: nodes, then each observed TR as a door-pose vertex joined to the nodes it was seen
+// from; the loop edge is their composition and is not written again.
+TEST(MapIo, G2oHoldsTrVerticesAndObservationEdges) {
+  const HybridMap m = Example();
+  std::istringstream in(io::MapToG2o(m));
+  std::string line;
+  int vertices = 0, edges = 0, tr_vertices = 0, tr_edges = 0;
+  while (std::getline(in, line)) {
+    std::istringstream l(line);
+    std::string tag;
+    int a = 0, b = 0;
+    l >> tag >> a >> b;
+    if (tag == "VERTEX_SE2") {
+      ++vertices;
+      tr_vertices += a >= kTrVertexOffset;
+    } else if (tag == "EDGE_SE2") {
+      ++edges;
+      tr_edges += b >= kTrVertexOffset;
+    }
+  }
+  EXPECT_EQ(vertices, 3 + 2);
+  EXPECT_EQ(tr_vertices, 2);
+  EXPECT_EQ(edges, 2 + 3);  // two odometry edges, three observations; no loop edge
+  EXPECT_EQ(tr_edges, 3);
 }
 
 TEST(MapIo, JsonRoundTripIsLossless) {

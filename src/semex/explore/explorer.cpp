@@ -58,6 +58,7 @@ class Explorer {
           " at (" + std::to_string(g.midpoint.x()) + ", " + std::to_string(g.midpoint.y()) + ") seen " +
           std::to_string(tracker_.tracks()[k].observations));
     }
+    if (result_.loops_closed > 0 || cfg_.tr_sightings_in_graph) OptimizeMap();  // with everything seen since
     if (result_.terminated.empty()) result_.terminated = result_.map.nodes.size() >= static_cast<size_t>(cfg_.max_nodes) ? "node_budget" : "time_budget";
     return std::move(result_);
   }
@@ -109,7 +110,8 @@ class Explorer {
     return id;
   }
 
-  void Integrate(const robot::LaserScan& scan, const Pose2& T_odom_robot, int node) {
+  // `at_node`: the scan was taken at node `node`'s pose, so its gaps are sightings from it.
+  void Integrate(const robot::LaserScan& scan, const Pose2& T_odom_robot, int node, bool at_node = false) {
     const Pose2 T_laser = T_odom_robot * Pose2(robot_.Info().laser_x_m, 0, 0);
     mapper_.Integrate(scan, T_laser);
     const perception::GapDetection det = perception::DetectGaps(scan, T_odom_robot, NodeCovariance(node).topLeftCorner<3, 3>(), gap_cfg_);
@@ -127,6 +129,7 @@ class Explorer {
       // What this construct saw of it, latest sighting (loop detection compares it with the
       // TR mapped from another construct).
       seen_by_[{id, current_construct_}] = det.gaps[k];
+      if (at_node) sightings_[id].push_back({node, det.gaps[k]});
     }
     planner_dirty_ = true;
   }
@@ -224,7 +227,7 @@ class Explorer {
     last_node_ = chain_node_ = id;
     // The laser sees the front half; no half turn at every node: each turn adds rotation
     // drift (odometry's systematic turn error), and the robot keeps moving on anyway.
-    Integrate(f.scan, T, id);
+    Integrate(f.scan, T, id, true);
     Report(c.name, "node " + std::to_string(id));
     return id;
   }
@@ -469,14 +472,14 @@ class Explorer {
       if (t.construct_a == construct || t.construct_b >= 0 || t.status != map::TrStatus::kVerified) continue;
       if (far_features_.count(t.id) == 0) continue;
       const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
-      const double nis = Nis(g.midpoint - o.midpoint, g.covariance + o.covariance);
+      const double nis = TrNis(g.midpoint, g.covariance, o.midpoint, o.covariance);
       if (best < 0 || nis < best_nis) {
         best = t.id;
         best_nis = nis;
       }
     }
     *nis_out = best_nis;
-    if (best < 0 || !(best_nis > cfg_.loop_gate_low && best_nis < cfg_.loop_gate_high)) return -1;
+    if (best < 0 || !InLoopGate(best_nis, cfg_)) return -1;
     return best;
   }
 
@@ -581,15 +584,16 @@ class Explorer {
       }
       const int id = result_.map.AddTr(tr);
       tr_odom_.push_back({tr.midpoint, tr.normal, tr.covariance});
+      tr_tracks_[id].push_back(static_cast<int>(k));
       Log("gap at (" + Fmt(g.midpoint) + ") -> TR" + std::to_string(id) + " " + map::ToString(tr.status));
-      if (tr.status == map::TrStatus::kVerified && measured && cfg_.peek_far_side) Peek(id, *measured);
+      if (tr.status == map::TrStatus::kVerified && measured && cfg_.peek_far_side) Peek(id, *measured, static_cast<int>(k));
     }
   }
 
   // Paper Sec. III-B: "the robot moves through the gap (TR), turns 180 deg and takes an image
   // from the other side": the image a later visit from that side is compared with. The robot
   // then comes back; the TR stays unvisited.
-  void Peek(int tr_id, const perception::Gap& g) {
+  void Peek(int tr_id, const perception::Gap& g, int track) {
     Report(result_.map.FindConstruct(current_construct_)->name, "far side of TR" + std::to_string(tr_id));
     const robot::MotionResult r = Drive(g.midpoint + cfg_.verify_distance_m * g.normal);
     result_.path_length_m += r.distance_m;
@@ -609,6 +613,16 @@ class Explorer {
       }
     } else {
       Log("TR" + std::to_string(tr_id) + ": no far-side image (" + robot::ToString(r.status) + ")");
+      // Not even through the opening: a niche (e.g. between cabinets), not a passage.
+      const double beyond = (robot_.GetOdometry().T_odom_robot.translation() - g.midpoint).dot(g.normal);
+      if (beyond < cfg_.min_passage_depth_m) {
+        map::TransitionRegion& t = result_.map.trs[static_cast<size_t>(tr_id)];
+        t.status = map::TrStatus::kRejected;
+        ++result_.false_gaps_rejected;
+        rejected_tracks_.insert(track);
+        planner_dirty_ = true;
+        Log("TR" + std::to_string(tr_id) + " rejected: no passage behind it");
+      }
     }
     const robot::MotionResult back = Drive(g.midpoint - cfg_.verify_distance_m * g.normal);
     result_.path_length_m += back.distance_m;
@@ -641,13 +655,47 @@ class Explorer {
     const Eigen::Matrix3d cov = first.information.inverse() + o.information.inverse();
     result_.map.AddEdge(first.node, node, T_a_b, cov.inverse(), map::EdgeKind::kLoop);
     passable_tracks_.erase(track);
+    tr_tracks_[tr_id].push_back(track);
     ++result_.loops_closed;
+    Log("loop closed at TR" + std::to_string(tr_id) + " (similarity " + Fmt(similarity) + ")");
+    OptimizeMap();
+  }
+
+  // Adds every laser sighting of a TR made at a node (within range and not too oblique) as an
+  // observation: a construct passed through several times (a corridor walked to both ends)
+  // then holds its own small loops through its TRs.
+  void AddSightings() {
+    if (!cfg_.tr_sightings_in_graph) return;
+    for (map::TransitionRegion& t : result_.map.trs) {
+      if (t.observations.empty() || t.status != map::TrStatus::kVerified) continue;
+      std::set<int> have;
+      for (const map::TrObservation& o : t.observations) have.insert(o.node);
+      for (const int k : tr_tracks_[t.id]) {
+        for (const Sighting& s : sightings_[k]) {
+          const perception::Gap& g = s.gap;
+          const Eigen::Vector2d ray = (g.midpoint - g.T_map_robot.translation()).normalized();
+          if (have.count(s.node) || g.range_m > cfg_.sighting_max_range_m || std::abs(ray.dot(g.normal)) < std::cos(cfg_.sighting_max_angle_rad)) continue;
+          map::TrObservation o = Observe(s.node, g);
+          const double sp = cfg_.tr_sigma_m + 0.02 * g.range_m, sr = cfg_.tr_sigma_rad + 0.03 * g.range_m;
+          o.information = Eigen::Vector3d(1 / (sp * sp), 1 / (sp * sp), 1 / (sr * sr)).asDiagonal();
+          // To the middle of the wall, and into the TR's own orientation when seen from its far side.
+          const bool far_side = g.normal.dot(t.normal) < 0.0;
+          o.T_node_tr = o.T_node_tr * Pose2(0.5 * t.depth_m, 0, far_side ? M_PI : 0.0);
+          t.observations.push_back(o);
+          have.insert(s.node);
+        }
+      }
+    }
+  }
+
+  void OptimizeMap() {
+    AddSightings();
     slam::PoseGraph graph = MapPoseGraph(result_.map);
     const slam::OptimizationReport rep = graph.Optimize(cfg_.optimizer);
     ApplyPoseGraph(graph, &result_.map);
     result_.optimizations.push_back(rep);
-    Log("loop closed at TR" + std::to_string(tr_id) + " (similarity " + Fmt(similarity) + "): " + cfg_.optimizer.method + " chi2 " +
-        Fmt(rep.chi2_initial) + " -> " + Fmt(rep.chi2_final));
+    Log(cfg_.optimizer.method + " over " + std::to_string(graph.vertices().size()) + " vertices, " + std::to_string(graph.edges().size()) +
+        " edges: chi2 " + Fmt(rep.chi2_initial) + " -> " + Fmt(rep.chi2_final));
   }
 
   static std::string Fmt(double v) {
@@ -738,6 +786,12 @@ class Explorer {
   std::vector<TrOdom> tr_odom_;                           ///< by TR id
   std::map<int, perception::ImageFeatures> far_features_; ///< far-side image features by TR id
   std::map<std::pair<int, int>, perception::Gap> seen_by_;  ///< (track, construct) -> latest direct sighting
+  struct Sighting {
+    int node;
+    perception::Gap gap;
+  };
+  std::map<int, std::vector<Sighting>> sightings_;  ///< track -> sightings from node poses
+  std::map<int, std::vector<int>> tr_tracks_;      ///< TR -> the tracks it was made from
   perception::ImageFeatures front_features_;              ///< view 0 of the newest node
   long long stored_images_ = 0;
   int chain_node_ = -1;             ///< the node made last (odometry edges chain in time)
@@ -747,6 +801,13 @@ class Explorer {
 };
 
 }  // namespace
+
+double TrNis(const Eigen::Vector2d& sighting, const Eigen::Matrix2d& sighting_cov, const Eigen::Vector2d& mapped,
+             const Eigen::Matrix2d& mapped_cov) {
+  return Nis(sighting - mapped, sighting_cov + mapped_cov);
+}
+
+bool InLoopGate(double nis, const ExplorerConfig& c) { return nis > c.loop_gate_low && nis < c.loop_gate_high; }
 
 slam::PoseGraph MapPoseGraph(const map::HybridMap& m) {
   slam::PoseGraph g;

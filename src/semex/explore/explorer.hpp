@@ -32,8 +32,8 @@ struct ExplorerConfig {
   double verify_distance_m = 1.1;    ///< gap verification: image taken this far before the gap [m]
   double cross_distance_m = 1.0;     ///< crossing: drive this far beyond the TR [m]
   double odom_sigma_per_m = 0.02;       ///< odometry position noise per metre driven (1 sigma)
-  double odom_sigma_rad_per_m = 0.005;  ///< odometry heading noise per metre driven [rad/m]
-  double odom_sigma_rad_per_rad = 0.015;///< odometry heading noise per radian turned
+  double odom_sigma_rad_per_m = 0.003;  ///< odometry heading noise per metre driven [rad/m]
+  double odom_sigma_rad_per_rad = 0.005;///< odometry heading noise per radian turned
   double tr_gate_m = 1.0;            ///< a gap within this of a mapped TR is that TR (plus NIS gating)
   double far_reach_m = 5.0;          ///< far points are taken at most this far along their ray [m]
   int max_nodes_per_construct = 45;  ///< a construct counts as explored after this many nodes
@@ -43,11 +43,15 @@ struct ExplorerConfig {
 
   // Loop detection at TRs (paper Sec. III-D) and closure; docs/exploration.md explains each.
   bool peek_far_side = true;         ///< after verifying a TR, step through, turn 180 deg, take its far-side image
+  double min_passage_depth_m = 0.3;  ///< a peek that cannot get this far through rejects the TR [m]
   double loop_gate_low = ChiSquare2Quantile(0.001);  ///< NIS must exceed this (gate1)...
   double loop_gate_high = ChiSquare2Quantile(0.99);  ///< ...and stay below this (gate2)
   double loop_similarity = 0.25;     ///< S(I1, I2) at or above this confirms a loop (calibrated, see docs)
   double tr_sigma_m = 0.05;          ///< laser measurement of a door's midpoint, per axis [m]
   double tr_sigma_rad = 0.03;        ///< laser measurement of a door's orientation (its wall line) [rad]
+  bool tr_sightings_in_graph = true; ///< every laser sighting of a TR from a node joins the pose graph
+  double sighting_max_range_m = 6.0; ///< sightings farther than this stay out of the graph [m]
+  double sighting_max_angle_rad = 1.13;  ///< ...and those seen more obliquely than this (65 deg) [rad]
   perception::MatchConfig matching;  ///< descriptor matching for the similarity
   slam::OptimizerConfig optimizer;   ///< run after every loop closure
 };
@@ -73,11 +77,15 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("max_sim_time_s", c.max_sim_time_s, "time budget of the whole exploration [s]");
   v("column_stride", c.column_stride, "image columns sampled for far features");
   v("peek_far_side", c.peek_far_side, "take the far-side image of every verified TR (loop detection)");
+  v("min_passage_depth_m", c.min_passage_depth_m, "a peek that cannot get this far through the opening rejects it [m]");
   v("loop_gate_low", c.loop_gate_low, "gate1: NIS must exceed this for a loop check");
   v("loop_gate_high", c.loop_gate_high, "gate2: NIS must stay below this for a loop check");
   v("loop_similarity", c.loop_similarity, "image similarity that confirms a loop");
   v("tr_sigma_m", c.tr_sigma_m, "door midpoint measurement noise [m]");
   v("tr_sigma_rad", c.tr_sigma_rad, "door orientation measurement noise [rad]");
+  v("tr_sightings_in_graph", c.tr_sightings_in_graph, "every laser sighting of a TR from a node joins the pose graph");
+  v("sighting_max_range_m", c.sighting_max_range_m, "sightings farther than this stay out of the graph [m]");
+  v("sighting_max_angle_rad", c.sighting_max_angle_rad, "sightings more oblique than this stay out of the graph [rad]");
   v.Section("matching", c.matching);
   v.Section("optimizer", c.optimizer);
 }
@@ -102,6 +110,12 @@ struct ExploreResult {
   long long image_comparisons_all_pairs = 0;  ///< had every new image been compared with every stored one
   std::vector<slam::OptimizationReport> optimizations;  ///< one per loop closure
 };
+
+/// Loop detection's gate (paper Sec. III-D): the NIS of a TR sighting against a mapped TR,
+/// with innovation covariance S = P_sighting + P_mapped, and whether gate1 < NIS < gate2.
+double TrNis(const Eigen::Vector2d& sighting, const Eigen::Matrix2d& sighting_cov, const Eigen::Vector2d& mapped,
+             const Eigen::Matrix2d& mapped_cov);
+bool InLoopGate(double nis, const ExplorerConfig& config);
 
 /// The pose graph of a map: nodes (initial guess `T_map_node`), odometry edges, and every
 /// measured TR as a door-pose vertex (id map::kTrVertexOffset + TR id) linked to the nodes

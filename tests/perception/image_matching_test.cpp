@@ -1,0 +1,77 @@
+#include "semex/perception/image_matching.hpp"
+
+#include <gtest/gtest.h>
+
+#include "semex/sim/camera.hpp"
+#include "semex/world/load.hpp"
+
+namespace semex::perception {
+namespace {
+
+ImageFeatures View(const sim::Renderer& r, const Pose2& pose, std::uint64_t seed) {
+  robot::Image im;
+  r.Render(pose, sim::CameraConfig{}, seed, &im, nullptr);
+  return ExtractFeatures(im, FeatureConfig{});
+}
+
+// The pair loop detection compares (paper Sec. III-D): a doorway seen from 1.1 m on its far
+// side, and again a little off that pose with other sensor noise, against the view of another
+// door. Same place scores above the explorer's default threshold (0.25), other places below.
+TEST(ImageSimilarity, SamePlaceAboveThresholdOtherPlaceBelow) {
+  const world::World w = world::LoadWorld("paper-floor");
+  const sim::Renderer r(w);
+  // TR1 (x = 11, y 6.4..7.4) seen from Lab-2, facing west; TR3 (x 16.4..17.4, y = 2.2) from the corridor.
+  const ImageFeatures a = View(r, Pose2(12.1, 6.9, M_PI), 1);
+  const ImageFeatures a2 = View(r, Pose2(12.15, 6.85, M_PI - 0.03), 2);
+  const ImageFeatures b = View(r, Pose2(16.9, 1.1, M_PI / 2), 3);
+  ASSERT_GT(a.size(), 50u);
+  ASSERT_GT(b.size(), 50u);
+  const MatchConfig c;
+  EXPECT_GE(ImageSimilarity(a, a2, c), 0.25);
+  EXPECT_LT(ImageSimilarity(a, b, c), 0.25);
+  // Symmetric up to RANSAC, bounded by 1; an image with itself is (nearly) all matches.
+  EXPECT_NEAR(ImageSimilarity(a, a2, c), ImageSimilarity(a2, a, c), 0.08);
+  EXPECT_GT(ImageSimilarity(a, a, c), 0.9);
+  EXPECT_LE(ImageSimilarity(a, a, c), 1.0);
+}
+
+TEST(ImageSimilarity, FeaturelessOrMismatchedInputsGiveZero) {
+  const world::World w = world::LoadWorld("paper-floor");
+  const ImageFeatures a = View(sim::Renderer(w), Pose2(12.1, 6.9, M_PI), 1);
+  robot::Image grey;
+  grey.width = 320;
+  grey.height = 240;
+  grey.rgb.assign(320 * 240 * 3, 128);
+  const ImageFeatures flat = ExtractFeatures(grey, FeatureConfig{});
+  EXPECT_EQ(flat.size(), 0u);
+  EXPECT_EQ(ImageSimilarity(a, flat, MatchConfig{}), 0.0);
+  EXPECT_EQ(ImageSimilarity(flat, flat, MatchConfig{}), 0.0);
+  EXPECT_EQ(ImageSimilarity(a, ImageFeatures{}, MatchConfig{}), 0.0);
+  FeatureConfig orb;
+  orb.type = "orb";
+  robot::Image im;
+  sim::Renderer(w).Render(Pose2(12.1, 6.9, M_PI), sim::CameraConfig{}, 1, &im, nullptr);
+  // SIFT against ORB descriptors: not comparable, no matches rather than a crash.
+  EXPECT_TRUE(MatchFeatures(a, ExtractFeatures(im, orb), MatchConfig{}).empty());
+}
+
+// The ratio test alone keeps more matches than with the geometric check, which only removes.
+TEST(MatchFeatures, GeometricCheckOnlyRemovesMatches) {
+  const world::World w = world::LoadWorld("paper-floor");
+  const sim::Renderer r(w);
+  const ImageFeatures a = View(r, Pose2(7.0, 5.0, 0.3), 4), b = View(r, Pose2(7.2, 5.1, 0.25), 5);
+  MatchConfig plain;
+  plain.geometric_check = false;
+  const MatchConfig checked;
+  const size_t n_plain = MatchFeatures(a, b, plain).size(), n_checked = MatchFeatures(a, b, checked).size();
+  EXPECT_GT(n_plain, 20u);
+  EXPECT_LE(n_checked, n_plain);
+  EXPECT_GT(n_checked, n_plain / 3);
+  for (const cv::DMatch& m : MatchFeatures(a, b, checked)) {
+    ASSERT_LT(static_cast<size_t>(m.queryIdx), a.size());
+    ASSERT_LT(static_cast<size_t>(m.trainIdx), b.size());
+  }
+}
+
+}  // namespace
+}  // namespace semex::perception
