@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <set>
 
 #include "apps/semex/cli_util.hpp"
@@ -70,24 +71,57 @@ double Ate(const map::HybridMap& m, const sim::SimRobot& robot, bool optimised) 
   return m.nodes.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(m.nodes.size()));
 }
 
-// A closed loop is false when its two observations, placed with the true poses of the nodes
-// they were made from, are not the same door.
-int FalseLoops(const map::HybridMap& m, const sim::SimRobot& robot, const world::World& w) {
-  int false_loops = 0;
-  for (const map::TransitionRegion& t : m.trs) {
-    if (!t.loop_closed) continue;
-    std::set<std::string> doors;
-    for (const map::TrObservation& o : t.observations) {
-      const Eigen::Vector2d p = TruePoseAt(robot, m.FindNode(o.node)->stamp_s) * o.T_node_tr.translation();
-      std::string best = "none";
-      for (const world::Door& d : w.doors) {
-        if ((d.segment.Midpoint() - p).norm() < 0.8) best = d.name;
-      }
-      doors.insert(best);
+// The world door an observation of a TR is at, placed with the true pose of the node it was
+// made from ("" when none is within 0.8 m).
+std::string DoorAt(const map::HybridMap& m, const sim::SimRobot& robot, const world::World& w, const map::TrObservation& o) {
+  const Eigen::Vector2d p = TruePoseAt(robot, m.FindNode(o.node)->stamp_s) * o.T_node_tr.translation();
+  std::string best;
+  double best_d = 0.8;
+  for (const world::Door& d : w.doors) {
+    const double dist = (d.segment.Midpoint() - p).norm();
+    if (dist < best_d) {
+      best_d = dist;
+      best = d.name;
     }
-    false_loops += doors.size() != 1 || doors.count("none");
   }
-  return false_loops;
+  return best;
+}
+
+// Scores the TRs against the world's doors (ground truth, for the summary only).
+struct TrScore {
+  std::set<std::string> found;  ///< doors with a verified TR
+  int false_trs = 0;            ///< verified TRs at no door
+  int false_loops = 0;          ///< loops whose two sides are not the same door
+  int missed_loops = 0;         ///< doors mapped as two TRs from its two sides: a loop not detected
+};
+
+TrScore ScoreTrs(const map::HybridMap& m, const sim::SimRobot& robot, const world::World& w) {
+  TrScore s;
+  std::map<std::string, int> trs_at;
+  for (const map::TransitionRegion& t : m.trs) {
+    if (t.status != map::TrStatus::kVerified) continue;
+    std::string door;
+    if (!t.observations.empty()) {
+      door = DoorAt(m, robot, w, t.observations.front());
+    } else {
+      for (const world::Door& d : w.doors) {
+        if ((d.segment.Midpoint() - t.midpoint).norm() < 0.8) door = d.name;
+      }
+    }
+    if (door.empty()) {
+      ++s.false_trs;
+      continue;
+    }
+    s.found.insert(door);
+    ++trs_at[door];
+    if (t.loop_closed) {
+      std::set<std::string> sides;
+      for (const map::TrObservation& o : t.observations) sides.insert(DoorAt(m, robot, w, o));
+      s.false_loops += sides.size() != 1 || sides.count("");
+    }
+  }
+  for (const auto& [door, n] : trs_at) s.missed_loops += n - 1;
+  return s;
 }
 
 }  // namespace
@@ -135,26 +169,14 @@ void AddExploreCommand(CLI::App& app) {
     for (const sim::TrajectorySample& s : robot.Trajectory()) truth.push_back({s.stamp_s, s.T_world_robot});
     io::WriteTum(a->out + "/trajectory_ground_truth.tum", truth);
     // Score the TRs against the world's doors (ground truth, for the summary only).
-    std::set<std::string> found;
-    int false_trs = 0;  // verified TRs at no door
-    for (const map::TransitionRegion& t : r.map.trs) {
-      if (t.status != map::TrStatus::kVerified) continue;
-      bool door = false;
-      for (const world::Door& d : w.doors) {
-        if ((d.segment.Midpoint() - t.midpoint).norm() < 0.8) {
-          found.insert(d.name);
-          door = true;
-        }
-      }
-      false_trs += !door;
-    }
+    const TrScore score = ScoreTrs(r.map, robot, w);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    nlohmann::json s = {{"world", w.name}, {"seed", a->seed}, {"trs_found", found.size()}, {"trs_true", w.doors.size()},
-                        {"false_gaps_rejected", r.false_gaps_rejected}, {"false_trs", false_trs}, {"nodes", r.map.nodes.size()},
+    nlohmann::json s = {{"world", w.name}, {"seed", a->seed}, {"trs_found", score.found.size()}, {"trs_true", w.doors.size()},
+                        {"false_gaps_rejected", r.false_gaps_rejected}, {"false_trs", score.false_trs}, {"nodes", r.map.nodes.size()},
                         {"path_length_m", robot.TruePathLength()}, {"coverage", Coverage(w, robot, config.sim.laser.range_max_m)},
                         {"sim_time_s", robot.Now()}, {"wall_time_s", wall}, {"terminated", r.terminated},
                         {"collisions", robot.Collisions()}, {"loops_closed", r.loops_closed},
-                        {"false_loops", FalseLoops(r.map, robot, w)}, {"ate_before_m", Ate(r.map, robot, false)},
+                        {"false_loops", score.false_loops}, {"missed_loops", score.missed_loops}, {"ate_before_m", Ate(r.map, robot, false)},
                         {"ate_after_m", Ate(r.map, robot, true)}, {"image_comparisons", r.image_comparisons},
                         {"image_comparisons_all_pairs", r.image_comparisons_all_pairs}};
     for (const map::Construct& c : r.map.constructs) s["constructs"].push_back({{"name", c.name}, {"label", c.label}, {"nodes", c.nodes.size()}});
@@ -162,7 +184,7 @@ void AddExploreCommand(CLI::App& app) {
     WriteJson(a->out + "/summary.json", s.dump(2));
     if (!a->json.empty()) WriteJson(a->json, s.dump(2));
     std::printf("explored %s: %zu constructs, %zu nodes, TRs %zu/%zu, %d false gaps rejected, coverage %.1f%%, %.0f m, %.0f s sim in %.1f s, %d collisions, %s\n",
-                w.name.c_str(), r.map.constructs.size(), r.map.nodes.size(), found.size(), w.doors.size(), r.false_gaps_rejected,
+                w.name.c_str(), r.map.constructs.size(), r.map.nodes.size(), score.found.size(), w.doors.size(), r.false_gaps_rejected,
                 100 * s["coverage"].get<double>(), robot.TruePathLength(), robot.Now(), wall, robot.Collisions(), r.terminated.c_str());
     std::printf("loops closed %d (false %d), ATE %.2f m -> %.2f m, image comparisons %d (all-pairs: %lld)\n", r.loops_closed,
                 s["false_loops"].get<int>(), s["ate_before_m"].get<double>(), s["ate_after_m"].get<double>(), r.image_comparisons,
