@@ -36,3 +36,4 @@ semex_add_test(io_tests
   DEPS semex::io semex::sim semex::perception ZLIB::ZLIB)
 semex_add_test(cli_tests SOURCES apps/cli_test.cpp DEPS semex::world nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests semex)
+semex_add_test(localize_tests SOURCES localize/localizer_test.cpp DEPS semex::localize semex::sim opencv_calib3d)

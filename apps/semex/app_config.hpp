@@ -3,6 +3,7 @@
 // file (--config FILE) and printed by `semex config`.
 
 #include "semex/explore/explorer.hpp"
+#include "semex/localize/localizer.hpp"
 #include "semex/perception/gaps.hpp"
 #include "semex/perception/place_classifier.hpp"
 #include "semex/sim/sim_robot.hpp"
@@ -15,6 +16,7 @@ struct AppConfig {
   perception::GapTrackerConfig gap_tracker;
   perception::ClassifierConfig classifier;
   explore::ExplorerConfig explore;
+  localize::LocalizerConfig localize;
 };
 
 template <typename V>
@@ -24,6 +26,7 @@ void VisitConfig(AppConfig& c, V&& v) {
   v.Section("gap_tracker", c.gap_tracker);
   v.Section("classifier", c.classifier);
   v.Section("explore", c.explore);
+  v.Section("localize", c.localize);
 }
 
 }  // namespace semex::app

@@ -12,5 +12,6 @@ void AddGapsCommand(CLI::App& app);
 void AddClassifierCommands(CLI::App& app);
 void AddRelaxCommand(CLI::App& app);
 void AddExploreCommand(CLI::App& app);
+void AddLocalizeCommands(CLI::App& app);
 
 }  // namespace semex::app

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <nlohmann/json.hpp>
 #include <map>
 #include <set>
@@ -171,7 +172,7 @@ void AddExploreCommand(CLI::App& app) {
     // Score the TRs against the world's doors (ground truth, for the summary only).
     const TrScore score = ScoreTrs(r.map, robot, w);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    nlohmann::json s = {{"world", w.name}, {"seed", a->seed}, {"trs_found", score.found.size()}, {"trs_true", w.doors.size()},
+    nlohmann::json s = {{"world", w.name}, {"world_source", std::filesystem::exists(a->world) ? std::filesystem::absolute(a->world).string() : a->world}, {"seed", a->seed}, {"trs_found", score.found.size()}, {"trs_true", w.doors.size()},
                         {"false_gaps_rejected", r.false_gaps_rejected}, {"false_trs", score.false_trs}, {"nodes", r.map.nodes.size()},
                         {"path_length_m", robot.TruePathLength()}, {"coverage", Coverage(w, robot, config.sim.laser.range_max_m)},
                         {"sim_time_s", robot.Now()}, {"wall_time_s", wall}, {"terminated", r.terminated},

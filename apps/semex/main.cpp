@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   semex::app::AddClassifierCommands(app);
   semex::app::AddRelaxCommand(app);
   semex::app::AddExploreCommand(app);
+  semex::app::AddLocalizeCommands(app);
   semex::app::AddConfigCommand(app);
   try {
     app.parse(argc, argv);

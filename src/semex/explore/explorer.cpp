@@ -30,6 +30,10 @@ class Explorer {
 
   ExploreResult Run() {
     const robot::Frame first = robot_.Sense();
+    if (!first.views.empty()) {
+      const robot::CameraIntrinsics& K = first.views.front().intrinsics;
+      result_.map.camera = {K.width, K.height, K.fx, K.fy, K.cx, K.cy, robot_.Info().camera_height_m};
+    }
     last_yaw_ = first.odometry.T_odom_robot.yaw();
     int construct = OpenConstruct(first, -1);
     int node = MakeNode(construct, first);

@@ -84,6 +84,8 @@ std::string MapToJson(const map::HybridMap& m) {
   j["format"] = "semex hybrid map";
   j["version"] = 1;
   j["classes"] = m.classes;
+  j["camera"] = {{"width", m.camera.width}, {"height", m.camera.height}, {"fx", m.camera.fx}, {"fy", m.camera.fy},
+                 {"cx", m.camera.cx}, {"cy", m.camera.cy}, {"height_m", m.camera.height_m}};
   j["constructs"] = json::array();
   for (const map::Construct& c : m.constructs) {
     j["constructs"].push_back({{"id", c.id}, {"label", c.label}, {"name", c.name}, {"probabilities", c.probabilities}, {"nodes", c.nodes}});
@@ -136,6 +138,15 @@ map::HybridMap MapFromJson(const std::string& text, const std::string& source) {
   const json& classes = r.At(j, "classes", "");
   if (!classes.is_array()) r.Fail("classes", "expected a list");
   for (size_t i = 0; i < classes.size(); ++i) m.classes.push_back(r.Str(classes[i], "classes[" + std::to_string(i) + "]"));
+  const json& cam = r.At(j, "camera", "");
+  m.camera.width = r.Int(r.At(cam, "width", "camera"), "camera.width");
+  m.camera.height = r.Int(r.At(cam, "height", "camera"), "camera.height");
+  m.camera.fx = r.Num(r.At(cam, "fx", "camera"), "camera.fx");
+  m.camera.fy = r.Num(r.At(cam, "fy", "camera"), "camera.fy");
+  m.camera.cx = r.Num(r.At(cam, "cx", "camera"), "camera.cx");
+  m.camera.cy = r.Num(r.At(cam, "cy", "camera"), "camera.cy");
+  m.camera.height_m = r.Num(r.At(cam, "height_m", "camera"), "camera.height_m");
+  if (m.camera.width < 0 || m.camera.height < 0 || m.camera.fx < 0 || m.camera.fy < 0) r.Fail("camera", "negative size or focal length");
   auto list = [&](const char* key) -> const json& {
     const json& l = r.At(j, key, "");
     if (!l.is_array()) r.Fail(key, "expected a list");

@@ -89,9 +89,18 @@ struct TransitionRegion {
   double loop_similarity = 0.0;            ///< image similarity that confirmed the loop
 };
 
+/// The camera the node views were taken with (pinhole; pixel centres at integer + 0.5, so
+/// OpenCV's principal point is cx - 0.5, cy - 0.5). Localization triangulates with it.
+struct CameraModel {
+  int width = 0, height = 0;
+  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
+  double height_m = 0.0;  ///< optical centre above the floor [m]
+};
+
 class HybridMap {
  public:
   std::vector<std::string> classes;  ///< class names the probability vectors refer to
+  CameraModel camera;
   std::vector<Construct> constructs;
   std::vector<ImageNode> nodes;
   std::vector<MapEdge> edges;

@@ -1,0 +1,68 @@
+#include "semex/eval/localize_eval.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "semex/geometry/random.hpp"
+
+namespace semex::eval {
+namespace {
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(std::floor(pos));
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+}  // namespace
+
+LocalizationEvaluation EvaluateLocalization(const world::World& w, const Eigen::Vector2d& start, const localize::Localizer& localizer,
+                                            const sim::CameraConfig& camera, const perception::FeatureConfig& features, int queries,
+                                            std::uint64_t seed) {
+  LocalizationEvaluation e;
+  const std::vector<std::uint8_t> reach = world::ReachableMask(w, start, 0.35);
+  std::vector<size_t> cells;
+  for (size_t i = 0; i < reach.size(); ++i) {
+    if (reach[i]) cells.push_back(i);
+  }
+  if (cells.empty() || queries <= 0) return e;
+  const sim::Renderer renderer(w);
+  Rng rng(MixSeed(seed, 0x10C));
+  std::vector<double> pos_err, yaw_err;
+  double total_ms = 0.0;
+  for (int q = 0; q < queries; ++q) {
+    const size_t c = cells[static_cast<size_t>(rng.UniformInt(0, static_cast<int>(cells.size()) - 1))];
+    const int ix = static_cast<int>(c % static_cast<size_t>(w.grid.width())), iy = static_cast<int>(c / static_cast<size_t>(w.grid.width()));
+    const Eigen::Vector2d p = w.grid.CellCenter(ix, iy);
+    LocalizationQuery r;
+    r.truth = Pose2(p.x(), p.y(), rng.Uniform(-M_PI, M_PI));
+    robot::Image image;
+    renderer.Render(r.truth, camera, MixSeed(seed, static_cast<std::uint64_t>(q) + 1), &image, nullptr);
+    const auto t0 = std::chrono::steady_clock::now();
+    r.result = localizer.Localize(perception::ExtractFeatures(image, features));
+    r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    total_ms += r.ms;
+    ++e.queries;
+    if (r.result.localized) {
+      ++e.localized;
+      r.position_error_m = (r.result.T_map_camera.translation() - r.truth.translation()).norm();
+      r.yaw_error_rad = std::abs(NormalizeAngle(r.result.T_map_camera.yaw() - r.truth.yaw()));
+      pos_err.push_back(r.position_error_m);
+      yaw_err.push_back(r.yaw_error_rad * 180.0 / M_PI);
+      e.within += r.position_error_m <= 0.25 && r.yaw_error_rad <= 5.0 * M_PI / 180.0;
+      e.wrong += r.position_error_m > 1.0;
+    }
+    e.results.push_back(r);
+  }
+  e.median_position_error_m = Quantile(pos_err, 0.5);
+  e.p95_position_error_m = Quantile(pos_err, 0.95);
+  e.median_yaw_error_deg = Quantile(yaw_err, 0.5);
+  e.ms_per_query = total_ms / e.queries;
+  return e;
+}
+
+}  // namespace semex::eval
