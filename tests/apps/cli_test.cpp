@@ -200,6 +200,32 @@ TEST(Cli, ExplorePaperFloorMeetsThePapersFigures) {
   EXPECT_EQ(Semex("map show " + (dir / "map.json") + " --out " + (dir / "again.png")).code, 0);
 }
 
+// Localization on a saved map: a featureless image is "not localized" (a result, exit 0),
+// and eval-localize reports its figures.
+TEST(Cli, LocalizeAndEvalLocalizeOnASavedMap) {
+  semex::testing::TempDir dir;
+  ASSERT_EQ(Semex("explore two-rooms --seed 1 --out " + (dir / "m")).code, 0);
+  {
+    std::ofstream pgm(dir / "flat.pgm", std::ios::binary);
+    pgm << "P5 64 48 255\n" << std::string(64 * 48, static_cast<char>(128));
+  }
+  const CliResult r = Semex("localize " + (dir / "m") + " " + (dir / "flat.pgm") + " --json " + (dir / "l.json"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream lj(dir / "l.json");
+  const nlohmann::json l = nlohmann::json::parse(lj);
+  EXPECT_FALSE(l["localized"].get<bool>());
+  EXPECT_FALSE(l["reason"].get<std::string>().empty());
+  const CliResult e = Semex("eval-localize " + (dir / "m") + " --queries 5 --seed 2 --json " + (dir / "e.json"));
+  ASSERT_EQ(e.code, 0) << e.out;
+  std::ifstream ej(dir / "e.json");
+  const nlohmann::json j = nlohmann::json::parse(ej);
+  for (const char* k : {"queries", "localized", "within_0.25m_5deg", "median_pos_err_m", "p95_pos_err_m", "median_yaw_err_deg", "ms_per_query"}) {
+    EXPECT_TRUE(j.contains(k)) << k;
+  }
+  EXPECT_EQ(j["queries"], 5);
+  EXPECT_NE(Semex("localize " + (dir / "nowhere") + " " + (dir / "flat.pgm")).code, 0);
+}
+
 TEST(Cli, ConfigPrintsEverySection) {
   const CliResult r = Semex("config");
   EXPECT_EQ(r.code, 0);
