@@ -13,5 +13,6 @@ void AddClassifierCommands(CLI::App& app);
 void AddRelaxCommand(CLI::App& app);
 void AddExploreCommand(CLI::App& app);
 void AddLocalizeCommands(CLI::App& app);
+void AddSimilarityCommand(CLI::App& app);
 
 }  // namespace semex::app

@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   semex::app::AddRelaxCommand(app);
   semex::app::AddExploreCommand(app);
   semex::app::AddLocalizeCommands(app);
+  semex::app::AddSimilarityCommand(app);
   semex::app::AddConfigCommand(app);
   try {
     app.parse(argc, argv);
