@@ -75,6 +75,7 @@ void AddLocalizeCommands(CLI::App& app) {
     std::string map_dir, image, json, world, config;
     int queries = 100;
     std::uint64_t seed = 1;
+    bool per_query = false;
   };
   auto a = std::make_shared<Args>();
   CLI::App* loc = app.add_subcommand("localize", "Localize one camera image in a saved hybrid map");
@@ -104,6 +105,7 @@ void AddLocalizeCommands(CLI::App& app) {
   ev->add_option("--seed", a->seed, "query seed")->capture_default_str();
   ev->add_option("--world", a->world, "world the map was built in (default: from MAP_DIR/summary.json)");
   ev->add_option("--json", a->json, "write the figures as JSON");
+  ev->add_flag("--per-query", a->per_query, "print every query's truth, nearest image, matches, points, inliers and outcome");
   ev->add_option("--config", a->config, "YAML config");
   ev->callback([a]() {
     const AppConfig config = LoadAppConfig(a->config);
@@ -127,6 +129,12 @@ void AddLocalizeCommands(CLI::App& app) {
                 e.queries, localizer.size(), e.localized, e.within, e.queries ? 100.0 * e.within / e.queries : 0.0, e.wrong);
     std::printf("position error median %.3f m, p95 %.3f m; yaw error median %.2f deg; %.1f ms per query\n", e.median_position_error_m,
                 e.p95_position_error_m, e.median_yaw_error_deg, e.ms_per_query);
+    if (a->per_query) {
+      for (const eval::LocalizationQuery& q : e.results) {
+        std::printf("truth %.2f %.2f %.2f | nearest node %d view %d matches %d points %d inliers %d | %s\n", q.truth.x(), q.truth.y(),
+                    q.truth.yaw(), q.result.node, q.result.view, q.result.matches, q.result.points, q.result.inliers, q.result.reason.c_str());
+      }
+    }
     std::map<std::string, int> reasons;
     for (const eval::LocalizationQuery& q : e.results) {
       if (!q.result.localized) ++reasons[q.result.reason.substr(0, q.result.reason.find(" ("))];
