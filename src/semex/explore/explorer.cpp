@@ -36,6 +36,7 @@ class Explorer {
     }
     last_yaw_ = first.odometry.T_odom_robot.yaw();
     int construct = OpenConstruct(first, -1);
+    here_construct_ = construct;
     int node = MakeNode(construct, first);
     while (true) {
       if (Budget()) break;
@@ -142,8 +143,19 @@ class Explorer {
   // turned since the last node: the odometry edge's covariance grows with both.
   robot::MotionResult Drive(const Eigen::Vector2d& goal) { return Account(robot_.Move(goal)); }
   robot::MotionResult Rotate(double angle) { return Account(robot_.Turn(angle)); }
-  robot::MotionResult Follow(const std::vector<Eigen::Vector2d>& path) { return Account(robot_.FollowPath(path)); }
+  robot::MotionResult Follow(const std::vector<Eigen::Vector2d>& path) {
+    const robot::MotionResult r = robot_.FollowPath(path);
+    // Up to the waypoint nearest to where the robot stopped, the path was driven.
+    const Eigen::Vector2d end = robot_.GetOdometry().T_odom_robot.translation();
+    size_t last = 0;
+    for (size_t i = 0; i < path.size(); ++i) {
+      if ((path[i] - end).norm() < (path[last] - end).norm()) last = i;
+    }
+    for (size_t i = 0; i < last; ++i) trail_.push_back(path[i]);
+    return Account(r);
+  }
   robot::MotionResult Account(const robot::MotionResult& r) {
+    trail_.push_back(robot_.GetOdometry().T_odom_robot.translation());
     const double yaw = robot_.GetOdometry().T_odom_robot.yaw();
     turned_since_node_ += std::abs(NormalizeAngle(yaw - last_yaw_));
     driven_since_node_ += r.distance_m;
@@ -284,11 +296,29 @@ class Explorer {
 
   // Plans on the robot's own grid with every gap line that is not a rejected false gap drawn
   // as a wall: a construct is explored before any TR is crossed (crossing drives straight).
+  // Whether the robot has driven across track k's line other than through a crossing of a
+  // TR: then the "gap" spans open floor (e.g. two walls seen in line through two doors across a
+  // corridor), not an opening in a wall, and must not block the way.
+  bool Driven(int k) {
+    const auto it = driven_.find(k);
+    if (it != driven_.end() && it->second.second == trail_.size()) return it->second.first;
+    const Segment2& seg = tracker_.tracks()[static_cast<size_t>(k)].best.endpoints;
+    bool crossed = it != driven_.end() && it->second.first;
+    for (size_t i = it == driven_.end() ? 1 : std::max<size_t>(1, it->second.second); i < trail_.size() && !crossed; ++i) {
+      if (crossing_steps_.count(i)) continue;
+      const auto hit = RaySegmentIntersection(trail_[i - 1], trail_[i] - trail_[i - 1], seg);
+      crossed = hit && *hit >= 0.0 && *hit <= 1.0;
+    }
+    driven_[k] = {crossed, trail_.size()};
+    return crossed;
+  }
+
   world::GridPlanner& Planner() {
     if (planner_dirty_ || !planner_) {
       world::OccupancyGrid g = mapper_.Grid();
       for (size_t k = 0; k < tracker_.tracks().size(); ++k) {
         if (rejected_tracks_.count(static_cast<int>(k)) || passable_tracks_.count(static_cast<int>(k))) continue;
+        if (Driven(static_cast<int>(k))) continue;
         const Segment2& seg = tracker_.tracks()[k].best.endpoints;
         const int n = static_cast<int>(std::ceil(seg.Length() / (0.5 * g.resolution()))) + 1;
         for (int i = 0; i <= n; ++i) {
@@ -600,6 +630,7 @@ class Explorer {
   void Peek(int tr_id, const perception::Gap& g, int track) {
     Report(result_.map.FindConstruct(current_construct_)->name, "far side of TR" + std::to_string(tr_id));
     const robot::MotionResult r = Drive(g.midpoint + cfg_.verify_distance_m * g.normal);
+    crossing_steps_.insert(trail_.size() - 1);
     result_.path_length_m += r.distance_m;
     if (r.status == robot::MotionStatus::kReached) {
       perception::Gap far = g;  // the same door seen from the other side: normal reversed
@@ -628,6 +659,8 @@ class Explorer {
         Log("TR" + std::to_string(tr_id) + " rejected: no passage behind it");
       }
     }
+    // Back (the far side's stand-before moves happened beyond the opening).
+    crossing_steps_.insert(trail_.size());
     const robot::MotionResult back = Drive(g.midpoint - cfg_.verify_distance_m * g.normal);
     result_.path_length_m += back.distance_m;
   }
@@ -728,22 +761,66 @@ class Explorer {
     return best;
   }
 
+  // From 0.8 m before the doorway at `mid` (normal `n` pointing through it), re-measured
+  // there, straight through to `cross_distance_m` beyond: crossing by the laser, not by the
+  // grid, whose inflated obstacles may close a narrow door.
+  bool ThroughDoor(const Eigen::Vector2d& mid, const Eigen::Vector2d& n) {
+    Face(mid);
+    // Only through an opening the laser sees now: a stale estimate (drift) would drive the
+    // robot into the wall beside it.
+    const auto again = Remeasure(mid);
+    if (!again || again->normal.dot(n) < 0.5) return false;
+    const robot::MotionResult m = Drive(again->midpoint - 0.8 * again->normal);
+    result_.path_length_m += m.distance_m;
+    Face(again->midpoint);
+    const Eigen::Vector2d through = again->midpoint + cfg_.cross_distance_m * again->normal;
+    const robot::MotionResult r = Drive(through);
+    crossing_steps_.insert(trail_.size() - 1);
+    result_.path_length_m += r.distance_m;
+    return r.status == robot::MotionStatus::kReached;
+  }
+
+  // Goes to `goal` in construct `goal_construct`: on a planned path when the grid has one,
+  // otherwise construct by construct through visited TRs (the semantic graph as the route),
+  // driving through each doorway by the laser.
+  bool NavigateTo(const Eigen::Vector2d& goal, int goal_construct) {
+    if (GoTo(goal)) return true;
+    if (goal_construct < 0 || here_construct_ < 0 || here_construct_ == goal_construct) return false;
+    // Breadth-first over constructs; a hop is a visited TR joining two constructs.
+    std::map<int, std::pair<int, int>> came;  // construct -> (previous construct, TR)
+    std::vector<int> frontier{here_construct_};
+    came[here_construct_] = {-1, -1};
+    for (size_t i = 0; i < frontier.size() && came.count(goal_construct) == 0; ++i) {
+      for (const map::TransitionRegion& t : result_.map.trs) {
+        if (!t.visited || t.loop_closed || t.status != map::TrStatus::kVerified || t.construct_a < 0 || t.construct_b < 0) continue;
+        const int c = frontier[i];
+        const int other = t.construct_a == c ? t.construct_b : (t.construct_b == c ? t.construct_a : -1);
+        if (other < 0 || came.count(other)) continue;
+        came[other] = {c, t.id};
+        frontier.push_back(other);
+      }
+    }
+    if (came.count(goal_construct) == 0) return false;
+    std::vector<std::pair<int, int>> hops;  // (from construct, TR)
+    for (int c = goal_construct; came[c].first >= 0; c = came[c].first) hops.push_back({came[c].first, came[c].second});
+    std::reverse(hops.begin(), hops.end());
+    for (const auto& [from, tr] : hops) {
+      const TrOdom& o = tr_odom_[static_cast<size_t>(tr)];
+      const map::TransitionRegion& t = result_.map.trs[static_cast<size_t>(tr)];
+      const Eigen::Vector2d n = t.construct_a == from ? o.normal : Eigen::Vector2d(-o.normal);
+      Log("route: through TR" + std::to_string(tr));
+      if (!GoTo(o.midpoint - 0.8 * n) || !ThroughDoor(o.midpoint, n)) return false;
+      here_construct_ = t.construct_a == from ? t.construct_b : t.construct_a;
+    }
+    return GoTo(goal);
+  }
+
   bool Cross(map::TransitionRegion* tr, int* construct, int* node) {
     const int tr_id = tr->id;
     const Eigen::Vector2d mid = tr_odom_[static_cast<size_t>(tr_id)].midpoint, n = tr_odom_[static_cast<size_t>(tr_id)].normal;
     Report(result_.map.FindConstruct(*construct)->name, "crossing TR" + std::to_string(tr_id));
-    if (!GoTo(mid - 0.8 * n)) return false;
-    Face(mid);
-    Eigen::Vector2d through = mid + cfg_.cross_distance_m * n;
-    if (const auto again = Remeasure(mid)) {
-      const robot::MotionResult m = Drive(again->midpoint - 0.8 * again->normal);
-      result_.path_length_m += m.distance_m;
-      Face(again->midpoint);
-      through = again->midpoint + cfg_.cross_distance_m * again->normal;
-    }
-    const robot::MotionResult r = Drive(through);
-    result_.path_length_m += r.distance_m;
-    if (r.status != robot::MotionStatus::kReached) return false;
+    if (!NavigateTo(mid - 0.8 * n, tr->construct_a)) return false;
+    if (!ThroughDoor(mid, n)) return false;
     Rotate(M_PI);
     // The peek's image, taken at the verification distance like the one a loop check takes,
     // stays the far-side image.
@@ -758,6 +835,7 @@ class Explorer {
     const robot::Frame f = robot_.Sense();
     *construct = OpenConstruct(f, tr_id);
     t.construct_b = *construct;
+    here_construct_ = *construct;
     *node = MakeNode(*construct, f);
     return true;
   }
@@ -787,6 +865,10 @@ class Explorer {
   bool planner_dirty_ = true;
   int last_node_ = -1;
   int current_construct_ = -1;
+  int here_construct_ = -1;  ///< the construct the robot is in (crossings and routes move it)
+  std::vector<Eigen::Vector2d> trail_;       ///< where the robot drove (odometry), in order
+  std::set<size_t> crossing_steps_;          ///< trail steps that crossed an opening on purpose
+  std::map<int, std::pair<bool, size_t>> driven_;  ///< track -> (driven across, trail length checked)
   std::vector<TrOdom> tr_odom_;                           ///< by TR id
   std::map<int, perception::ImageFeatures> far_features_; ///< far-side image features by TR id
   std::map<std::pair<int, int>, perception::Gap> seen_by_;  ///< (track, construct) -> latest direct sighting
