@@ -412,7 +412,17 @@ class Explorer {
           best_node = n;
         }
       }
-      if (best_node < 0) return;  // every node saturated: the construct is explored
+      if (best_node < 0) {
+        // Every node saturated: the construct is explored. A small room may be saturated at
+        // its first node, before the laser (front half only) has seen what is behind it.
+        if (!looked_behind_.count(construct) && result_.map.FindConstruct(construct)->nodes.size() < 3) {
+          looked_behind_.insert(construct);
+          Rotate(M_PI);
+          Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
+          Rotate(M_PI);
+        }
+        return;
+      }
       if (!GoTo(OdomPose(best_node).translation())) {
         for (const FarPoint& f : Unexplained(best_node)) blocked_[best_node].push_back(f.p);
         continue;
@@ -866,6 +876,7 @@ class Explorer {
   int last_node_ = -1;
   int current_construct_ = -1;
   int here_construct_ = -1;  ///< the construct the robot is in (crossings and routes move it)
+  std::set<int> looked_behind_;  ///< constructs whose first node also scanned behind
   std::vector<Eigen::Vector2d> trail_;       ///< where the robot drove (odometry), in order
   std::set<size_t> crossing_steps_;          ///< trail steps that crossed an opening on purpose
   std::map<int, std::pair<bool, size_t>> driven_;  ///< track -> (driven across, trail length checked)

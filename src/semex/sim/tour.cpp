@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "semex/world/grid_planning.hpp"
@@ -18,11 +19,34 @@ world::OccupancyGrid ObstacleGrid(const world::World& world) {
   return g;
 }
 
+namespace {
+
+// Free of walls and furniture within `radius` of `p`.
+bool Clear(const world::World& w, const Eigen::Vector2d& p, double radius) {
+  const double res = w.grid.resolution();
+  for (double dy = -radius; dy <= radius; dy += res) {
+    for (double dx = -radius; dx <= radius; dx += res) {
+      if (dx * dx + dy * dy <= radius * radius && w.IsBlocked(p + Eigen::Vector2d(dx, dy))) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 Pose2 DefaultStartPose(const world::World& world) {
-  int first = std::numeric_limits<int>::max();
-  for (const world::Region& r : world.regions) first = std::min(first, r.id);
-  if (first != std::numeric_limits<int>::max()) {
-    if (const auto p = world::InteriorPoint(world, first)) return Pose2(*p, 0.0);
+  // The most open point of the first region (by id) that has room to move: real floor plans
+  // have closets and narrow strips a robot could not explore anything from.
+  std::vector<int> ids;
+  for (const world::Region& r : world.regions) ids.push_back(r.id);
+  std::sort(ids.begin(), ids.end());
+  const std::vector<std::optional<Eigen::Vector2d>> points = world::InteriorPoints(world);
+  for (const int id : ids) {
+    if (id < 0 || static_cast<size_t>(id) >= points.size() || !points[static_cast<size_t>(id)]) continue;
+    if (Clear(world, *points[static_cast<size_t>(id)], 0.9)) return Pose2(*points[static_cast<size_t>(id)], 0.0);
+  }
+  for (const int id : ids) {  // none that open: the first region, as before
+    if (id >= 0 && static_cast<size_t>(id) < points.size() && points[static_cast<size_t>(id)]) return Pose2(*points[static_cast<size_t>(id)], 0.0);
   }
   // No regions: the most open point anywhere (region id 0 = cells outside regions).
   if (const auto p = world::InteriorPoint(world, 0)) return Pose2(*p, 0.0);
