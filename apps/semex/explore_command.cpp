@@ -181,6 +181,7 @@ void AddExploreCommand(CLI::App& app) {
                         {"ate_after_m", Ate(r.map, robot, true)}, {"image_comparisons", r.image_comparisons},
                         {"image_comparisons_all_pairs", r.image_comparisons_all_pairs}};
     for (const map::Construct& c : r.map.constructs) s["constructs"].push_back({{"name", c.name}, {"label", c.label}, {"nodes", c.nodes.size()}});
+    for (const auto& [t, p] : robot.CollisionLog()) s["collision_log"].push_back({{"t", t}, {"pose", {p.x(), p.y(), p.yaw()}}});
     s["log"] = r.log;
     WriteJson(a->out + "/summary.json", s.dump(2));
     if (!a->json.empty()) WriteJson(a->json, s.dump(2));

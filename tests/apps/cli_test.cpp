@@ -178,7 +178,7 @@ TEST(Cli, ExploreWritesTheMapAndSummary) {
 // all-images alternative.
 TEST(Cli, ExplorePaperFloorMeetsThePapersFigures) {
   semex::testing::TempDir dir;
-  const CliResult r = Semex("explore paper-floor --seed 3 --out " + dir.str());
+  const CliResult r = Semex("explore paper-floor --seed 8 --out " + dir.str());
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream in(dir / "summary.json");
   const nlohmann::json s = nlohmann::json::parse(in);

@@ -46,7 +46,7 @@ struct ExplorerConfig {
   double min_passage_depth_m = 0.3;  ///< a peek that cannot get this far through rejects the TR [m]
   double loop_gate_low = ChiSquare2Quantile(0.001);  ///< NIS must exceed this (gate1)...
   double loop_gate_high = ChiSquare2Quantile(0.99);  ///< ...and stay below this (gate2)
-  double loop_similarity = 0.25;     ///< S(I1, I2) at or above this confirms a loop (calibrated, see docs)
+  double loop_similarity = 0.2;      ///< S(I1, I2) at or above this confirms a loop (calibrated, see docs)
   double tr_sigma_m = 0.05;          ///< laser measurement of a door's midpoint, per axis [m]
   double tr_sigma_rad = 0.03;        ///< laser measurement of a door's orientation (its wall line) [rad]
   bool tr_sightings_in_graph = true; ///< every laser sighting of a TR from a node joins the pose graph

@@ -79,7 +79,10 @@ bool SimRobot::Step(double v, double w) {
   bool ok = true;
   if (!grid_.DiscFree(next.translation(), config_.radius_m)) {
     // Bumper: the translation is refused; count each new contact once.
-    if (!in_contact_) ++collisions_;
+    if (!in_contact_) {
+      ++collisions_;
+      collision_log_.push_back({time_s_, prev});
+    }
     in_contact_ = true;
     next = Pose2(prev.translation(), next.yaw());
     ok = false;
@@ -93,6 +96,40 @@ bool SimRobot::Step(double v, double w) {
   return ok;
 }
 
+void SimRobot::Remember(const robot::LaserScan& scan) {
+  constexpr size_t kScans = 40;  // 4 s at the default period
+  const Pose2 T = ControlPose() * Pose2(config_.laser_x_m, 0.0, 0.0);
+  std::vector<Eigen::Vector2d> pts;
+  for (size_t i = 0; i < scan.ranges.size(); i += 2) {
+    if (!scan.Valid(i) || scan.ranges[i] > 2.0f) continue;
+    const double a = scan.AngleOf(i);
+    pts.push_back(T * Eigen::Vector2d(scan.ranges[i] * std::cos(a), scan.ranges[i] * std::sin(a)));
+  }
+  if (memory_.size() < kScans) {
+    memory_.push_back(std::move(pts));
+  } else {
+    memory_[memory_next_] = std::move(pts);
+    memory_next_ = (memory_next_ + 1) % kScans;
+  }
+}
+
+bool SimRobot::UnsafeStep(double v, double w) const {
+  if (v <= 0.0) return false;
+  const double dt = config_.dt_s;
+  const Pose2 pose = ControlPose();
+  const Pose2 next = std::abs(w) < 1e-9 ? pose * Pose2(v * dt, 0.0, 0.0)
+                                        : pose * Pose2(v / w * std::sin(w * dt), v / w * (1.0 - std::cos(w * dt)), w * dt);
+  // A controller configured without a margin (tests of the bumper) gets no safety check either.
+  const double limit = config_.radius_m + std::min(0.03, config_.controller.safety_margin_m);
+  for (const auto& scan : memory_) {
+    for (const Eigen::Vector2d& p : scan) {
+      const double d_next = (p - next.translation()).norm();
+      if (d_next < limit && d_next < (p - pose.translation()).norm()) return true;
+    }
+  }
+  return false;
+}
+
 robot::MotionResult SimRobot::MoveTo(const Eigen::Vector2d& goal, double tolerance_m, double timeout_s) {
   robot::MotionResult result;
   const double t_start = time_s_;
@@ -104,8 +141,14 @@ robot::MotionResult SimRobot::MoveTo(const Eigen::Vector2d& goal, double toleran
     const Eigen::Vector2d goal_robot = pose.Inverse() * goal;
     const robot::LaserScan scan = Scan();
     if (observer_) observer_(scan, GetOdometry());
-    const VelocityCommand cmd = ComputeCommand(scan, config_.laser_x_m, config_.radius_m, goal_robot,
-                                               config_.controller, tolerance_m);
+    Remember(scan);
+    VelocityCommand cmd = ComputeCommand(scan, config_.laser_x_m, config_.radius_m, goal_robot,
+                                         config_.controller, tolerance_m);
+    if (!cmd.reached && !cmd.blocked && UnsafeStep(cmd.v_mps, cmd.w_rps)) {
+      // Something remembered beside the robot: turn on the spot instead, or give up as blocked.
+      if (std::abs(cmd.w_rps) > 1e-3) cmd.v_mps = 0.0;
+      else cmd.blocked = true;
+    }
     if (cmd.reached) {
       result.status = robot::MotionStatus::kReached;
       break;
@@ -171,7 +214,11 @@ robot::MotionResult SimRobot::Turn(double angle_rad) {
   const double target = ControlPose().yaw() + angle_rad;
   double remaining = angle_rad;
   while (std::abs(remaining) > 0.01) {
-    if (observer_) observer_(Scan(), GetOdometry());
+    {
+      const robot::LaserScan scan = Scan();
+      Remember(scan);
+      if (observer_) observer_(scan, GetOdometry());
+    }
     if (time_s_ - t0 > config_.move_timeout_s) {
       result.status = robot::MotionStatus::kTimeout;
       break;

@@ -70,6 +70,8 @@ class SimRobot : public robot::Robot {
   // Evaluation accessors: ground truth, never given to the explorer.
   const Pose2& TruePose() const { return T_world_robot_; }
   int Collisions() const { return collisions_; }
+  /// Where and when each contact began (ground truth).
+  const std::vector<std::pair<double, Pose2>>& CollisionLog() const { return collision_log_; }
   double TruePathLength() const { return true_path_m_; }
   const std::vector<TrajectorySample>& Trajectory() const { return trajectory_; }
   const world::World& GetWorld() const { return world_; }
@@ -87,6 +89,12 @@ class SimRobot : public robot::Robot {
   bool Step(double v, double w);
   robot::MotionResult MoveTo(const Eigen::Vector2d& goal_odom, double tolerance_m, double timeout_s);
   Pose2 ControlPose() const { return control_on_truth_ ? T_world_robot_ : T_odom_robot_; }
+  /// Remembers a scan's endpoints (control frame) for the safety check; keeps the last few.
+  void Remember(const robot::LaserScan& scan);
+  /// Whether driving (v, w) for one step would bring the disc closer to a remembered point
+  /// than its radius plus a small margin: the laser sees only the front half, and after a
+  /// turn the wall beside the robot is known only from earlier scans.
+  bool UnsafeStep(double v, double w) const;
 
   const world::World& world_;
   SimConfig config_;
@@ -100,6 +108,9 @@ class SimRobot : public robot::Robot {
   Pose2 T_world_odom_;  ///< fixed: the odometry frame is the start pose's world frame
   double time_s_ = 0.0;
   int collisions_ = 0;
+  std::vector<std::vector<Eigen::Vector2d>> memory_;  ///< recent scans' endpoints, control frame
+  size_t memory_next_ = 0;
+  std::vector<std::pair<double, Pose2>> collision_log_;
   bool in_contact_ = false;
   double true_path_m_ = 0.0;
   bool control_on_truth_ = false;
