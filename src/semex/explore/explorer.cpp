@@ -139,8 +139,8 @@ class Explorer {
     planner_dirty_ = true;
   }
 
-  // Every motion goes through these three, which add up how far and how much the robot
-  // turned since the last node: the odometry edge's covariance grows with both.
+  // Every motion goes through these three, which add up the path length and how far and how
+  // much the robot turned since the last node: the odometry edge's covariance grows with both.
   robot::MotionResult Drive(const Eigen::Vector2d& goal) { return Account(robot_.Move(goal)); }
   robot::MotionResult Rotate(double angle) { return Account(robot_.Turn(angle)); }
   robot::MotionResult Follow(const std::vector<Eigen::Vector2d>& path) {
@@ -250,26 +250,20 @@ class Explorer {
 
   static constexpr int kSeenThrough = -2;
 
-  // Whether the sight line a -> b passes through another tracked gap (not `self`) first.
-  bool SeenThrough(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int self) const {
-    const Eigen::Vector2d d = b - a;
+  // Whether the segment a -> b, up to `fraction` of its length, crosses a tracked gap line
+  // (other than track `self`).
+  bool CrossesTrack(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double fraction, int self = -1) const {
     for (size_t k = 0; k < tracker_.tracks().size(); ++k) {
       if (static_cast<int>(k) == self) continue;
-      const auto hit = RaySegmentIntersection(a, d, tracker_.tracks()[k].best.endpoints);
-      if (hit && *hit < 0.9) return true;
+      const auto hit = RaySegmentIntersection(a, b - a, tracker_.tracks()[k].best.endpoints);
+      if (hit && *hit <= fraction) return true;
     }
     return false;
   }
 
-  bool CrossesGap(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const {
-    for (const perception::TrackedGap& t : tracker_.tracks()) {
-      const Segment2& s = t.best.endpoints;
-      const Eigen::Vector2d d = b - a;
-      const auto hit = RaySegmentIntersection(a, d, s);
-      if (hit && *hit <= 1.0) return true;
-    }
-    return false;
-  }
+  // Whether the sight line a -> b passes through another tracked gap (not `self`) first.
+  bool SeenThrough(const Eigen::Vector2d& a, const Eigen::Vector2d& b, int self) const { return CrossesTrack(a, b, 0.9, self); }
+  bool CrossesGap(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const { return CrossesTrack(a, b, 1.0); }
 
   // Unexplained far points of a node: no node of this construct near them, not beyond a gap.
   std::vector<FarPoint> Unexplained(int node) const {
@@ -294,8 +288,6 @@ class Explorer {
     return out;
   }
 
-  // Plans on the robot's own grid with every gap line that is not a rejected false gap drawn
-  // as a wall: a construct is explored before any TR is crossed (crossing drives straight).
   // Whether the robot has driven across track k's line other than through a crossing of a
   // TR: then the "gap" spans open floor (e.g. two walls seen in line through two doors across a
   // corridor), not an opening in a wall, and must not block the way.
@@ -313,6 +305,8 @@ class Explorer {
     return crossed;
   }
 
+  // Plans on the robot's own grid with every gap line that is not a rejected false gap drawn
+  // as a wall: a construct is explored before any TR is crossed (crossing drives straight).
   world::GridPlanner& Planner() {
     if (planner_dirty_ || !planner_) {
       world::OccupancyGrid g = mapper_.Grid();
@@ -344,7 +338,6 @@ class Explorer {
     const auto path = Planner().Plan(here, goal);
     if (!path) return false;
     const robot::MotionResult r = Follow(std::vector<Eigen::Vector2d>(path->begin() + 1, path->end()));
-    result_.path_length_m += r.distance_m;
     // What the laser sees on arrival joins the map and the gap tracker.
     Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
     return r.status == robot::MotionStatus::kReached;
@@ -479,7 +472,6 @@ class Explorer {
         bool stopped = false;
         for (int k = 1; k <= pieces && !stopped; ++k) {
           const robot::MotionResult r = Drive(P.translation() + (leg * k / pieces) * dir);
-          result_.path_length_m += r.distance_m;
           moved += r.distance_m;
           stopped = r.status != robot::MotionStatus::kReached;
           if (k < pieces && !stopped) Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
@@ -498,7 +490,7 @@ class Explorer {
       if (t.construct_a != construct && t.construct_b != construct) continue;
       const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
       const double d = (o.midpoint - g.midpoint).norm();
-      if (d < cfg_.tr_gate_m || (d < 2 * cfg_.tr_gate_m && Nis(g.midpoint - o.midpoint, g.covariance + o.covariance) < cfg_.loop_gate_high)) {
+      if (d < cfg_.tr_gate_m || (d < 2 * cfg_.tr_gate_m && TrNis(g.midpoint, g.covariance, o.midpoint, o.covariance) < cfg_.loop_gate_high)) {
         return t.id;
       }
     }
@@ -542,8 +534,7 @@ class Explorer {
     Face(g.midpoint);
     perception::Gap measured = g;
     if (const auto again = Remeasure(g.midpoint)) {
-      const robot::MotionResult m = Drive(again->midpoint - cfg_.verify_distance_m * again->normal);
-      result_.path_length_m += m.distance_m;
+      Drive(again->midpoint - cfg_.verify_distance_m * again->normal);
       Face(again->midpoint);
       measured = *again;
       if (const auto third = Remeasure(again->midpoint)) measured = *third;
@@ -611,11 +602,7 @@ class Explorer {
           tr.verification_image = result_.map.FindNode(node)->views.front().image;
           tr.verification_probabilities = c.probabilities;
           tr.status = c.label == "TR" ? map::TrStatus::kVerified : map::TrStatus::kRejected;
-          if (tr.status == map::TrStatus::kRejected) {
-            ++result_.false_gaps_rejected;
-            rejected_tracks_.insert(static_cast<int>(k));
-            planner_dirty_ = true;
-          }
+          if (tr.status == map::TrStatus::kRejected) RejectTrack(static_cast<int>(k));
         }
       }
       if (measured) {
@@ -634,6 +621,13 @@ class Explorer {
     }
   }
 
+  // A false gap: counted, and no longer a wall for the planner.
+  void RejectTrack(int track) {
+    ++result_.false_gaps_rejected;
+    rejected_tracks_.insert(track);
+    planner_dirty_ = true;
+  }
+
   // Paper Sec. III-B: "the robot moves through the gap (TR), turns 180 deg and takes an image
   // from the other side": the image a later visit from that side is compared with. The robot
   // then comes back; the TR stays unvisited.
@@ -641,7 +635,6 @@ class Explorer {
     Report(result_.map.FindConstruct(current_construct_)->name, "far side of TR" + std::to_string(tr_id));
     const robot::MotionResult r = Drive(g.midpoint + cfg_.verify_distance_m * g.normal);
     crossing_steps_.insert(trail_.size() - 1);
-    result_.path_length_m += r.distance_m;
     if (r.status == robot::MotionStatus::kReached) {
       perception::Gap far = g;  // the same door seen from the other side: normal reversed
       far.normal = -g.normal;
@@ -663,16 +656,13 @@ class Explorer {
       if (beyond < cfg_.min_passage_depth_m) {
         map::TransitionRegion& t = result_.map.trs[static_cast<size_t>(tr_id)];
         t.status = map::TrStatus::kRejected;
-        ++result_.false_gaps_rejected;
-        rejected_tracks_.insert(track);
-        planner_dirty_ = true;
+        RejectTrack(track);
         Log("TR" + std::to_string(tr_id) + " rejected: no passage behind it");
       }
     }
     // Back (the far side's stand-before moves happened beyond the opening).
     crossing_steps_.insert(trail_.size());
-    const robot::MotionResult back = Drive(g.midpoint - cfg_.verify_distance_m * g.normal);
-    result_.path_length_m += back.distance_m;
+    Drive(g.midpoint - cfg_.verify_distance_m * g.normal);
   }
 
   void TakeFarSideImage(int tr_id, const robot::Frame& f) {
@@ -780,13 +770,11 @@ class Explorer {
     // robot into the wall beside it.
     const auto again = Remeasure(mid);
     if (!again || again->normal.dot(n) < 0.5) return false;
-    const robot::MotionResult m = Drive(again->midpoint - 0.8 * again->normal);
-    result_.path_length_m += m.distance_m;
+    Drive(again->midpoint - 0.8 * again->normal);
     Face(again->midpoint);
     const Eigen::Vector2d through = again->midpoint + cfg_.cross_distance_m * again->normal;
     const robot::MotionResult r = Drive(through);
     crossing_steps_.insert(trail_.size() - 1);
-    result_.path_length_m += r.distance_m;
     return r.status == robot::MotionStatus::kReached;
   }
 
