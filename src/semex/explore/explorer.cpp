@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "semex/geometry/gaussian.hpp"
+#include "semex/map/map_pose_graph.hpp"
 #include "semex/world/grid_planning.hpp"
 
 namespace semex::explore {
@@ -727,9 +728,9 @@ class Explorer {
 
   void OptimizeMap() {
     AddSightings();
-    slam::PoseGraph graph = MapPoseGraph(result_.map);
+    slam::PoseGraph graph = map::MapPoseGraph(result_.map);
     const slam::OptimizationReport rep = graph.Optimize(cfg_.optimizer);
-    ApplyPoseGraph(graph, &result_.map);
+    map::ApplyPoseGraph(graph, &result_.map);
     result_.optimizations.push_back(rep);
     Log(cfg_.optimizer.method + " over " + std::to_string(graph.vertices().size()) + " vertices, " + std::to_string(graph.edges().size()) +
         " edges: chi2 " + Fmt(rep.chi2_initial) + " -> " + Fmt(rep.chi2_final));
@@ -893,36 +894,6 @@ double TrNis(const Eigen::Vector2d& sighting, const Eigen::Matrix2d& sighting_co
 }
 
 bool InLoopGate(double nis, const ExplorerConfig& c) { return nis > c.loop_gate_low && nis < c.loop_gate_high; }
-
-slam::PoseGraph MapPoseGraph(const map::HybridMap& m) {
-  slam::PoseGraph g;
-  for (const map::ImageNode& n : m.nodes) g.AddVertex(n.id, n.T_map_node, &n == &m.nodes.front());
-  for (const map::MapEdge& e : m.edges) {
-    if (e.kind == map::EdgeKind::kOdometry) g.AddEdge(e.from, e.to, e.T_from_to, e.information);
-  }
-  for (const map::TransitionRegion& t : m.trs) {
-    if (t.observations.empty()) continue;
-    const int v = map::kTrVertexOffset + t.id;
-    g.AddVertex(v, m.FindNode(t.observations.front().node)->T_map_node * t.observations.front().T_node_tr);
-    for (const map::TrObservation& o : t.observations) g.AddEdge(o.node, v, o.T_node_tr, o.information);
-  }
-  return g;
-}
-
-void ApplyPoseGraph(const slam::PoseGraph& g, map::HybridMap* m) {
-  for (map::ImageNode& n : m->nodes) {
-    if (g.IndexOf(n.id) >= 0) n.T_map_node = g.Pose(n.id);
-  }
-  for (map::TransitionRegion& t : m->trs) {
-    const int v = map::kTrVertexOffset + t.id;
-    if (t.observations.empty() || g.IndexOf(v) < 0) continue;
-    const Pose2& P = g.Pose(v);
-    t.midpoint = P.translation();
-    t.normal = Eigen::Vector2d(std::cos(P.yaw()), std::sin(P.yaw()));
-    const Eigen::Vector2d along(-t.normal.y(), t.normal.x());
-    t.endpoints = {t.midpoint - 0.5 * t.width_m * along, t.midpoint + 0.5 * t.width_m * along};
-  }
-}
 
 ExploreResult Explore(robot::Robot& robot, const perception::PlaceClassifier& classifier, const ExplorerConfig& config,
                       const perception::GapConfig& gap_config, bool keep_images,

@@ -117,13 +117,6 @@ double TrNis(const Eigen::Vector2d& sighting, const Eigen::Matrix2d& sighting_co
              const Eigen::Matrix2d& mapped_cov);
 bool InLoopGate(double nis, const ExplorerConfig& config);
 
-/// The pose graph of a map: nodes (initial guess `T_map_node`), odometry edges, and every
-/// measured TR as a door-pose vertex (id map::kTrVertexOffset + TR id) linked to the nodes
-/// it was measured from; the first node is fixed.
-slam::PoseGraph MapPoseGraph(const map::HybridMap& map);
-/// Writes optimised poses back: nodes' T_map_node, TRs' midpoint, normal and endpoints.
-void ApplyPoseGraph(const slam::PoseGraph& graph, map::HybridMap* map);
-
 /// Runs the exploration; with `keep_images` the result holds every image the map refers to.
 /// `progress` may be empty.
 ExploreResult Explore(robot::Robot& robot, const perception::PlaceClassifier& classifier,

@@ -14,6 +14,7 @@
 #include "semex/io/files.hpp"
 #include "semex/io/image_io.hpp"
 #include "semex/io/world_draw.hpp"
+#include "semex/map/map_pose_graph.hpp"
 #include "semex/io/cv_convert.hpp"
 
 namespace semex::io {
@@ -257,32 +258,7 @@ map::HybridMap LoadMap(const std::string& path) {
   return MapFromJson(os.str(), path);
 }
 
-std::string MapToG2o(const map::HybridMap& m) {
-  // Nodes, then every measured TR as a door-pose vertex (id map::kTrVertexOffset + TR id) with an
-  // EDGE_SE2 from each node it was measured from: the graph that loop closure optimises.
-  std::ostringstream os;
-  os.precision(10);
-  auto vertex = [&](int id, const Pose2& p) { os << "VERTEX_SE2 " << id << " " << p.x() << " " << p.y() << " " << p.yaw() << "\n"; };
-  auto edge = [&](int from, int to, const Pose2& z, const Eigen::Matrix3d& I) {
-    os << "EDGE_SE2 " << from << " " << to << " " << z.x() << " " << z.y() << " " << z.yaw() << " " << I(0, 0) << " " << I(0, 1)
-       << " " << I(0, 2) << " " << I(1, 1) << " " << I(1, 2) << " " << I(2, 2) << "\n";
-  };
-  for (const map::ImageNode& n : m.nodes) vertex(n.id, n.T_map_node);
-  for (const map::TransitionRegion& t : m.trs) {
-    if (t.observations.empty()) continue;
-    const map::ImageNode* n = m.FindNode(t.observations.front().node);
-    vertex(map::kTrVertexOffset + t.id, n->T_map_node * t.observations.front().T_node_tr);
-  }
-  if (!m.nodes.empty()) os << "FIX " << m.nodes.front().id << "\n";
-  for (const map::MapEdge& e : m.edges) {
-    // A loop edge is the composition of two TR observations below: writing both would count it twice.
-    if (e.kind == map::EdgeKind::kOdometry) edge(e.from, e.to, e.T_from_to, e.information);
-  }
-  for (const map::TransitionRegion& t : m.trs) {
-    for (const map::TrObservation& o : t.observations) edge(o.node, map::kTrVertexOffset + t.id, o.T_node_tr, o.information);
-  }
-  return os.str();
-}
+std::string MapToG2o(const map::HybridMap& m) { return map::MapPoseGraph(m).ToG2o(); }
 
 std::string SemanticDot(const map::HybridMap& m) {
   std::ostringstream os;
