@@ -24,12 +24,17 @@ cv::Matx33d CameraMatrix(const map::CameraModel& c) {
   return {c.fx, 0.0, c.cx - 0.5, 0.0, c.fy, c.cy - 0.5, 0.0, 0.0, 1.0};
 }
 
-cv::Matx34d ProjectionMatrix(const Pose2& T, double height_m, const map::CameraModel& camera) {
+void LevelCameraExtrinsics(const Pose2& T, double height_m, cv::Matx33d* R, cv::Vec3d* t) {
   const double c = std::cos(T.yaw()), s = std::sin(T.yaw());
   // Rows: the camera's x (right), y (down) and z (forward) axes in the map frame.
-  const cv::Matx33d R(s, -c, 0.0, 0.0, 0.0, -1.0, c, s, 0.0);
-  const cv::Vec3d C(T.x(), T.y(), height_m);
-  const cv::Vec3d t = -(R * C);
+  *R = cv::Matx33d(s, -c, 0.0, 0.0, 0.0, -1.0, c, s, 0.0);
+  *t = -(*R * cv::Vec3d(T.x(), T.y(), height_m));
+}
+
+cv::Matx34d ProjectionMatrix(const Pose2& T, double height_m, const map::CameraModel& camera) {
+  cv::Matx33d R;
+  cv::Vec3d t;
+  LevelCameraExtrinsics(T, height_m, &R, &t);
   const cv::Matx34d Rt(R(0, 0), R(0, 1), R(0, 2), t[0], R(1, 0), R(1, 1), R(1, 2), t[1], R(2, 0), R(2, 1), R(2, 2), t[2]);
   return CameraMatrix(camera) * Rt;
 }
@@ -173,10 +178,9 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
   // A level camera at the nearest image's pose is a good start for the iterative solver.
   cv::Vec3d rvec, tvec;
   {
-    const cv::Matx34d P0 = ProjectionMatrix(A.T_map_camera, camera_.height_m, map::CameraModel{1, 1, 1, 1, 0.5, 0.5, 0});
-    const cv::Matx33d R0(P0(0, 0), P0(0, 1), P0(0, 2), P0(1, 0), P0(1, 1), P0(1, 2), P0(2, 0), P0(2, 1), P0(2, 2));
+    cv::Matx33d R0;
+    LevelCameraExtrinsics(A.T_map_camera, camera_.height_m, &R0, &tvec);
     cv::Rodrigues(R0, rvec);
-    tvec = cv::Vec3d(P0(0, 3), P0(1, 3), P0(2, 3));
   }
   cv::setRNGSeed(static_cast<int>(config_.seed & 0x7fffffff));
   std::vector<int> inliers;

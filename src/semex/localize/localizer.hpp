@@ -97,6 +97,8 @@ struct Localization {
 /// Camera projection P = K [R | t] for a level camera at `T_map_camera` (x forward along its
 /// yaw, image x right, image y down), `height_m` above the floor; OpenCV pixel convention.
 cv::Matx34d ProjectionMatrix(const Pose2& T_map_camera, double height_m, const map::CameraModel& camera);
+/// The same camera's extrinsics (map -> camera): x_camera = R x_map + t.
+void LevelCameraExtrinsics(const Pose2& T_map_camera, double height_m, cv::Matx33d* R, cv::Vec3d* t);
 cv::Matx33d CameraMatrix(const map::CameraModel& camera);
 /// The planar pose, height and tilt of a camera from OpenCV's rvec / tvec (world -> camera).
 void CameraFromPnp(const cv::Vec3d& rvec, const cv::Vec3d& tvec, Pose2* T_map_camera, double* height_m, double* tilt_rad);
