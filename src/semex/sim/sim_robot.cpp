@@ -65,16 +65,21 @@ robot::Frame SimRobot::Sense() {
   return frame;
 }
 
+namespace {
+
+// Unicycle motion: the pose after driving (v, w) for dt from `pose` (an arc, or a line).
+Pose2 ArcStep(const Pose2& pose, double v, double w, double dt) {
+  if (std::abs(w) < 1e-9) return pose * Pose2(v * dt, 0.0, 0.0);
+  const double r = v / w, dth = w * dt;
+  return pose * Pose2(r * std::sin(dth), r * (1.0 - std::cos(dth)), dth);
+}
+
+}  // namespace
+
 bool SimRobot::Step(double v, double w) {
   const double dt = config_.dt_s;
   const Pose2 prev = T_world_robot_;
-  Pose2 next;
-  if (std::abs(w) < 1e-9) {
-    next = prev * Pose2(v * dt, 0.0, 0.0);
-  } else {
-    const double r = v / w, dth = w * dt;
-    next = prev * Pose2(r * std::sin(dth), r * (1.0 - std::cos(dth)), dth);
-  }
+  Pose2 next = ArcStep(prev, v, w, dt);
   time_s_ += dt;
   bool ok = true;
   if (!grid_.DiscFree(next.translation(), config_.radius_m)) {
@@ -115,10 +120,8 @@ void SimRobot::Remember(const robot::LaserScan& scan) {
 
 bool SimRobot::UnsafeStep(double v, double w) const {
   if (v <= 0.0) return false;
-  const double dt = config_.dt_s;
   const Pose2 pose = ControlPose();
-  const Pose2 next = std::abs(w) < 1e-9 ? pose * Pose2(v * dt, 0.0, 0.0)
-                                        : pose * Pose2(v / w * std::sin(w * dt), v / w * (1.0 - std::cos(w * dt)), w * dt);
+  const Pose2 next = ArcStep(pose, v, w, config_.dt_s);
   // A controller configured without a margin (tests of the bumper) gets no safety check either.
   const double limit = config_.radius_m + std::min(0.03, config_.controller.safety_margin_m);
   for (const auto& scan : memory_) {
