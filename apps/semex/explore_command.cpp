@@ -10,6 +10,7 @@
 
 #include "apps/semex/cli_util.hpp"
 #include "apps/semex/commands.hpp"
+#include "semex/eval/gap_eval.hpp"
 #include "semex/eval/place_eval.hpp"
 #include "semex/explore/explorer.hpp"
 #include "semex/io/files.hpp"
@@ -75,17 +76,8 @@ double Ate(const map::HybridMap& m, const sim::SimRobot& robot, bool optimised) 
 // The world door an observation of a TR is at, placed with the true pose of the node it was
 // made from ("" when none is within 0.8 m).
 std::string DoorAt(const map::HybridMap& m, const sim::SimRobot& robot, const world::World& w, const map::TrObservation& o) {
-  const Eigen::Vector2d p = TruePoseAt(robot, m.FindNode(o.node)->stamp_s) * o.T_node_tr.translation();
-  std::string best;
-  double best_d = 0.8;
-  for (const world::Door& d : w.doors) {
-    const double dist = (d.segment.Midpoint() - p).norm();
-    if (dist < best_d) {
-      best_d = dist;
-      best = d.name;
-    }
-  }
-  return best;
+  const world::Door* d = eval::MatchDoor(w, TruePoseAt(robot, m.FindNode(o.node)->stamp_s) * o.T_node_tr.translation(), 0.8);
+  return d ? d->name : "";
 }
 
 // Scores the TRs against the world's doors (ground truth, for the summary only).
@@ -104,10 +96,8 @@ TrScore ScoreTrs(const map::HybridMap& m, const sim::SimRobot& robot, const worl
     std::string door;
     if (!t.observations.empty()) {
       door = DoorAt(m, robot, w, t.observations.front());
-    } else {
-      for (const world::Door& d : w.doors) {
-        if ((d.segment.Midpoint() - t.midpoint).norm() < 0.8) door = d.name;
-      }
+    } else if (const world::Door* d = eval::MatchDoor(w, t.midpoint, 0.8)) {
+      door = d->name;  // never measured up close (a corridor TR with peeks off): its sighted midpoint
     }
     if (door.empty()) {
       ++s.false_trs;
