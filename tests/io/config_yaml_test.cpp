@@ -37,6 +37,24 @@ TEST(ConfigYaml, ListsOfNumbers) {
   EXPECT_THROW(LoadConfigFile(dir / "e.yaml", &c), Error);
 }
 
+TEST(ConfigYaml, MapsOfNamesToNumbers) {
+  semex::testing::TempDir dir;
+  std::ofstream(dir / "c.yaml") << "class_weights: {TR: 2, LAB: 0.5}\n";
+  perception::ClassifierConfig c;
+  LoadConfigFile(dir / "c.yaml", &c);
+  EXPECT_EQ(c.class_weights, (std::map<std::string, double>{{"LAB", 0.5}, {"TR", 2.0}}));
+  EXPECT_NE(ConfigToYaml(c).find("class_weights: {LAB: 0.5, TR: 2}"), std::string::npos) << ConfigToYaml(c);
+  std::ofstream(dir / "d.yaml") << "class_weights: [1, 2]\n";
+  EXPECT_THROW(LoadConfigFile(dir / "d.yaml", &c), Error);
+  std::ofstream(dir / "e.yaml") << "class_weights: {TR: heavy}\n";
+  try {
+    LoadConfigFile(dir / "e.yaml", &c);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("class_weights.TR"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ConfigYaml, UnknownKeyAndBadValueAreErrors) {
   semex::testing::TempDir dir;
   std::ofstream(dir / "a.yaml") << "laser:\n  beams: 90\n  colour: red\n";

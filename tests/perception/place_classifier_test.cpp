@@ -82,6 +82,68 @@ TEST(Features, EmptyTinyAndFlatImagesGiveNoFeatures) {
   EXPECT_THROW(ExtractFeatures(flat, c), std::invalid_argument);
 }
 
+TEST(Features, DenseGridCoversTheImageAndStaysOutOfMatching) {
+  robot::Image img;
+  img.width = 320;
+  img.height = 240;
+  img.rgb.resize(320 * 240 * 3);
+  Rng rng(4);
+  for (auto& b : img.rgb) b = static_cast<std::uint8_t>(rng.UniformInt(0, 255));
+  FeatureConfig c;
+  const ImageFeatures plain = ExtractFeatures(img, c);
+  EXPECT_TRUE(plain.grid_points.empty());
+  c.dense_step = 16;
+  const ImageFeatures f = ExtractFeatures(img, c);
+  // The detected keypoints are the same with or without a grid; the grid is 19 x 14 points.
+  EXPECT_EQ(f.size(), plain.size());
+  ASSERT_EQ(f.grid_points.size(), 19u * 14u);
+  EXPECT_EQ(f.grid_descriptors.rows, 19 * 14);
+  EXPECT_EQ(f.grid_descriptors.cols, 128);
+  for (const cv::Point2f& p : f.grid_points) {
+    EXPECT_GE(p.x, 16.f);
+    EXPECT_LE(p.x, 304.f);
+    EXPECT_LE(p.y, 224.f);
+  }
+  std::vector<cv::Point2f> pts;
+  const cv::Mat d = BagOfWordsDescriptors(f, &pts);
+  EXPECT_EQ(d.rows, static_cast<int>(f.size() + f.grid_points.size()));
+  EXPECT_EQ(pts.size(), static_cast<size_t>(d.rows));
+  EXPECT_EQ(pts.back(), f.grid_points.back());
+  // A flat image has a grid but no keypoints: still hard to classify by rule.
+  robot::Image flat = img;
+  std::fill(flat.rgb.begin(), flat.rgb.end(), 128);
+  EXPECT_EQ(ExtractFeatures(flat, c).size(), 0u);
+  c.dense_step = 2;
+  EXPECT_THROW(ExtractFeatures(img, c), std::invalid_argument);
+  c.dense_step = 16;
+  c.type = "orb";
+  EXPECT_THROW(ExtractFeatures(img, c), std::invalid_argument);
+}
+
+TEST(ImageHistogram, PyramidGridCellsAreConcatenatedAndNormalized) {
+  RowMatrixXf centres(2, 2);
+  centres << 0, 0, 10, 10;
+  const Vocabulary v = Vocabulary::FromParts(centres, {1.f, 1.f}, "l1", false);
+  ImageFeatures f;
+  f.image_width = 100;
+  f.image_height = 100;
+  // Word 0 in the top-left corner, word 1 twice in the bottom-right one.
+  f.keypoints = {cv::KeyPoint(10, 10, 4), cv::KeyPoint(90, 90, 4), cv::KeyPoint(95, 95, 4)};
+  f.descriptors = (cv::Mat_<float>(3, 2) << 0, 0, 10, 10, 10, 10);
+  const std::vector<float> none = ImageHistogram(v, f, PyramidGrid{});
+  ASSERT_EQ(none.size(), 2u);
+  EXPECT_FLOAT_EQ(none[0], 1.f / 3);
+  const std::vector<float> h = ImageHistogram(v, f, PyramidGrid{2, 2});
+  ASSERT_EQ(h.size(), 2u * 5);
+  EXPECT_FLOAT_EQ(h[0], 0.5f / 3);         // whole image, weight 1/2
+  EXPECT_FLOAT_EQ(h[2 + 0], 1.f / 8);      // cell (0, 0): all word 0, weight 1/2 / 4 cells
+  EXPECT_FLOAT_EQ(h[2 * 4 + 1], 1.f / 8);  // cell (1, 1): all word 1
+  EXPECT_FLOAT_EQ(h[2 * 2 + 0] + h[2 * 2 + 1], 0.f);  // cell (0, 1) is empty
+  ClassifierConfig c;
+  c.spatial_pyramid = false;
+  EXPECT_EQ(PyramidGridOf(c).cells(), 0);
+}
+
 // A small end-to-end train / evaluate on rendered views: far better than chance, probabilities
 // that sum to one, and a model that survives a save / load round trip unchanged.
 class SmallModel : public ::testing::Test {
@@ -140,6 +202,18 @@ TEST_F(SmallModel, SaveLoadRoundTripGivesIdenticalPredictions) {
     for (size_t k = 0; k < a.probabilities.size(); ++k) EXPECT_DOUBLE_EQ(a.probabilities[k], b.probabilities[k]);
   }
   EXPECT_EQ(back.summary().worlds, model_->summary().worlds);
+  EXPECT_EQ(back.config().features.dense_step, model_->config().features.dense_step);
+  EXPECT_EQ(back.config().pyramid_columns, model_->config().pyramid_columns);
+  EXPECT_EQ(back.config().class_weights, model_->config().class_weights);
+}
+
+TEST(PlaceClassifier, BadTrainingSettingsAreRejectedUpFront) {
+  ClassifierConfig c;
+  c.class_weights = {{"TR", -1.0}};
+  EXPECT_THROW(PlaceClassifier::Train({}, {"A", "B"}, c), std::invalid_argument);
+  c.class_weights.clear();
+  c.pyramid_rows = 0;
+  EXPECT_THROW(PlaceClassifier::Train({}, {"A", "B"}, c), std::invalid_argument);
 }
 
 TEST_F(SmallModel, CorruptTruncatedAndWrongVersionFilesAreRejected) {

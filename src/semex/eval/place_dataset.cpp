@@ -44,6 +44,8 @@ std::string Classify(const world::World& w, const sim::RayGrid& grid, const Pose
     const double dist = to.norm();
     if (dist < c.tr_min_distance_m || dist > c.tr_max_distance_m) continue;
     if (std::abs(NormalizeAngle(std::atan2(to.y(), to.x()) - pose.yaw())) > c.tr_max_angle_rad) continue;
+    const Eigen::Vector2d axis(std::cos(pose.yaw()), std::sin(pose.yaw()));
+    if (std::abs(axis.dot(d.segment.Normal())) < std::cos(c.tr_max_incidence_rad)) continue;  // seen edge-on
     const sim::RayHit h = grid.Cast(pose.translation(), to / dist, dist + 0.3);
     if (h.hit && h.range_m < dist - 0.1) continue;  // something in between
     if (reason) *reason = "door " + d.name + " at " + std::to_string(dist) + " m";

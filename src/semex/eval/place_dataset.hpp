@@ -3,7 +3,8 @@
 // simulator at sampled poses and labelled from ground truth (docs/classifier.md):
 //   HTC       the middle of the view is nearer than `htc_depth_m` (facing a wall or furniture);
 //   TR        a doorway in view and close: its midpoint within [tr_min, tr_max] m, within
-//             `tr_max_angle_rad` of the optical axis, in line of sight;
+//             `tr_max_angle_rad` of the optical axis, in line of sight, and the opening facing
+//             the camera (optical axis within `tr_max_incidence_rad` of the door's normal);
 //   otherwise the class of the camera's region label (`class_of_label`, else `default_class`).
 // Featureless views are HTC too, at classification time (ClassifierConfig::min_keypoints).
 
@@ -28,6 +29,9 @@ struct PlaceDatasetConfig {
   double tr_min_distance_m = 0.5;
   double tr_max_distance_m = 2.2;
   double tr_max_angle_rad = 0.45;
+  /// A doorway seen more obliquely than this (optical axis vs the door's normal) shows as a
+  /// slit in a side wall: that view belongs to the room or corridor it is taken in.
+  double tr_max_incidence_rad = 0.785;
   double htc_depth_m = 1.0;
   double min_clearance_m = 0.35;   ///< camera poses keep this far from obstacles
   /// Region label -> class. Labels not listed get `default_class`.

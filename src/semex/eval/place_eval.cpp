@@ -147,7 +147,7 @@ std::string DefaultCacheDir() {
 perception::PlaceClassifier LoadOrTrainDefaultModel(const std::string& cache_dir,
                                                    const std::function<void(const std::string&, int, int)>& progress,
                                                    std::string* path_out) {
-  const std::string path = cache_dir + "/place-classifier-default-v2.semex";
+  const std::string path = cache_dir + "/place-classifier-default-v3.semex";
   if (path_out) *path_out = path;
   if (std::filesystem::exists(path)) {
     try {

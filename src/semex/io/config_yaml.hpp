@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -59,6 +60,14 @@ class ConfigReader {
   static void Read(const YAML::Node& v, const yaml::Where& w, std::uint64_t* out) {
     *out = yaml::AsUint64(v, w);
   }
+  static void Read(const YAML::Node& v, const yaml::Where& w, std::map<std::string, double>* out) {
+    if (!v.IsMap()) w.Fail("expected a map of name: number");
+    out->clear();
+    for (const auto& kv : v) {
+      const std::string key = kv.first.as<std::string>();
+      (*out)[key] = yaml::AsDouble(kv.second, w / key);
+    }
+  }
 
   YAML::Node node_;
   yaml::Where where_;
@@ -98,6 +107,16 @@ class ConfigPrinter {
     os << "[";
     for (size_t i = 0; i < v.size(); ++i) os << (i ? ", " : "") << v[i];
     os << "]";
+  }
+  static void Format(const std::map<std::string, double>& v, std::ostream& os) {
+    os.precision(10);
+    os << "{";
+    bool first = true;
+    for (const auto& [k, x] : v) {
+      os << (first ? "" : ", ") << k << ": " << x;
+      first = false;
+    }
+    os << "}";
   }
 
   int indent_;

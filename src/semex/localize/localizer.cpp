@@ -84,36 +84,9 @@ Localizer::Localizer(const map::HybridMap& map, std::vector<MapImage> images, co
   index_.Finalize();
 }
 
-Localization Localizer::Localize(const perception::ImageFeatures& query) const {
-  Localization r;
-  if (camera_.fx <= 0.0 || camera_.width <= 0) {
-    r.reason = "the map has no camera model";
-    return r;
-  }
-  if (static_cast<int>(query.size()) < config_.min_matches) {
-    r.reason = "too few features in the image (" + std::to_string(query.size()) + ")";
-    return r;
-  }
-  // 1. The nearest image: index pre-selection, then descriptor matching.
-  const std::vector<int> words = vocabulary_.Assign(perception::DescriptorsAsFloat(query));
-  int best = -1;
-  std::vector<cv::DMatch> best_matches;
-  for (const auto& [id, score] : index_.Query(words, config_.candidates)) {
-    std::vector<cv::DMatch> m = perception::MatchFeatures(query, images_[static_cast<size_t>(id)].features, config_.matching);
-    if (m.size() > best_matches.size()) {
-      best = id;
-      best_matches = std::move(m);
-    }
-  }
-  r.matches = static_cast<int>(best_matches.size());
-  if (best < 0 || r.matches < config_.min_matches) {
-    r.reason = "no map image matches (best " + std::to_string(r.matches) + " matches)";
-    return r;
-  }
-  const MapImage& A = images_[static_cast<size_t>(best)];
-  r.node = A.node;
-  r.view = A.view;
-  // 2. Adjacent views facing the same way, triangulated with the nearest image.
+std::map<int, cv::Point3d> Localizer::ViewPoints(int view) const {
+  const MapImage& A = images_[static_cast<size_t>(view)];
+  // Views of other nodes near this one and facing the same way.
   std::vector<std::pair<double, int>> near;
   for (size_t i = 0; i < images_.size(); ++i) {
     const MapImage& B = images_[i];
@@ -132,8 +105,9 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
     ranked.push_back({pair_matches[i].size(), i});
   }
   std::sort(ranked.rbegin(), ranked.rend());
+  // The best-matching neighbours first: a keypoint keeps the first point it gets.
   const cv::Matx34d Pa = ProjectionMatrix(A.T_map_camera, camera_.height_m, camera_);
-  std::map<int, cv::Point3d> point_of;  // A keypoint -> 3D point
+  std::map<int, cv::Point3d> point_of;  // keypoint of A -> 3D point
   for (size_t k = 0; k < ranked.size() && static_cast<int>(k) < config_.max_neighbours; ++k) {
     if (ranked[k].first < 8) break;
     const MapImage& B = images_[static_cast<size_t>(ranked[k].second)];
@@ -146,26 +120,61 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
     std::vector<int> kept;
     const std::vector<cv::Point3d> X =
         Triangulate(Pa, ProjectionMatrix(B.T_map_camera, camera_.height_m, camera_), pa, pb, config_.max_triangulation_error_px, &kept);
-    for (size_t i = 0; i < X.size(); ++i) point_of.emplace(m[static_cast<size_t>(kept[i])].queryIdx, X[i]);
+    const Eigen::Vector3d ca(A.T_map_camera.x(), A.T_map_camera.y(), camera_.height_m);
+    const Eigen::Vector3d cb(B.T_map_camera.x(), B.T_map_camera.y(), camera_.height_m);
+    for (size_t i = 0; i < X.size(); ++i) {
+      // Rays that meet at a small angle fix the depth badly (forward motion, far points).
+      const Eigen::Vector3d x(X[i].x, X[i].y, X[i].z);
+      const double cosang = (x - ca).normalized().dot((x - cb).normalized());
+      if (cosang > std::cos(config_.min_parallax_rad)) continue;
+      point_of.emplace(m[static_cast<size_t>(kept[i])].queryIdx, X[i]);
+    }
   }
-  r.points = static_cast<int>(point_of.size());
-  // 3. The query's 2D-3D correspondences: its descriptors matched (ratio test) against the
-  // descriptors of the triangulated points (those of the nearest image), then PnP.
+  return point_of;
+}
+
+Localization Localizer::Localize(const perception::ImageFeatures& query) const {
+  Localization r;
+  if (camera_.fx <= 0.0 || camera_.width <= 0) {
+    r.reason = "the map has no camera model";
+    return r;
+  }
+  if (static_cast<int>(query.size()) < config_.min_matches) {
+    r.reason = "too few features in the image (" + std::to_string(query.size()) + ")";
+    return r;
+  }
+  // 1. The nearest images: index pre-selection, then descriptor matching (ratio test and a
+  // fundamental-matrix check). The best is "the nearest image"; the next ones that also
+  // match well add their 3D points.
+  const std::vector<int> words = vocabulary_.Assign(perception::DescriptorsAsFloat(query));
+  std::vector<std::pair<std::vector<cv::DMatch>, int>> verified;
+  for (const auto& [id, score] : index_.Query(words, config_.candidates)) {
+    verified.push_back({perception::MatchFeatures(query, images_[static_cast<size_t>(id)].features, config_.matching), id});
+  }
+  std::stable_sort(verified.begin(), verified.end(), [](const auto& a, const auto& b) { return a.first.size() > b.first.size(); });
+  r.matches = verified.empty() ? 0 : static_cast<int>(verified.front().first.size());
+  if (r.matches < config_.min_matches) {
+    r.reason = "no map image matches (best " + std::to_string(r.matches) + " matches)";
+    return r;
+  }
+  const MapImage& A = images_[static_cast<size_t>(verified.front().second)];
+  r.node = A.node;
+  r.view = A.view;
+  // 2.-3. Each used view's keypoints triangulated with adjacent node views facing the same
+  // way; the query's verified matches to keypoints with a 3D point are its 2D-3D
+  // correspondences (one per query keypoint, from the best-matching view).
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> image;
-  if (!point_of.empty()) {
-    perception::ImageFeatures pts;
-    pts.binary = A.features.binary;
-    std::vector<cv::Point3d> xyz;
-    for (const auto& [kp, X] : point_of) {
-      pts.keypoints.push_back(A.features.keypoints[static_cast<size_t>(kp)]);
-      pts.descriptors.push_back(A.features.descriptors.row(kp));
-      xyz.push_back(X);
-    }
-    perception::MatchConfig mc = config_.matching;
-    mc.geometric_check = false;  // PnP's RANSAC is the geometric check here
-    for (const cv::DMatch& m : perception::MatchFeatures(query, pts, mc)) {
-      object.push_back(xyz[static_cast<size_t>(m.trainIdx)]);
+  std::vector<bool> used(query.size(), false);
+  for (size_t v = 0; v < verified.size() && static_cast<int>(v) < config_.max_views; ++v) {
+    if (v > 0 && static_cast<int>(verified[v].first.size()) < config_.min_view_matches) break;
+    const std::map<int, cv::Point3d> point_of = ViewPoints(verified[v].second);
+    r.points += static_cast<int>(point_of.size());
+    for (const cv::DMatch& m : verified[v].first) {
+      const auto it = point_of.find(m.trainIdx);
+      if (it == point_of.end() || used[static_cast<size_t>(m.queryIdx)]) continue;
+      used[static_cast<size_t>(m.queryIdx)] = true;
+      object.push_back(it->second);
       const cv::Point2f& p = query.keypoints[static_cast<size_t>(m.queryIdx)].pt;
       image.emplace_back(p.x, p.y);
     }
@@ -227,6 +236,13 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
   r.covariance = G * cov6 * G.transpose();
   if (std::abs(r.height_m - camera_.height_m) > config_.max_height_error_m || tilt > config_.max_tilt_rad) {
     r.reason = "the solved pose is not a level camera at the robot's camera height";
+    return r;
+  }
+  // The query shares many features with the nearest image, so it sees the same scene: a
+  // solution far from that view, or facing away from it, is a wrong one.
+  if ((r.T_map_camera.translation() - A.T_map_camera.translation()).norm() > config_.max_offset_from_nearest_m ||
+      std::abs(NormalizeAngle(r.T_map_camera.yaw() - A.T_map_camera.yaw())) > config_.max_turn_from_nearest_rad) {
+    r.reason = "the solved pose cannot see what the nearest image sees";
     return r;
   }
   r.localized = true;

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -23,17 +24,22 @@ namespace semex::localize {
 
 struct LocalizerConfig {
   int candidates = 4;               ///< images the index pre-selects for verification
-  int min_matches = 20;             ///< the nearest image must share at least this many matches
-  int max_neighbours = 3;           ///< adjacent node images triangulated with the nearest one
+  int min_matches = 12;             ///< the nearest image must share at least this many matches
+  int max_views = 3;                ///< verified map images whose 3D points the query may use
+  int min_view_matches = 12;        ///< matches a view after the nearest needs to be used
+  int max_neighbours = 3;           ///< adjacent node images triangulated with each used view
+  double min_parallax_rad = 0.02;   ///< a 3D point's two rays must meet at least at this angle [rad]
   double min_baseline_m = 0.3;      ///< a neighbour closer than this gives no depth [m]
   double max_neighbour_distance_m = 4.0;  ///< neighbours farther than this share too little [m]
   double max_view_angle_rad = 0.9;  ///< neighbour views must face within this of the nearest view
   double max_triangulation_error_px = 2.0;  ///< reprojection error of a kept 3D point [px]
-  int min_inliers = 15;             ///< PnP inliers needed to call it localized
+  int min_inliers = 12;             ///< PnP inliers needed to call it localized
   double ransac_reprojection_px = 4.0;
   int ransac_iterations = 300;
   double max_height_error_m = 0.3;  ///< the solved camera must be this close to the camera height [m]
   double max_tilt_rad = 0.12;       ///< ...and this close to level (cameras are mounted level) [rad]
+  double max_offset_from_nearest_m = 3.0;   ///< ...and this close to the nearest image's camera [m]
+  double max_turn_from_nearest_rad = 1.2;   ///< ...facing within this of that camera [rad]
   std::uint64_t seed = 11;          ///< RANSAC seed
   /// Features for localization: SIFT like the classifier's (the vocabulary is shared), but
   /// with a lower contrast threshold: rendered walls are low in texture, and geometry needs
@@ -58,7 +64,10 @@ template <typename V>
 void VisitConfig(LocalizerConfig& c, V&& v) {
   v("candidates", c.candidates, "images the index pre-selects for verification");
   v("min_matches", c.min_matches, "matches the nearest image needs");
-  v("max_neighbours", c.max_neighbours, "adjacent node images triangulated with the nearest one");
+  v("max_views", c.max_views, "verified map images whose 3D points the query may use");
+  v("min_view_matches", c.min_view_matches, "matches a view after the nearest needs to be used");
+  v("max_neighbours", c.max_neighbours, "adjacent node images triangulated with each used view");
+  v("min_parallax_rad", c.min_parallax_rad, "a 3D point's rays must meet at least at this angle [rad]");
   v("min_baseline_m", c.min_baseline_m, "a neighbour closer than this gives no depth [m]");
   v("max_neighbour_distance_m", c.max_neighbour_distance_m, "neighbours farther than this are not used [m]");
   v("max_view_angle_rad", c.max_view_angle_rad, "neighbour views face within this of the nearest view [rad]");
@@ -68,6 +77,8 @@ void VisitConfig(LocalizerConfig& c, V&& v) {
   v("ransac_iterations", c.ransac_iterations, "PnP RANSAC iterations");
   v("max_height_error_m", c.max_height_error_m, "solved camera height must be this close [m]");
   v("max_tilt_rad", c.max_tilt_rad, "solved camera must be this close to level [rad]");
+  v("max_offset_from_nearest_m", c.max_offset_from_nearest_m, "solved camera must be this close to the nearest image's [m]");
+  v("max_turn_from_nearest_rad", c.max_turn_from_nearest_rad, "solved camera must face within this of the nearest image's [rad]");
   v("seed", c.seed, "RANSAC seed");
   v.Section("features", c.features);
   v.Section("matching", c.matching);
@@ -118,6 +129,9 @@ class Localizer {
   Localization Localize(const perception::ImageFeatures& query) const;
   int size() const { return static_cast<int>(images_.size()); }
   const std::vector<MapImage>& images() const { return images_; }
+  /// 3D points of one map view's keypoints (keypoint index -> map point), triangulated with
+  /// the views of adjacent nodes facing the same way.
+  std::map<int, cv::Point3d> ViewPoints(int view) const;
 
  private:
   map::CameraModel camera_;

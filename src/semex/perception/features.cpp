@@ -1,6 +1,7 @@
 #include "semex/perception/features.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -12,6 +13,8 @@ void CheckFeatureConfig(const FeatureConfig& c) {
     throw std::invalid_argument("feature type '" + c.type + "' is not one of sift, orb, akaze");
   }
   if (c.max_features < 1) throw std::invalid_argument("max_features must be at least 1");
+  if (c.dense_step < 0 || (c.dense_step > 0 && c.dense_step < 4)) throw std::invalid_argument("dense_step must be 0 or at least 4 px");
+  if (c.dense_step > 0 && c.type != "sift") throw std::invalid_argument("dense_step needs SIFT features");
 }
 
 ImageFeatures ExtractFeatures(const cv::Mat& grey, const FeatureConfig& c) {
@@ -44,6 +47,36 @@ ImageFeatures ExtractFeatures(const cv::Mat& grey, const FeatureConfig& c) {
     f.descriptors = d;
   }
   if (f.keypoints.empty()) f.descriptors.release();
+  if (c.dense_step > 0) {
+    // A SIFT descriptor spans 4 x 4 cells of 3 sigma = 6 x its size: a grid point of size
+    // 2 x step describes a 12 x step wide window, which is what makes it see a door frame
+    // around its opening. Computing it on the pyramid octave where the size is about 8 px
+    // (packed as OpenCV's octave | layer << 8) gives the same window 16x cheaper than at
+    // full resolution; a provided octave >= 0 also spares SIFT its 2x upsampled first octave.
+    // The half-size image (one pyrDown) holds the same windows for one octave less.
+    const int step = c.dense_step;
+    const int octave = std::clamp(static_cast<int>(std::lround(std::log2(2.0 * step / 8.0))), 0, 4);
+    cv::Mat base = grey;
+    float shrink = 1.0f;
+    if (octave >= 1) {
+      cv::pyrDown(grey, base);
+      shrink = 0.5f;
+    }
+    std::vector<cv::KeyPoint> grid;
+    for (int y = step; y <= grey.rows - step; y += step) {
+      for (int x = step; x <= grey.cols - step; x += step) {
+        f.grid_points.emplace_back(static_cast<float>(x), static_cast<float>(y));
+        cv::KeyPoint k(cv::Point2f(shrink * static_cast<float>(x), shrink * static_cast<float>(y)), shrink * 2.0f * static_cast<float>(step), 0.0f);
+        k.octave = (octave >= 1 ? octave - 1 : 0) | (1 << 8);
+        grid.push_back(k);
+      }
+    }
+    if (!grid.empty()) cv::SIFT::create()->compute(base, grid, f.grid_descriptors);
+    if (f.grid_descriptors.rows != static_cast<int>(f.grid_points.size())) {
+      f.grid_points.clear();  // SIFT dropped points: without positions, no grid at all
+      f.grid_descriptors.release();
+    }
+  }
   return f;
 }
 

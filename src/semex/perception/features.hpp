@@ -17,6 +17,11 @@ struct FeatureConfig {
   int max_features = 600;          ///< keep at most this many (strongest) keypoints
   double sift_contrast = 0.03;     ///< SIFT contrast threshold (lower = more keypoints)
   double akaze_threshold = 0.0008; ///< AKAZE detector response threshold
+  /// Also describe a regular grid of points every `dense_step` px (patch 2 x step), for the
+  /// bag of words only (0: none). Detected keypoints gather on textured objects and miss
+  /// plain door frames and walls; a grid sees the whole view (dense SIFT, as in Lazebnik et
+  /// al. 2006). SIFT only.
+  int dense_step = 0;
 };
 
 template <typename V>
@@ -25,12 +30,17 @@ void VisitConfig(FeatureConfig& c, V&& v) {
   v("max_features", c.max_features, "at most this many keypoints per image");
   v("sift_contrast", c.sift_contrast, "SIFT contrast threshold");
   v("akaze_threshold", c.akaze_threshold, "AKAZE detector threshold");
+  v("dense_step", c.dense_step, "also describe a grid of points every this many px, for the bag of words (0: none)");
 }
 
 struct ImageFeatures {
   std::vector<cv::KeyPoint> keypoints;
   cv::Mat descriptors;  ///< one row per keypoint: CV_32F (SIFT) or CV_8U (ORB, AKAZE: binary)
   bool binary = false;  ///< Hamming-comparable descriptors
+  /// Descriptors of a regular grid (FeatureConfig::dense_step), for the bag of words only:
+  /// matching uses the detected keypoints above.
+  std::vector<cv::Point2f> grid_points;
+  cv::Mat grid_descriptors;
   int image_width = 0, image_height = 0;
   size_t size() const { return keypoints.size(); }
 };

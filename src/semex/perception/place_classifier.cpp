@@ -24,25 +24,61 @@ constexpr char kMagic[8] = {'S', 'E', 'M', 'E', 'X', 'M', 'D', 'L'};
 
 void Quiet(const char*) {}
 
+// A histogram's non-zero entries, with the totals the kernels need for the rest.
+struct SparseHistogram {
+  std::vector<int> index;
+  std::vector<float> value;
+};
+
+SparseHistogram Sparse(const std::vector<float>& h) {
+  SparseHistogram s;
+  for (size_t k = 0; k < h.size(); ++k) {
+    if (h[k] != 0.f) {
+      s.index.push_back(static_cast<int>(k));
+      s.value.push_back(h[k]);
+    }
+  }
+  return s;
+}
+
+struct DenseTotals {
+  double sum = 0.0, squares = 0.0;
+};
+
+DenseTotals Totals(const std::vector<float>& h) {
+  DenseTotals t;
+  for (const float x : h) {
+    t.sum += x;
+    t.squares += static_cast<double>(x) * x;
+  }
+  return t;
+}
+
 // Distance under the kernel's metric (rbf: squared Euclidean; chi2: chi-square), or the
-// kernel value itself for histogram intersection.
-double KernelBase(const std::string& kernel, const float* a, const float* b, int n) {
+// kernel value itself for histogram intersection, between a sparse histogram `a` and a dense
+// non-negative one `b`. Exact, and linear in a's non-zeros: where a is zero the chi2 term is
+// b and the rbf term b^2, which the dense side's totals give all at once; the intersection
+// term is zero.
+double KernelBase(const std::string& kernel, const SparseHistogram& a, const float* b, const DenseTotals& bt) {
   double s = 0.0;
   if (kernel == "rbf") {
-    for (int i = 0; i < n; ++i) {
-      const double d = a[i] - b[i];
+    double b_sq_seen = 0.0;
+    for (size_t i = 0; i < a.index.size(); ++i) {
+      const double y = b[a.index[i]], d = a.value[i] - y;
       s += d * d;
+      b_sq_seen += y * y;
     }
+    s += std::max(0.0, bt.squares - b_sq_seen);
   } else if (kernel == "chi2") {
-    for (int i = 0; i < n; ++i) {
-      const double t = a[i] + b[i];
-      if (t > 0) {
-        const double d = a[i] - b[i];
-        s += d * d / t;
-      }
+    double b_seen = 0.0;
+    for (size_t i = 0; i < a.index.size(); ++i) {
+      const double x = a.value[i], y = b[a.index[i]], d = x - y;
+      s += d * d / (x + y);  // x > 0, y >= 0
+      b_seen += y;
     }
+    s += std::max(0.0, bt.sum - b_seen);
   } else {
-    for (int i = 0; i < n; ++i) s += std::min(a[i], b[i]);
+    for (size_t i = 0; i < a.index.size(); ++i) s += std::min(static_cast<double>(a.value[i]), static_cast<double>(b[a.index[i]]));
   }
   return s;
 }
@@ -57,7 +93,13 @@ void CheckConfig(const ClassifierConfig& c) {
     throw std::invalid_argument("kernel '" + c.kernel + "' is not one of chi2, rbf, intersection");
   }
   if (c.c_grid.empty() || c.gamma_grid.empty()) throw std::invalid_argument("empty C or gamma grid");
+  if (c.pyramid_rows < 1 || c.pyramid_columns < 1 || c.pyramid_rows * c.pyramid_columns > 64) {
+    throw std::invalid_argument("the pyramid grid needs 1..64 cells (rows and columns >= 1)");
+  }
   if (c.cv_folds < 2) throw std::invalid_argument("cv_folds must be at least 2");
+  for (const auto& [name, w] : c.class_weights) {
+    if (!(w > 0) || !std::isfinite(w)) throw std::invalid_argument("class weight of '" + name + "' must be a positive number");
+  }
 }
 
 template <typename T>
@@ -84,32 +126,54 @@ std::vector<T> GetBlob(const std::string& in, size_t* pos, size_t expected, cons
 
 }  // namespace
 
-std::vector<float> ImageHistogram(const Vocabulary& vocabulary, const ImageFeatures& f, bool spatial_pyramid) {
-  const cv::Mat d = DescriptorsAsFloat(f);
-  std::vector<float> whole = vocabulary.Histogram(d);
-  if (!spatial_pyramid) return whole;
-  // Level 0 (the whole image) weighs one half; the cells of a 2 x 3 grid (upper and lower
-  // halves of the left, middle and right thirds) share the other half.
+PyramidGrid PyramidGridOf(const ClassifierConfig& config) {
+  if (!config.spatial_pyramid) return {};
+  return {config.pyramid_rows, config.pyramid_columns};
+}
+
+cv::Mat BagOfWordsDescriptors(const ImageFeatures& f, std::vector<cv::Point2f>* points) {
+  cv::Mat d = DescriptorsAsFloat(f);
+  if (points) {
+    points->clear();
+    for (const cv::KeyPoint& k : f.keypoints) points->push_back(k.pt);
+  }
+  if (f.grid_descriptors.empty()) return d;
+  cv::Mat g;
+  f.grid_descriptors.convertTo(g, CV_32F);
+  if (points) points->insert(points->end(), f.grid_points.begin(), f.grid_points.end());
+  if (d.empty()) return g;
+  cv::Mat both;
+  cv::vconcat(d, g, both);
+  return both;
+}
+
+std::vector<float> ImageHistogram(const Vocabulary& vocabulary, const ImageFeatures& f, const PyramidGrid& grid) {
+  std::vector<cv::Point2f> pts;
+  const cv::Mat d = BagOfWordsDescriptors(f, &pts);
+  const std::vector<int> words = d.empty() ? std::vector<int>{} : vocabulary.Assign(d);
+  std::vector<float> whole = vocabulary.HistogramOfWords(words);
+  const int cells = grid.cells();
+  if (cells <= 0) return whole;
+  // Level 0 (the whole image) weighs one half; the grid's cells (2 x 3 by default: upper and
+  // lower halves of the left, middle and right thirds) share the other half.
   const int K = vocabulary.size();
-  constexpr int kCells = kPyramidCells;
-  std::vector<float> out(static_cast<size_t>((kCells + 1) * K), 0.f);
+  std::vector<float> out(static_cast<size_t>((cells + 1) * K), 0.f);
   for (int k = 0; k < K; ++k) out[static_cast<size_t>(k)] = 0.5f * whole[static_cast<size_t>(k)];
   if (d.empty()) return out;
-  const std::vector<int> words = vocabulary.Assign(d);
   const double w = std::max(1, f.image_width), h = std::max(1, f.image_height);
-  std::vector<std::vector<float>> cell(kCells, std::vector<float>(static_cast<size_t>(K), 0.f));
+  std::vector<std::vector<float>> cell(static_cast<size_t>(cells), std::vector<float>(static_cast<size_t>(K), 0.f));
   for (size_t i = 0; i < words.size(); ++i) {
-    const int col = std::clamp(static_cast<int>(3.0 * f.keypoints[i].pt.x / w), 0, 2);
-    const int row = std::clamp(static_cast<int>(2.0 * f.keypoints[i].pt.y / h), 0, 1);
-    cell[static_cast<size_t>(row * 3 + col)][static_cast<size_t>(words[i])] +=
+    const int col = std::clamp(static_cast<int>(grid.columns * pts[i].x / w), 0, grid.columns - 1);
+    const int row = std::clamp(static_cast<int>(grid.rows * pts[i].y / h), 0, grid.rows - 1);
+    cell[static_cast<size_t>(row * grid.columns + col)][static_cast<size_t>(words[i])] +=
         vocabulary.tf_idf() ? vocabulary.idf()[static_cast<size_t>(words[i])] : 1.f;
   }
-  for (int t = 0; t < kCells; ++t) {
+  for (int t = 0; t < cells; ++t) {
     double sum = 0.0;
     for (const float x : cell[static_cast<size_t>(t)]) sum += x;
     if (sum <= 0) continue;
     for (int k = 0; k < K; ++k) {
-      out[static_cast<size_t>((t + 1) * K + k)] = static_cast<float>(cell[static_cast<size_t>(t)][static_cast<size_t>(k)] / sum / (2.0 * kCells));
+      out[static_cast<size_t>((t + 1) * K + k)] = static_cast<float>(cell[static_cast<size_t>(t)][static_cast<size_t>(k)] / sum / (2.0 * cells));
     }
   }
   return out;
@@ -127,6 +191,7 @@ struct PlaceClassifier::Impl {
   std::vector<double> rho, prob_a, prob_b;
   std::vector<std::vector<double>> sv_coef;      // [nr_class - 1][l]
   std::vector<std::vector<float>> sv_hist;       // [l][K]
+  std::vector<DenseTotals> sv_totals;            // [l], for the sparse kernel
   // The libsvm view of it (points into the vectors above).
   std::vector<svm_node> sv_nodes;                // 2 per SV: {0, i+1}, {-1, 0}
   std::vector<svm_node*> sv_ptrs;
@@ -135,6 +200,8 @@ struct PlaceClassifier::Impl {
 
   void BuildModel() {
     const int l = static_cast<int>(sv_hist.size());
+    sv_totals.clear();
+    for (const std::vector<float>& h : sv_hist) sv_totals.push_back(Totals(h));
     sv_nodes.assign(static_cast<size_t>(2 * l), svm_node{-1, 0.0});
     sv_ptrs.resize(static_cast<size_t>(l));
     for (int i = 0; i < l; ++i) {
@@ -196,20 +263,25 @@ PlaceClassifier PlaceClassifier::Train(const std::vector<TrainingImage>& images,
   m.config = config;
   if (progress) progress("vocabulary", 0, 1);
   std::vector<cv::Mat> sets;
-  for (const TrainingImage* im : used) sets.push_back(DescriptorsAsFloat(im->features));
+  for (const TrainingImage* im : used) sets.push_back(BagOfWordsDescriptors(im->features, nullptr));
   m.vocabulary = Vocabulary::Train(sets, config.vocabulary);
   if (progress) progress("vocabulary", 1, 1);
   const int l = static_cast<int>(used.size());
   std::vector<std::vector<float>> hist(static_cast<size_t>(l));
   tbb::parallel_for(0, l, [&](int i) {
-    hist[static_cast<size_t>(i)] = ImageHistogram(m.vocabulary, used[static_cast<size_t>(i)]->features, config.spatial_pyramid);
+    hist[static_cast<size_t>(i)] = ImageHistogram(m.vocabulary, used[static_cast<size_t>(i)]->features, PyramidGridOf(config));
   });
-  const int K = static_cast<int>(hist.front().size());
   // Pairwise kernel bases.
   std::vector<double> base(static_cast<size_t>(l) * l);
+  std::vector<SparseHistogram> sparse(static_cast<size_t>(l));
+  std::vector<DenseTotals> totals(static_cast<size_t>(l));
+  tbb::parallel_for(0, l, [&](int i) {
+    sparse[static_cast<size_t>(i)] = Sparse(hist[static_cast<size_t>(i)]);
+    totals[static_cast<size_t>(i)] = Totals(hist[static_cast<size_t>(i)]);
+  });
   tbb::parallel_for(0, l, [&](int i) {
     for (int j = 0; j <= i; ++j) {
-      const double b = KernelBase(config.kernel, hist[static_cast<size_t>(i)].data(), hist[static_cast<size_t>(j)].data(), K);
+      const double b = KernelBase(config.kernel, sparse[static_cast<size_t>(i)], hist[static_cast<size_t>(j)].data(), totals[static_cast<size_t>(j)]);
       base[static_cast<size_t>(i) * l + j] = b;
       base[static_cast<size_t>(j) * l + i] = b;
     }
@@ -242,6 +314,18 @@ PlaceClassifier PlaceClassifier::Train(const std::vector<TrainingImage>& images,
   param.cache_size = 200;
   param.eps = 1e-3;
   param.shrinking = 1;
+  // Per-class C multipliers (libsvm's -wi), for the classes this training set has.
+  std::vector<int> weight_label;
+  std::vector<double> weight;
+  for (size_t k = 0; k < classes.size(); ++k) {
+    const auto it = config.class_weights.find(classes[k]);
+    if (it == config.class_weights.end() || per_class[k] == 0) continue;
+    weight_label.push_back(static_cast<int>(k));
+    weight.push_back(it->second);
+  }
+  param.nr_weight = static_cast<int>(weight.size());
+  param.weight_label = weight_label.empty() ? nullptr : weight_label.data();
+  param.weight = weight.empty() ? nullptr : weight.data();
   svm_set_print_string_function(&Quiet);
   const std::vector<double> gammas = config.kernel == "intersection" ? std::vector<double>{1.0} : config.gamma_grid;
   double best_acc = -1.0, best_c = config.c_grid.front(), best_gamma = gammas.front() / mean;
@@ -301,12 +385,14 @@ PlaceClassifier PlaceClassifier::Train(const std::vector<TrainingImage>& images,
 std::vector<double> PlaceClassifier::Probabilities(const std::vector<float>& h) const {
   const Impl& m = *impl_;
   const int l = static_cast<int>(m.sv_hist.size());
-  const int K = m.vocabulary.size() * (m.config.spatial_pyramid ? kPyramidCells + 1 : 1);
+  const int K = m.vocabulary.size() * (PyramidGridOf(m.config).cells() + 1);
   if (static_cast<int>(h.size()) != K) throw std::invalid_argument("histogram size differs from the model's");
   std::vector<svm_node> x(static_cast<size_t>(l) + 2);
   x[0] = {0, 0.0};
+  const SparseHistogram q = Sparse(h);
   for (int i = 0; i < l; ++i) {
-    x[static_cast<size_t>(i) + 1] = {i + 1, KernelValue(m.config.kernel, KernelBase(m.config.kernel, h.data(), m.sv_hist[static_cast<size_t>(i)].data(), K), m.gamma)};
+    const double base = KernelBase(m.config.kernel, q, m.sv_hist[static_cast<size_t>(i)].data(), m.sv_totals[static_cast<size_t>(i)]);
+    x[static_cast<size_t>(i) + 1] = {i + 1, KernelValue(m.config.kernel, base, m.gamma)};
   }
   x[static_cast<size_t>(l) + 1] = {-1, 0.0};
   std::vector<double> p(static_cast<size_t>(m.nr_class));
@@ -341,7 +427,7 @@ Classification PlaceClassifier::ClassifyFeatures(const ImageFeatures& f) const {
     }
     return c;
   }
-  c.probabilities = Probabilities(ImageHistogram(m.vocabulary, f, m.config.spatial_pyramid));
+  c.probabilities = Probabilities(ImageHistogram(m.vocabulary, f, PyramidGridOf(m.config)));
   c.class_index = static_cast<int>(std::max_element(c.probabilities.begin(), c.probabilities.end()) - c.probabilities.begin());
   c.label = m.classes[static_cast<size_t>(c.class_index)];
   return c;
@@ -358,14 +444,17 @@ void PlaceClassifier::Save(const std::string& path) const {
   h["classes"] = m.classes;
   const ClassifierConfig& c = m.config;
   h["features"] = {{"type", c.features.type}, {"max_features", c.features.max_features},
-                   {"sift_contrast", c.features.sift_contrast}, {"akaze_threshold", c.features.akaze_threshold}};
+                   {"sift_contrast", c.features.sift_contrast}, {"akaze_threshold", c.features.akaze_threshold},
+                   {"dense_step", c.features.dense_step}};
   h["vocabulary"] = {{"words", m.vocabulary.size()}, {"dims", m.vocabulary.dims()},
                      {"normalization", m.vocabulary.normalization()}, {"tf_idf", m.vocabulary.tf_idf()},
                      {"seed", c.vocabulary.seed}, {"iterations", c.vocabulary.iterations}};
-  h["svm"] = {{"kernel", c.kernel}, {"spatial_pyramid", c.spatial_pyramid}, {"C", m.c}, {"gamma", m.gamma}, {"nr_class", m.nr_class}, {"labels", m.labels},
+  h["svm"] = {{"kernel", c.kernel}, {"spatial_pyramid", c.spatial_pyramid}, {"pyramid_rows", c.pyramid_rows},
+              {"pyramid_columns", c.pyramid_columns}, {"C", m.c}, {"gamma", m.gamma}, {"nr_class", m.nr_class}, {"labels", m.labels},
               {"n_sv", m.n_sv}, {"rho", m.rho}, {"prob_a", m.prob_a}, {"prob_b", m.prob_b},
               {"support_vectors", m.sv_hist.size()}};
-  h["classifier"] = {{"min_keypoints", c.min_keypoints}, {"htc_class", c.htc_class}, {"cv_folds", c.cv_folds}, {"seed", c.seed}};
+  h["classifier"] = {{"min_keypoints", c.min_keypoints}, {"htc_class", c.htc_class}, {"cv_folds", c.cv_folds}, {"seed", c.seed},
+                     {"class_weights", c.class_weights}};
   const TrainingSummary& s = m.summary;
   h["training"] = {{"images_per_class", s.images_per_class}, {"cv_accuracy", s.cv_accuracy}, {"seconds", s.seconds},
                    {"worlds", s.worlds}, {"dataset_seed", s.dataset_seed}};
@@ -433,6 +522,8 @@ PlaceClassifier PlaceClassifier::Load(const std::string& path) {
     c.features.max_features = h.at("features").at("max_features").get<int>();
     c.features.sift_contrast = h.at("features").at("sift_contrast").get<double>();
     c.features.akaze_threshold = h.at("features").at("akaze_threshold").get<double>();
+    c.features.dense_step = h.at("features").value("dense_step", 0);  // absent in older files: none
+    CheckFeatureConfig(c.features);
     const int words = h.at("vocabulary").at("words").get<int>(), dims = h.at("vocabulary").at("dims").get<int>();
     c.vocabulary.words = words;
     c.vocabulary.normalization = h.at("vocabulary").at("normalization").get<std::string>();
@@ -442,7 +533,12 @@ PlaceClassifier PlaceClassifier::Load(const std::string& path) {
     const nlohmann::json& sv = h.at("svm");
     c.kernel = sv.at("kernel").get<std::string>();
     c.spatial_pyramid = sv.at("spatial_pyramid").get<bool>();
-    const size_t hist_dims = static_cast<size_t>(words) * (c.spatial_pyramid ? kPyramidCells + 1 : 1);
+    c.pyramid_rows = sv.value("pyramid_rows", 2);
+    c.pyramid_columns = sv.value("pyramid_columns", 3);
+    if (c.pyramid_rows < 1 || c.pyramid_columns < 1 || c.pyramid_rows * c.pyramid_columns > 64) {
+      throw Error(path, "svm.pyramid_rows/pyramid_columns", "must be 1..64 cells");
+    }
+    const size_t hist_dims = static_cast<size_t>(words) * (PyramidGridOf(c).cells() + 1);
     m.c = sv.at("C").get<double>();
     m.gamma = sv.at("gamma").get<double>();
     m.nr_class = sv.at("nr_class").get<int>();
@@ -456,6 +552,7 @@ PlaceClassifier PlaceClassifier::Load(const std::string& path) {
     c.htc_class = h.at("classifier").at("htc_class").get<std::string>();
     c.cv_folds = h.at("classifier").at("cv_folds").get<int>();
     c.seed = h.at("classifier").at("seed").get<std::uint64_t>();
+    c.class_weights = h.at("classifier").value("class_weights", std::map<std::string, double>{});
     const nlohmann::json& t = h.at("training");
     m.summary.images_per_class = t.at("images_per_class").get<std::vector<int>>();
     m.summary.cv_accuracy = t.at("cv_accuracy").get<double>();

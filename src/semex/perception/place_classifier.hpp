@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -17,18 +18,33 @@
 namespace semex::perception {
 
 struct ClassifierConfig {
-  FeatureConfig features;
+  FeatureConfig features = ClassifierFeatures();
   VocabularyConfig vocabulary;
   std::string kernel = "chi2";         ///< chi2, rbf or intersection
-  bool spatial_pyramid = true;         ///< add word histograms of a 2 x 3 grid of image cells
+  bool spatial_pyramid = true;         ///< add word histograms of a grid of image cells
                                        ///< (Lazebnik et al. 2006): a doorway ahead shows in the
                                        ///< middle column, its lintel in the upper middle cell
+  int pyramid_rows = 2;                ///< the pyramid grid's rows ...
+  int pyramid_columns = 3;             ///< ... and columns
   std::vector<double> c_grid = {1.0, 10.0, 100.0};
   std::vector<double> gamma_grid = {0.5, 1.0, 2.0};  ///< multiples of 1 / mean kernel distance
   int cv_folds = 3;                    ///< folds of the C/gamma search
+  /// Per-class multipliers of C (libsvm's -wi), e.g. {TR: 2}; none by default. They act only
+  /// where the margin has bounded support vectors (our default training set is separable at
+  /// the cross-validated C, so weights there change nothing). Classes the training set lacks
+  /// are ignored.
+  std::map<std::string, double> class_weights;
   int min_keypoints = 12;              ///< fewer keypoints: the image is hard to classify
   std::string htc_class = "HTC";       ///< the class a featureless image gets (when the model has it)
   std::uint64_t seed = 1;              ///< libsvm's shuffles (cross-validation, Platt scaling)
+
+  /// SIFT keypoints plus a dense grid every 16 px for the bag of words: the grid raised TR
+  /// recall on unseen worlds from 91.8 % to 95.7 % (docs/classifier.md).
+  static FeatureConfig ClassifierFeatures() {
+    FeatureConfig f;
+    f.dense_step = 16;
+    return f;
+  }
 };
 
 template <typename V>
@@ -36,10 +52,13 @@ void VisitConfig(ClassifierConfig& c, V&& v) {
   v.Section("features", c.features);
   v.Section("vocabulary", c.vocabulary);
   v("kernel", c.kernel, "SVM kernel: chi2, rbf or intersection");
-  v("spatial_pyramid", c.spatial_pyramid, "also histogram a 2 x 3 grid of image cells");
+  v("spatial_pyramid", c.spatial_pyramid, "also histogram a grid of image cells");
+  v("pyramid_rows", c.pyramid_rows, "rows of the spatial pyramid's grid");
+  v("pyramid_columns", c.pyramid_columns, "columns of the spatial pyramid's grid");
   v("c_grid", c.c_grid, "SVM C values tried by cross-validation");
   v("gamma_grid", c.gamma_grid, "kernel gamma values tried, as multiples of 1 / mean kernel distance");
   v("cv_folds", c.cv_folds, "cross-validation folds for the C/gamma search");
+  v("class_weights", c.class_weights, "per-class multipliers of C (class name: weight)");
   v("min_keypoints", c.min_keypoints, "fewer keypoints: hard to classify (HTC)");
   v("htc_class", c.htc_class, "class given to featureless images");
   v("seed", c.seed, "seed of libsvm's shuffles");
@@ -104,12 +123,22 @@ class PlaceClassifier {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Cells of the spatial pyramid's second level (2 rows x 3 columns).
-inline constexpr int kPyramidCells = 6;
+/// Where the spatial pyramid's second level cuts the image; rows or columns 0: no pyramid.
+struct PyramidGrid {
+  int rows = 0, columns = 0;
+  int cells() const { return rows * columns; }
+};
 
-/// The feature vector the SVM sees: the image's word histogram, and with a spatial pyramid
-/// the histograms of the 2 x 3 grid cells, each normalized, weighted and concatenated.
-std::vector<float> ImageHistogram(const Vocabulary& vocabulary, const ImageFeatures& features, bool spatial_pyramid);
+/// The grid `config` asks for (none without spatial_pyramid).
+PyramidGrid PyramidGridOf(const ClassifierConfig& config);
+
+/// The descriptors a bag of words counts: the keypoints' and the dense grid's, as float rows;
+/// `points` (may be null) gets their image positions in the same order.
+cv::Mat BagOfWordsDescriptors(const ImageFeatures& features, std::vector<cv::Point2f>* points);
+
+/// The feature vector the SVM sees: the image's word histogram, and with a pyramid grid the
+/// histograms of its cells, each normalized, weighted and concatenated.
+std::vector<float> ImageHistogram(const Vocabulary& vocabulary, const ImageFeatures& features, const PyramidGrid& grid);
 
 /// The model file's format version.
 inline constexpr std::uint32_t kModelVersion = 1;

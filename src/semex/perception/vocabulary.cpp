@@ -161,9 +161,11 @@ std::vector<int> Vocabulary::Assign(const cv::Mat& descriptors) const {
   return Nearest(X, centers_, center_norms_, nullptr);
 }
 
-std::vector<float> Vocabulary::Histogram(const cv::Mat& descriptors) const {
+std::vector<float> Vocabulary::Histogram(const cv::Mat& descriptors) const { return HistogramOfWords(Assign(descriptors)); }
+
+std::vector<float> Vocabulary::HistogramOfWords(const std::vector<int>& words) const {
   std::vector<float> h(static_cast<size_t>(size()), 0.f);
-  for (const int w : Assign(descriptors)) h[static_cast<size_t>(w)] += 1.f;
+  for (const int w : words) h[static_cast<size_t>(w)] += 1.f;
   if (tf_idf_) {
     for (size_t k = 0; k < h.size(); ++k) h[k] *= idf_[k];
   }

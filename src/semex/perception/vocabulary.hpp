@@ -49,6 +49,8 @@ class Vocabulary {
   std::vector<int> Assign(const cv::Mat& descriptors) const;
   /// The normalized (and weighted) word histogram of one image; all zeros without features.
   std::vector<float> Histogram(const cv::Mat& descriptors) const;
+  /// The same histogram from words already assigned.
+  std::vector<float> HistogramOfWords(const std::vector<int>& words) const;
 
   const RowMatrixXf& centers() const { return centers_; }
   const std::vector<float>& idf() const { return idf_; }
