@@ -207,6 +207,13 @@ TEST_F(SmallModel, SaveLoadRoundTripGivesIdenticalPredictions) {
   EXPECT_EQ(back.config().class_weights, model_->config().class_weights);
 }
 
+TEST(DefaultModel, CacheNameIsAStableHashOfTheRecipe) {
+  const std::string a = eval::DefaultModelFileName(), b = eval::DefaultModelFileName();
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a.rfind("place-classifier-default-", 0), 0u) << a;
+  EXPECT_EQ(a.size(), std::string("place-classifier-default-").size() + 16 + std::string(".semex").size()) << a;
+}
+
 TEST(PlaceClassifier, BadTrainingSettingsAreRejectedUpFront) {
   ClassifierConfig c;
   c.class_weights = {{"TR", -1.0}};

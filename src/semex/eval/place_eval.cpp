@@ -5,7 +5,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <cstdio>
 #include <filesystem>
+#include <map>
+#include <sstream>
 
 #include "semex/base/atomic_file.hpp"
 #include "semex/base/error.hpp"
@@ -118,8 +121,9 @@ ClassifierEvalReport EvaluateClassifier(const perception::PlaceClassifier& model
 }
 
 std::vector<std::string> DefaultTrainingWorldNames() {
-  return {"generated:1:7", "generated:2:9", "generated:3:6", "generated:4:10", "generated:5:8", "generated:6:5",
-          "l-office", "small-house"};
+  return {"generated:1:7",  "generated:2:9",  "generated:3:6",  "generated:4:10", "generated:5:8",
+          "generated:6:5",  "generated:7:11", "generated:8:12", "generated:9:4",  "generated:10:5",
+          "generated:11:6", "generated:12:7", "l-office",       "small-house"};
 }
 
 namespace {
@@ -137,6 +141,80 @@ world::World LoadTrainingWorld(const std::string& name) {
 
 }  // namespace
 
+namespace {
+
+// Streams every setting of a VisitConfig()-described struct as "name=value;".
+class RecipeWriter {
+ public:
+  template <typename T>
+  void operator()(const char* name, const T& field, const char* /*doc*/) {
+    out_ << name << '=';
+    Write(field);
+    out_ << ';';
+  }
+  template <typename C>
+  void Section(const char* name, C& section) {
+    out_ << name << '{';
+    VisitConfig(section, *this);
+    out_ << '}';
+  }
+  std::string str() const { return out_.str(); }
+
+ private:
+  template <typename T>
+  void Write(const T& v) {
+    out_ << v;
+  }
+  void Write(const std::vector<double>& v) {
+    for (const double x : v) out_ << x << ',';
+  }
+  void Write(const std::map<std::string, double>& v) {
+    for (const auto& [k, x] : v) out_ << k << ':' << x << ',';
+  }
+  std::ostringstream out_;
+};
+
+constexpr int kDefaultViewsPerWorld = 250;
+constexpr std::uint64_t kDefaultDatasetSeed = 1;
+
+// Everything the default model is trained from, so that a cached model trained from another
+// recipe (an older semex) is never taken for the current default.
+std::string DefaultModelRecipe(const PlaceDatasetConfig& dc) {
+  RecipeWriter w;
+  perception::ClassifierConfig cc;
+  VisitConfig(cc, w);
+  std::ostringstream r;
+  r.precision(17);
+  r << "model-format=" << perception::kModelVersion << ";classifier{" << w.str() << "};worlds=";
+  for (const std::string& n : DefaultTrainingWorldNames()) r << n << ',';
+  r << ";views=" << dc.views_per_world << ";seed=" << dc.seed << ";tr_fraction=" << dc.tr_fraction
+    << ";wall_fraction=" << dc.wall_fraction << ";tr=" << dc.tr_min_distance_m << ',' << dc.tr_max_distance_m << ','
+    << dc.tr_max_angle_rad << ',' << dc.tr_max_incidence_rad << ";htc_depth=" << dc.htc_depth_m
+    << ";clearance=" << dc.min_clearance_m << ";default_class=" << dc.default_class << ";classes=";
+  for (const std::string& c : dc.classes) r << c << ',';
+  for (const auto& [label, cls] : dc.class_of_label) r << label << "->" << cls << ',';
+  RecipeWriter cam;
+  sim::CameraConfig camera = dc.camera;
+  VisitConfig(camera, cam);
+  r << ";camera{" << cam.str() << '}';
+  return r.str();
+}
+
+}  // namespace
+
+std::string DefaultModelFileName() {
+  PlaceDatasetConfig dc;
+  dc.views_per_world = kDefaultViewsPerWorld;
+  dc.seed = kDefaultDatasetSeed;
+  const std::string recipe = DefaultModelRecipe(dc);
+  // FNV-1a, 64 bit: a stable name for the recipe.
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char c : recipe) h = (h ^ c) * 1099511628211ull;
+  char name[64];
+  std::snprintf(name, sizeof(name), "place-classifier-default-%016llx.semex", static_cast<unsigned long long>(h));
+  return name;
+}
+
 std::string DefaultCacheDir() {
   const char* xdg = std::getenv("XDG_CACHE_HOME");
   if (xdg != nullptr && *xdg != 0) return std::string(xdg) + "/semex";
@@ -147,7 +225,7 @@ std::string DefaultCacheDir() {
 perception::PlaceClassifier LoadOrTrainDefaultModel(const std::string& cache_dir,
                                                    const std::function<void(const std::string&, int, int)>& progress,
                                                    std::string* path_out) {
-  const std::string path = cache_dir + "/place-classifier-default-v3.semex";
+  const std::string path = cache_dir + "/" + DefaultModelFileName();
   if (path_out) *path_out = path;
   if (std::filesystem::exists(path)) {
     try {
@@ -161,8 +239,8 @@ perception::PlaceClassifier LoadOrTrainDefaultModel(const std::string& cache_dir
   std::vector<const world::World*> ptrs;
   for (const world::World& w : worlds) ptrs.push_back(&w);
   PlaceDatasetConfig dc;
-  dc.views_per_world = 250;
-  dc.seed = 1;
+  dc.views_per_world = kDefaultViewsPerWorld;
+  dc.seed = kDefaultDatasetSeed;
   const std::vector<LabeledView> views = GeneratePlaceDataset(ptrs, dc, [&](int d, int t) {
     if (progress) progress("render", d, t);
   });

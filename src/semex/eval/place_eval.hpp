@@ -35,13 +35,18 @@ struct ClassifierEvalReport {
 ClassifierEvalReport EvaluateClassifier(const perception::PlaceClassifier& model, const std::vector<LabeledView>& views,
                                         const std::function<void(int, int)>& progress = {});
 
-/// The worlds the default model is trained on: generated office buildings with seeds 1-6
+/// The worlds the default model is trained on: generated office buildings with seeds 1-12
 /// (seeds 100 and above are reserved for evaluation), l-office and small-house. Never
 /// paper-floor, so that its evaluation is on an unseen world.
 std::vector<std::string> DefaultTrainingWorldNames();
 
+/// The default model's cache file name: place-classifier-default-<hash>.semex, the hash over
+/// its whole training recipe (classifier settings, worlds, views, seeds, labelling rule,
+/// camera, model format), so a model cached by a semex with another recipe is not reused.
+std::string DefaultModelFileName();
+
 /// The default model: loaded from `cache_dir` when present and valid, else trained and saved
-/// there (about a minute on two cores). `progress` gets (stage, done, total).
+/// there (about three minutes on two cores). `progress` gets (stage, done, total).
 perception::PlaceClassifier LoadOrTrainDefaultModel(const std::string& cache_dir,
                                                    const std::function<void(const std::string&, int, int)>& progress = {},
                                                    std::string* path_out = nullptr);
