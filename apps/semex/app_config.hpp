@@ -3,6 +3,7 @@
 // file (--config FILE) and printed by `semex config`.
 
 #include "semex/explore/explorer.hpp"
+#include "semex/explore/frontier_explorer.hpp"
 #include "semex/localize/localizer.hpp"
 #include "semex/perception/gaps.hpp"
 #include "semex/perception/place_classifier.hpp"
@@ -16,6 +17,7 @@ struct AppConfig {
   perception::GapTrackerConfig gap_tracker;
   perception::ClassifierConfig classifier;
   explore::ExplorerConfig explore;
+  explore::FrontierConfig frontier;  ///< the frontier-exploration baseline (`semex frontier`)
   localize::LocalizerConfig localize;
 };
 
@@ -26,6 +28,7 @@ void VisitConfig(AppConfig& c, V&& v) {
   v.Section("gap_tracker", c.gap_tracker);
   v.Section("classifier", c.classifier);
   v.Section("explore", c.explore);
+  v.Section("frontier", c.frontier);
   v.Section("localize", c.localize);
 }
 

@@ -25,14 +25,28 @@
 namespace semex::app {
 namespace {
 
-// Fraction of the reachable free area that came within laser range and line of sight of the
-// robot (ground truth, for the summary only).
-double Coverage(const world::World& w, const sim::SimRobot& robot, double range) {
-  const std::vector<std::uint8_t> reach = world::ReachableMask(w, robot.Trajectory().front().T_world_robot.translation(), 1e-3);
+// Coverage = fraction of the reachable free area that came within laser range and line of
+// sight of the robot (ground truth, for the summary only), and the true path length at which
+// it first reached 90 % and 95 % (-1 when never).
+struct CoverageFigures {
+  double coverage = 0.0;
+  double path_to_90_m = -1.0, path_to_95_m = -1.0;
+};
+
+CoverageFigures Coverage(const world::World& w, const sim::SimRobot& robot, double range) {
+  CoverageFigures f;
+  const auto& traj = robot.Trajectory();
+  if (traj.empty()) return f;
+  const std::vector<std::uint8_t> reach = world::ReachableMask(w, traj.front().T_world_robot.translation(), 1e-3);
+  size_t total = 0, covered = 0;
+  for (const std::uint8_t r : reach) total += r != 0;
+  if (total == 0) return f;
   std::vector<std::uint8_t> seen(reach.size(), 0);
   const world::OccupancyGrid& g = w.grid;
-  const auto& traj = robot.Trajectory();
-  for (size_t k = 0; k < traj.size(); k += 5) {
+  double path = 0.0;
+  for (size_t k = 0; k < traj.size(); ++k) {
+    if (k > 0) path += (traj[k].T_world_robot.translation() - traj[k - 1].T_world_robot.translation()).norm();
+    if (k % 5 != 0 && k + 1 != traj.size()) continue;
     const Eigen::Vector2d o = traj[k].T_world_robot.translation();
     for (int b = 0; b < 180; ++b) {
       const double a = b * M_PI / 90;
@@ -40,17 +54,19 @@ double Coverage(const world::World& w, const sim::SimRobot& robot, double range)
       const sim::RayHit h = robot.Grid().Cast(o, d, range);
       for (double t = 0; t < h.range_m; t += 0.5 * g.resolution()) {
         const Eigen::Vector2i c = g.WorldToCell(o + t * d);
-        if (g.InBounds(c.x(), c.y())) seen[g.Index(c.x(), c.y())] = 1;
+        if (!g.InBounds(c.x(), c.y())) continue;
+        const size_t i = g.Index(c.x(), c.y());
+        if (seen[i]) continue;
+        seen[i] = 1;
+        covered += reach[i] != 0;
       }
     }
+    const double cov = static_cast<double>(covered) / static_cast<double>(total);
+    if (f.path_to_90_m < 0 && cov >= 0.90) f.path_to_90_m = path;
+    if (f.path_to_95_m < 0 && cov >= 0.95) f.path_to_95_m = path;
   }
-  size_t total = 0, covered = 0;
-  for (size_t i = 0; i < reach.size(); ++i) {
-    if (!reach[i]) continue;
-    ++total;
-    covered += seen[i];
-  }
-  return total ? static_cast<double>(covered) / static_cast<double>(total) : 0.0;
+  f.coverage = static_cast<double>(covered) / static_cast<double>(total);
+  return f;
 }
 
 // The true pose at a time: the last trajectory sample at or before it (the robot may start
@@ -162,9 +178,11 @@ void AddExploreCommand(CLI::App& app) {
     // Score the TRs against the world's doors (ground truth, for the summary only).
     const TrScore score = ScoreTrs(r.map, robot, w);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    nlohmann::json s = {{"world", w.name}, {"world_source", std::filesystem::exists(a->world) ? std::filesystem::absolute(a->world).string() : a->world}, {"seed", a->seed}, {"trs_found", score.found.size()}, {"trs_true", w.doors.size()},
+    const CoverageFigures cov = Coverage(w, robot, config.sim.laser.range_max_m);
+    nlohmann::json s = {{"world", w.name}, {"method", "semex"}, {"world_source", std::filesystem::exists(a->world) ? std::filesystem::absolute(a->world).string() : a->world}, {"seed", a->seed}, {"trs_found", score.found.size()}, {"trs_true", w.doors.size()},
                         {"false_gaps_rejected", r.false_gaps_rejected}, {"false_trs", score.false_trs}, {"nodes", r.map.nodes.size()},
-                        {"path_length_m", robot.TruePathLength()}, {"coverage", Coverage(w, robot, config.sim.laser.range_max_m)},
+                        {"path_length_m", robot.TruePathLength()}, {"coverage", cov.coverage},
+                        {"path_to_90_m", cov.path_to_90_m}, {"path_to_95_m", cov.path_to_95_m},
                         {"sim_time_s", robot.Now()}, {"wall_time_s", wall}, {"terminated", r.terminated},
                         {"collisions", robot.Collisions()}, {"loops_closed", r.loops_closed},
                         {"false_loops", score.false_loops}, {"missed_loops", score.missed_loops}, {"ate_before_m", Ate(r.map, robot, false)},
@@ -182,6 +200,42 @@ void AddExploreCommand(CLI::App& app) {
                 s["false_loops"].get<int>(), s["ate_before_m"].get<double>(), s["ate_after_m"].get<double>(), r.image_comparisons,
                 r.image_comparisons_all_pairs);
     std::printf("wrote %s/ (map.json, map.png, summary.json, ...)\n", a->out.c_str());
+  });
+
+  // The frontier-exploration baseline on the same simulated robot (docs/baselines.md).
+  auto f = std::make_shared<Args>();
+  CLI::App* fr = app.add_subcommand("frontier", "Baseline: frontier exploration (Yamauchi 1997, as explore_lite) on the same robot");
+  fr->add_option("world", f->world, "built-in name or world file")->capture_default_str();
+  fr->add_option("--out", f->out, "output directory")->capture_default_str();
+  fr->add_option("--seed", f->seed, "noise seed")->capture_default_str();
+  fr->add_option("--config", f->config, "YAML config (frontier and sim sections)");
+  fr->add_option("--json", f->json, "also write summary.json here");
+  fr->callback([f]() {
+    const auto wall0 = std::chrono::steady_clock::now();
+    AppConfig config = LoadAppConfig(f->config);
+    config.sim.seed = f->seed;
+    const world::World w = world::LoadWorld(f->world);
+    sim::SimRobot robot(w, sim::DefaultStartPose(w), config.sim);
+    const explore::FrontierResult r = explore::ExploreFrontiers(robot, config.frontier, [&](int goals, double t) {
+      std::fprintf(stderr, "\r  frontier goals %4d  sim %5.0f s", goals, t);
+    });
+    std::fprintf(stderr, "\n");
+    io::EnsureDirectory(f->out);
+    std::vector<io::StampedPose> truth;
+    for (const sim::TrajectorySample& s : robot.Trajectory()) truth.push_back({s.stamp_s, s.T_world_robot});
+    io::WriteTum(f->out + "/trajectory_ground_truth.tum", truth);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    const CoverageFigures cov = Coverage(w, robot, config.sim.laser.range_max_m);
+    nlohmann::json s = {{"world", w.name}, {"method", "frontier"}, {"seed", f->seed}, {"path_length_m", robot.TruePathLength()},
+                        {"coverage", cov.coverage}, {"path_to_90_m", cov.path_to_90_m}, {"path_to_95_m", cov.path_to_95_m},
+                        {"sim_time_s", robot.Now()}, {"wall_time_s", wall}, {"terminated", r.terminated},
+                        {"collisions", robot.Collisions()}, {"goals", r.goals}, {"blacklisted", r.blacklisted}, {"log", r.log}};
+    for (const auto& [t, p] : robot.CollisionLog()) s["collision_log"].push_back({{"t", t}, {"pose", {p.x(), p.y(), p.yaw()}}});
+    WriteJson(f->out + "/summary.json", s.dump(2));
+    if (!f->json.empty()) WriteJson(f->json, s.dump(2));
+    std::printf("frontier exploration of %s: coverage %.1f%%, %.0f m (95%% at %.0f m), %d goals, %d blacklisted, %.0f s sim in %.1f s, %d collisions, %s\n",
+                w.name.c_str(), 100 * cov.coverage, robot.TruePathLength(), cov.path_to_95_m, r.goals, r.blacklisted, robot.Now(), wall,
+                robot.Collisions(), r.terminated.c_str());
   });
 }
 

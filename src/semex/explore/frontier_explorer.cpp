@@ -1,0 +1,218 @@
+#include "semex/explore/frontier_explorer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include "semex/world/grid_planning.hpp"
+
+namespace semex::explore {
+namespace {
+
+bool IsFrontierCell(const world::OccupancyGrid& g, int x, int y) {
+  if (g.at(x, y) != world::Cell::kFree) return false;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      if ((dx || dy) && g.InBounds(x + dx, y + dy) && g.at(x + dx, y + dy) == world::Cell::kUnknown) return true;
+    }
+  }
+  return false;
+}
+
+// The first part of a polyline, `length` long.
+std::vector<Eigen::Vector2d> Truncate(const std::vector<Eigen::Vector2d>& path, double length) {
+  std::vector<Eigen::Vector2d> out{path.front()};
+  double left = length;
+  for (size_t i = 1; i < path.size(); ++i) {
+    const double d = (path[i] - path[i - 1]).norm();
+    if (d >= left) {
+      out.push_back(path[i - 1] + (path[i] - path[i - 1]) * (left / std::max(d, 1e-9)));
+      return out;
+    }
+    left -= d;
+    out.push_back(path[i]);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Frontier> FindFrontiers(const world::OccupancyGrid& g, const Eigen::Vector2d& robot, int min_cells) {
+  std::vector<Frontier> out;
+  std::vector<std::uint8_t> seen(static_cast<size_t>(g.width()) * static_cast<size_t>(g.height()), 0);
+  std::vector<Eigen::Vector2i> stack, cells;
+  for (int y = 0; y < g.height(); ++y) {
+    for (int x = 0; x < g.width(); ++x) {
+      if (seen[g.Index(x, y)] || !IsFrontierCell(g, x, y)) continue;
+      // Flood fill over 8-connected frontier cells.
+      cells.clear();
+      stack.assign(1, {x, y});
+      seen[g.Index(x, y)] = 1;
+      while (!stack.empty()) {
+        const Eigen::Vector2i c = stack.back();
+        stack.pop_back();
+        cells.push_back(c);
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int nx = c.x() + dx, ny = c.y() + dy;
+            if (!g.InBounds(nx, ny) || seen[g.Index(nx, ny)] || !IsFrontierCell(g, nx, ny)) continue;
+            seen[g.Index(nx, ny)] = 1;
+            stack.push_back({nx, ny});
+          }
+        }
+      }
+      if (static_cast<int>(cells.size()) < std::max(1, min_cells)) continue;
+      Frontier f;
+      f.size = static_cast<int>(cells.size());
+      f.centroid.setZero();
+      for (const Eigen::Vector2i& c : cells) f.centroid += g.CellCenter(c.x(), c.y());
+      f.centroid /= static_cast<double>(cells.size());
+      for (const Eigen::Vector2i& c : cells) f.cells.push_back(g.CellCenter(c.x(), c.y()));
+      double to_centroid = std::numeric_limits<double>::infinity(), to_robot = to_centroid;
+      for (const Eigen::Vector2i& c : cells) {
+        const Eigen::Vector2d p = g.CellCenter(c.x(), c.y());
+        if ((p - f.centroid).squaredNorm() < to_centroid) {
+          to_centroid = (p - f.centroid).squaredNorm();
+          f.goal = p;
+        }
+        if ((p - robot).squaredNorm() < to_robot) {
+          to_robot = (p - robot).squaredNorm();
+          f.nearest = p;
+        }
+      }
+      out.push_back(f);
+    }
+  }
+  return out;
+}
+
+FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& config,
+                                const std::function<void(int, double)>& progress) {
+  FrontierResult result;
+  map::OccupancyMapper mapper(config.mapper);
+  const robot::RobotInfo info = robot.Info();
+  auto sense = [&]() {
+    const robot::LaserScan scan = robot.Scan();
+    mapper.Integrate(scan, robot.GetOdometry().T_odom_robot * Pose2(info.laser_x_m, 0, 0));
+  };
+  auto drive = [&](const robot::MotionResult& r) {
+    result.path_length_m += r.distance_m;
+    sense();
+    return r;
+  };
+  // The laser sees the front half only: look all round once before the first decision.
+  sense();
+  drive(robot.Turn(M_PI));
+  drive(robot.Turn(M_PI));
+
+  world::PlannerConfig pc;
+  pc.robot_radius_m = info.radius_m + config.robot_margin_m;
+  const int min_cells = static_cast<int>(std::ceil(config.min_frontier_size_m / config.mapper.resolution));
+  std::vector<Eigen::Vector2d> blacklist;
+  auto blacklisted = [&](const Eigen::Vector2d& p) {
+    return std::any_of(blacklist.begin(), blacklist.end(),
+                       [&](const Eigen::Vector2d& b) { return (b - p).norm() < config.blacklist_radius_m; });
+  };
+  // Progress towards the current goal (explore_lite's progress timeout).
+  Eigen::Vector2d goal = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  double best_distance = std::numeric_limits<double>::infinity(), last_progress_s = robot.Now();
+  int failures = 0;
+  bool reached_once = false;
+  while (true) {
+    if (robot.Now() > config.max_sim_time_s) {
+      result.terminated = "time_budget";
+      break;
+    }
+    if (result.goals >= config.max_goals) {
+      result.terminated = "goal_budget";
+      break;
+    }
+    const Eigen::Vector2d here = robot.GetOdometry().T_odom_robot.translation();
+    const world::OccupancyGrid grid = mapper.Grid();
+    std::vector<Frontier> frontiers = FindFrontiers(grid, here, min_cells);
+    frontiers.erase(std::remove_if(frontiers.begin(), frontiers.end(), [&](const Frontier& f) { return blacklisted(f.goal); }),
+                    frontiers.end());
+    if (frontiers.empty()) {
+      result.terminated = "no_frontiers";
+      break;
+    }
+    auto cost = [&](const Frontier& f) {
+      return config.potential_scale * (f.nearest - here).norm() - config.gain_scale * f.size * grid.resolution();
+    };
+    std::stable_sort(frontiers.begin(), frontiers.end(), [&](const Frontier& a, const Frontier& b) { return cost(a) < cost(b); });
+    const world::GridPlanner planner(grid, pc);
+    // The cheapest frontier with a path; those without one are blacklisted.
+    std::optional<std::vector<Eigen::Vector2d>> path;
+    const Frontier* chosen = nullptr;
+    int plans = 0;
+    for (Frontier& f : frontiers) {
+      if (++plans > 8) break;  // the rest wait for the next round
+      // Drive to the frontier cell nearest its centroid that the robot fits on (its cells
+      // hug walls and door posts).
+      double best = std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector2d& c : f.cells) {
+        if ((c - f.centroid).squaredNorm() < best && planner.Admissible(c)) {
+          best = (c - f.centroid).squaredNorm();
+          f.goal = c;
+        }
+      }
+      path = planner.Plan(here, f.goal);
+      if (path && path->size() >= 2) {
+        chosen = &f;
+        break;
+      }
+      blacklist.push_back(f.goal);
+      ++result.blacklisted;
+      result.log.push_back("no path to the frontier at " + std::to_string(f.goal.x()) + " " + std::to_string(f.goal.y()));
+    }
+    if (!chosen) continue;  // all blacklisted now: the next round ends
+    if (!(std::abs(chosen->goal.x() - goal.x()) < config.blacklist_radius_m &&
+          std::abs(chosen->goal.y() - goal.y()) < config.blacklist_radius_m)) {
+      goal = chosen->goal;
+      best_distance = std::numeric_limits<double>::infinity();
+      last_progress_s = robot.Now();
+      failures = 0;
+      reached_once = false;
+      ++result.goals;
+      if (progress) progress(result.goals, robot.Now());
+    }
+    const double remaining = world::GridPlanner::PathLength(*path);
+    if (remaining < best_distance - 0.1) {
+      best_distance = remaining;
+      last_progress_s = robot.Now();
+    } else if (robot.Now() - last_progress_s > config.progress_timeout_s) {
+      blacklist.push_back(goal);
+      ++result.blacklisted;
+      result.log.push_back("no progress towards " + std::to_string(goal.x()) + " " + std::to_string(goal.y()));
+      continue;
+    }
+    const std::vector<Eigen::Vector2d> leg = Truncate(*path, config.replan_distance_m);
+    const robot::MotionResult r = drive(robot.FollowPath(std::vector<Eigen::Vector2d>(leg.begin() + 1, leg.end())));
+    if (r.status == robot::MotionStatus::kBlocked || r.status == robot::MotionStatus::kBumped || failures >= 3) {
+      if (++failures >= 3) {
+        blacklist.push_back(goal);
+        ++result.blacklisted;
+        result.log.push_back(std::string("motion ") + robot::ToString(r.status) + " three times towards " +
+                             std::to_string(goal.x()) + " " + std::to_string(goal.y()));
+      }
+    } else if (r.status == robot::MotionStatus::kReached && remaining <= config.replan_distance_m) {
+      // At the frontier: what the laser sees from here decides the next goal. Look behind
+      // too (the laser sees the front half); a frontier still there after that cannot be
+      // seen away from here and is blacklisted.
+      drive(robot.Turn(M_PI));
+      if (reached_once) {
+        blacklist.push_back(goal);
+        ++result.blacklisted;
+        result.log.push_back("reached but still a frontier: " + std::to_string(goal.x()) + " " + std::to_string(goal.y()));
+      }
+      reached_once = true;
+    } else if (r.distance_m < 0.02) {
+      ++failures;  // no motion at all: never loop without the clock moving
+    }
+  }
+  result.grid = mapper.Grid();
+  return result;
+}
+
+}  // namespace semex::explore

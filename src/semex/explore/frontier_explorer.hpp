@@ -1,0 +1,72 @@
+#pragma once
+// Frontier exploration (Yamauchi 1997), the baseline semex is measured against, done the way
+// the ROS package explore_lite does it: an occupancy grid from the laser at the robot's own
+// pose estimates; frontiers are free cells next to unknown ones, clustered 8-connected; the
+// goal is the frontier of least cost = potential_scale * distance - gain_scale * size; a goal
+// the planner cannot reach, or one the robot makes no progress towards for a while, is
+// blacklisted; exploration ends when no frontier is left. Same robot interface, sensors,
+// speed and controller as the semantic explorer. Parameters: docs/baselines.md.
+
+#include <Eigen/Core>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "semex/map/occupancy_mapper.hpp"
+#include "semex/robot/robot.hpp"
+#include "semex/world/occupancy_grid.hpp"
+
+namespace semex::explore {
+
+struct FrontierConfig {
+  double potential_scale = 3.0;     ///< cost per metre to the frontier (explore_lite's default)
+  double gain_scale = 1.0;          ///< cost bonus per metre of frontier size (explore_lite's default)
+  double min_frontier_size_m = 0.5; ///< smaller frontiers are ignored (cells x resolution) [m]
+  double blacklist_radius_m = 0.5;  ///< a frontier this close to a blacklisted goal is skipped [m]
+  double progress_timeout_s = 30.0; ///< no progress towards the goal for this long: blacklist it [s]
+  double replan_distance_m = 1.0;   ///< drive at most this far before re-reading the map [m]
+  double robot_margin_m = 0.12;     ///< planner clearance beyond the robot radius [m]
+  double max_sim_time_s = 3000.0;   ///< time budget [s]
+  int max_goals = 2000;             ///< goal budget
+  map::OccupancyMapperConfig mapper;
+};
+
+template <typename V>
+void VisitConfig(FrontierConfig& c, V&& v) {
+  v("potential_scale", c.potential_scale, "cost per metre to the frontier");
+  v("gain_scale", c.gain_scale, "cost bonus per metre of frontier size");
+  v("min_frontier_size_m", c.min_frontier_size_m, "smaller frontiers are ignored [m]");
+  v("blacklist_radius_m", c.blacklist_radius_m, "frontiers this close to a blacklisted goal are skipped [m]");
+  v("progress_timeout_s", c.progress_timeout_s, "no progress towards a goal for this long blacklists it [s]");
+  v("replan_distance_m", c.replan_distance_m, "drive at most this far before re-reading the map [m]");
+  v("robot_margin_m", c.robot_margin_m, "planner clearance beyond the robot radius [m]");
+  v("max_sim_time_s", c.max_sim_time_s, "time budget [s]");
+  v("max_goals", c.max_goals, "goal budget");
+  v.Section("mapper", c.mapper);
+}
+
+/// One frontier: a connected set of free cells that border unknown space.
+struct Frontier {
+  int size = 0;                  ///< cells
+  Eigen::Vector2d centroid;      ///< of its cells
+  Eigen::Vector2d goal;          ///< its cell nearest to the centroid (a free cell)
+  Eigen::Vector2d nearest;       ///< its cell nearest to the robot
+  std::vector<Eigen::Vector2d> cells;  ///< centres of its cells
+};
+
+/// Frontiers of `grid` with at least `min_cells` cells, 8-connected.
+std::vector<Frontier> FindFrontiers(const world::OccupancyGrid& grid, const Eigen::Vector2d& robot, int min_cells);
+
+struct FrontierResult {
+  std::string terminated;      ///< no_frontiers, time_budget, goal_budget
+  int goals = 0;               ///< goals driven to
+  int blacklisted = 0;
+  double path_length_m = 0.0;  ///< by odometry
+  world::OccupancyGrid grid;   ///< the robot's final map (odometry frame)
+  std::vector<std::string> log;
+};
+
+FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& config,
+                                const std::function<void(int goals, double sim_time_s)>& progress = {});
+
+}  // namespace semex::explore
