@@ -148,8 +148,9 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
     int plans = 0;
     for (Frontier& f : frontiers) {
       if (++plans > 8) break;  // the rest wait for the next round
-      // Drive to the frontier cell nearest its centroid that the robot fits on (its cells
-      // hug walls and door posts).
+      // Drive to the frontier cell nearest its centroid that the robot fits on. Unknown cells
+      // block the planner, so a frontier cell is rarely admissible itself: then the planner
+      // moves the goal to the nearest admissible cell within 0.5 m, or finds no path.
       double best = std::numeric_limits<double>::infinity();
       for (const Eigen::Vector2d& c : f.cells) {
         if ((c - f.centroid).squaredNorm() < best && planner.Admissible(c)) {
