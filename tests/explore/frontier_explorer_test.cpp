@@ -35,8 +35,8 @@ TEST(Frontiers, ClustersFreeCellsNextToUnknown) {
   EXPECT_TRUE(FindFrontiers(known, Eigen::Vector2d(0, 0), 1).empty());
 }
 
-// The baseline explores the smallest world, safely, and ends when no frontier is left (or on
-// its budget, which is generous here).
+// The baseline explores the smallest world, safely, and ends because no frontier is left
+// (cells the laser has seen never count as unknown again, so drift cannot keep it going).
 TEST(FrontierExplorer, ExploresTwoRoomsWithoutCollisions) {
   const world::World w = world::LoadWorld("two-rooms");
   sim::SimConfig sc;
@@ -45,6 +45,8 @@ TEST(FrontierExplorer, ExploresTwoRoomsWithoutCollisions) {
   FrontierConfig c;
   c.max_sim_time_s = 900.0;
   const FrontierResult r = ExploreFrontiers(robot, c);
+  EXPECT_EQ(r.terminated, "no_frontiers");
+  EXPECT_LT(robot.Now(), 400.0);
   EXPECT_EQ(robot.Collisions(), 0);
   EXPECT_GT(r.goals, 2);
   EXPECT_GT(r.path_length_m, 5.0);

@@ -20,6 +20,23 @@ bool IsFrontierCell(const world::OccupancyGrid& g, int x, int y) {
   return false;
 }
 
+// The mapper's grid with its "unknown" split: a cell the laser has seen whose log-odds sit in
+// the uncertain band counts as free when missed more than hit and as occupied otherwise (a
+// wall cell hit and missed in turn as the pose estimate drifts); only a cell never seen is
+// unknown. Otherwise every wall would border unknown
+// cells and frontiers would never run out.
+world::OccupancyGrid FrontierGrid(const map::OccupancyMapper& mapper) {
+  world::OccupancyGrid g = mapper.Grid();
+  for (int y = 0; y < g.height(); ++y) {
+    for (int x = 0; x < g.width(); ++x) {
+      if (g.at(x, y) != world::Cell::kUnknown) continue;
+      const double l = mapper.LogOdds(g.CellCenter(x, y));
+      if (l != 0.0) g.set(x, y, l < 0.0 ? world::Cell::kFree : world::Cell::kOccupied);
+    }
+  }
+  return g;
+}
+
 // The first part of a polyline, `length` long.
 std::vector<Eigen::Vector2d> Truncate(const std::vector<Eigen::Vector2d>& path, double length) {
   std::vector<Eigen::Vector2d> out{path.front()};
@@ -108,6 +125,7 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
 
   world::PlannerConfig pc;
   pc.robot_radius_m = info.radius_m + config.robot_margin_m;
+  pc.unknown_is_free = config.plan_through_unknown;
   const int min_cells = static_cast<int>(std::ceil(config.min_frontier_size_m / config.mapper.resolution));
   std::vector<Eigen::Vector2d> blacklist;
   auto blacklisted = [&](const Eigen::Vector2d& p) {
@@ -129,7 +147,7 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
       break;
     }
     const Eigen::Vector2d here = robot.GetOdometry().T_odom_robot.translation();
-    const world::OccupancyGrid grid = mapper.Grid();
+    const world::OccupancyGrid grid = FrontierGrid(mapper);
     std::vector<Frontier> frontiers = FindFrontiers(grid, here, min_cells);
     frontiers.erase(std::remove_if(frontiers.begin(), frontiers.end(), [&](const Frontier& f) { return blacklisted(f.goal); }),
                     frontiers.end());
@@ -176,6 +194,8 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
       failures = 0;
       reached_once = false;
       ++result.goals;
+      result.log.push_back("goal " + std::to_string(goal.x()) + " " + std::to_string(goal.y()) + " size " + std::to_string(chosen->size) +
+                           " at t " + std::to_string(robot.Now()));
       if (progress) progress(result.goals, robot.Now());
     }
     const double remaining = world::GridPlanner::PathLength(*path);

@@ -26,6 +26,7 @@ struct FrontierConfig {
   double progress_timeout_s = 30.0; ///< no progress towards the goal for this long: blacklist it [s]
   double replan_distance_m = 1.0;   ///< drive at most this far before re-reading the map [m]
   double robot_margin_m = 0.12;     ///< planner clearance beyond the robot radius [m]
+  bool plan_through_unknown = true; ///< unknown cells are free for the planner (explore_lite: allow_unknown)
   double max_sim_time_s = 3000.0;   ///< time budget [s]
   int max_goals = 2000;             ///< goal budget
   map::OccupancyMapperConfig mapper;
@@ -40,6 +41,7 @@ void VisitConfig(FrontierConfig& c, V&& v) {
   v("progress_timeout_s", c.progress_timeout_s, "no progress towards a goal for this long blacklists it [s]");
   v("replan_distance_m", c.replan_distance_m, "drive at most this far before re-reading the map [m]");
   v("robot_margin_m", c.robot_margin_m, "planner clearance beyond the robot radius [m]");
+  v("plan_through_unknown", c.plan_through_unknown, "unknown cells are free for the planner");
   v("max_sim_time_s", c.max_sim_time_s, "time budget [s]");
   v("max_goals", c.max_goals, "goal budget");
   v.Section("mapper", c.mapper);
