@@ -131,6 +131,32 @@ TrScore ScoreTrs(const map::HybridMap& m, const sim::SimRobot& robot, const worl
   return s;
 }
 
+// The true class of a construct: the class (PlaceDatasetConfig::class_of_label, lower case) of
+// the region most of its nodes truly stand in; "" when none of them is in a region.
+std::string TrueConstructLabel(const map::HybridMap& m, const map::Construct& c, const sim::SimRobot& robot, const world::World& w) {
+  const eval::PlaceDatasetConfig dc;
+  std::map<std::string, int> votes;
+  for (const int id : c.nodes) {
+    const map::ImageNode* n = m.FindNode(id);
+    if (n == nullptr) continue;
+    const world::Region* r = w.FindRegion(w.RegionAt(TruePoseAt(robot, n->stamp_s).translation()));
+    if (r == nullptr) continue;
+    const auto it = dc.class_of_label.find(r->label);
+    std::string cls = it == dc.class_of_label.end() ? dc.default_class : it->second;
+    std::transform(cls.begin(), cls.end(), cls.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    ++votes[cls];
+  }
+  std::string best;
+  int most = 0;
+  for (const auto& [cls, n] : votes) {
+    if (n > most) {
+      most = n;
+      best = cls;
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 void AddExploreCommand(CLI::App& app) {
@@ -188,7 +214,16 @@ void AddExploreCommand(CLI::App& app) {
                         {"false_loops", score.false_loops}, {"missed_loops", score.missed_loops}, {"ate_before_m", Ate(r.map, robot, false)},
                         {"ate_after_m", Ate(r.map, robot, true)}, {"image_comparisons", r.image_comparisons},
                         {"image_comparisons_all_pairs", r.image_comparisons_all_pairs}};
-    for (const map::Construct& c : r.map.constructs) s["constructs"].push_back({{"name", c.name}, {"label", c.label}, {"nodes", c.nodes.size()}});
+    int labels_scored = 0, labels_correct = 0;
+    for (const map::Construct& c : r.map.constructs) {
+      const std::string true_label = TrueConstructLabel(r.map, c, robot, w);
+      s["constructs"].push_back({{"name", c.name}, {"label", c.label}, {"true_label", true_label}, {"nodes", c.nodes.size()}});
+      if (true_label.empty()) continue;
+      ++labels_scored;
+      labels_correct += true_label == c.label;
+    }
+    s["construct_labels_scored"] = labels_scored;
+    s["construct_labels_correct"] = labels_correct;
     for (const auto& [t, p] : robot.CollisionLog()) s["collision_log"].push_back({{"t", t}, {"pose", {p.x(), p.y(), p.yaw()}}});
     s["log"] = r.log;
     WriteJson(a->out + "/summary.json", s.dump(2));
@@ -196,6 +231,7 @@ void AddExploreCommand(CLI::App& app) {
     std::printf("explored %s: %zu constructs, %zu nodes, TRs %zu/%zu, %d false gaps rejected, coverage %.1f%%, %.0f m, %.0f s sim in %.1f s, %d collisions, %s\n",
                 w.name.c_str(), r.map.constructs.size(), r.map.nodes.size(), score.found.size(), w.doors.size(), r.false_gaps_rejected,
                 100 * s["coverage"].get<double>(), robot.TruePathLength(), robot.Now(), wall, robot.Collisions(), r.terminated.c_str());
+    std::printf("construct labels %d/%d correct, path to 95%% coverage %.0f m\n", labels_correct, labels_scored, cov.path_to_95_m);
     std::printf("loops closed %d (false %d), ATE %.2f m -> %.2f m, image comparisons %d (all-pairs: %lld)\n", r.loops_closed,
                 s["false_loops"].get<int>(), s["ate_before_m"].get<double>(), s["ate_after_m"].get<double>(), r.image_comparisons,
                 r.image_comparisons_all_pairs);
