@@ -172,6 +172,23 @@ TEST(Cli, ExploreWritesTheMapAndSummary) {
   EXPECT_EQ(show.code, 0) << show.out;
 }
 
+// The frontier baseline through the CLI: it ends by itself on the smallest world and reports
+// the same coverage figures as `semex explore`.
+TEST(Cli, FrontierBaselineOnTwoRooms) {
+  semex::testing::TempDir dir;
+  const CliResult r = Semex("frontier two-rooms --seed 3 --out " + dir.str());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["method"], "frontier");
+  EXPECT_EQ(s["terminated"], "no_frontiers");
+  EXPECT_EQ(s["collisions"], 0);
+  EXPECT_GT(s["coverage"].get<double>(), 0.9);
+  EXPECT_GT(s["path_to_90_m"].get<double>(), 0.0);
+  EXPECT_LE(s["path_to_95_m"].get<double>(), s["path_length_m"].get<double>());
+  EXPECT_TRUE(std::filesystem::exists(dir / "trajectory_ground_truth.tum"));
+}
+
 // The paper's experiment (Sec. IV) end to end, with a fixed seed: Lab-1, the corridor and
 // Lab-2; TR1-TR3 found and visited; the loop at TR1 detected and closed (no false loop); the
 // map after closure is more accurate than odometry; far fewer image comparisons than the
@@ -190,6 +207,12 @@ TEST(Cli, ExplorePaperFloorMeetsThePapersFigures) {
   EXPECT_EQ(s["terminated"], "all_trs_visited");
   EXPECT_EQ(s["collisions"], 0);
   EXPECT_GE(s["coverage"].get<double>(), 0.95);
+  EXPECT_EQ(s["construct_labels_scored"], 3);
+  EXPECT_EQ(s["construct_labels_correct"], 3);
+  EXPECT_EQ(s["constructs"][1]["true_label"], "corridor");
+  EXPECT_GT(s["path_to_95_m"].get<double>(), 0.0);
+  EXPECT_LE(s["path_to_90_m"].get<double>(), s["path_to_95_m"].get<double>());
+  EXPECT_LE(s["path_to_95_m"].get<double>(), s["path_length_m"].get<double>());
   EXPECT_GE(s["false_gaps_rejected"].get<int>(), 1);
   EXPECT_EQ(s["loops_closed"], 1);
   EXPECT_EQ(s["false_loops"], 0);
