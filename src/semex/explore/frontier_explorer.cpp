@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <string>
 
 #include "semex/world/grid_planning.hpp"
 
@@ -18,23 +19,6 @@ bool IsFrontierCell(const world::OccupancyGrid& g, int x, int y) {
     }
   }
   return false;
-}
-
-// The mapper's grid with its "unknown" split: a cell the laser has seen whose log-odds sit in
-// the uncertain band counts as free when missed more than hit and as occupied otherwise (a
-// wall cell hit and missed in turn as the pose estimate drifts); only a cell never seen is
-// unknown. Otherwise every wall would border unknown
-// cells and frontiers would never run out.
-world::OccupancyGrid FrontierGrid(const map::OccupancyMapper& mapper) {
-  world::OccupancyGrid g = mapper.Grid();
-  for (int y = 0; y < g.height(); ++y) {
-    for (int x = 0; x < g.width(); ++x) {
-      if (g.at(x, y) != world::Cell::kUnknown) continue;
-      const double l = mapper.LogOdds(g.CellCenter(x, y));
-      if (l != 0.0) g.set(x, y, l < 0.0 ? world::Cell::kFree : world::Cell::kOccupied);
-    }
-  }
-  return g;
 }
 
 // The first part of a polyline, `length` long.
@@ -83,12 +67,13 @@ std::vector<Frontier> FindFrontiers(const world::OccupancyGrid& g, const Eigen::
       Frontier f;
       f.size = static_cast<int>(cells.size());
       f.centroid.setZero();
-      for (const Eigen::Vector2i& c : cells) f.centroid += g.CellCenter(c.x(), c.y());
-      f.centroid /= static_cast<double>(cells.size());
-      for (const Eigen::Vector2i& c : cells) f.cells.push_back(g.CellCenter(c.x(), c.y()));
-      double to_centroid = std::numeric_limits<double>::infinity(), to_robot = to_centroid;
       for (const Eigen::Vector2i& c : cells) {
-        const Eigen::Vector2d p = g.CellCenter(c.x(), c.y());
+        f.cells.push_back(g.CellCenter(c.x(), c.y()));
+        f.centroid += f.cells.back();
+      }
+      f.centroid /= static_cast<double>(cells.size());
+      double to_centroid = std::numeric_limits<double>::infinity(), to_robot = to_centroid;
+      for (const Eigen::Vector2d& p : f.cells) {
         if ((p - f.centroid).squaredNorm() < to_centroid) {
           to_centroid = (p - f.centroid).squaredNorm();
           f.goal = p;
@@ -128,6 +113,10 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
   pc.unknown_is_free = config.plan_through_unknown;
   const int min_cells = static_cast<int>(std::ceil(config.min_frontier_size_m / config.mapper.resolution));
   std::vector<Eigen::Vector2d> blacklist;
+  auto add_to_blacklist = [&](const Eigen::Vector2d& p, const std::string& why) {
+    blacklist.push_back(p);
+    result.log.push_back(why + " " + std::to_string(p.x()) + " " + std::to_string(p.y()));
+  };
   auto blacklisted = [&](const Eigen::Vector2d& p) {
     return std::any_of(blacklist.begin(), blacklist.end(),
                        [&](const Eigen::Vector2d& b) { return (b - p).norm() < config.blacklist_radius_m; });
@@ -147,7 +136,7 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
       break;
     }
     const Eigen::Vector2d here = robot.GetOdometry().T_odom_robot.translation();
-    const world::OccupancyGrid grid = FrontierGrid(mapper);
+    const world::OccupancyGrid grid = mapper.SeenGrid();
     std::vector<Frontier> frontiers = FindFrontiers(grid, here, min_cells);
     frontiers.erase(std::remove_if(frontiers.begin(), frontiers.end(), [&](const Frontier& f) { return blacklisted(f.goal); }),
                     frontiers.end());
@@ -166,9 +155,9 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
     int plans = 0;
     for (Frontier& f : frontiers) {
       if (++plans > 8) break;  // the rest wait for the next round
-      // Drive to the frontier cell nearest its centroid that the robot fits on. Unknown cells
-      // block the planner, so a frontier cell is rarely admissible itself: then the planner
-      // moves the goal to the nearest admissible cell within 0.5 m, or finds no path.
+      // Drive to the frontier cell nearest its centroid that the robot fits on; when none
+      // does (planning with unknown cells blocked, every frontier cell borders one), the
+      // planner moves the goal to the nearest admissible cell within 0.5 m, or finds none.
       double best = std::numeric_limits<double>::infinity();
       for (const Eigen::Vector2d& c : f.cells) {
         if ((c - f.centroid).squaredNorm() < best && planner.Admissible(c)) {
@@ -181,9 +170,7 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
         chosen = &f;
         break;
       }
-      blacklist.push_back(f.goal);
-      ++result.blacklisted;
-      result.log.push_back("no path to the frontier at " + std::to_string(f.goal.x()) + " " + std::to_string(f.goal.y()));
+      add_to_blacklist(f.goal, "no path to the frontier at");
     }
     if (!chosen) continue;  // all blacklisted now: the next round ends
     if (!(std::abs(chosen->goal.x() - goal.x()) < config.blacklist_radius_m &&
@@ -203,19 +190,14 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
       best_distance = remaining;
       last_progress_s = robot.Now();
     } else if (robot.Now() - last_progress_s > config.progress_timeout_s) {
-      blacklist.push_back(goal);
-      ++result.blacklisted;
-      result.log.push_back("no progress towards " + std::to_string(goal.x()) + " " + std::to_string(goal.y()));
+      add_to_blacklist(goal, "no progress towards");
       continue;
     }
     const std::vector<Eigen::Vector2d> leg = Truncate(*path, config.replan_distance_m);
     const robot::MotionResult r = drive(robot.FollowPath(std::vector<Eigen::Vector2d>(leg.begin() + 1, leg.end())));
     if (r.status == robot::MotionStatus::kBlocked || r.status == robot::MotionStatus::kBumped || failures >= 3) {
       if (++failures >= 3) {
-        blacklist.push_back(goal);
-        ++result.blacklisted;
-        result.log.push_back(std::string("motion ") + robot::ToString(r.status) + " three times towards " +
-                             std::to_string(goal.x()) + " " + std::to_string(goal.y()));
+        add_to_blacklist(goal, std::string("motion ") + robot::ToString(r.status) + " three times towards");
       }
     } else if (r.status == robot::MotionStatus::kReached && remaining <= config.replan_distance_m) {
       // At the frontier: what the laser sees from here decides the next goal. Look behind
@@ -223,15 +205,14 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
       // seen away from here and is blacklisted.
       drive(robot.Turn(M_PI));
       if (reached_once) {
-        blacklist.push_back(goal);
-        ++result.blacklisted;
-        result.log.push_back("reached but still a frontier: " + std::to_string(goal.x()) + " " + std::to_string(goal.y()));
+        add_to_blacklist(goal, "reached but still a frontier:");
       }
       reached_once = true;
     } else if (r.distance_m < 0.02) {
       ++failures;  // no motion at all: never loop without the clock moving
     }
   }
+  result.blacklisted = static_cast<int>(blacklist.size());
   result.grid = mapper.Grid();
   return result;
 }

@@ -100,6 +100,17 @@ world::OccupancyGrid OccupancyMapper::Grid() const {
   return g;
 }
 
+world::OccupancyGrid OccupancyMapper::SeenGrid() const {
+  world::OccupancyGrid g(width_, height_, config_.resolution, origin_, world::Cell::kUnknown);
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_; ++x) {
+      const float v = log_odds_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)];
+      if (v != 0.0f) g.set(x, y, v < 0.0f ? world::Cell::kFree : world::Cell::kOccupied);
+    }
+  }
+  return g;
+}
+
 double OccupancyMapper::LogOdds(const Eigen::Vector2d& p) const {
   const int x = static_cast<int>(std::floor((p.x() - origin_.x()) / config_.resolution));
   const int y = static_cast<int>(std::floor((p.y() - origin_.y()) / config_.resolution));

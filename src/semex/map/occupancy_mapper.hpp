@@ -42,6 +42,11 @@ class OccupancyMapper {
   void Integrate(const robot::LaserScan& scan, const Pose2& T_map_laser);
   /// Trinary snapshot (free / occupied / unknown) covering everything seen so far.
   world::OccupancyGrid Grid() const;
+  /// Every cell the laser has seen is known: free when missed more than hit, occupied
+  /// otherwise, even inside the uncertain band Grid() leaves unknown; only never-seen cells
+  /// are unknown. Frontier search needs this: wall cells hit and missed in turn as the pose
+  /// estimate drifts would otherwise border "unknown" cells for ever.
+  world::OccupancyGrid SeenGrid() const;
   /// Log-odds of the cell holding `p` (0 when never seen).
   double LogOdds(const Eigen::Vector2d& p) const;
   /// Area of the cells known to be free [m^2].
