@@ -157,20 +157,45 @@ std::string TrueConstructLabel(const map::HybridMap& m, const map::Construct& c,
   return best;
 }
 
-}  // namespace
+struct RunArgs {
+  std::string world = "paper-floor", out = "explore_out", config, json;
+  std::uint64_t seed = 1;
+};
 
-void AddExploreCommand(CLI::App& app) {
-  struct Args {
-    std::string world = "paper-floor", out = "explore_out", config, json;
-    std::uint64_t seed = 1;
-  };
-  auto a = std::make_shared<Args>();
-  CLI::App* cmd = app.add_subcommand("explore", "Explore a world construct by construct and build the hybrid map");
+void AddRunOptions(CLI::App* cmd, RunArgs* a, const char* config_help) {
   cmd->add_option("world", a->world, "built-in name or world file")->capture_default_str();
   cmd->add_option("--out", a->out, "output directory")->capture_default_str();
   cmd->add_option("--seed", a->seed, "noise seed")->capture_default_str();
-  cmd->add_option("--config", a->config, "YAML config");
+  cmd->add_option("--config", a->config, config_help);
   cmd->add_option("--json", a->json, "also write summary.json here");
+}
+
+// What every exploration run reports from ground truth, whichever explorer drove: the true
+// path, coverage and its milestones, time and collisions; and the true trajectory file.
+nlohmann::json RunFigures(const world::World& w, const sim::SimRobot& robot, const AppConfig& config, double wall_s,
+                          const std::string& out) {
+  std::vector<io::StampedPose> truth;
+  for (const sim::TrajectorySample& s : robot.Trajectory()) truth.push_back({s.stamp_s, s.T_world_robot});
+  io::WriteTum(out + "/trajectory_ground_truth.tum", truth);
+  const CoverageFigures cov = Coverage(w, robot, config.sim.laser.range_max_m);
+  nlohmann::json s = {{"world", w.name}, {"path_length_m", robot.TruePathLength()}, {"coverage", cov.coverage},
+                      {"path_to_90_m", cov.path_to_90_m}, {"path_to_95_m", cov.path_to_95_m}, {"sim_time_s", robot.Now()},
+                      {"wall_time_s", wall_s}, {"collisions", robot.Collisions()}};
+  for (const auto& [t, p] : robot.CollisionLog()) s["collision_log"].push_back({{"t", t}, {"pose", {p.x(), p.y(), p.yaw()}}});
+  return s;
+}
+
+void WriteSummary(const nlohmann::json& s, const RunArgs& a) {
+  WriteJson(a.out + "/summary.json", s.dump(2));
+  if (!a.json.empty()) WriteJson(a.json, s.dump(2));
+}
+
+}  // namespace
+
+void AddExploreCommand(CLI::App& app) {
+  auto a = std::make_shared<RunArgs>();
+  CLI::App* cmd = app.add_subcommand("explore", "Explore a world construct by construct and build the hybrid map");
+  AddRunOptions(cmd, a.get(), "YAML config");
   cmd->callback([a]() {
     const auto wall0 = std::chrono::steady_clock::now();
     AppConfig config = LoadAppConfig(a->config);
@@ -198,22 +223,16 @@ void AddExploreCommand(CLI::App& app) {
     io::SaveMap(r.map, a->out);
     io::EnsureDirectory(a->out + "/images");
     for (const auto& [path, image] : r.images) io::WritePng(a->out + "/" + path, image);
-    std::vector<io::StampedPose> truth;
-    for (const sim::TrajectorySample& s : robot.Trajectory()) truth.push_back({s.stamp_s, s.T_world_robot});
-    io::WriteTum(a->out + "/trajectory_ground_truth.tum", truth);
     // Score the TRs against the world's doors (ground truth, for the summary only).
     const TrScore score = ScoreTrs(r.map, robot, w);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    const CoverageFigures cov = Coverage(w, robot, config.sim.laser.range_max_m);
-    nlohmann::json s = {{"world", w.name}, {"method", "semex"}, {"world_source", std::filesystem::exists(a->world) ? std::filesystem::absolute(a->world).string() : a->world}, {"seed", a->seed}, {"trs_found", score.found.size()}, {"trs_true", w.doors.size()},
-                        {"false_gaps_rejected", r.false_gaps_rejected}, {"false_trs", score.false_trs}, {"nodes", r.map.nodes.size()},
-                        {"path_length_m", robot.TruePathLength()}, {"coverage", cov.coverage},
-                        {"path_to_90_m", cov.path_to_90_m}, {"path_to_95_m", cov.path_to_95_m},
-                        {"sim_time_s", robot.Now()}, {"wall_time_s", wall}, {"terminated", r.terminated},
-                        {"collisions", robot.Collisions()}, {"loops_closed", r.loops_closed},
-                        {"false_loops", score.false_loops}, {"missed_loops", score.missed_loops}, {"ate_before_m", Ate(r.map, robot, false)},
-                        {"ate_after_m", Ate(r.map, robot, true)}, {"image_comparisons", r.image_comparisons},
-                        {"image_comparisons_all_pairs", r.image_comparisons_all_pairs}};
+    nlohmann::json s = RunFigures(w, robot, config, wall, a->out);
+    s.update({{"method", "semex"}, {"world_source", std::filesystem::exists(a->world) ? std::filesystem::absolute(a->world).string() : a->world}, {"seed", a->seed}, {"trs_found", score.found.size()}, {"trs_true", w.doors.size()},
+              {"false_gaps_rejected", r.false_gaps_rejected}, {"false_trs", score.false_trs}, {"nodes", r.map.nodes.size()},
+              {"terminated", r.terminated}, {"loops_closed", r.loops_closed},
+              {"false_loops", score.false_loops}, {"missed_loops", score.missed_loops}, {"ate_before_m", Ate(r.map, robot, false)},
+              {"ate_after_m", Ate(r.map, robot, true)}, {"image_comparisons", r.image_comparisons},
+              {"image_comparisons_all_pairs", r.image_comparisons_all_pairs}});
     int labels_scored = 0, labels_correct = 0;
     for (const map::Construct& c : r.map.constructs) {
       const std::string true_label = TrueConstructLabel(r.map, c, robot, w);
@@ -224,14 +243,12 @@ void AddExploreCommand(CLI::App& app) {
     }
     s["construct_labels_scored"] = labels_scored;
     s["construct_labels_correct"] = labels_correct;
-    for (const auto& [t, p] : robot.CollisionLog()) s["collision_log"].push_back({{"t", t}, {"pose", {p.x(), p.y(), p.yaw()}}});
     s["log"] = r.log;
-    WriteJson(a->out + "/summary.json", s.dump(2));
-    if (!a->json.empty()) WriteJson(a->json, s.dump(2));
+    WriteSummary(s, *a);
     std::printf("explored %s: %zu constructs, %zu nodes, TRs %zu/%zu, %d false gaps rejected, coverage %.1f%%, %.0f m, %.0f s sim in %.1f s, %d collisions, %s\n",
                 w.name.c_str(), r.map.constructs.size(), r.map.nodes.size(), score.found.size(), w.doors.size(), r.false_gaps_rejected,
                 100 * s["coverage"].get<double>(), robot.TruePathLength(), robot.Now(), wall, robot.Collisions(), r.terminated.c_str());
-    std::printf("construct labels %d/%d correct, path to 95%% coverage %.0f m\n", labels_correct, labels_scored, cov.path_to_95_m);
+    std::printf("construct labels %d/%d correct, path to 95%% coverage %.0f m\n", labels_correct, labels_scored, s["path_to_95_m"].get<double>());
     std::printf("loops closed %d (false %d), ATE %.2f m -> %.2f m, image comparisons %d (all-pairs: %lld)\n", r.loops_closed,
                 s["false_loops"].get<int>(), s["ate_before_m"].get<double>(), s["ate_after_m"].get<double>(), r.image_comparisons,
                 r.image_comparisons_all_pairs);
@@ -239,13 +256,9 @@ void AddExploreCommand(CLI::App& app) {
   });
 
   // The frontier-exploration baseline on the same simulated robot (docs/baselines.md).
-  auto f = std::make_shared<Args>();
+  auto f = std::make_shared<RunArgs>();
   CLI::App* fr = app.add_subcommand("frontier", "Baseline: frontier exploration (Yamauchi 1997, as explore_lite) on the same robot");
-  fr->add_option("world", f->world, "built-in name or world file")->capture_default_str();
-  fr->add_option("--out", f->out, "output directory")->capture_default_str();
-  fr->add_option("--seed", f->seed, "noise seed")->capture_default_str();
-  fr->add_option("--config", f->config, "YAML config (frontier and sim sections)");
-  fr->add_option("--json", f->json, "also write summary.json here");
+  AddRunOptions(fr, f.get(), "YAML config (frontier and sim sections)");
   fr->callback([f]() {
     const auto wall0 = std::chrono::steady_clock::now();
     AppConfig config = LoadAppConfig(f->config);
@@ -257,20 +270,13 @@ void AddExploreCommand(CLI::App& app) {
     });
     std::fprintf(stderr, "\n");
     io::EnsureDirectory(f->out);
-    std::vector<io::StampedPose> truth;
-    for (const sim::TrajectorySample& s : robot.Trajectory()) truth.push_back({s.stamp_s, s.T_world_robot});
-    io::WriteTum(f->out + "/trajectory_ground_truth.tum", truth);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    const CoverageFigures cov = Coverage(w, robot, config.sim.laser.range_max_m);
-    nlohmann::json s = {{"world", w.name}, {"method", "frontier"}, {"seed", f->seed}, {"path_length_m", robot.TruePathLength()},
-                        {"coverage", cov.coverage}, {"path_to_90_m", cov.path_to_90_m}, {"path_to_95_m", cov.path_to_95_m},
-                        {"sim_time_s", robot.Now()}, {"wall_time_s", wall}, {"terminated", r.terminated},
-                        {"collisions", robot.Collisions()}, {"goals", r.goals}, {"blacklisted", r.blacklisted}, {"log", r.log}};
-    for (const auto& [t, p] : robot.CollisionLog()) s["collision_log"].push_back({{"t", t}, {"pose", {p.x(), p.y(), p.yaw()}}});
-    WriteJson(f->out + "/summary.json", s.dump(2));
-    if (!f->json.empty()) WriteJson(f->json, s.dump(2));
+    nlohmann::json s = RunFigures(w, robot, config, wall, f->out);
+    s.update({{"method", "frontier"}, {"seed", f->seed}, {"terminated", r.terminated}, {"goals", r.goals},
+              {"blacklisted", r.blacklisted}, {"log", r.log}});
+    WriteSummary(s, *f);
     std::printf("frontier exploration of %s: coverage %.1f%%, %.0f m (95%% at %.0f m), %d goals, %d blacklisted, %.0f s sim in %.1f s, %d collisions, %s\n",
-                w.name.c_str(), 100 * cov.coverage, robot.TruePathLength(), cov.path_to_95_m, r.goals, r.blacklisted, robot.Now(), wall,
+                w.name.c_str(), 100 * s["coverage"].get<double>(), robot.TruePathLength(), s["path_to_95_m"].get<double>(), r.goals, r.blacklisted, robot.Now(), wall,
                 robot.Collisions(), r.terminated.c_str());
   });
 }

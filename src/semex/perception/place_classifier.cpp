@@ -87,15 +87,19 @@ double KernelValue(const std::string& kernel, double base, double gamma) {
   return kernel == "intersection" ? base : std::exp(-gamma * base);
 }
 
+void CheckPyramidGrid(const ClassifierConfig& c) {
+  if (c.pyramid_rows < 1 || c.pyramid_columns < 1 || c.pyramid_rows * c.pyramid_columns > 64) {
+    throw std::invalid_argument("the pyramid grid needs 1..64 cells (rows and columns >= 1)");
+  }
+}
+
 void CheckConfig(const ClassifierConfig& c) {
   CheckFeatureConfig(c.features);
   if (c.kernel != "chi2" && c.kernel != "rbf" && c.kernel != "intersection") {
     throw std::invalid_argument("kernel '" + c.kernel + "' is not one of chi2, rbf, intersection");
   }
   if (c.c_grid.empty() || c.gamma_grid.empty()) throw std::invalid_argument("empty C or gamma grid");
-  if (c.pyramid_rows < 1 || c.pyramid_columns < 1 || c.pyramid_rows * c.pyramid_columns > 64) {
-    throw std::invalid_argument("the pyramid grid needs 1..64 cells (rows and columns >= 1)");
-  }
+  CheckPyramidGrid(c);
   if (c.cv_folds < 2) throw std::invalid_argument("cv_folds must be at least 2");
   for (const auto& [name, w] : c.class_weights) {
     if (!(w > 0) || !std::isfinite(w)) throw std::invalid_argument("class weight of '" + name + "' must be a positive number");
@@ -535,9 +539,7 @@ PlaceClassifier PlaceClassifier::Load(const std::string& path) {
     c.spatial_pyramid = sv.at("spatial_pyramid").get<bool>();
     c.pyramid_rows = sv.value("pyramid_rows", 2);
     c.pyramid_columns = sv.value("pyramid_columns", 3);
-    if (c.pyramid_rows < 1 || c.pyramid_columns < 1 || c.pyramid_rows * c.pyramid_columns > 64) {
-      throw Error(path, "svm.pyramid_rows/pyramid_columns", "must be 1..64 cells");
-    }
+    CheckPyramidGrid(c);  // a bad grid is a "bad model" Error below
     const size_t hist_dims = static_cast<size_t>(words) * (PyramidGridOf(c).cells() + 1);
     m.c = sv.at("C").get<double>();
     m.gamma = sv.at("gamma").get<double>();
