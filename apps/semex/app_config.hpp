@@ -8,11 +8,13 @@
 #include "semex/perception/gaps.hpp"
 #include "semex/perception/place_classifier.hpp"
 #include "semex/sim/sim_robot.hpp"
+#include "semex/slam/scan_matcher.hpp"
 
 namespace semex::app {
 
 struct AppConfig {
   sim::SimConfig sim;
+  slam::ScanMatcherConfig scan_matching;  ///< the laser front end between the robot and both explorers
   perception::GapConfig gaps;
   perception::GapTrackerConfig gap_tracker;
   perception::ClassifierConfig classifier;
@@ -24,6 +26,7 @@ struct AppConfig {
 template <typename V>
 void VisitConfig(AppConfig& c, V&& v) {
   v.Section("sim", c.sim);
+  v.Section("scan_matching", c.scan_matching);
   v.Section("gaps", c.gaps);
   v.Section("gap_tracker", c.gap_tracker);
   v.Section("classifier", c.classifier);

@@ -215,7 +215,8 @@ void AddExploreCommand(CLI::App& app) {
           if (stage == "svm" && d >= t) std::fprintf(stderr, "\n");
         });
     sim::SimRobot robot(w, sim::DefaultStartPose(w), config.sim);
-    const explore::ExploreResult r = explore::Explore(robot, model, config.explore, config.gaps, true,
+    slam::ScanMatchedRobot matched(robot, config.scan_matching);
+    const explore::ExploreResult r = explore::Explore(matched, model, config.explore, config.gaps, true,
                                                       [](const explore::ExploreProgress& p) {
       std::fprintf(stderr, "\r  %-14s nodes %3d  TRs %2d  sim %5.0f s  %-24s", p.construct.c_str(), p.nodes, p.trs, p.sim_time_s, p.activity.c_str());
     });
@@ -232,7 +233,8 @@ void AddExploreCommand(CLI::App& app) {
               {"terminated", r.terminated}, {"loops_closed", r.loops_closed},
               {"false_loops", score.false_loops}, {"missed_loops", score.missed_loops}, {"ate_before_m", Ate(r.map, robot, false)},
               {"ate_after_m", Ate(r.map, robot, true)}, {"image_comparisons", r.image_comparisons},
-              {"image_comparisons_all_pairs", r.image_comparisons_all_pairs}});
+              {"image_comparisons_all_pairs", r.image_comparisons_all_pairs},
+              {"scan_matches_accepted", matched.matches_accepted()}, {"scan_matches_refused", matched.matches_refused()}});
     int labels_scored = 0, labels_correct = 0;
     for (const map::Construct& c : r.map.constructs) {
       const std::string true_label = TrueConstructLabel(r.map, c, robot, w);
@@ -265,7 +267,8 @@ void AddExploreCommand(CLI::App& app) {
     config.sim.seed = f->seed;
     const world::World w = world::LoadWorld(f->world);
     sim::SimRobot robot(w, sim::DefaultStartPose(w), config.sim);
-    const explore::FrontierResult r = explore::ExploreFrontiers(robot, config.frontier, [&](int goals, double t) {
+    slam::ScanMatchedRobot matched(robot, config.scan_matching);
+    const explore::FrontierResult r = explore::ExploreFrontiers(matched, config.frontier, [&](int goals, double t) {
       std::fprintf(stderr, "\r  frontier goals %4d  sim %5.0f s", goals, t);
     });
     std::fprintf(stderr, "\n");

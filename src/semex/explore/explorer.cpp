@@ -7,6 +7,7 @@
 #include <set>
 #include <optional>
 
+#include "semex/explore/frontier_explorer.hpp"
 #include "semex/geometry/gaussian.hpp"
 #include "semex/map/map_pose_graph.hpp"
 #include "semex/world/grid_planning.hpp"
@@ -306,37 +307,66 @@ class Explorer {
     return crossed;
   }
 
-  // Plans on the robot's own grid with every gap line that is not a rejected false gap drawn
-  // as a wall: a construct is explored before any TR is crossed (crossing drives straight).
-  world::GridPlanner& Planner() {
-    if (planner_dirty_ || !planner_) {
-      world::OccupancyGrid g = mapper_.Grid();
-      for (size_t k = 0; k < tracker_.tracks().size(); ++k) {
-        if (rejected_tracks_.count(static_cast<int>(k)) || passable_tracks_.count(static_cast<int>(k))) continue;
-        if (Driven(static_cast<int>(k))) continue;
-        const Segment2& seg = tracker_.tracks()[k].best.endpoints;
-        const int n = static_cast<int>(std::ceil(seg.Length() / (0.5 * g.resolution()))) + 1;
-        for (int i = 0; i <= n; ++i) {
-          const Eigen::Vector2i c = g.WorldToCell(seg.a + (seg.b - seg.a) * (static_cast<double>(i) / n));
-          for (int dy = -1; dy <= 1; ++dy) {
-            for (int dx = -1; dx <= 1; ++dx) {
-              if (g.InBounds(c.x() + dx, c.y() + dy)) g.set(c.x() + dx, c.y() + dy, world::Cell::kOccupied);
-            }
+  // The robot's own grid with every gap line that is not a rejected false gap drawn as a
+  // wall: planned on, a construct is explored before any TR is crossed (crossing drives
+  // straight). The confined grid also walls off the visited TRs: it holds only this construct.
+  const world::OccupancyGrid& PlanningGrid(bool confined) {
+    Refresh();
+    std::optional<world::OccupancyGrid>& grid = confined ? confined_grid_ : grid_;
+    if (!grid) grid = WithGapLines(mapper_.Grid(), confined);
+    return *grid;
+  }
+
+  world::OccupancyGrid WithGapLines(world::OccupancyGrid g, bool confined) {
+    for (size_t k = 0; k < tracker_.tracks().size(); ++k) {
+      if (rejected_tracks_.count(static_cast<int>(k)) || (!confined && passable_tracks_.count(static_cast<int>(k)))) continue;
+      if (Driven(static_cast<int>(k))) continue;
+      const Segment2& seg = tracker_.tracks()[k].best.endpoints;
+      const int n = static_cast<int>(std::ceil(seg.Length() / (0.5 * g.resolution()))) + 1;
+      for (int i = 0; i <= n; ++i) {
+        const Eigen::Vector2i c = g.WorldToCell(seg.a + (seg.b - seg.a) * (static_cast<double>(i) / n));
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            if (g.InBounds(c.x() + dx, c.y() + dy)) g.set(c.x() + dx, c.y() + dy, world::Cell::kOccupied);
           }
         }
       }
-      world::PlannerConfig pc;
-      pc.robot_radius_m = robot_.Info().radius_m + 0.12;
-      pc.preferred_clearance_m = 0.7;
-      planner_ = std::make_unique<world::GridPlanner>(g, pc);
-      planner_dirty_ = false;
     }
-    return *planner_;
+    return g;
   }
 
-  bool GoTo(const Eigen::Vector2d& goal) {
+  world::PlannerConfig PlannerConfig() const {
+    world::PlannerConfig pc;
+    pc.robot_radius_m = robot_.Info().radius_m + 0.12;
+    pc.preferred_clearance_m = 0.7;
+    return pc;
+  }
+  world::PlannerConfig OpenPlannerConfig() const {
+    world::PlannerConfig pc = PlannerConfig();
+    pc.unknown_is_free = true;
+    return pc;
+  }
+
+  world::GridPlanner& Planner(bool confined = false) {
+    Refresh();
+    std::unique_ptr<world::GridPlanner>& planner = confined ? confined_planner_ : planner_;
+    if (!planner) planner = std::make_unique<world::GridPlanner>(PlanningGrid(confined), PlannerConfig());
+    return *planner;
+  }
+
+  // New scans or gap decisions invalidate the planning grids and planners.
+  void Refresh() {
+    if (!planner_dirty_) return;
+    grid_.reset();
+    confined_grid_.reset();
+    planner_.reset();
+    confined_planner_.reset();
+    planner_dirty_ = false;
+  }
+
+  bool GoTo(const Eigen::Vector2d& goal, bool confined = false) {
     const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
-    const auto path = Planner().Plan(here, goal);
+    const auto path = Planner(confined).Plan(here, goal);
     if (!path) return false;
     const robot::MotionResult r = Follow(std::vector<Eigen::Vector2d>(path->begin() + 1, path->end()));
     // What the laser sees on arrival joins the map and the gap tracker.
@@ -445,43 +475,136 @@ class Explorer {
     return axis.dot(prefer) < 0 ? Eigen::Vector2d(-axis) : axis;
   }
 
-  // Corridor strategy (paper Sec. III-A): drive to both ends along the corridor axis.
+  // Corridor strategy (paper Sec. III-A): drive to both ends along the corridor axis; then
+  // follow every branch (an L-, T- or cross-shaped corridor) to its end: see CorridorBranch().
   void ExploreCorridor(int construct, int* node) {
     const Pose2 T0 = robot_.GetOdometry().T_odom_robot;
-    Eigen::Vector2d axis = CorridorAxis({std::cos(T0.yaw()), std::sin(T0.yaw())}, true);
-    for (const double sign : {1.0, -1.0}) {
-      Eigen::Vector2d dir = sign * axis;
-      for (int guard = 0; guard < 40 && !Budget(); ++guard) {
-        Face(robot_.GetOdometry().T_odom_robot.translation() + dir);
-        dir = CorridorAxis(dir);
-        const Pose2 P = robot_.GetOdometry().T_odom_robot;
-        Face(P.translation() + dir);
-        const robot::LaserScan s = robot_.Scan();
-        const size_t mid = s.ranges.size() / 2;
-        double ahead = 1e9;
-        for (size_t i = mid - std::min<size_t>(mid, 8); i < std::min(s.ranges.size(), mid + 9); ++i) {
-          if (s.Valid(i)) ahead = std::min<double>(ahead, s.ranges[i]);
-        }
-        if (ahead < 1.2) break;  // an end of the corridor
-        // In short legs, with a scan into gap identification after each: doors in the side
-        // walls are seen from several angles, not only at the nodes' grazing ones.
-        const double leg = std::min(cfg_.corridor_node_spacing_m, ahead - 0.8);
-        // Never through an opening: the corridor's TRs are crossed only as TRs.
-        if (CrossesGap(P.translation(), P.translation() + (leg + 0.5) * dir)) break;
-        const int pieces = std::max(1, static_cast<int>(std::ceil(leg / cfg_.corridor_scan_spacing_m)));
-        double moved = 0.0;
-        bool stopped = false;
-        for (int k = 1; k <= pieces && !stopped; ++k) {
-          const robot::MotionResult r = Drive(P.translation() + (leg * k / pieces) * dir);
-          moved += r.distance_m;
-          stopped = r.status != robot::MotionStatus::kReached;
-          if (k < pieces && !stopped) Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
-        }
-        if (moved < 0.5) break;
-        *node = MakeNode(construct, robot_.Sense());
-      }
-      axis = dir;  // the second pass goes the other way: -axis
+    const Eigen::Vector2d axis = CorridorAxis({std::cos(T0.yaw()), std::sin(T0.yaw())}, true);
+    const Eigen::Vector2d last = DriveCorridorLeg(construct, node, axis);
+    DriveCorridorLeg(construct, node, -last);  // the second pass goes the other way
+    std::vector<Eigen::Vector2d> tried;
+    for (int b = 0; b < cfg_.corridor_max_branches && !Budget(); ++b) {
+      const auto branch = CorridorBranch(tried);
+      if (!branch) break;
+      tried.push_back(branch->first);
+      Log("corridor branch at (" + Fmt(branch->first) + ")");
+      if (!GoTo(branch->first, true)) continue;
+      // Along the corridor there (its longest wall), the way that leads into the unknown.
+      DriveCorridorLeg(construct, node, CorridorAxis(branch->second, true));
     }
+  }
+
+  // How far, and which way, the corridor's centre line lies from the robot (odometry frame):
+  // halfway between the nearest wall lines parallel to `dir` on either side (door openings
+  // leave the lines whole); zero unless both walls are seen. At most 1 m.
+  Eigen::Vector2d CentreOffset(const Eigen::Vector2d& dir) {
+    const Pose2 T = robot_.GetOdometry().T_odom_robot;
+    const perception::GapDetection det = perception::DetectGaps(robot_.Scan(), T, Eigen::Matrix3d::Zero(), gap_cfg_);
+    const Eigen::Vector2d n(-dir.y(), dir.x());  // left of the way ahead
+    double left = 1e9, right = 1e9;
+    for (const perception::LineSegment& s : det.segments) {
+      const Pose2 R(0, 0, T.yaw());
+      if (s.segment.Length() < 1.0 || std::abs((R * s.direction).dot(dir)) < std::cos(10.0 * M_PI / 180.0)) continue;
+      const double lateral = (R * (0.5 * (s.segment.a + s.segment.b))).dot(n);
+      if (lateral > 0) left = std::min(left, lateral);
+      else right = std::min(right, -lateral);
+    }
+    if (left > 5.0 || right > 5.0) return Eigen::Vector2d::Zero();
+    return std::clamp(0.5 * (left - right), -1.0, 1.0) * n;
+  }
+
+  // Drives along the corridor from where the robot is, in direction `dir` (re-measured at
+  // every step), to its end: less than 1.2 m free ahead, or a gap line ahead. Returns the
+  // last direction driven.
+  Eigen::Vector2d DriveCorridorLeg(int construct, int* node, Eigen::Vector2d dir) {
+    for (int guard = 0; guard < 40 && !Budget(); ++guard) {
+      Face(robot_.GetOdometry().T_odom_robot.translation() + dir);
+      dir = CorridorAxis(dir);
+      const Pose2 P = robot_.GetOdometry().T_odom_robot;
+      Face(P.translation() + dir);
+      const robot::LaserScan s = robot_.Scan();
+      const size_t mid = s.ranges.size() / 2;
+      double ahead = 1e9;
+      for (size_t i = mid - std::min<size_t>(mid, 8); i < std::min(s.ranges.size(), mid + 9); ++i) {
+        if (s.Valid(i)) ahead = std::min<double>(ahead, s.ranges[i]);
+      }
+      if (ahead < 1.2) {
+        // An end of the corridor. The laser sees the front half only: look to both sides, or
+        // a branch leaving here (the foot of an L, a T) stays a sliver seen edge-on.
+        for (const double turn : {M_PI / 2, -M_PI, M_PI / 2}) {
+          Rotate(turn);
+          Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
+        }
+        break;
+      }
+      // In short legs, with a scan into gap identification after each: doors in the side
+      // walls are seen from several angles, not only at the nodes' grazing ones.
+      const double leg = std::min(cfg_.corridor_node_spacing_m, ahead - 0.8);
+      // Never through an opening: the corridor's TRs are crossed only as TRs.
+      if (CrossesGap(P.translation(), P.translation() + (leg + 0.5) * dir)) break;
+      // Towards the centre line: doors in both side walls are then seen at the same angles.
+      const Eigen::Vector2d side = CentreOffset(dir);
+      const int pieces = std::max(1, static_cast<int>(std::ceil(leg / cfg_.corridor_scan_spacing_m)));
+      double moved = 0.0;
+      bool stopped = false;
+      for (int k = 1; k <= pieces && !stopped; ++k) {
+        const robot::MotionResult r = Drive(P.translation() + (leg * k / pieces) * dir + side * std::min(1.0, 2.0 * k / pieces));
+        moved += r.distance_m;
+        stopped = r.status != robot::MotionStatus::kReached;
+        if (k < pieces && !stopped) Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
+      }
+      if (moved < 0.5) break;
+      *node = MakeNode(construct, robot_.Sense());
+    }
+    return dir;
+  }
+
+  // A branch of the corridor not driven yet: the nearest frontier (free cells next to never
+  // seen ones, at least corridor_branch_min_m long) of the confined grid, where every gap line,
+  // visited TRs too, is a wall (what lies behind a door is another construct's), that the
+  // confined planner reaches and behind which the unknown goes on (not a wall seen edge-on).
+  // Returns where to start and the direction into the unknown. `tried`: starts tried before.
+  std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> CorridorBranch(const std::vector<Eigen::Vector2d>& tried) {
+    // Seen cells are known (walls hit and missed in turn stay walls, not unknown).
+    const world::OccupancyGrid g = WithGapLines(mapper_.SeenGrid(), true);
+    const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
+    const int min_cells = static_cast<int>(std::ceil(cfg_.corridor_branch_min_m / g.resolution()));
+    std::vector<Frontier> frontiers = FindFrontiers(g, here, min_cells);
+    std::sort(frontiers.begin(), frontiers.end(),
+              [&](const Frontier& a, const Frontier& b) { return (a.nearest - here).norm() < (b.nearest - here).norm(); });
+    std::unique_ptr<world::GridPlanner> open;  // plans through unknown; built when first needed
+    for (const Frontier& f : frontiers) {
+      if (std::any_of(tried.begin(), tried.end(), [&](const Eigen::Vector2d& t) { return (t - f.nearest).norm() < 1.5; })) continue;
+      // Into the unknown: the mean offset from the frontier's cells to their unknown neighbours.
+      Eigen::Vector2d dir = Eigen::Vector2d::Zero();
+      for (const Eigen::Vector2d& p : f.cells) {
+        const Eigen::Vector2i c = g.WorldToCell(p);
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            if (g.InBounds(c.x() + dx, c.y() + dy) && g.at(c.x() + dx, c.y() + dy) == world::Cell::kUnknown) dir += Eigen::Vector2d(dx, dy);
+          }
+        }
+      }
+      if (dir.norm() < 1e-9) continue;
+      dir.normalize();
+      int unknown = 0;
+      for (int i = 1; i <= 10; ++i) {
+        const Eigen::Vector2i c = g.WorldToCell(f.nearest + 0.1 * i * dir);
+        unknown += g.InBounds(c.x(), c.y()) && g.at(c.x(), c.y()) == world::Cell::kUnknown;
+      }
+      if (unknown < 6) continue;
+      // The robot must fit into that unknown from this side: a path to 0.6 m beyond the
+      // frontier (planned through unknown) no longer than the path to just before it plus
+      // 2 m. A hole a grazing beam left in a wall has the outside of the building behind it.
+      const Eigen::Vector2d start = f.nearest - 0.5 * dir;
+      const auto to_start = Planner(true).Plan(here, start);
+      if (!to_start) continue;
+      if (!open) open = std::make_unique<world::GridPlanner>(g, OpenPlannerConfig());
+      const auto into = open->Plan(here, f.nearest + 0.6 * dir);
+      if (!into || world::GridPlanner::PathLength(*into) > world::GridPlanner::PathLength(*to_start) + 2.0) continue;
+      return std::make_pair(start, dir);
+    }
+    return std::nullopt;
   }
 
   // A TR the current construct already knows (it was mapped here, or we came through it).
@@ -861,6 +984,8 @@ class Explorer {
   std::map<int, std::vector<Eigen::Vector2d>> blocked_;
   std::map<std::string, int> label_count_;
   std::unique_ptr<world::GridPlanner> planner_;
+  std::unique_ptr<world::GridPlanner> confined_planner_;
+  std::optional<world::OccupancyGrid> grid_, confined_grid_;  ///< what the planners plan on
   bool planner_dirty_ = true;
   int last_node_ = -1;
   int current_construct_ = -1;

@@ -29,6 +29,8 @@ struct ExplorerConfig {
   double node_spacing_m = 1.0;       ///< a step shorter than this makes no new node [m]
   double corridor_node_spacing_m = 2.5;
   double corridor_scan_spacing_m = 0.6;  ///< corridors: a scan for gap identification this often [m]
+  int corridor_max_branches = 8;     ///< corridors: branches (frontiers of the corridor) followed after both ends
+  double corridor_branch_min_m = 1.0;///< corridors: a frontier shorter than this is no branch [m]
   double verify_distance_m = 1.1;    ///< gap verification: image taken this far before the gap [m]
   double cross_distance_m = 1.0;     ///< crossing: drive this far beyond the TR [m]
   double odom_sigma_per_m = 0.02;       ///< odometry position noise per metre driven (1 sigma)
@@ -65,6 +67,8 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("node_spacing_m", c.node_spacing_m, "a step shorter than this makes no new node [m]");
   v("corridor_node_spacing_m", c.corridor_node_spacing_m, "node spacing along a corridor [m]");
   v("corridor_scan_spacing_m", c.corridor_scan_spacing_m, "corridors: a scan for gap identification this often [m]");
+  v("corridor_max_branches", c.corridor_max_branches, "corridors: branches followed after both ends (0: both ends only)");
+  v("corridor_branch_min_m", c.corridor_branch_min_m, "corridors: a frontier shorter than this is no branch [m]");
   v("verify_distance_m", c.verify_distance_m, "gap verification image taken this far before the gap [m]");
   v("cross_distance_m", c.cross_distance_m, "crossing: drive this far beyond the TR [m]");
   v("odom_sigma_per_m", c.odom_sigma_per_m, "odometry position noise per metre driven (1 sigma)");

@@ -1,1 +1,1 @@
-semex_add_module(slam SOURCES pose_graph.cpp DEPS semex::geometry semex::base PRIVATE_DEPS semex_cholmod)
+semex_add_module(slam SOURCES pose_graph.cpp scan_matcher.cpp DEPS semex::geometry semex::base semex::robot PRIVATE_DEPS semex_cholmod)

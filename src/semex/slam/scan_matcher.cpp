@@ -1,0 +1,195 @@
+#include "semex/slam/scan_matcher.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+
+namespace semex::slam {
+
+LikelihoodField::LikelihoodField(double resolution_m, double max_distance_m)
+    : resolution_(resolution_m), max_distance_(max_distance_m),
+      radius_cells_(static_cast<int>(std::ceil(max_distance_m / resolution_m))) {}
+
+void LikelihoodField::EnsureCovers(const Eigen::Vector2d& p) {
+  const double margin = max_distance_ + 10.0;
+  Eigen::Vector2d lo = origin_, hi = origin_ + resolution_ * Eigen::Vector2d(width_, height_);
+  if (width_ > 0 && (p - lo).minCoeff() >= max_distance_ && (hi - p).minCoeff() >= max_distance_) return;
+  if (width_ == 0) {
+    lo = hi = p;
+  }
+  lo = lo.cwiseMin(p - Eigen::Vector2d::Constant(margin));
+  hi = hi.cwiseMax(p + Eigen::Vector2d::Constant(margin));
+  // Keep the old cells on the same lattice.
+  const Eigen::Vector2i shift = ((origin_ - lo) / resolution_).array().ceil().cast<int>();
+  const Eigen::Vector2d new_origin = origin_ - resolution_ * shift.cast<double>();
+  const int w = static_cast<int>(std::ceil((hi.x() - new_origin.x()) / resolution_));
+  const int h = static_cast<int>(std::ceil((hi.y() - new_origin.y()) / resolution_));
+  std::vector<float> d(static_cast<size_t>(w) * static_cast<size_t>(h), static_cast<float>(max_distance_));
+  std::vector<Eigen::Vector2f> nearest(d.size(), Eigen::Vector2f::Zero());
+  for (int y = 0; y < height_; ++y) {
+    for (int x = 0; x < width_; ++x) {
+      const size_t from = static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x);
+      const size_t to = static_cast<size_t>(y + shift.y()) * static_cast<size_t>(w) + static_cast<size_t>(x + shift.x());
+      d[to] = distance_[from];
+      nearest[to] = nearest_[from];
+    }
+  }
+  origin_ = new_origin;
+  width_ = w;
+  height_ = h;
+  distance_.swap(d);
+  nearest_.swap(nearest);
+}
+
+void LikelihoodField::Add(const Eigen::Vector2d& p) {
+  if (!p.allFinite()) return;
+  EnsureCovers(p);
+  const int cx = static_cast<int>(std::floor((p.x() - origin_.x()) / resolution_));
+  const int cy = static_cast<int>(std::floor((p.y() - origin_.y()) / resolution_));
+  const size_t c = static_cast<size_t>(cy) * static_cast<size_t>(width_) + static_cast<size_t>(cx);
+  // Distances are to the point itself, not to its cell: no half-cell bias. A cell already
+  // holding a point near its centre learns nothing from another one.
+  if (distance_[c] <= 0.25 * resolution_) return;
+  ++points_;
+  for (int dy = -radius_cells_; dy <= radius_cells_; ++dy) {
+    for (int dx = -radius_cells_; dx <= radius_cells_; ++dx) {
+      const int x = cx + dx, y = cy + dy;
+      if (x < 0 || y < 0 || x >= width_ || y >= height_) continue;
+      const Eigen::Vector2d centre = origin_ + resolution_ * Eigen::Vector2d(x + 0.5, y + 0.5);
+      float& cell = distance_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)];
+      const float dist = static_cast<float>((centre - p).norm());
+      if (dist < cell) {
+        cell = dist;
+        nearest_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)] = p.cast<float>();
+      }
+    }
+  }
+}
+
+double LikelihoodField::Distance(const Eigen::Vector2d& p, Eigen::Vector2d* direction) const {
+  if (direction) direction->setZero();
+  if (width_ == 0 || !p.allFinite()) return max_distance_;
+  const double u = std::floor((p.x() - origin_.x()) / resolution_), v = std::floor((p.y() - origin_.y()) / resolution_);
+  if (u < 0 || v < 0 || u >= width_ || v >= height_) return max_distance_;
+  const size_t c = static_cast<size_t>(v) * static_cast<size_t>(width_) + static_cast<size_t>(u);
+  if (distance_[c] >= max_distance_) return max_distance_;
+  // The distance to the wall point nearest to this cell's centre, from p itself.
+  const Eigen::Vector2d e = p - nearest_[c].cast<double>();
+  const double d = e.norm();
+  if (direction && d > 1e-9) *direction = e / d;
+  return std::min(d, max_distance_);
+}
+
+std::vector<Eigen::Vector2d> ScanPoints(const robot::LaserScan& scan, double laser_x_m, int stride) {
+  std::vector<Eigen::Vector2d> out;
+  for (size_t i = 0; i < scan.ranges.size(); i += static_cast<size_t>(std::max(1, stride))) {
+    if (!scan.Valid(i) || scan.ranges[i] >= scan.range_max) continue;
+    const double a = scan.AngleOf(i), r = scan.ranges[i];
+    out.emplace_back(laser_x_m + r * std::cos(a), r * std::sin(a));
+  }
+  return out;
+}
+
+ScanMatch MatchScan(const std::vector<Eigen::Vector2d>& points, const LikelihoodField& field, const Pose2& prior,
+                    const Eigen::Matrix3d& prior_information, const ScanMatcherConfig& config) {
+  ScanMatch m;
+  m.T_map_robot = prior;
+  m.points = static_cast<int>(points.size());
+  if (points.empty() || field.empty()) return m;
+  Eigen::Vector3d x = prior.Vector();
+  const double w_point = 1.0 / (config.point_sigma_m * config.point_sigma_m);
+  for (int it = 0; it < config.iterations; ++it) {
+    m.iterations = it + 1;
+    Eigen::Vector3d e = x - prior.Vector();
+    e.z() = NormalizeAngle(e.z());
+    Eigen::Matrix3d H = prior_information;
+    Eigen::Vector3d g = prior_information * e;
+    const double c = std::cos(x.z()), s = std::sin(x.z());
+    for (const Eigen::Vector2d& p : points) {
+      const Eigen::Vector2d q(x.x() + c * p.x() - s * p.y(), x.y() + s * p.x() + c * p.y());
+      Eigen::Vector2d grad;
+      const double d = field.Distance(q, &grad);
+      if (d >= config.max_distance_m || grad.squaredNorm() == 0.0) continue;  // no wall near: no information
+      const double w = (d <= config.huber_m ? 1.0 : config.huber_m / d) * w_point;
+      const Eigen::Vector3d J(grad.x(), grad.y(), grad.dot(Eigen::Vector2d(-s * p.x() - c * p.y(), c * p.x() - s * p.y())));
+      H += w * J * J.transpose();
+      g += w * d * J;
+    }
+    const Eigen::Vector3d step = -H.ldlt().solve(g);
+    if (!step.allFinite()) break;
+    x += step;
+    if (step.head<2>().norm() < 1e-4 && std::abs(step.z()) < 1e-5) break;
+  }
+  int inliers = 0;
+  const Pose2 T = Pose2::FromVector(x);
+  for (const Eigen::Vector2d& p : points) inliers += field.Distance(T * p) < 2.0 * config.resolution_m;
+  m.inlier_fraction = static_cast<double>(inliers) / static_cast<double>(points.size());
+  const Pose2 correction = prior.Between(T);
+  m.accepted = m.inlier_fraction >= config.min_inlier_fraction && correction.translation().norm() <= config.max_correction_m &&
+               std::abs(correction.yaw()) <= config.max_correction_rad;
+  if (m.accepted) m.T_map_robot = T;
+  return m;
+}
+
+ScanMatchedRobot::ScanMatchedRobot(robot::Robot& robot, const ScanMatcherConfig& config)
+    : robot_(robot), config_(config), field_(config.resolution_m, config.max_distance_m) {}
+
+void ScanMatchedRobot::Correct(const robot::LaserScan& scan, const Pose2& T_odom_robot) {
+  if (!config_.enabled) return;
+  const Pose2 prior = T_map_odom_ * T_odom_robot;
+  const std::vector<Eigen::Vector2d> points = ScanPoints(scan, robot_.Info().laser_x_m, config_.point_stride);
+  Pose2 T = prior;
+  if (!field_.empty() && have_last_) {
+    // The prior's uncertainty grows with the motion since the last scan.
+    const Pose2 motion = last_odom_.Between(T_odom_robot);
+    const double d = motion.translation().norm(), turned = std::abs(motion.yaw());
+    const double s_xy = config_.prior_sigma_m + config_.prior_sigma_per_m * d;
+    const double s_th = config_.prior_sigma_rad + config_.prior_sigma_rad_per_rad * turned + config_.prior_sigma_rad_per_m * d;
+    const Eigen::Matrix3d info = Eigen::Vector3d(1 / (s_xy * s_xy), 1 / (s_xy * s_xy), 1 / (s_th * s_th)).asDiagonal();
+    const ScanMatch m = MatchScan(points, field_, prior, info, config_);
+    if (m.accepted) {
+      T = m.T_map_robot;
+      T_map_odom_ = T * T_odom_robot.Inverse();
+      ++accepted_;
+    } else {
+      ++refused_;
+    }
+  }
+  // New walls join the field at the best pose there is: a refused match (little overlap: a
+  // new room coming into view) maps them at the prior.
+  for (const Eigen::Vector2d& p : points) field_.Add(T * p);
+  last_odom_ = T_odom_robot;
+  have_last_ = true;
+}
+
+robot::Frame ScanMatchedRobot::Sense() {
+  robot::Frame f = robot_.Sense();
+  Correct(f.scan, f.odometry.T_odom_robot);
+  f.odometry.T_odom_robot = T_map_odom_ * f.odometry.T_odom_robot;
+  return f;
+}
+
+robot::LaserScan ScanMatchedRobot::Scan() {
+  robot::LaserScan s = robot_.Scan();
+  Correct(s, robot_.GetOdometry().T_odom_robot);
+  return s;
+}
+
+robot::MotionResult ScanMatchedRobot::Move(const Eigen::Vector2d& goal) { return robot_.Move(T_map_odom_.Inverse() * goal); }
+
+robot::MotionResult ScanMatchedRobot::FollowPath(const std::vector<Eigen::Vector2d>& waypoints) {
+  std::vector<Eigen::Vector2d> w;
+  const Pose2 T_odom_map = T_map_odom_.Inverse();
+  for (const Eigen::Vector2d& p : waypoints) w.push_back(T_odom_map * p);
+  return robot_.FollowPath(w);
+}
+
+robot::MotionResult ScanMatchedRobot::Turn(double angle_rad) { return robot_.Turn(angle_rad); }
+
+robot::Odometry ScanMatchedRobot::GetOdometry() const {
+  robot::Odometry o = robot_.GetOdometry();
+  o.T_odom_robot = T_map_odom_ * o.T_odom_robot;
+  return o;
+}
+
+}  // namespace semex::slam

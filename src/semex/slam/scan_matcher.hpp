@@ -1,0 +1,129 @@
+#pragma once
+// Scan-to-map matching, the robot's laser front end: every scan is aligned to a likelihood
+// field (distance to the nearest wall point) built from the scans aligned before it, with the
+// odometry increment as a prior (Gauss-Newton, Huber-weighted; the Hector-SLAM / Olson-style
+// matcher every indoor robot runs under its SLAM). Wheel odometry drifts by metres over a
+// building; matched, the pose stays within centimetres locally and drifts only slowly, so the
+// robot's own grid stays consistent enough to plan on. `ScanMatchedRobot` puts this between
+// a robot and the explorer: the explorer sees a robot whose odometry is the matched pose.
+// docs/exploration.md ("Scan matching") says why and what it costs.
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "semex/geometry/pose2.hpp"
+#include "semex/robot/robot.hpp"
+
+namespace semex::slam {
+
+struct ScanMatcherConfig {
+  bool enabled = true;              ///< off: the explorer sees raw wheel odometry
+  double resolution_m = 0.05;       ///< likelihood-field cell size [m]
+  double max_distance_m = 0.6;      ///< the field's distance saturates here [m]
+  double huber_m = 0.1;             ///< residuals beyond this weigh less (Huber) [m]
+  double point_sigma_m = 0.05;      ///< a matched point's residual, 1 sigma [m]
+  double prior_sigma_m = 0.05;      ///< odometry prior: position, at no motion (1 sigma) [m]
+  double prior_sigma_per_m = 0.05;  ///< ...plus this per metre driven since the last scan
+  double prior_sigma_rad = 0.02;    ///< odometry prior: heading, at no motion [rad]
+  double prior_sigma_rad_per_rad = 0.05;  ///< ...plus this per radian turned
+  double prior_sigma_rad_per_m = 0.01;    ///< ...plus this per metre driven
+  int iterations = 15;
+  int point_stride = 2;             ///< use every n-th beam
+  double min_inlier_fraction = 0.5; ///< points within 2 cells of a wall, or the match is refused
+  double max_correction_m = 0.5;    ///< a correction beyond this is refused [m]
+  double max_correction_rad = 0.2;  ///< a heading correction beyond this is refused [rad]
+};
+
+template <typename V>
+void VisitConfig(ScanMatcherConfig& c, V&& v) {
+  v("enabled", c.enabled, "align every scan to the map built so far (off: raw wheel odometry)");
+  v("resolution_m", c.resolution_m, "likelihood-field cell size [m]");
+  v("max_distance_m", c.max_distance_m, "likelihood-field distance saturates here [m]");
+  v("huber_m", c.huber_m, "residuals beyond this weigh less (Huber) [m]");
+  v("point_sigma_m", c.point_sigma_m, "matched point residual, 1 sigma [m]");
+  v("prior_sigma_m", c.prior_sigma_m, "odometry prior, position at no motion [m]");
+  v("prior_sigma_per_m", c.prior_sigma_per_m, "odometry prior, position per metre driven");
+  v("prior_sigma_rad", c.prior_sigma_rad, "odometry prior, heading at no motion [rad]");
+  v("prior_sigma_rad_per_rad", c.prior_sigma_rad_per_rad, "odometry prior, heading per radian turned");
+  v("prior_sigma_rad_per_m", c.prior_sigma_rad_per_m, "odometry prior, heading per metre driven [rad/m]");
+  v("iterations", c.iterations, "Gauss-Newton iterations at most");
+  v("point_stride", c.point_stride, "use every n-th beam");
+  v("min_inlier_fraction", c.min_inlier_fraction, "fraction of points near a wall below which the match is refused");
+  v("max_correction_m", c.max_correction_m, "corrections larger than this are refused [m]");
+  v("max_correction_rad", c.max_correction_rad, "heading corrections larger than this are refused [rad]");
+}
+
+/// Distance from any point to the nearest wall point inserted so far, saturating at
+/// max_distance_m: a grid (growing as points arrive) holding, per cell, the wall point
+/// nearest to its centre. Matching against it is ICP with the nearest neighbours precomputed;
+/// along a wall the residual direction is the wall's normal (point-to-line).
+class LikelihoodField {
+ public:
+  LikelihoodField(double resolution_m, double max_distance_m);
+  void Add(const Eigen::Vector2d& p);
+  /// Distance [m] from p to the wall point nearest to p's cell, and the unit direction from
+  /// that point to p (the distance's gradient); max_distance_m and zero where no wall is near.
+  double Distance(const Eigen::Vector2d& p, Eigen::Vector2d* direction = nullptr) const;
+  bool empty() const { return points_ == 0; }
+
+ private:
+  void EnsureCovers(const Eigen::Vector2d& p);
+
+  double resolution_, max_distance_;
+  int radius_cells_;
+  Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
+  int width_ = 0, height_ = 0;
+  std::vector<float> distance_;
+  std::vector<Eigen::Vector2f> nearest_;
+  long long points_ = 0;
+};
+
+struct ScanMatch {
+  Pose2 T_map_robot;     ///< the aligned pose (the prior when refused)
+  bool accepted = false;
+  double inlier_fraction = 0.0;
+  int points = 0;
+  int iterations = 0;
+};
+
+/// Wall points of a scan in the robot frame (laser `laser_x_m` ahead of the centre); beams
+/// without a return and invalid readings are left out.
+std::vector<Eigen::Vector2d> ScanPoints(const robot::LaserScan& scan, double laser_x_m, int stride = 1);
+
+/// Aligns `points` (robot frame) to `field`, starting from and pulled towards `prior`
+/// (information `prior_information`, order x, y, yaw).
+ScanMatch MatchScan(const std::vector<Eigen::Vector2d>& points, const LikelihoodField& field, const Pose2& prior,
+                    const Eigen::Matrix3d& prior_information, const ScanMatcherConfig& config);
+
+/// A robot whose odometry is the scan-matched pose. Goals given in that frame are sent to the
+/// wrapped robot in its own odometry frame (the correction T_map_odom, like ROS's map -> odom
+/// transform). Every Scan() and Sense() matches the scan and updates the correction.
+class ScanMatchedRobot : public robot::Robot {
+ public:
+  ScanMatchedRobot(robot::Robot& robot, const ScanMatcherConfig& config);
+  robot::Frame Sense() override;
+  robot::LaserScan Scan() override;
+  robot::MotionResult Move(const Eigen::Vector2d& goal) override;
+  robot::MotionResult FollowPath(const std::vector<Eigen::Vector2d>& waypoints) override;
+  robot::MotionResult Turn(double angle_rad) override;
+  robot::Odometry GetOdometry() const override;
+  double Now() const override { return robot_.Now(); }
+  robot::RobotInfo Info() const override { return robot_.Info(); }
+
+  int matches_accepted() const { return accepted_; }
+  int matches_refused() const { return refused_; }
+
+ private:
+  void Correct(const robot::LaserScan& scan, const Pose2& T_odom_robot);
+
+  robot::Robot& robot_;
+  ScanMatcherConfig config_;
+  LikelihoodField field_;
+  Pose2 T_map_odom_;
+  Pose2 last_odom_;       ///< raw odometry at the last matched scan
+  bool have_last_ = false;
+  int accepted_ = 0, refused_ = 0;
+};
+
+}  // namespace semex::slam
