@@ -31,6 +31,7 @@ namespace {
 struct CoverageFigures {
   double coverage = 0.0;
   double path_to_90_m = -1.0, path_to_95_m = -1.0;
+  std::vector<std::pair<double, double>> curve;  ///< (true path [m], coverage), every metre or so
 };
 
 CoverageFigures Coverage(const world::World& w, const sim::SimRobot& robot, double range) {
@@ -62,6 +63,7 @@ CoverageFigures Coverage(const world::World& w, const sim::SimRobot& robot, doub
       }
     }
     const double cov = static_cast<double>(covered) / static_cast<double>(total);
+    if (f.curve.empty() || path >= f.curve.back().first + 1.0 || k + 1 == traj.size()) f.curve.emplace_back(path, cov);
     if (f.path_to_90_m < 0 && cov >= 0.90) f.path_to_90_m = path;
     if (f.path_to_95_m < 0 && cov >= 0.95) f.path_to_95_m = path;
   }
@@ -181,6 +183,7 @@ nlohmann::json RunFigures(const world::World& w, const sim::SimRobot& robot, con
   nlohmann::json s = {{"world", w.name}, {"path_length_m", robot.TruePathLength()}, {"coverage", cov.coverage},
                       {"path_to_90_m", cov.path_to_90_m}, {"path_to_95_m", cov.path_to_95_m}, {"sim_time_s", robot.Now()},
                       {"wall_time_s", wall_s}, {"collisions", robot.Collisions()}};
+  for (const auto& [path, c] : cov.curve) s["coverage_curve"].push_back({path, c});
   for (const auto& [t, p] : robot.CollisionLog()) s["collision_log"].push_back({{"t", t}, {"pose", {p.x(), p.y(), p.yaw()}}});
   return s;
 }

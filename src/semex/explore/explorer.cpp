@@ -44,8 +44,11 @@ class Explorer {
       if (Budget()) break;
       const map::Construct& c = *result_.map.FindConstruct(construct);
       Report(c.name, "exploring");
-      if (IsCorridor(c.label)) ExploreCorridor(construct, &node);
-      else ExploreRoom(construct, &node);
+      if (!explored_.count(construct)) {
+        if (IsCorridor(c.label)) ExploreCorridor(construct, &node);
+        else ExploreRoom(construct, &node);
+        explored_.insert(construct);
+      }
       if (Budget()) break;
       VerifyGaps(construct);
       // Cross the nearest unvisited verified TR.
@@ -955,11 +958,35 @@ class Explorer {
     planner_dirty_ = true;
     Rotate(M_PI);
     const robot::Frame f = robot_.Sense();
-    *construct = OpenConstruct(f, tr_id);
+    // Through a door not mapped from this side into a construct already explored (a loop
+    // through rooms back into the corridor): that construct, not a new one to explore again.
+    const int known = KnownConstructAt(f.odometry.T_odom_robot.translation(), t.construct_a);
+    if (known >= 0) {
+      *construct = known;
+      Log("back in " + result_.map.FindConstruct(known)->name + " through TR" + std::to_string(tr_id));
+    } else {
+      *construct = OpenConstruct(f, tr_id);
+    }
     t.construct_b = *construct;
     here_construct_ = *construct;
     *node = MakeNode(*construct, f);
     return true;
+  }
+
+  // The explored construct (other than `except`) with a node within reenter_radius_m of `p`
+  // in plain view (no gap line between), or -1.
+  int KnownConstructAt(const Eigen::Vector2d& p, int except) const {
+    int best = -1;
+    double best_d = cfg_.reenter_radius_m;
+    for (const map::ImageNode& n : result_.map.nodes) {
+      if (n.construct == except || !explored_.count(n.construct)) continue;
+      const double d = (n.T_odom_node.translation() - p).norm();
+      if (d < best_d && !CrossesGap(p, n.T_odom_node.translation())) {
+        best_d = d;
+        best = n.construct;
+      }
+    }
+    return best;
   }
 
   struct TrOdom {
@@ -991,6 +1018,7 @@ class Explorer {
   int current_construct_ = -1;
   int here_construct_ = -1;  ///< the construct the robot is in (crossings and routes move it)
   std::set<int> looked_behind_;  ///< constructs whose first node also scanned behind
+  std::set<int> explored_;       ///< constructs explored (a re-entry does not explore again)
   std::vector<Eigen::Vector2d> trail_;       ///< where the robot drove (odometry), in order
   std::set<size_t> crossing_steps_;          ///< trail steps that crossed an opening on purpose
   std::map<int, std::pair<bool, size_t>> driven_;  ///< track -> (driven across, trail length checked)

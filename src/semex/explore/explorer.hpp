@@ -33,6 +33,7 @@ struct ExplorerConfig {
   double corridor_branch_min_m = 1.0;///< corridors: a frontier shorter than this is no branch [m]
   double verify_distance_m = 1.1;    ///< gap verification: image taken this far before the gap [m]
   double cross_distance_m = 1.0;     ///< crossing: drive this far beyond the TR [m]
+  double reenter_radius_m = 2.0;     ///< beyond a TR, a node of an explored construct this near: back in it [m]
   double odom_sigma_per_m = 0.02;       ///< odometry position noise per metre driven (1 sigma)
   double odom_sigma_rad_per_m = 0.003;  ///< odometry heading noise per metre driven [rad/m]
   double odom_sigma_rad_per_rad = 0.005;///< odometry heading noise per radian turned
@@ -71,6 +72,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("corridor_branch_min_m", c.corridor_branch_min_m, "corridors: a frontier shorter than this is no branch [m]");
   v("verify_distance_m", c.verify_distance_m, "gap verification image taken this far before the gap [m]");
   v("cross_distance_m", c.cross_distance_m, "crossing: drive this far beyond the TR [m]");
+  v("reenter_radius_m", c.reenter_radius_m, "beyond a TR, a node of an explored construct this near means back in it [m]");
   v("odom_sigma_per_m", c.odom_sigma_per_m, "odometry position noise per metre driven (1 sigma)");
   v("odom_sigma_rad_per_m", c.odom_sigma_rad_per_m, "odometry heading noise per metre driven [rad/m]");
   v("odom_sigma_rad_per_rad", c.odom_sigma_rad_per_rad, "odometry heading noise per radian turned");
