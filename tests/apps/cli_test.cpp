@@ -30,7 +30,7 @@ CliResult Semex(const std::string& args) {
 
 TEST(Cli, HelpOnEverySubcommand) {
   for (const char* sub : {"", "world", "world show", "world generate", "render", "simulate", "config", "gaps", "dataset",
-                          "train", "classify", "eval-classifier", "relax", "map", "map show", "explore"}) {
+                          "train", "classify", "eval-classifier", "relax", "map", "map show", "explore", "frontier", "bench"}) {
     const CliResult r = Semex(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub << "\n" << r.out;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
@@ -187,6 +187,65 @@ TEST(Cli, FrontierBaselineOnTwoRooms) {
   EXPECT_GT(s["path_to_90_m"].get<double>(), 0.0);
   EXPECT_LE(s["path_to_95_m"].get<double>(), s["path_length_m"].get<double>());
   EXPECT_TRUE(std::filesystem::exists(dir / "trajectory_ground_truth.tum"));
+}
+
+// The benchmark suite's CI-sized set: both methods run on both worlds, every file is written,
+// the figures are sane (not their speed).
+TEST(Cli, BenchQuickRunsEveryMethodAndWritesTheReport) {
+  semex::testing::TempDir dir;
+  const CliResult r = Semex("bench --quick --jobs 2 --out " + dir.str());
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"results.csv", "summary.json", "report.html", "coverage_pooled.svg", "ate.svg", "comparisons.svg",
+                        "coverage_paper-floor.svg", "coverage_two-rooms.svg"}) {
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+  }
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  for (const char* m : {"semex", "frontier"}) {
+    const nlohmann::json& j = s["methods"][m];
+    EXPECT_EQ(j["runs"], 2) << m;
+    EXPECT_EQ(j["failed"], 0) << m;
+    EXPECT_EQ(j["collisions"], 0) << m;
+    EXPECT_GT(j["coverage"]["median"].get<double>(), 0.9) << m;
+    // No explorer beats the offline tour by much, and none is absurdly worse.
+    EXPECT_GT(j["path_to_95_over_bound"]["median"].get<double>(), 0.5) << m;
+    EXPECT_LT(j["path_to_95_over_bound"]["median"].get<double>(), 10.0) << m;
+  }
+  EXPECT_TRUE(s["ratios"]["path_to_95_semex_over_frontier"].is_number());
+  EXPECT_LT(s["ratios"]["comparisons_tr_over_all_pairs"].get<double>(), 0.1);
+  EXPECT_GT(s["bounds"]["paper-floor"]["path_to_95_m"].get<double>(), 5.0);
+  // One row per run, every run ok.
+  std::ifstream csv(dir / "results.csv");
+  std::string line;
+  int rows = 0;
+  std::getline(csv, line);
+  EXPECT_EQ(line.rfind("world,seed,method,status,coverage", 0), 0u) << line;
+  while (std::getline(csv, line)) {
+    ++rows;
+    EXPECT_NE(line.find(",ok,"), std::string::npos) << line;
+  }
+  EXPECT_EQ(rows, 4);
+  std::ifstream html(dir / "report.html");
+  const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
+  for (const char* id : {"id=\"ratios\"", "id=\"methods\"", "id=\"bounds\"", "id=\"runs\"", "<svg", "data:image/png;base64,"}) {
+    EXPECT_NE(page.find(id), std::string::npos) << id;
+  }
+  EXPECT_EQ(page.find("http://", page.find("<body")), page.find("http://www.w3.org/2000/svg", page.find("<body")));  // nothing fetched
+}
+
+// A run that fails (a world file that does not load) is a row of the results, not the end.
+TEST(Cli, BenchReportsAFailedRunAndGoesOn) {
+  semex::testing::TempDir dir;
+  {
+    std::ofstream bad(dir / "broken.yaml");
+    bad << "semex_world: 1\nname: broken\nregions: [oops\n";
+  }
+  const CliResult r = Semex("bench --worlds two-rooms," + (dir / "broken.yaml") + " --out " + (dir / "b"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream csv(dir / "b/results.csv");
+  const std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("broken,1,semex,failed"), std::string::npos) << text;
+  EXPECT_NE(text.find("two-rooms,1,semex,ok"), std::string::npos) << text;
 }
 
 // The paper's experiment (Sec. IV) end to end, with a fixed seed: Lab-1, the corridor and

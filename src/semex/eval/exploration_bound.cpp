@@ -152,33 +152,38 @@ ExplorationBound ComputeExplorationBound(const world::World& w, const Eigen::Vec
   // Candidates on the viewpoint lattice, inside the space the robot fits in; what each sees.
   const sim::RayGrid rays(w);
   const int step = std::max(1, static_cast<int>(std::lround(c.viewpoint_spacing_m / g.resolution())));
+  auto visible = [&](const Eigen::Vector2d& o) {
+    Bits b(words, 0);
+    for (int r = 0; r < c.rays; ++r) {
+      const double a = 2.0 * M_PI * r / c.rays;
+      const Eigen::Vector2d dir(std::cos(a), std::sin(a));
+      const double range = rays.Cast(o, dir, c.laser_range_m).range_m;
+      for (double t = 0; t < range; t += 0.5 * g.resolution()) {
+        const Eigen::Vector2i cell = g.WorldToCell(o + t * dir);
+        if (!g.InBounds(cell.x(), cell.y())) continue;
+        const int bit = target_bit[static_cast<size_t>(tl.Index(cell.x() / tl.factor, cell.y() / tl.factor))];
+        if (bit >= 0) b[static_cast<size_t>(bit) / 64] |= 1ULL << (bit % 64);
+      }
+    }
+    return b;
+  };
   std::vector<Eigen::Vector2d> cand;
   std::vector<Bits> sees;
   for (int y = step / 2; y < g.height(); y += step) {
     for (int x = step / 2; x < g.width(); x += step) {
       if (!fits[g.Index(x, y)]) continue;
-      const Eigen::Vector2d o = g.CellCenter(x, y);
-      Bits b(words, 0);
-      for (int r = 0; r < c.rays; ++r) {
-        const double a = 2.0 * M_PI * r / c.rays;
-        const Eigen::Vector2d dir(std::cos(a), std::sin(a));
-        const double range = rays.Cast(o, dir, c.laser_range_m).range_m;
-        for (double t = 0; t < range; t += 0.5 * g.resolution()) {
-          const Eigen::Vector2i cell = g.WorldToCell(o + t * dir);
-          if (!g.InBounds(cell.x(), cell.y())) continue;
-          const int bit = target_bit[static_cast<size_t>(tl.Index(cell.x() / tl.factor, cell.y() / tl.factor))];
-          if (bit >= 0) b[static_cast<size_t>(bit) / 64] |= 1ULL << (bit % 64);
-        }
-      }
-      cand.push_back(o);
-      sees.push_back(std::move(b));
+      cand.push_back(g.CellCenter(x, y));
+      sees.push_back(visible(cand.back()));
     }
   }
   // Greedy set cover: the candidate seeing the most cells not yet seen, until none adds any.
-  Bits covered(words, 0);
+  // What the start sees costs no path (the robot looks all round there first).
+  Bits covered = visible(start);
+  int count = 0;
+  for (const std::uint64_t word : covered) count += static_cast<int>(std::bitset<64>(word).count());
   std::vector<int> chosen;
   std::vector<double> fraction_after;
-  int count = 0;
+  const double at_start = static_cast<double>(count) / std::max(1, targets);
   while (true) {
     int best = -1, best_gain = 0;
     for (size_t k = 0; k < cand.size(); ++k) {
@@ -232,6 +237,7 @@ ExplorationBound ComputeExplorationBound(const world::World& w, const Eigen::Vec
     return std::make_pair(TourLength(sub, order), order);
   };
   auto prefix_for = [&](double f) {
+    if (at_start >= f) return size_t{0};
     for (size_t k = 0; k < fraction_after.size(); ++k) {
       if (fraction_after[k] >= f) return k + 1;
     }

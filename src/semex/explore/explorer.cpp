@@ -489,11 +489,13 @@ class Explorer {
     for (int b = 0; b < cfg_.corridor_max_branches && !Budget(); ++b) {
       const auto branch = CorridorBranch(tried);
       if (!branch) break;
-      tried.push_back(branch->first);
-      Log("corridor branch at (" + Fmt(branch->first) + ")");
-      if (!GoTo(branch->first, true)) continue;
+      tried.push_back(branch->path.back());
+      Log("corridor branch at (" + Fmt(branch->path.back()) + ")");
+      const robot::MotionResult r = Follow(std::vector<Eigen::Vector2d>(branch->path.begin() + 1, branch->path.end()));
+      Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
+      if (r.status != robot::MotionStatus::kReached) continue;
       // Along the corridor there (its longest wall), the way that leads into the unknown.
-      DriveCorridorLeg(construct, node, CorridorAxis(branch->second, true));
+      DriveCorridorLeg(construct, node, CorridorAxis(branch->dir, true));
     }
   }
 
@@ -562,12 +564,35 @@ class Explorer {
     return dir;
   }
 
-  // A branch of the corridor not driven yet: the nearest frontier (free cells next to never
-  // seen ones, at least corridor_branch_min_m long) of the confined grid, where every gap line,
-  // visited TRs too, is a wall (what lies behind a door is another construct's), that the
-  // confined planner reaches and behind which the unknown goes on (not a wall seen edge-on).
-  // Returns where to start and the direction into the unknown. `tried`: starts tried before.
-  std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> CorridorBranch(const std::vector<Eigen::Vector2d>& tried) {
+  // Unknown cells with at least 5 free 8-neighbours become free (twice over).
+  static world::OccupancyGrid FillSpecks(world::OccupancyGrid g) {
+    for (int pass = 0; pass < 2; ++pass) {
+      world::OccupancyGrid out = g;
+      for (int y = 1; y + 1 < g.height(); ++y) {
+        for (int x = 1; x + 1 < g.width(); ++x) {
+          if (g.at(x, y) != world::Cell::kUnknown) continue;
+          int free = 0;
+          for (int dy = -1; dy <= 1; ++dy) {
+            for (int dx = -1; dx <= 1; ++dx) free += g.at(x + dx, y + dy) == world::Cell::kFree;
+          }
+          if (free >= 5) out.set(x, y, world::Cell::kFree);
+        }
+      }
+      g = std::move(out);
+    }
+    return g;
+  }
+
+  // A branch of the corridor not driven yet: a frontier (free cells next to never seen ones,
+  // at least corridor_branch_min_m of them) of the confined grid, where every gap line,
+  // visited TRs too, is a wall (what lies behind a door is another construct's); the robot
+  // must reach a point before it and fit into the unknown behind it. Returns the path to
+  // where to start and the direction into the unknown. `tried`: starts tried before.
+  struct CorridorBranchStart {
+    std::vector<Eigen::Vector2d> path;
+    Eigen::Vector2d dir;
+  };
+  std::optional<CorridorBranchStart> CorridorBranch(const std::vector<Eigen::Vector2d>& tried) {
     // Seen cells are known (walls hit and missed in turn stay walls, not unknown).
     const world::OccupancyGrid g = WithGapLines(mapper_.SeenGrid(), true);
     const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
@@ -575,37 +600,63 @@ class Explorer {
     std::vector<Frontier> frontiers = FindFrontiers(g, here, min_cells);
     std::sort(frontiers.begin(), frontiers.end(),
               [&](const Frontier& a, const Frontier& b) { return (a.nearest - here).norm() < (b.nearest - here).norm(); });
-    std::unique_ptr<world::GridPlanner> open;  // plans through unknown; built when first needed
+    // Plans through unknown; its clearance is the distance to the nearest wall seen.
+    const world::GridPlanner open(g, OpenPlannerConfig());
+    // Plans on everything seen (a cell one beam crossed, at the end of its range, is free
+    // here; the explorer's planner waits for more evidence): the way to the branch.
+    // Never-seen specks in the free space (between beams at the end of their range) filled.
+    const world::GridPlanner seen(FillSpecks(g), PlannerConfig());
+    auto is_unknown = [&](const Eigen::Vector2d& p) {
+      const Eigen::Vector2i c = g.WorldToCell(p);
+      return g.InBounds(c.x(), c.y()) && g.at(c.x(), c.y()) == world::Cell::kUnknown;
+    };
     for (const Frontier& f : frontiers) {
-      if (std::any_of(tried.begin(), tried.end(), [&](const Eigen::Vector2d& t) { return (t - f.nearest).norm() < 1.5; })) continue;
-      // Into the unknown: the mean offset from the frontier's cells to their unknown neighbours.
-      Eigen::Vector2d dir = Eigen::Vector2d::Zero();
+      // The open end of a corridor is far from walls; a gap in a wall seen edge-on is not.
+      // Cells the robot fits at, at least 1 m apart, farthest from walls first, at most 12.
+      std::vector<std::pair<double, Eigen::Vector2d>> cells;
       for (const Eigen::Vector2d& p : f.cells) {
-        const Eigen::Vector2i c = g.WorldToCell(p);
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            if (g.InBounds(c.x() + dx, c.y() + dy) && g.at(c.x() + dx, c.y() + dy) == world::Cell::kUnknown) dir += Eigen::Vector2d(dx, dy);
+        const double clear = open.Clearance(p);
+        if (clear >= PlannerConfig().robot_radius_m) cells.emplace_back(clear, p);
+      }
+      std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+      std::vector<Eigen::Vector2d> probed;
+      for (size_t i = 0; i < cells.size() && probed.size() < 12; ++i) {
+        const Eigen::Vector2d& edge = cells[i].second;
+        if (std::any_of(tried.begin(), tried.end(), [&](const Eigen::Vector2d& t) { return (t - edge).norm() < 1.5; })) continue;
+        if (std::any_of(probed.begin(), probed.end(), [&](const Eigen::Vector2d& t) { return (t - edge).norm() < 1.0; })) continue;
+        // Into the unknown here: the mean offset to the unknown neighbours of the frontier
+        // cells within 0.3 m; the unknown must go on for most of a metre that way.
+        Eigen::Vector2d dir = Eigen::Vector2d::Zero();
+        for (const Eigen::Vector2d& p : f.cells) {
+          if ((p - edge).norm() > 0.3) continue;
+          for (int dy = -1; dy <= 1; ++dy) {
+            for (int dx = -1; dx <= 1; ++dx) {
+              if (is_unknown(p + g.resolution() * Eigen::Vector2d(dx, dy))) dir += Eigen::Vector2d(dx, dy);
+            }
           }
         }
+        if (dir.norm() < 1e-9) continue;
+        dir.normalize();
+        int unknown = 0;
+        for (int k = 1; k <= 10; ++k) unknown += is_unknown(edge + 0.1 * k * dir);
+        if (unknown < 6) continue;
+        // Room for the robot up to 3 m before it: beams at the end of their range leave
+        // never-seen specks in the free space, and the planner keeps clear of unknown cells.
+        std::optional<Eigen::Vector2d> start;
+        for (double back = 0.5; back <= 3.0 && !start; back += 0.25) {
+          if (seen.Admissible(edge - back * dir)) start = edge - back * dir;
+        }
+        if (!start) continue;
+        probed.push_back(edge);
+        const auto to_start = seen.Plan(here, *start);
+        if (!to_start) continue;
+        // Fits into the unknown from this side: a path to 0.6 m beyond the frontier, planned
+        // through unknown, no longer than the one to the start plus 2 m. A hole a grazing beam
+        // left in a wall has the outside of the building behind it.
+        const auto into = open.Plan(here, edge + 0.6 * dir);
+        if (!into || world::GridPlanner::PathLength(*into) > world::GridPlanner::PathLength(*to_start) + 2.0) continue;
+        return CorridorBranchStart{*to_start, dir};
       }
-      if (dir.norm() < 1e-9) continue;
-      dir.normalize();
-      int unknown = 0;
-      for (int i = 1; i <= 10; ++i) {
-        const Eigen::Vector2i c = g.WorldToCell(f.nearest + 0.1 * i * dir);
-        unknown += g.InBounds(c.x(), c.y()) && g.at(c.x(), c.y()) == world::Cell::kUnknown;
-      }
-      if (unknown < 6) continue;
-      // The robot must fit into that unknown from this side: a path to 0.6 m beyond the
-      // frontier (planned through unknown) no longer than the path to just before it plus
-      // 2 m. A hole a grazing beam left in a wall has the outside of the building behind it.
-      const Eigen::Vector2d start = f.nearest - 0.5 * dir;
-      const auto to_start = Planner(true).Plan(here, start);
-      if (!to_start) continue;
-      if (!open) open = std::make_unique<world::GridPlanner>(g, OpenPlannerConfig());
-      const auto into = open->Plan(here, f.nearest + 0.6 * dir);
-      if (!into || world::GridPlanner::PathLength(*into) > world::GridPlanner::PathLength(*to_start) + 2.0) continue;
-      return std::make_pair(start, dir);
     }
     return std::nullopt;
   }
