@@ -248,10 +248,10 @@ TEST(Cli, BenchReportsAFailedRunAndGoesOn) {
   EXPECT_NE(text.find("two-rooms,1,semex,ok"), std::string::npos) << text;
 }
 
-// The paper's experiment (Sec. IV) end to end, with a fixed seed: Lab-1, the corridor and
-// Lab-2; TR1-TR3 found and visited; the loop at TR1 detected and closed (no false loop); the
-// map after closure is more accurate than odometry; far fewer image comparisons than the
-// all-images alternative.
+// The paper's experiment (Sec. IV) end to end, with a fixed seed and the default laser front
+// end (scan matching): Lab-1, the corridor and Lab-2; TR1-TR3 found and visited; the loop at
+// TR1 detected and closed (no false loop); far fewer image comparisons than the all-images
+// alternative.
 TEST(Cli, ExplorePaperFloorMeetsThePapersFigures) {
   semex::testing::TempDir dir;
   const CliResult r = Semex("explore paper-floor --seed 8 --out " + dir.str());
@@ -275,11 +275,35 @@ TEST(Cli, ExplorePaperFloorMeetsThePapersFigures) {
   EXPECT_GE(s["false_gaps_rejected"].get<int>(), 1);
   EXPECT_EQ(s["loops_closed"], 1);
   EXPECT_EQ(s["false_loops"], 0);
-  EXPECT_LT(s["ate_after_m"].get<double>(), 0.5 * s["ate_before_m"].get<double>());
+  // Matched scans leave little drift: the map stays within 0.3 m of the truth.
+  EXPECT_LT(s["ate_before_m"].get<double>(), 0.3);
+  EXPECT_LT(s["ate_after_m"].get<double>(), 0.3);
+  EXPECT_GT(s["scan_matches_accepted"].get<int>(), 10 * s["scan_matches_refused"].get<int>());
   EXPECT_GE(s["image_comparisons"].get<int>(), 1);
   EXPECT_GE(s["image_comparisons_all_pairs"].get<double>(), 10.0 * s["image_comparisons"].get<double>());
   // Every saved map is consistent: map show re-reads (and validates) it.
   EXPECT_EQ(Semex("map show " + (dir / "map.json") + " --out " + (dir / "again.png")).code, 0);
+}
+
+// The paper's robot: wheel odometry only (no scan matching). The loop closed at a TR and the
+// graph optimised take out more than half the drift.
+TEST(Cli, ExplorePaperFloorOnOdometryClosesTheLoop) {
+  semex::testing::TempDir dir;
+  {
+    std::ofstream cfg(dir / "odometry.yaml");
+    cfg << "scan_matching:\n  enabled: false\n";
+  }
+  const CliResult r = Semex("explore paper-floor --seed 8 --config " + (dir / "odometry.yaml") + " --out " + dir.str());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["trs_found"], 3);
+  EXPECT_EQ(s["terminated"], "all_trs_visited");
+  EXPECT_EQ(s["collisions"], 0);
+  EXPECT_EQ(s["loops_closed"], 1);
+  EXPECT_EQ(s["false_loops"], 0);
+  EXPECT_EQ(s["scan_matches_accepted"], 0);
+  EXPECT_LT(s["ate_after_m"].get<double>(), 0.5 * s["ate_before_m"].get<double>());
 }
 
 // Localization on a saved map: a featureless image is "not localized" (a result, exit 0),

@@ -7,6 +7,7 @@
 #include "semex/sim/sim_robot.hpp"
 #include "semex/sim/tour.hpp"
 #include "semex/world/load.hpp"
+#include "semex/world/world_spec.hpp"
 #include "support/eigen_testing.hpp"
 
 namespace semex::explore {
@@ -54,6 +55,41 @@ TEST(Explorer, TwoRoomsEndToEnd) {
   semex::testing::TempDir dir;
   io::SaveMap(r.map, dir.str());
   EXPECT_EQ(io::MapToJson(io::LoadMap(dir / "map.json")), io::MapToJson(r.map));
+}
+
+// An L-shaped corridor whose only door is in the arm the robot does not start in: driving
+// both ends of the first arm is not enough; the branch must be followed to find the door.
+TEST(Explorer, FollowsTheBranchOfAnLShapedCorridor) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = world::RasterizeWorld(world::ParseWorldSpec(R"(
+semex_world: 1
+name: l-corridor
+regions:
+  - {id: 1, label: corridor, name: C, polygon: [[0, 0], [16, 0], [16, 2.2], [2.2, 2.2], [2.2, 12], [0, 12]]}
+  - {id: 2, label: lab, name: L, rect: [2.2, 7, 8, 12]}
+doors:
+  - {name: D, from: [2.2, 9], to: [2.2, 10]}
+furniture:
+  - {kind: desk, center: [6.5, 11.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
+  - {kind: shelf, center: [7.6, 8.5], size: [0.5, 1.6], yaw: 0, height: 1.8}
+)", "l.yaml"), "l.yaml");
+  sim::SimConfig sc;
+  sc.seed = 4;
+  sim::SimRobot robot(w, Pose2(11.0, 1.1, 0.0), sc);
+  const ExploreResult r = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, false);
+  ASSERT_GE(r.map.constructs.size(), 1u);
+  EXPECT_EQ(r.map.constructs[0].label, "corridor");
+  EXPECT_EQ(r.terminated, "all_trs_visited");
+  EXPECT_EQ(robot.Collisions(), 0);
+  bool door = false;
+  for (const map::TransitionRegion& t : r.map.trs) {
+    door = door || (t.status == map::TrStatus::kVerified && t.visited && (t.midpoint - w.doors[0].segment.Midpoint()).norm() < 0.8);
+  }
+  EXPECT_TRUE(door);
+  EXPECT_GE(r.map.constructs.size(), 2u);
+  bool branch = false;
+  for (const std::string& l : r.log) branch = branch || l.find("corridor branch") != std::string::npos;
+  EXPECT_TRUE(branch);
 }
 
 TEST(Explorer, DeterministicForASeed) {
