@@ -8,7 +8,13 @@ packages=(
   libeigen3-dev libsuitesparse-dev libopencv-dev libsvm-dev libceres-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
+  chromium
 )
+# Node.js for the report's browser test (tools/report-check); a node already installed
+# (e.g. from NodeSource, which bundles npm) is used as it is.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  packages+=(nodejs npm)
+fi
 
 missing=()
 for p in "${packages[@]}"; do
@@ -17,8 +23,20 @@ for p in "${packages[@]}"; do
   fi
 done
 
+# playwright-core for the report's browser test, from the npm registry, at the version
+# tools/report-check/package-lock.json pins.
+install_report_check() {
+  local dir
+  dir="$(cd "$(dirname "$0")/.." && pwd)/tools/report-check"
+  if [ ! -d "$dir/node_modules/playwright-core" ]; then
+    echo "install-deps: npm ci in tools/report-check (playwright-core)"
+    npm ci --prefix "$dir" --no-audit --no-fund --loglevel=error
+  fi
+}
+
 if [ ${#missing[@]} -eq 0 ]; then
   echo "install-deps: all ${#packages[@]} packages already installed"
+  install_report_check
   exit 0
 fi
 
@@ -32,4 +50,5 @@ echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
 export DEBIAN_FRONTEND=noninteractive
 $SUDO apt-get update -qq
 $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+install_report_check
 echo "install-deps: done"

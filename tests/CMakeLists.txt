@@ -37,3 +37,7 @@ semex_add_test(io_tests
 semex_add_test(cli_tests SOURCES apps/cli_test.cpp DEPS semex::world nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests semex)
 semex_add_test(localize_tests SOURCES localize/localizer_test.cpp DEPS semex::localize semex::sim opencv_calib3d)
+
+# semex bench's report page in headless Chromium (skipped, exit 77, without Chromium/playwright).
+add_test(NAME cli.ReportInChromium COMMAND ${PROJECT_SOURCE_DIR}/tests/apps/report_in_chromium.sh $<TARGET_FILE:semex>)
+set_tests_properties(cli.ReportInChromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)

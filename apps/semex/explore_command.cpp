@@ -104,6 +104,7 @@ struct TrScore {
   int false_trs = 0;            ///< verified TRs at no door
   int false_loops = 0;          ///< loops whose two sides are not the same door
   int missed_loops = 0;         ///< doors mapped as two TRs from its two sides: a loop not detected
+  std::map<std::string, std::string> missed;  ///< door -> why it has no verified TR
 };
 
 TrScore ScoreTrs(const map::HybridMap& m, const sim::SimRobot& robot, const world::World& w) {
@@ -130,6 +131,18 @@ TrScore ScoreTrs(const map::HybridMap& m, const sim::SimRobot& robot, const worl
     }
   }
   for (const auto& [door, n] : trs_at) s.missed_loops += n - 1;
+  // Why each door without a verified TR was missed: the best status any TR at it reached
+  // (rejected, unreachable, candidate), or never seen as a gap.
+  for (const world::Door& d : w.doors) {
+    if (s.found.count(d.name)) continue;
+    std::string why = "not_seen";
+    for (const map::TransitionRegion& t : m.trs) {
+      const std::string at = !t.observations.empty() ? DoorAt(m, robot, w, t.observations.front())
+                                                     : (eval::MatchDoor(w, t.midpoint, 0.8) ? eval::MatchDoor(w, t.midpoint, 0.8)->name : "");
+      if (at == d.name) why = map::ToString(t.status);
+    }
+    s.missed[d.name] = why;
+  }
   return s;
 }
 
@@ -237,6 +250,7 @@ void AddExploreCommand(CLI::App& app) {
               {"false_loops", score.false_loops}, {"missed_loops", score.missed_loops}, {"ate_before_m", Ate(r.map, robot, false)},
               {"ate_after_m", Ate(r.map, robot, true)}, {"image_comparisons", r.image_comparisons},
               {"image_comparisons_all_pairs", r.image_comparisons_all_pairs},
+              {"doors_missed", score.missed},
               {"scan_matches_accepted", matched.matches_accepted()}, {"scan_matches_refused", matched.matches_refused()}});
     int labels_scored = 0, labels_correct = 0;
     for (const map::Construct& c : r.map.constructs) {
