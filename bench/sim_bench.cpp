@@ -5,6 +5,8 @@
 #include "semex/geometry/random.hpp"
 #include "semex/sim/camera.hpp"
 #include "semex/sim/laser.hpp"
+#include "semex/sim/sim_robot.hpp"
+#include "semex/slam/scan_matcher.hpp"
 #include "semex/world/load.hpp"
 
 namespace {
@@ -54,6 +56,47 @@ void BM_RenderView320x240(benchmark::State& state, const char* world_name) {
 }
 BENCHMARK_CAPTURE(BM_RenderView320x240, paper_floor, "paper-floor");
 BENCHMARK_CAPTURE(BM_RenderView320x240, l_office, "l-office");
+
+// The laser front end: one scan aligned to the field built from a lap of Lab-1 (about 40
+// scans), from a prior 10 cm / 2 deg off. Time per scan, matching and insertion.
+void BM_ScanMatch(benchmark::State& state) {
+  const semex::world::World w = semex::world::LoadWorld("paper-floor");
+  semex::sim::SimRobot sim(w, semex::Pose2(6.6, 4.0, 0.0), semex::sim::SimConfig{});
+  semex::slam::LikelihoodField field(0.05, 0.6);
+  std::vector<std::vector<Eigen::Vector2d>> scans;
+  for (int k = 0; k < 40; ++k) {
+    sim.Turn(2 * M_PI / 40);
+    const auto points = semex::slam::ScanPoints(sim.Scan(), sim.Info().laser_x_m);
+    for (const Eigen::Vector2d& p : points) field.Add(sim.TruePose() * p);
+    scans.push_back(points);
+  }
+  const semex::Pose2 truth = sim.TruePose();
+  const semex::Pose2 prior = truth * semex::Pose2(0.08, -0.06, 0.035);
+  const semex::slam::ScanMatcherConfig c;
+  const Eigen::Matrix3d info = Eigen::Vector3d(100, 100, 400).asDiagonal();
+  double err = 0;
+  for (auto _ : state) {
+    const semex::slam::ScanMatch m = semex::slam::MatchScan(scans.back(), field, prior, info, c);
+    err = (m.T_map_robot.translation() - truth.translation()).norm();
+    benchmark::DoNotOptimize(m);
+  }
+  state.counters["error_m"] = err;
+}
+BENCHMARK(BM_ScanMatch)->Unit(benchmark::kMicrosecond);
+
+void BM_LikelihoodFieldInsertScan(benchmark::State& state) {
+  const semex::world::World w = semex::world::LoadWorld("paper-floor");
+  semex::sim::SimRobot sim(w, semex::Pose2(6.6, 4.0, 0.0), semex::sim::SimConfig{});
+  const auto points = semex::slam::ScanPoints(sim.Scan(), sim.Info().laser_x_m);
+  for (auto _ : state) {
+    state.PauseTiming();
+    semex::slam::LikelihoodField field(0.05, 0.6);
+    state.ResumeTiming();
+    for (const Eigen::Vector2d& p : points) field.Add(sim.TruePose() * p);
+    benchmark::DoNotOptimize(field);
+  }
+}
+BENCHMARK(BM_LikelihoodFieldInsertScan)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -8,7 +8,7 @@ if (!file) {
   console.error('usage: node check_report.mjs REPORT.html');
   process.exit(2);
 }
-const browser = await chromium.launch({ executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: ['--no-sandbox'] });
+const browser = await chromium.launch({ executablePath: process.env.CHROMIUM || '/usr/bin/chromium', args: ['--no-sandbox', '--disable-dev-shm-usage', '--disable-gpu'] });
 const failures = [];
 try {
   const page = await browser.newPage();
