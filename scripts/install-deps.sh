@@ -28,11 +28,12 @@ done
 install_report_check() {
   local dir
   dir="$(cd "$(dirname "$0")/.." && pwd)/tools/report-check"
-  if [ ! -d "$dir/node_modules/playwright-core" ]; then
+  if [ ! -f "$dir/node_modules/playwright-core/package.json" ]; then
     echo "install-deps: npm ci in tools/report-check (playwright-core)"
     # Without the registry (offline, or TLS the machine's CA store does not trust) everything
     # else still works: only the report's browser test is skipped (ctest says so).
     if ! npm ci --prefix "$dir" --no-audit --no-fund --loglevel=error; then
+      rm -rf "$dir/node_modules"  # a failed install leaves empty package folders behind
       echo "install-deps: WARNING: could not install playwright-core from the npm registry;" \
            "the benchmark report's browser test (cli.ReportInChromium) will be skipped" >&2
     fi

@@ -7,7 +7,7 @@ set -euo pipefail
 semex=$1
 here=$(cd "$(dirname "$0")/../.." && pwd)
 check="$here/tools/report-check"
-if [ ! -x "${CHROMIUM:-/usr/bin/chromium}" ] || [ ! -d "$check/node_modules/playwright-core" ] || ! command -v node >/dev/null; then
+if [ ! -x "${CHROMIUM:-/usr/bin/chromium}" ] || [ ! -f "$check/node_modules/playwright-core/package.json" ] || ! command -v node >/dev/null; then
   echo "skipped: needs /usr/bin/chromium, node and $check/node_modules (./scripts/install-deps.sh)"
   exit 77
 fi
