@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "semex/base/error.hpp"
 #include "semex/sim/sim_robot.hpp"
 #include "semex/world/load.hpp"
 
@@ -70,6 +71,21 @@ TEST(MatchScan, RefusesWhatDoesNotFit) {
   // An empty field or no points: the prior, not accepted.
   EXPECT_FALSE(MatchScan({}, f, Pose2(), Eigen::Matrix3d::Identity(), c).accepted);
   EXPECT_FALSE(MatchScan(points, LikelihoodField(0.05, 0.6), Pose2(), Eigen::Matrix3d::Identity(), c).accepted);
+}
+
+TEST(ScanMatcherConfig, BadValuesAreErrorsNamingTheField) {
+  EXPECT_THROW(LikelihoodField(0.0, 0.6), Error);
+  EXPECT_THROW(LikelihoodField(0.05, std::nan("")), Error);
+  const world::World w = world::LoadWorld("two-rooms");
+  sim::SimRobot sim(w, Pose2(1.0, 1.0, 0.0), sim::SimConfig{});
+  ScanMatcherConfig c;
+  c.huber_m = -1.0;
+  try {
+    ScanMatchedRobot robot(sim, c);
+    FAIL() << "no error for a negative huber_m";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("scan_matching.huber_m"), std::string::npos) << e.what();
+  }
 }
 
 TEST(ScanPoints, SkipsInvalidAndNoReturnBeams) {

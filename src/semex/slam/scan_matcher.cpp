@@ -1,14 +1,19 @@
 #include "semex/slam/scan_matcher.hpp"
 
 #include <Eigen/Cholesky>
+
+#include "semex/base/error.hpp"
 #include <algorithm>
 #include <cmath>
 
 namespace semex::slam {
 
 LikelihoodField::LikelihoodField(double resolution_m, double max_distance_m)
-    : resolution_(resolution_m), max_distance_(max_distance_m),
-      radius_cells_(static_cast<int>(std::ceil(max_distance_m / resolution_m))) {}
+    : resolution_(resolution_m), max_distance_(max_distance_m), radius_cells_(0) {
+  if (!(resolution_m > 0.0 && resolution_m <= 1.0)) throw Error("", "scan_matching.resolution_m", "must be in (0, 1] m, not " + std::to_string(resolution_m));
+  if (!(max_distance_m > 0.0 && max_distance_m <= 5.0)) throw Error("", "scan_matching.max_distance_m", "must be in (0, 5] m, not " + std::to_string(max_distance_m));
+  radius_cells_ = static_cast<int>(std::ceil(max_distance_m / resolution_m));
+}
 
 void LikelihoodField::EnsureCovers(const Eigen::Vector2d& p) {
   const double margin = max_distance_ + 10.0;
@@ -132,7 +137,14 @@ ScanMatch MatchScan(const std::vector<Eigen::Vector2d>& points, const Likelihood
 }
 
 ScanMatchedRobot::ScanMatchedRobot(robot::Robot& robot, const ScanMatcherConfig& config)
-    : robot_(robot), config_(config), field_(config.resolution_m, config.max_distance_m) {}
+    : robot_(robot), config_(config), field_(config.resolution_m, config.max_distance_m) {
+  const std::pair<const char*, double> positive[] = {{"huber_m", config.huber_m}, {"point_sigma_m", config.point_sigma_m},
+                                                     {"prior_sigma_m", config.prior_sigma_m}, {"prior_sigma_rad", config.prior_sigma_rad}};
+  for (const auto& [name, v] : positive) {
+    if (!(v > 0.0)) throw Error("", std::string("scan_matching.") + name, "must be positive, not " + std::to_string(v));
+  }
+  if (config.iterations < 1 || config.point_stride < 1) throw Error("", "scan_matching.iterations / point_stride", "must be at least 1");
+}
 
 void ScanMatchedRobot::Correct(const robot::LaserScan& scan, const Pose2& T_odom_robot) {
   if (!config_.enabled) return;
