@@ -107,16 +107,23 @@ struct TrScore {
   std::map<std::string, std::string> missed;  ///< door -> why it has no verified TR
 };
 
+// The world door a TR is at: by its first observation, or (never measured up close: a
+// corridor TR with peeks off, a TR never reached) by its sighted midpoint; "" when none.
+std::string DoorOfTr(const map::HybridMap& m, const sim::SimRobot& robot, const world::World& w, const map::TransitionRegion& t) {
+  if (!t.observations.empty()) return DoorAt(m, robot, w, t.observations.front());
+  const world::Door* d = eval::MatchDoor(w, t.midpoint, 0.8);
+  return d ? d->name : "";
+}
+
 TrScore ScoreTrs(const map::HybridMap& m, const sim::SimRobot& robot, const world::World& w) {
   TrScore s;
   std::map<std::string, int> trs_at;
+  std::map<std::string, std::string> last_status;  // door -> status of the last other TR at it
   for (const map::TransitionRegion& t : m.trs) {
-    if (t.status != map::TrStatus::kVerified) continue;
-    std::string door;
-    if (!t.observations.empty()) {
-      door = DoorAt(m, robot, w, t.observations.front());
-    } else if (const world::Door* d = eval::MatchDoor(w, t.midpoint, 0.8)) {
-      door = d->name;  // never measured up close (a corridor TR with peeks off): its sighted midpoint
+    const std::string door = DoorOfTr(m, robot, w, t);
+    if (t.status != map::TrStatus::kVerified) {
+      if (!door.empty()) last_status[door] = map::ToString(t.status);
+      continue;
     }
     if (door.empty()) {
       ++s.false_trs;
@@ -131,17 +138,12 @@ TrScore ScoreTrs(const map::HybridMap& m, const sim::SimRobot& robot, const worl
     }
   }
   for (const auto& [door, n] : trs_at) s.missed_loops += n - 1;
-  // Why each door without a verified TR was missed: the best status any TR at it reached
+  // Why each door without a verified TR was missed: the status of the last TR mapped at it
   // (rejected, unreachable, candidate), or never seen as a gap.
   for (const world::Door& d : w.doors) {
     if (s.found.count(d.name)) continue;
-    std::string why = "not_seen";
-    for (const map::TransitionRegion& t : m.trs) {
-      const std::string at = !t.observations.empty() ? DoorAt(m, robot, w, t.observations.front())
-                                                     : (eval::MatchDoor(w, t.midpoint, 0.8) ? eval::MatchDoor(w, t.midpoint, 0.8)->name : "");
-      if (at == d.name) why = map::ToString(t.status);
-    }
-    s.missed[d.name] = why;
+    const auto it = last_status.find(d.name);
+    s.missed[d.name] = it == last_status.end() ? "not_seen" : it->second;
   }
   return s;
 }

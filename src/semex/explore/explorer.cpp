@@ -311,15 +311,8 @@ class Explorer {
   }
 
   // The robot's own grid with every gap line that is not a rejected false gap drawn as a
-  // wall: planned on, a construct is explored before any TR is crossed (crossing drives
-  // straight). The confined grid also walls off the visited TRs: it holds only this construct.
-  const world::OccupancyGrid& PlanningGrid(bool confined) {
-    Refresh();
-    std::optional<world::OccupancyGrid>& grid = confined ? confined_grid_ : grid_;
-    if (!grid) grid = WithGapLines(mapper_.Grid(), confined);
-    return *grid;
-  }
-
+  // wall; `confined` also walls off the visited TRs, leaving only the construct the robot is
+  // in (what lies behind a door is another construct's).
   world::OccupancyGrid WithGapLines(world::OccupancyGrid g, bool confined) {
     for (size_t k = 0; k < tracker_.tracks().size(); ++k) {
       if (rejected_tracks_.count(static_cast<int>(k)) || (!confined && passable_tracks_.count(static_cast<int>(k)))) continue;
@@ -350,26 +343,19 @@ class Explorer {
     return pc;
   }
 
-  world::GridPlanner& Planner(bool confined = false) {
-    Refresh();
-    std::unique_ptr<world::GridPlanner>& planner = confined ? confined_planner_ : planner_;
-    if (!planner) planner = std::make_unique<world::GridPlanner>(PlanningGrid(confined), PlannerConfig());
-    return *planner;
+  // Plans on the grid with the gap lines drawn: a construct is explored before any TR is
+  // crossed (crossing drives straight). Rebuilt after new scans or gap decisions.
+  world::GridPlanner& Planner() {
+    if (planner_dirty_ || !planner_) {
+      planner_ = std::make_unique<world::GridPlanner>(WithGapLines(mapper_.Grid(), false), PlannerConfig());
+      planner_dirty_ = false;
+    }
+    return *planner_;
   }
 
-  // New scans or gap decisions invalidate the planning grids and planners.
-  void Refresh() {
-    if (!planner_dirty_) return;
-    grid_.reset();
-    confined_grid_.reset();
-    planner_.reset();
-    confined_planner_.reset();
-    planner_dirty_ = false;
-  }
-
-  bool GoTo(const Eigen::Vector2d& goal, bool confined = false) {
+  bool GoTo(const Eigen::Vector2d& goal) {
     const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
-    const auto path = Planner(confined).Plan(here, goal);
+    const auto path = Planner().Plan(here, goal);
     if (!path) return false;
     const robot::MotionResult r = Follow(std::vector<Eigen::Vector2d>(path->begin() + 1, path->end()));
     // What the laser sees on arrival joins the map and the gap tracker.
@@ -610,13 +596,14 @@ class Explorer {
       const Eigen::Vector2i c = g.WorldToCell(p);
       return g.InBounds(c.x(), c.y()) && g.at(c.x(), c.y()) == world::Cell::kUnknown;
     };
+    const double fits = PlannerConfig().robot_radius_m;
     for (const Frontier& f : frontiers) {
       // The open end of a corridor is far from walls; a gap in a wall seen edge-on is not.
       // Cells the robot fits at, at least 1 m apart, farthest from walls first, at most 12.
       std::vector<std::pair<double, Eigen::Vector2d>> cells;
       for (const Eigen::Vector2d& p : f.cells) {
         const double clear = open.Clearance(p);
-        if (clear >= PlannerConfig().robot_radius_m) cells.emplace_back(clear, p);
+        if (clear >= fits) cells.emplace_back(clear, p);
       }
       std::sort(cells.begin(), cells.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
       std::vector<Eigen::Vector2d> probed;
@@ -1062,8 +1049,6 @@ class Explorer {
   std::map<int, std::vector<Eigen::Vector2d>> blocked_;
   std::map<std::string, int> label_count_;
   std::unique_ptr<world::GridPlanner> planner_;
-  std::unique_ptr<world::GridPlanner> confined_planner_;
-  std::optional<world::OccupancyGrid> grid_, confined_grid_;  ///< what the planners plan on
   bool planner_dirty_ = true;
   int last_node_ = -1;
   int current_construct_ = -1;
