@@ -141,3 +141,37 @@ TEST(ScanMatchedRobot, KeepsThePoseCloserToTheTruthThanOdometry) {
 
 }  // namespace
 }  // namespace semex::slam
+
+namespace semex::slam {
+namespace {
+
+// One long drive down paper-floor's corridor and back, each leg a single FollowPath call with
+// no scan asked for on the way: the matcher must still run on the way (in pieces), as it
+// would on a real robot's laser stream; matched only at the end, the drive is wheel
+// odometry alone. Returns the final position error.
+double CorridorDriveError(double match_every_m, std::uint64_t seed) {
+  const world::World w = world::LoadWorld("paper-floor");
+  sim::SimConfig sc;
+  sc.seed = seed;
+  sim::SimRobot sim(w, Pose2(2.0, 1.05, 0.0), sc);
+  ScanMatcherConfig c;
+  c.match_every_m = match_every_m;
+  ScanMatchedRobot robot(sim, c);
+  robot.Sense();
+  robot.FollowPath({{15.0, 1.05}, {28.0, 1.05}});
+  robot.Scan();
+  robot.FollowPath({{15.0, 1.05}, {3.0, 1.05}});
+  robot.Scan();
+  return (robot.GetOdometry().T_odom_robot.translation() - sim.TruePose().translation()).norm();
+}
+
+TEST(ScanMatchedRobot, MatchesOnTheWayOfALongMotion) {
+  for (const std::uint64_t seed : {1u, 2u, 3u}) {
+    const double pieces = CorridorDriveError(0.5, seed), at_end = CorridorDriveError(0.0, seed);
+    EXPECT_LT(pieces, 0.25) << "seed " << seed << ": matched only at the end " << at_end;
+    EXPECT_LT(pieces, 0.5 * at_end) << "seed " << seed;
+  }
+}
+
+}  // namespace
+}  // namespace semex::slam

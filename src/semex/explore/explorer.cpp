@@ -65,8 +65,9 @@ class Explorer {
     for (size_t k = 0; k < tracker_.tracks().size(); ++k) {
       const perception::Gap& g = tracker_.tracks()[k].best;
       Log("track " + std::to_string(k) + " construct " + std::to_string(k < track_construct_.size() ? track_construct_[k] : -1) +
-          " at (" + std::to_string(g.midpoint.x()) + ", " + std::to_string(g.midpoint.y()) + ") seen " +
-          std::to_string(tracker_.tracks()[k].observations));
+          " at (" + Fmt(g.midpoint) + "), " + Fmt(g.width_m) + " m wide, from (" + Fmt(g.endpoints.a) + ") to (" + Fmt(g.endpoints.b) +
+          "), seen " + std::to_string(tracker_.tracks()[k].observations) + (rejected_tracks_.count(static_cast<int>(k)) ? ", rejected" : "") +
+          (Driven(static_cast<int>(k)) ? ", driven across" : ""));
     }
     if (result_.loops_closed > 0 || cfg_.tr_sightings_in_graph) OptimizeMap();  // with everything seen since
     if (result_.terminated.empty()) result_.terminated = result_.map.nodes.size() >= static_cast<size_t>(cfg_.max_nodes) ? "node_budget" : "time_budget";
@@ -258,12 +259,21 @@ class Explorer {
   // Whether the segment a -> b, up to `fraction` of its length, crosses a tracked gap line
   // (other than track `self`).
   bool CrossesTrack(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double fraction, int self = -1) const {
+    return FirstTrackCrossed(a, b, fraction, self) >= 0;
+  }
+  // The track whose line a -> b crosses first (up to `fraction` of its length), or -1.
+  int FirstTrackCrossed(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double fraction, int self = -1) const {
+    int first = -1;
+    double first_at = fraction;
     for (size_t k = 0; k < tracker_.tracks().size(); ++k) {
-      if (static_cast<int>(k) == self) continue;
+      if (static_cast<int>(k) == self || open_floor_tracks_.count(static_cast<int>(k))) continue;
       const auto hit = RaySegmentIntersection(a, b - a, tracker_.tracks()[k].best.endpoints);
-      if (hit && *hit <= fraction) return true;
+      if (hit && *hit <= first_at) {
+        first = static_cast<int>(k);
+        first_at = *hit;
+      }
     }
-    return false;
+    return first;
   }
 
   // Whether the sight line a -> b passes through another tracked gap (not `self`) first.
@@ -315,7 +325,10 @@ class Explorer {
   // in (what lies behind a door is another construct's).
   world::OccupancyGrid WithGapLines(world::OccupancyGrid g, bool confined) {
     for (size_t k = 0; k < tracker_.tracks().size(); ++k) {
-      if (rejected_tracks_.count(static_cast<int>(k)) || (!confined && passable_tracks_.count(static_cast<int>(k)))) continue;
+      if (rejected_tracks_.count(static_cast<int>(k)) || open_floor_tracks_.count(static_cast<int>(k)) ||
+          (!confined && passable_tracks_.count(static_cast<int>(k)))) {
+        continue;
+      }
       if (Driven(static_cast<int>(k))) continue;
       const Segment2& seg = tracker_.tracks()[k].best.endpoints;
       const int n = static_cast<int>(std::ceil(seg.Length() / (0.5 * g.resolution()))) + 1;
@@ -477,18 +490,71 @@ class Explorer {
       if (!branch) break;
       tried.push_back(branch->path.back());
       Log("corridor branch at (" + Fmt(branch->path.back()) + ")");
-      const robot::MotionResult r = Follow(std::vector<Eigen::Vector2d>(branch->path.begin() + 1, branch->path.end()));
-      Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
-      if (r.status != robot::MotionStatus::kReached) continue;
+      // Scanning on the way: the stretch of corridor between here and the branch is mapped and
+      // searched for gaps like a leg is (the way back to its TRs is planned on that map).
+      if (FollowScanning(branch->path).status != robot::MotionStatus::kReached) continue;
       // Along the corridor there (its longest wall), the way that leads into the unknown.
       DriveCorridorLeg(construct, node, CorridorAxis(branch->dir, true));
     }
+  }
+
+  // Whether a gap line lies across the way a -> b along a corridor. One about as wide as the
+  // corridor (corridor_open_floor_fraction of the wall-to-wall width) is open floor, not an
+  // opening in a wall: the wall ends of two doors facing each other across the corridor,
+  // seen in line (rooms on both sides end at the same x). It is struck off (no TR, no wall
+  // for the planner) and the leg goes on.
+  bool StopsCorridorLeg(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    for (int k = FirstTrackCrossed(a, b, 1.0); k >= 0; k = FirstTrackCrossed(a, b, 1.0)) {
+      const perception::Gap& g = tracker_.tracks()[static_cast<size_t>(k)].best;
+      const double width = CorridorWidth((b - a).normalized());
+      if (width <= 0.0 || g.width_m < cfg_.corridor_open_floor_fraction * width) return true;
+      Log("gap at (" + Fmt(g.midpoint) + ") spans the corridor (" + Fmt(g.width_m) + " of " + Fmt(width) + " m): open floor");
+      open_floor_tracks_.insert(k);
+      planner_dirty_ = true;
+    }
+    return false;
+  }
+
+  // Follows `path` (its first point is where the robot is) in pieces of at most
+  // corridor_scan_spacing_m, with a scan into mapping and gap identification after each.
+  robot::MotionResult FollowScanning(const std::vector<Eigen::Vector2d>& path) {
+    std::vector<Eigen::Vector2d> piece;
+    robot::MotionResult r;
+    r.status = robot::MotionStatus::kReached;
+    double length = 0.0;
+    for (size_t i = 1; i < path.size(); ++i) {
+      const Eigen::Vector2d step = path[i] - path[i - 1];
+      const int n = std::max(1, static_cast<int>(std::ceil(step.norm() / cfg_.corridor_scan_spacing_m)));
+      for (int k = 1; k <= n; ++k) {
+        piece.push_back(path[i - 1] + step * (static_cast<double>(k) / n));
+        length += step.norm() / n;
+        if (length + 1e-9 < cfg_.corridor_scan_spacing_m && !(i + 1 == path.size() && k == n)) continue;
+        r = Follow(piece);
+        Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
+        if (r.status != robot::MotionStatus::kReached) return r;
+        piece.clear();
+        length = 0.0;
+      }
+    }
+    return r;
   }
 
   // How far, and which way, the corridor's centre line lies from the robot (odometry frame):
   // halfway between the nearest wall lines parallel to `dir` on either side (door openings
   // leave the lines whole); zero unless both walls are seen. At most 1 m.
   Eigen::Vector2d CentreOffset(const Eigen::Vector2d& dir) {
+    double left = 0.0, right = 0.0;
+    if (!WallsBeside(dir, &left, &right)) return Eigen::Vector2d::Zero();
+    return std::clamp(0.5 * (left - right), -1.0, 1.0) * Eigen::Vector2d(-dir.y(), dir.x());
+  }
+  // Wall-to-wall width of the corridor across `dir` where the robot is; 0 unless both walls are seen.
+  double CorridorWidth(const Eigen::Vector2d& dir) {
+    double left = 0.0, right = 0.0;
+    return WallsBeside(dir, &left, &right) ? left + right : 0.0;
+  }
+  // Distances to the nearest wall lines parallel to `dir` on either side (left of the way
+  // ahead, right of it), from the current scan; false unless both are within 5 m.
+  bool WallsBeside(const Eigen::Vector2d& dir, double* left_out, double* right_out) {
     const Pose2 T = robot_.GetOdometry().T_odom_robot;
     const perception::GapDetection det = perception::DetectGaps(robot_.Scan(), T, Eigen::Matrix3d::Zero(), gap_cfg_);
     const Eigen::Vector2d n(-dir.y(), dir.x());  // left of the way ahead
@@ -500,8 +566,9 @@ class Explorer {
       if (lateral > 0) left = std::min(left, lateral);
       else right = std::min(right, -lateral);
     }
-    if (left > 5.0 || right > 5.0) return Eigen::Vector2d::Zero();
-    return std::clamp(0.5 * (left - right), -1.0, 1.0) * n;
+    *left_out = left;
+    *right_out = right;
+    return left <= 5.0 && right <= 5.0;
   }
 
   // Drives along the corridor from where the robot is, in direction `dir` (re-measured at
@@ -532,7 +599,7 @@ class Explorer {
       // walls are seen from several angles, not only at the nodes' grazing ones.
       const double leg = std::min(cfg_.corridor_node_spacing_m, ahead - 0.8);
       // Never through an opening: the corridor's TRs are crossed only as TRs.
-      if (CrossesGap(P.translation(), P.translation() + (leg + 0.5) * dir)) break;
+      if (StopsCorridorLeg(P.translation(), P.translation() + (leg + 0.5) * dir)) break;
       // Towards the centre line: doors in both side walls are then seen at the same angles.
       const Eigen::Vector2d side = CentreOffset(dir);
       const int pieces = std::max(1, static_cast<int>(std::ceil(leg / cfg_.corridor_scan_spacing_m)));
@@ -567,6 +634,29 @@ class Explorer {
       g = std::move(out);
     }
     return g;
+  }
+
+  // Whether the passage `path` runs through, beyond its first 0.5 m (the robot may stand in
+  // a corner), is at least 2 x `half_width` wide: at every point, the widest clearance from
+  // the walls seen across the path (within 0.7 m to either side) reaches `half_width`. The
+  // path's own clearance would not do: shortcuts may pass nearer a wall than need be.
+  static bool WideAlong(const world::GridPlanner& planner, const std::vector<Eigen::Vector2d>& path, double half_width) {
+    double along = 0.0;
+    for (size_t i = 1; i < path.size(); ++i) {
+      const Eigen::Vector2d step = path[i] - path[i - 1];
+      if (step.norm() < 1e-9) continue;
+      const Eigen::Vector2d across = Eigen::Vector2d(-step.y(), step.x()).normalized();
+      const int n = std::max(1, static_cast<int>(std::ceil(step.norm() / 0.05)));
+      for (int k = 1; k <= n; ++k) {
+        along += step.norm() / n;
+        if (along <= 0.5) continue;
+        const Eigen::Vector2d q = path[i - 1] + step * (static_cast<double>(k) / n);
+        double widest = 0.0;
+        for (int t = -14; t <= 14 && widest < half_width; ++t) widest = std::max(widest, planner.Clearance(q + 0.05 * t * across));
+        if (widest < half_width) return false;
+      }
+    }
+    return true;
   }
 
   // A branch of the corridor not driven yet: a frontier (free cells next to never seen ones,
@@ -642,6 +732,11 @@ class Explorer {
         // left in a wall has the outside of the building behind it.
         const auto into = open.Plan(here, edge + 0.6 * dir);
         if (!into || world::GridPlanner::PathLength(*into) > world::GridPlanner::PathLength(*to_start) + 2.0) continue;
+        // A branch of the corridor is about as wide as the corridor all the way in; a doorway
+        // (0.8-1.2 m) whose gap no scan has picked up yet is not, and what lies behind it is a
+        // room, not this corridor's.
+        const double half = 0.5 * cfg_.corridor_branch_min_width_m;
+        if (!WideAlong(open, *to_start, half) || !WideAlong(open, *into, half) || !WideAlong(open, {*start, edge}, half)) continue;
         return CorridorBranchStart{*to_start, dir};
       }
     }
@@ -720,7 +815,7 @@ class Explorer {
     const bool corridor = IsCorridor(result_.map.FindConstruct(construct)->label);
     for (size_t k = 0; k < tracker_.tracks().size() && !Budget(); ++k) {
       const auto seen = seen_by_.find({static_cast<int>(k), construct});
-      if (seen == seen_by_.end()) continue;
+      if (seen == seen_by_.end() || open_floor_tracks_.count(static_cast<int>(k))) continue;
       const bool own = track_construct_[k] == construct;
       const perception::Gap g = own ? tracker_.tracks()[k].best : seen->second;
       if (KnownHere(g, construct) >= 0) continue;  // e.g. the TR we came through
@@ -1045,6 +1140,7 @@ class Explorer {
   std::vector<int> track_construct_;
   std::set<int> rejected_tracks_;
   std::set<int> passable_tracks_;  ///< gaps of visited TRs: known passages
+  std::set<int> open_floor_tracks_;  ///< "gaps" spanning a corridor: open floor (StopsCorridorLeg)
   std::map<int, std::vector<FarPoint>> far_;
   std::map<int, std::vector<Eigen::Vector2d>> blocked_;
   std::map<std::string, int> label_count_;

@@ -31,6 +31,8 @@ struct ExplorerConfig {
   double corridor_scan_spacing_m = 0.6;  ///< corridors: a scan for gap identification this often [m]
   int corridor_max_branches = 8;     ///< corridors: branches (frontiers of the corridor) followed after both ends
   double corridor_branch_min_m = 1.0;///< corridors: a frontier shorter than this is no branch [m]
+  double corridor_open_floor_fraction = 0.75;  ///< corridors: a gap across the way this wide (of the corridor) is open floor
+  double corridor_branch_min_width_m = 1.25;  ///< corridors: the way into a branch is this wide throughout (a door is not) [m]
   double verify_distance_m = 1.1;    ///< gap verification: image taken this far before the gap [m]
   double cross_distance_m = 1.0;     ///< crossing: drive this far beyond the TR [m]
   double reenter_radius_m = 2.0;     ///< beyond a TR, a node of an explored construct this near: back in it [m]
@@ -70,6 +72,8 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("corridor_scan_spacing_m", c.corridor_scan_spacing_m, "corridors: a scan for gap identification this often [m]");
   v("corridor_max_branches", c.corridor_max_branches, "corridors: branches followed after both ends (0: both ends only)");
   v("corridor_branch_min_m", c.corridor_branch_min_m, "corridors: a frontier shorter than this is no branch [m]");
+  v("corridor_open_floor_fraction", c.corridor_open_floor_fraction, "corridors: a gap across the way at least this fraction of the corridor's width is open floor");
+  v("corridor_branch_min_width_m", c.corridor_branch_min_width_m, "corridors: the way into a branch is this wide throughout (a door is not) [m]");
   v("verify_distance_m", c.verify_distance_m, "gap verification image taken this far before the gap [m]");
   v("cross_distance_m", c.cross_distance_m, "crossing: drive this far beyond the TR [m]");
   v("reenter_radius_m", c.reenter_radius_m, "beyond a TR, a node of an explored construct this near means back in it [m]");

@@ -187,16 +187,62 @@ robot::LaserScan ScanMatchedRobot::Scan() {
   return s;
 }
 
-robot::MotionResult ScanMatchedRobot::Move(const Eigen::Vector2d& goal) { return robot_.Move(T_map_odom_.Inverse() * goal); }
-
-robot::MotionResult ScanMatchedRobot::FollowPath(const std::vector<Eigen::Vector2d>& waypoints) {
-  std::vector<Eigen::Vector2d> w;
-  const Pose2 T_odom_map = T_map_odom_.Inverse();
-  for (const Eigen::Vector2d& p : waypoints) w.push_back(T_odom_map * p);
-  return robot_.FollowPath(w);
+void ScanMatchedRobot::Add(robot::MotionResult* total, const robot::MotionResult& piece) {
+  total->status = piece.status;
+  total->distance_m += piece.distance_m;
+  total->duration_s += piece.duration_s;
 }
 
-robot::MotionResult ScanMatchedRobot::Turn(double angle_rad) { return robot_.Turn(angle_rad); }
+robot::MotionResult ScanMatchedRobot::Move(const Eigen::Vector2d& goal) { return FollowPath({goal}); }
+
+// A matcher runs on every scan the laser delivers, not only when the explorer asks for one:
+// a long motion is driven in pieces, each scan matched on the way, and what is left of the
+// path is carried into the wheel-odometry frame with the latest correction. Matched only at
+// its end, a 20 m drive down a corridor would be wheel odometry alone (metres off, beyond
+// what the matcher may correct at once).
+robot::MotionResult ScanMatchedRobot::FollowPath(const std::vector<Eigen::Vector2d>& waypoints) {
+  const bool pieces = config_.enabled && config_.match_every_m > 0.0;
+  if (!pieces) {
+    std::vector<Eigen::Vector2d> w;
+    for (const Eigen::Vector2d& p : waypoints) w.push_back(T_map_odom_.Inverse() * p);
+    return robot_.FollowPath(w);
+  }
+  robot::MotionResult total;
+  Eigen::Vector2d from = GetOdometry().T_odom_robot.translation();
+  std::vector<Eigen::Vector2d> piece;  // map frame
+  double length = 0.0;
+  for (size_t i = 0; i < waypoints.size(); ++i) {
+    const Eigen::Vector2d step = waypoints[i] - from;
+    const int n = std::max(1, static_cast<int>(std::ceil(step.norm() / config_.match_every_m)));
+    for (int k = 1; k <= n; ++k) {
+      piece.push_back(from + step * (static_cast<double>(k) / n));
+      length += step.norm() / n;
+      const bool last = i + 1 == waypoints.size() && k == n;
+      if (length + 1e-9 < config_.match_every_m && !last) continue;
+      std::vector<Eigen::Vector2d> w;
+      for (const Eigen::Vector2d& p : piece) w.push_back(T_map_odom_.Inverse() * p);
+      Add(&total, robot_.FollowPath(w));
+      if (!last) Scan();
+      if (total.status != robot::MotionStatus::kReached) return total;
+      piece.clear();
+      length = 0.0;
+    }
+    from = waypoints[i];
+  }
+  return total;
+}
+
+robot::MotionResult ScanMatchedRobot::Turn(double angle_rad) {
+  if (!config_.enabled || !(config_.match_every_rad > 0.0)) return robot_.Turn(angle_rad);
+  const int n = std::max(1, static_cast<int>(std::ceil(std::abs(angle_rad) / config_.match_every_rad)));
+  robot::MotionResult total;
+  for (int k = 0; k < n; ++k) {
+    Add(&total, robot_.Turn(angle_rad / n));
+    if (k + 1 < n) Scan();
+    if (total.status != robot::MotionStatus::kReached) break;
+  }
+  return total;
+}
 
 robot::Odometry ScanMatchedRobot::GetOdometry() const {
   robot::Odometry o = robot_.GetOdometry();

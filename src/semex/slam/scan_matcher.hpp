@@ -33,6 +33,8 @@ struct ScanMatcherConfig {
   double min_inlier_fraction = 0.5; ///< points within 2 cells of a wall, or the match is refused
   double max_correction_m = 0.5;    ///< a correction beyond this is refused [m]
   double max_correction_rad = 0.2;  ///< a heading correction beyond this is refused [rad]
+  double match_every_m = 0.5;       ///< motions are driven in pieces this long, a scan matched after each [m]
+  double match_every_rad = 0.5;     ///< turns, in pieces this large [rad]
 };
 
 template <typename V>
@@ -52,6 +54,8 @@ void VisitConfig(ScanMatcherConfig& c, V&& v) {
   v("min_inlier_fraction", c.min_inlier_fraction, "fraction of points near a wall below which the match is refused");
   v("max_correction_m", c.max_correction_m, "corrections larger than this are refused [m]");
   v("max_correction_rad", c.max_correction_rad, "heading corrections larger than this are refused [rad]");
+  v("match_every_m", c.match_every_m, "motions are driven in pieces this long, a scan matched after each [m]");
+  v("match_every_rad", c.match_every_rad, "turns are made in pieces this large, a scan matched after each [rad]");
 }
 
 /// Distance from any point to the nearest wall point inserted so far, saturating at
@@ -116,6 +120,7 @@ class ScanMatchedRobot : public robot::Robot {
 
  private:
   void Correct(const robot::LaserScan& scan, const Pose2& T_odom_robot);
+  static void Add(robot::MotionResult* total, const robot::MotionResult& piece);
 
   robot::Robot& robot_;
   ScanMatcherConfig config_;
