@@ -36,5 +36,23 @@ TEST(Segment2, NormalPointsLeft) {
   EXPECT_NEAR(s.Normal().y(), 1.0, 1e-12);
 }
 
+TEST(Segment2, SplitPolylineEndsAPieceOnceItIsLongEnough) {
+  // 1.2 m east in three 0.4 m steps, then 0.5 m north in one: a piece ends at the step that
+  // brings it to 0.5 m or more.
+  const std::vector<std::vector<Eigen::Vector2d>> pieces = SplitPolyline({{0, 0}, {1.2, 0}, {1.2, 0.5}}, 0.5);
+  ASSERT_EQ(pieces.size(), 2u);
+  ASSERT_EQ(pieces[0].size(), 2u);
+  EXPECT_TRUE(pieces[0][0].isApprox(Eigen::Vector2d(0.4, 0)));
+  EXPECT_TRUE(pieces[0][1].isApprox(Eigen::Vector2d(0.8, 0)));
+  ASSERT_EQ(pieces[1].size(), 2u);
+  EXPECT_TRUE(pieces[1][0].isApprox(Eigen::Vector2d(1.2, 0)));
+  EXPECT_TRUE(pieces[1][1].isApprox(Eigen::Vector2d(1.2, 0.5)));
+  // A short path is one piece ending at its end; a single point is no motion.
+  const auto one = SplitPolyline({{0, 0}, {0.3, 0}}, 0.5);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_TRUE(one[0].back().isApprox(Eigen::Vector2d(0.3, 0)));
+  EXPECT_TRUE(SplitPolyline({{0, 0}}, 0.5).empty());
+}
+
 }  // namespace
 }  // namespace semex

@@ -9,6 +9,7 @@
 
 #include "semex/explore/frontier_explorer.hpp"
 #include "semex/geometry/gaussian.hpp"
+#include "semex/geometry/segment2.hpp"
 #include "semex/map/map_pose_graph.hpp"
 #include "semex/world/grid_planning.hpp"
 
@@ -518,26 +519,15 @@ class Explorer {
   // Follows `path` (its first point is where the robot is) in pieces of at most
   // corridor_scan_spacing_m, with a scan into mapping and gap identification after each.
   robot::MotionResult FollowScanning(const std::vector<Eigen::Vector2d>& path) {
-    std::vector<Eigen::Vector2d> piece;
     robot::MotionResult r;
-    r.status = robot::MotionStatus::kReached;
-    double length = 0.0;
-    for (size_t i = 1; i < path.size(); ++i) {
-      const Eigen::Vector2d step = path[i] - path[i - 1];
-      const int n = std::max(1, static_cast<int>(std::ceil(step.norm() / cfg_.corridor_scan_spacing_m)));
-      for (int k = 1; k <= n; ++k) {
-        piece.push_back(path[i - 1] + step * (static_cast<double>(k) / n));
-        length += step.norm() / n;
-        if (length + 1e-9 < cfg_.corridor_scan_spacing_m && !(i + 1 == path.size() && k == n)) continue;
-        r = Follow(piece);
-        Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
-        if (r.status != robot::MotionStatus::kReached) return r;
-        piece.clear();
-        length = 0.0;
-      }
+    for (const std::vector<Eigen::Vector2d>& piece : SplitPolyline(path, cfg_.corridor_scan_spacing_m)) {
+      r = Follow(piece);
+      Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
+      if (r.status != robot::MotionStatus::kReached) return r;
     }
     return r;
   }
+
 
   // How far, and which way, the corridor's centre line lies from the robot (odometry frame):
   // halfway between the nearest wall lines parallel to `dir` on either side (door openings

@@ -13,6 +13,25 @@ double DistanceToSegment(const Eigen::Vector2d& p, const Segment2& s) {
   return (p - (s.a + t * d)).norm();
 }
 
+std::vector<std::vector<Eigen::Vector2d>> SplitPolyline(const std::vector<Eigen::Vector2d>& path, double length) {
+  std::vector<std::vector<Eigen::Vector2d>> pieces;
+  std::vector<Eigen::Vector2d> piece;
+  double piece_length = 0.0;
+  for (size_t i = 1; i < path.size(); ++i) {
+    const Eigen::Vector2d step = path[i] - path[i - 1];
+    const int n = std::max(1, static_cast<int>(std::ceil(step.norm() / length)));
+    for (int k = 1; k <= n; ++k) {
+      piece.push_back(path[i - 1] + step * (static_cast<double>(k) / n));
+      piece_length += step.norm() / n;
+      if (piece_length + 1e-9 < length && !(i + 1 == path.size() && k == n)) continue;
+      pieces.push_back(std::move(piece));
+      piece.clear();
+      piece_length = 0.0;
+    }
+  }
+  return pieces;
+}
+
 std::optional<double> RaySegmentIntersection(const Eigen::Vector2d& origin,
                                              const Eigen::Vector2d& dir, const Segment2& s) {
   const Eigen::Vector2d e = s.b - s.a;

@@ -31,6 +31,13 @@ double DistanceToSegment(const Eigen::Vector2d& p, const Segment2& s);
 std::optional<double> RaySegmentIntersection(const Eigen::Vector2d& origin,
                                              const Eigen::Vector2d& dir, const Segment2& s);
 
+/// Cuts the polyline `path` (its first point is where it starts) into consecutive pieces,
+/// each the points to drive to in turn, the end of one where the next starts. Every edge is
+/// first split evenly into steps of at most `length`; a piece ends at the first step that
+/// brings it to `length` or more (so under 2 x `length`), the last piece at the path's end.
+/// For scanning or matching on the way of a motion.
+std::vector<std::vector<Eigen::Vector2d>> SplitPolyline(const std::vector<Eigen::Vector2d>& path, double length);
+
 /// Even-odd point-in-polygon test.
 bool PointInPolygon(const Eigen::Vector2d& p, const Polygon2& polygon);
 

@@ -3,6 +3,7 @@
 #include <Eigen/Cholesky>
 
 #include "semex/base/error.hpp"
+#include "semex/geometry/segment2.hpp"
 #include <algorithm>
 #include <cmath>
 
@@ -201,33 +202,19 @@ robot::MotionResult ScanMatchedRobot::Move(const Eigen::Vector2d& goal) { return
 // its end, a 20 m drive down a corridor would be wheel odometry alone (metres off, beyond
 // what the matcher may correct at once).
 robot::MotionResult ScanMatchedRobot::FollowPath(const std::vector<Eigen::Vector2d>& waypoints) {
-  const bool pieces = config_.enabled && config_.match_every_m > 0.0;
-  if (!pieces) {
-    std::vector<Eigen::Vector2d> w;
-    for (const Eigen::Vector2d& p : waypoints) w.push_back(T_map_odom_.Inverse() * p);
-    return robot_.FollowPath(w);
+  std::vector<std::vector<Eigen::Vector2d>> pieces_of_path{waypoints};  // map frame
+  if (config_.enabled && config_.match_every_m > 0.0) {
+    std::vector<Eigen::Vector2d> path{GetOdometry().T_odom_robot.translation()};
+    path.insert(path.end(), waypoints.begin(), waypoints.end());
+    pieces_of_path = SplitPolyline(path, config_.match_every_m);
   }
   robot::MotionResult total;
-  Eigen::Vector2d from = GetOdometry().T_odom_robot.translation();
-  std::vector<Eigen::Vector2d> piece;  // map frame
-  double length = 0.0;
-  for (size_t i = 0; i < waypoints.size(); ++i) {
-    const Eigen::Vector2d step = waypoints[i] - from;
-    const int n = std::max(1, static_cast<int>(std::ceil(step.norm() / config_.match_every_m)));
-    for (int k = 1; k <= n; ++k) {
-      piece.push_back(from + step * (static_cast<double>(k) / n));
-      length += step.norm() / n;
-      const bool last = i + 1 == waypoints.size() && k == n;
-      if (length + 1e-9 < config_.match_every_m && !last) continue;
-      std::vector<Eigen::Vector2d> w;
-      for (const Eigen::Vector2d& p : piece) w.push_back(T_map_odom_.Inverse() * p);
-      Add(&total, robot_.FollowPath(w));
-      if (!last) Scan();
-      if (total.status != robot::MotionStatus::kReached) return total;
-      piece.clear();
-      length = 0.0;
-    }
-    from = waypoints[i];
+  for (size_t i = 0; i < pieces_of_path.size(); ++i) {
+    std::vector<Eigen::Vector2d> w;
+    for (const Eigen::Vector2d& p : pieces_of_path[i]) w.push_back(T_map_odom_.Inverse() * p);
+    Add(&total, robot_.FollowPath(w));
+    if (i + 1 < pieces_of_path.size()) Scan();
+    if (total.status != robot::MotionStatus::kReached) return total;
   }
   return total;
 }
