@@ -505,9 +505,10 @@ class Explorer {
   // seen in line (rooms on both sides end at the same x). It is struck off (no TR, no wall
   // for the planner) and the leg goes on.
   bool StopsCorridorLeg(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    double width = -1.0;  // measured (a scan) once, when the first gap is crossed
     for (int k = FirstTrackCrossed(a, b, 1.0); k >= 0; k = FirstTrackCrossed(a, b, 1.0)) {
       const perception::Gap& g = tracker_.tracks()[static_cast<size_t>(k)].best;
-      const double width = CorridorWidth((b - a).normalized());
+      if (width < 0.0) width = CorridorWidth((b - a).normalized());
       if (width <= 0.0 || g.width_m < cfg_.corridor_open_floor_fraction * width) return true;
       Log("gap at (" + Fmt(g.midpoint) + ") spans the corridor (" + Fmt(g.width_m) + " of " + Fmt(width) + " m): open floor");
       open_floor_tracks_.insert(k);
