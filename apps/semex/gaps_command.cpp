@@ -71,7 +71,7 @@ void RunPath(const GapsArgs& a, const AppConfig& config) {
   perception::GapTracker tracker(config.gap_tracker);
   std::vector<Pose2> T_true_odom;
   int scans = 0;
-  robot.SetStepObserver([&](const robot::LaserScan& scan, const robot::Odometry& odom) {
+  robot.SetScanListener([&](const robot::LaserScan& scan, const robot::Odometry& odom) {
     T_true_odom.push_back(robot.TruePose() * odom.T_odom_robot.Inverse());
     tracker.Update(perception::DetectGaps(scan, odom.T_odom_robot, Eigen::Matrix3d::Zero(), gc).gaps, scans++);
   });

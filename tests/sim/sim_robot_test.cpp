@@ -26,6 +26,23 @@ TEST(SimRobot, DrivesToGoalWithoutCollisionAndOdometryDrifts) {
   EXPECT_NEAR(robot.TruePathLength(), 7.6, 1.5);
 }
 
+// A goal frame that moves during the motion (a localizer correcting the pose) moves the goal
+// with it: the robot ends at the goal as the frame places it at the end.
+TEST(SimRobot, GoalFrameIsLookedUpDuringTheMotion) {
+  const world::World w = testing::BoxWorld();
+  SimRobot robot(w, Pose2(1.0, 1.0, 0.0), SimConfig());
+  int scans = 0;
+  robot.SetScanListener([&](const robot::LaserScan&, const robot::Odometry&) { ++scans; });
+  // T_odom_goals shifts by 1 m in y once the robot has driven a while.
+  robot.SetGoalFrame([&] { return scans > 30 ? Pose2(0.0, 1.0, 0.0) : Pose2(); });
+  EXPECT_EQ(robot.Move({7.0, 2.5}).status, robot::MotionStatus::kReached);
+  EXPECT_GT(scans, 30);
+  EXPECT_LT((robot.GetOdometry().T_odom_robot.translation() - Eigen::Vector2d(7.0, 3.5)).norm(), 0.15);
+  robot.SetGoalFrame(nullptr);  // back to the odometry frame
+  EXPECT_EQ(robot.Move({7.0, 2.5}).status, robot::MotionStatus::kReached);
+  EXPECT_LT((robot.GetOdometry().T_odom_robot.translation() - Eigen::Vector2d(7.0, 2.5)).norm(), 0.15);
+}
+
 TEST(SimRobot, DeterministicForASeed) {
   const world::World w = world::LoadWorld("two-rooms");
   SimConfig c;

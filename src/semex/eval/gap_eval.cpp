@@ -71,7 +71,7 @@ GapRunResult RunOnce(const world::World& w, const world::Region& region, int run
   size_t best_gaps = 0;
   // Odometry-to-truth correction per scan: the score judges the detector, not the drift.
   std::vector<Pose2> T_true_odom;
-  robot.SetStepObserver([&](const robot::LaserScan& scan, const robot::Odometry& odom) {
+  robot.SetScanListener([&](const robot::LaserScan& scan, const robot::Odometry& odom) {
     T_true_odom.push_back(robot.TruePose() * odom.T_odom_robot.Inverse());
     const perception::GapDetection det = perception::DetectGaps(scan, odom.T_odom_robot, Eigen::Matrix3d::Zero(), gc);
     tracker.Update(det.gaps, res.scans);

@@ -1,9 +1,10 @@
 #pragma once
 // The robot interface the explorer drives. The simulator is one implementation; a real robot
-// or a recorded log can be another. Goals are in the robot's odometry frame: the explorer
-// only ever knows its own estimates.
+// or a recorded log can be another. Goals are in the robot's odometry frame (or a goal frame
+// set on it, such as a localizer's map frame): the explorer only ever knows its own estimates.
 
 #include <Eigen/Core>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -46,13 +47,24 @@ class Robot {
   virtual Frame Sense() = 0;
   /// Only the laser scan and odometry (cheap; every control cycle).
   virtual LaserScan Scan() = 0;
-  /// Drives to `goal_odom` (odometry frame) with local obstacle avoidance.
+  /// Drives to `goal_odom` (odometry frame, or the goal frame) with local obstacle avoidance.
   virtual MotionResult Move(const Eigen::Vector2d& goal_odom) = 0;
-  /// Follows waypoints (odometry frame) in order.
+  /// Follows waypoints (odometry frame, or the goal frame) in order.
   virtual MotionResult FollowPath(const std::vector<Eigen::Vector2d>& waypoints_odom) = 0;
   /// Turns in place by `angle_rad` (counter-clockwise positive).
   virtual MotionResult Turn(double angle_rad) = 0;
   virtual Odometry GetOdometry() const = 0;
+  /// Called with every scan the laser delivers while a motion or turn runs, and the odometry
+  /// of that instant: the driver's laser stream (ROS: the scan topic during a goal). One
+  /// listener at a time; another replaces it, an empty one removes it.
+  using ScanListener = std::function<void(const LaserScan&, const Odometry&)>;
+  virtual void SetScanListener(ScanListener listener) = 0;
+  /// The frame Move and FollowPath goals are given in, as T_odom_goals, looked up at every
+  /// control cycle: a localizer that corrects the pose while the robot drives keeps the goal
+  /// where it is in its map (ROS: a path in "map" followed through tf's map -> odom). Empty:
+  /// the odometry frame itself.
+  using GoalFrame = std::function<Pose2()>;
+  virtual void SetGoalFrame(GoalFrame frame) = 0;
   virtual double Now() const = 0;  ///< robot clock [s]
   virtual RobotInfo Info() const = 0;
 };

@@ -141,9 +141,10 @@ robot::MotionResult SimRobot::MoveTo(const Eigen::Vector2d& goal, double toleran
   double best_dist = 1e18, last_progress_t = time_s_;
   while (true) {
     const Pose2 pose = ControlPose();
-    const Eigen::Vector2d goal_robot = pose.Inverse() * goal;
+    // Looked up every cycle: the goal frame may move while the robot drives.
+    const Eigen::Vector2d goal_robot = pose.Inverse() * (goal_frame_ && !control_on_truth_ ? goal_frame_() * goal : goal);
     const robot::LaserScan scan = Scan();
-    if (observer_) observer_(scan, GetOdometry());
+    if (listener_) listener_(scan, GetOdometry());
     Remember(scan);
     VelocityCommand cmd = ComputeCommand(scan, config_.laser_x_m, config_.radius_m, goal_robot,
                                          config_.controller, tolerance_m);
@@ -220,7 +221,7 @@ robot::MotionResult SimRobot::Turn(double angle_rad) {
     {
       const robot::LaserScan scan = Scan();
       Remember(scan);
-      if (observer_) observer_(scan, GetOdometry());
+      if (listener_) listener_(scan, GetOdometry());
     }
     if (time_s_ - t0 > config_.move_timeout_s) {
       result.status = robot::MotionStatus::kTimeout;

@@ -79,10 +79,9 @@ class SimRobot : public robot::Robot {
   /// Drives on the true pose instead of odometry (for scripted tours of the `simulate`
   /// command; the explorer never uses it).
   void SetControlOnGroundTruth(bool on) { control_on_truth_ = on; }
-  /// Called with every control cycle's laser scan and odometry while a motion runs (for
-  /// evaluations that process every scan, e.g. gap detection at 10 Hz).
-  using StepObserver = std::function<void(const robot::LaserScan&, const robot::Odometry&)>;
-  void SetStepObserver(StepObserver observer) { observer_ = std::move(observer); }
+  /// Every control cycle's laser scan and odometry while a motion runs (10 Hz).
+  void SetScanListener(ScanListener listener) override { listener_ = std::move(listener); }
+  void SetGoalFrame(GoalFrame frame) override { goal_frame_ = std::move(frame); }
 
  private:
   /// Applies (v, w) for one period with collision checking; returns false on a bump.
@@ -115,7 +114,8 @@ class SimRobot : public robot::Robot {
   double true_path_m_ = 0.0;
   bool control_on_truth_ = false;
   std::vector<TrajectorySample> trajectory_;
-  StepObserver observer_;
+  ScanListener listener_;
+  GoalFrame goal_frame_;
 };
 
 }  // namespace semex::sim

@@ -3,7 +3,6 @@
 #include <Eigen/Cholesky>
 
 #include "semex/base/error.hpp"
-#include "semex/geometry/segment2.hpp"
 #include <algorithm>
 #include <cmath>
 
@@ -145,6 +144,13 @@ ScanMatchedRobot::ScanMatchedRobot(robot::Robot& robot, const ScanMatcherConfig&
     if (!(v > 0.0)) throw Error("", std::string("scan_matching.") + name, "must be positive, not " + std::to_string(v));
   }
   if (config.iterations < 1 || config.point_stride < 1) throw Error("", "scan_matching.iterations / point_stride", "must be at least 1");
+  robot_.SetScanListener([this](const robot::LaserScan& scan, const robot::Odometry& odometry) { OnScan(scan, odometry); });
+  robot_.SetGoalFrame([this] { return goal_frame_ ? T_map_odom_.Inverse() * goal_frame_() : T_map_odom_.Inverse(); });
+}
+
+ScanMatchedRobot::~ScanMatchedRobot() {
+  robot_.SetScanListener(nullptr);
+  robot_.SetGoalFrame(nullptr);
 }
 
 void ScanMatchedRobot::Correct(const robot::LaserScan& scan, const Pose2& T_odom_robot) {
@@ -188,48 +194,30 @@ robot::LaserScan ScanMatchedRobot::Scan() {
   return s;
 }
 
-void ScanMatchedRobot::Add(robot::MotionResult* total, const robot::MotionResult& piece) {
-  total->status = piece.status;
-  total->distance_m += piece.distance_m;
-  total->duration_s += piece.duration_s;
+// A matcher runs on the laser's stream, not only when the explorer asks for a scan: matched
+// only then, a 25 m drive down a corridor would be wheel odometry alone, metres off and
+// beyond what one match may correct.
+void ScanMatchedRobot::OnScan(const robot::LaserScan& scan, const robot::Odometry& odometry) {
+  if (config_.enabled && have_last_) {
+    const Pose2 motion = last_odom_.Between(odometry.T_odom_robot);
+    const bool moved = config_.match_every_m > 0.0 && motion.translation().norm() >= config_.match_every_m;
+    const bool turned = config_.match_every_rad > 0.0 && std::abs(motion.yaw()) >= config_.match_every_rad;
+    if (moved || turned) Correct(scan, odometry.T_odom_robot);
+  }
+  if (listener_) {
+    robot::Odometry o = odometry;
+    o.T_odom_robot = T_map_odom_ * o.T_odom_robot;
+    listener_(scan, o);
+  }
 }
 
-robot::MotionResult ScanMatchedRobot::Move(const Eigen::Vector2d& goal) { return FollowPath({goal}); }
+robot::MotionResult ScanMatchedRobot::Move(const Eigen::Vector2d& goal) { return robot_.Move(goal); }
 
-// A matcher runs on every scan the laser delivers, not only when the explorer asks for one:
-// a long motion is driven in pieces, each scan matched on the way, and what is left of the
-// path is carried into the wheel-odometry frame with the latest correction. Matched only at
-// its end, a 20 m drive down a corridor would be wheel odometry alone (metres off, beyond
-// what the matcher may correct at once).
 robot::MotionResult ScanMatchedRobot::FollowPath(const std::vector<Eigen::Vector2d>& waypoints) {
-  std::vector<std::vector<Eigen::Vector2d>> pieces_of_path{waypoints};  // map frame
-  if (config_.enabled && config_.match_every_m > 0.0) {
-    std::vector<Eigen::Vector2d> path{GetOdometry().T_odom_robot.translation()};
-    path.insert(path.end(), waypoints.begin(), waypoints.end());
-    pieces_of_path = SplitPolyline(path, config_.match_every_m);
-  }
-  robot::MotionResult total;
-  for (size_t i = 0; i < pieces_of_path.size(); ++i) {
-    std::vector<Eigen::Vector2d> w;
-    for (const Eigen::Vector2d& p : pieces_of_path[i]) w.push_back(T_map_odom_.Inverse() * p);
-    Add(&total, robot_.FollowPath(w));
-    if (i + 1 < pieces_of_path.size()) Scan();
-    if (total.status != robot::MotionStatus::kReached) return total;
-  }
-  return total;
+  return robot_.FollowPath(waypoints);
 }
 
-robot::MotionResult ScanMatchedRobot::Turn(double angle_rad) {
-  if (!config_.enabled || !(config_.match_every_rad > 0.0)) return robot_.Turn(angle_rad);
-  const int n = std::max(1, static_cast<int>(std::ceil(std::abs(angle_rad) / config_.match_every_rad)));
-  robot::MotionResult total;
-  for (int k = 0; k < n; ++k) {
-    Add(&total, robot_.Turn(angle_rad / n));
-    if (k + 1 < n) Scan();
-    if (total.status != robot::MotionStatus::kReached) break;
-  }
-  return total;
-}
+robot::MotionResult ScanMatchedRobot::Turn(double angle_rad) { return robot_.Turn(angle_rad); }
 
 robot::Odometry ScanMatchedRobot::GetOdometry() const {
   robot::Odometry o = robot_.GetOdometry();

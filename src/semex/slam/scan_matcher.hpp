@@ -33,8 +33,8 @@ struct ScanMatcherConfig {
   double min_inlier_fraction = 0.5; ///< points within 2 cells of a wall, or the match is refused
   double max_correction_m = 0.5;    ///< a correction beyond this is refused [m]
   double max_correction_rad = 0.2;  ///< a heading correction beyond this is refused [rad]
-  double match_every_m = 0.5;       ///< motions are driven in pieces this long, a scan matched after each [m]
-  double match_every_rad = 0.5;     ///< turns, in pieces this large [rad]
+  double match_every_m = 0.5;       ///< during a motion, a streamed scan is matched after this much travel [m]
+  double match_every_rad = 0.5;     ///< ...or this much turning [rad]
 };
 
 template <typename V>
@@ -54,8 +54,8 @@ void VisitConfig(ScanMatcherConfig& c, V&& v) {
   v("min_inlier_fraction", c.min_inlier_fraction, "fraction of points near a wall below which the match is refused");
   v("max_correction_m", c.max_correction_m, "corrections larger than this are refused [m]");
   v("max_correction_rad", c.max_correction_rad, "heading corrections larger than this are refused [rad]");
-  v("match_every_m", c.match_every_m, "motions are driven in pieces this long, a scan matched after each [m]");
-  v("match_every_rad", c.match_every_rad, "turns are made in pieces this large, a scan matched after each [rad]");
+  v("match_every_m", c.match_every_m, "during a motion, a streamed scan is matched after this much travel (0: none) [m]");
+  v("match_every_rad", c.match_every_rad, "during a motion, a streamed scan is matched after this much turning (0: none) [rad]");
 }
 
 /// Distance from any point to the nearest wall point inserted so far, saturating at
@@ -100,18 +100,27 @@ std::vector<Eigen::Vector2d> ScanPoints(const robot::LaserScan& scan, double las
 ScanMatch MatchScan(const std::vector<Eigen::Vector2d>& points, const LikelihoodField& field, const Pose2& prior,
                     const Eigen::Matrix3d& prior_information, const ScanMatcherConfig& config);
 
-/// A robot whose odometry is the scan-matched pose. Goals given in that frame are sent to the
-/// wrapped robot in its own odometry frame (the correction T_map_odom, like ROS's map -> odom
-/// transform). Every Scan() and Sense() matches the scan and updates the correction.
+/// A robot whose odometry is the scan-matched pose. Goals given in that frame reach the
+/// wrapped robot through its goal frame, the correction T_map_odom (ROS's map -> odom
+/// transform), which it looks up at every control cycle. Every Scan() and Sense() matches the
+/// scan and updates the correction, and so do the scans streamed during motions.
 class ScanMatchedRobot : public robot::Robot {
  public:
+  /// Listens to `robot`'s scan stream and sets its goal frame until destroyed.
   ScanMatchedRobot(robot::Robot& robot, const ScanMatcherConfig& config);
+  ~ScanMatchedRobot() override;
+  ScanMatchedRobot(const ScanMatchedRobot&) = delete;
+  ScanMatchedRobot& operator=(const ScanMatchedRobot&) = delete;
   robot::Frame Sense() override;
   robot::LaserScan Scan() override;
   robot::MotionResult Move(const Eigen::Vector2d& goal) override;
   robot::MotionResult FollowPath(const std::vector<Eigen::Vector2d>& waypoints) override;
   robot::MotionResult Turn(double angle_rad) override;
   robot::Odometry GetOdometry() const override;
+  /// The streamed scans with the matched odometry.
+  void SetScanListener(ScanListener listener) override { listener_ = std::move(listener); }
+  /// Goals in a frame of the caller's: T_map_goals, composed with the correction.
+  void SetGoalFrame(GoalFrame frame) override { goal_frame_ = std::move(frame); }
   double Now() const override { return robot_.Now(); }
   robot::RobotInfo Info() const override { return robot_.Info(); }
 
@@ -120,7 +129,8 @@ class ScanMatchedRobot : public robot::Robot {
 
  private:
   void Correct(const robot::LaserScan& scan, const Pose2& T_odom_robot);
-  static void Add(robot::MotionResult* total, const robot::MotionResult& piece);
+  /// A scan streamed during a motion: matched once the robot has moved or turned enough.
+  void OnScan(const robot::LaserScan& scan, const robot::Odometry& odometry);
 
   robot::Robot& robot_;
   ScanMatcherConfig config_;
@@ -129,6 +139,8 @@ class ScanMatchedRobot : public robot::Robot {
   Pose2 last_odom_;       ///< raw odometry at the last matched scan
   bool have_last_ = false;
   int accepted_ = 0, refused_ = 0;
+  ScanListener listener_;
+  GoalFrame goal_frame_;
 };
 
 }  // namespace semex::slam
