@@ -92,6 +92,40 @@ furniture:
   EXPECT_TRUE(branch);
 }
 
+// Two doors facing each other across a corridor, 1.9 m apart and offset by half a door: each is
+// its own TR (one is seen through towards +y, the other towards -y), not the same TR seen
+// twice.
+TEST(Explorer, DoorsFacingEachOtherAcrossACorridorAreTwoTrs) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = world::RasterizeWorld(world::ParseWorldSpec(R"(
+semex_world: 1
+name: facing-doors
+regions:
+  - {id: 1, label: corridor, name: C, rect: [0, 0, 14, 1.9]}
+  - {id: 2, label: lab, name: A, rect: [0, 1.9, 6, 7]}
+  - {id: 3, label: lab, name: B, rect: [0, -5, 6, 0]}
+doors:
+  - {name: D1, from: [1.6, 1.9], to: [2.5, 1.9]}
+  - {name: D2, from: [2.1, 0], to: [3.1, 0]}
+furniture:
+  - {kind: desk, center: [4.5, 6.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
+  - {kind: shelf, center: [5.5, -3.5], size: [0.5, 1.6], yaw: 0, height: 1.8}
+)", "f.yaml"), "f.yaml");
+  sim::SimConfig sc;
+  sc.seed = 1;
+  sim::SimRobot robot(w, Pose2(10.0, 0.95, M_PI), sc);
+  const ExploreResult r = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, false);
+  EXPECT_EQ(r.terminated, "all_trs_visited");
+  EXPECT_EQ(robot.Collisions(), 0);
+  for (const world::Door& d : w.doors) {
+    int found = 0;
+    for (const map::TransitionRegion& t : r.map.trs) {
+      found += t.status == map::TrStatus::kVerified && (t.midpoint - d.segment.Midpoint()).norm() < 0.6;
+    }
+    EXPECT_EQ(found, 1) << d.name;
+  }
+}
+
 TEST(Explorer, DeterministicForASeed) {
   const perception::PlaceClassifier model = SmallModel();
   const world::World w = world::LoadWorld("two-rooms");
@@ -118,6 +152,42 @@ TEST(LoopGate, NisAndGatesAsComputedByHand) {
   EXPECT_TRUE(InLoopGate(1.0, c));
   EXPECT_FALSE(InLoopGate(9.61, c));
   EXPECT_FALSE(InLoopGate(TrNis({0, 0}, half, {0, 0}, half), c));
+}
+
+// The drift between two nodes, composed along the chain between them: position noise adds up,
+// heading noise swings what follows it by its lever arm.
+TEST(LoopGate, RelativeCovarianceComposesTheChainBetweenTwoNodes) {
+  ChainEdge step;
+  step.T_a_b = Pose2(1.0, 0.0, 0.0);
+  step.covariance = Eigen::Vector3d(0.01, 0.01, 0.0).asDiagonal();
+  const Eigen::Matrix3d two = RelativeChainCovariance({step, step});
+  EXPECT_NEAR(two(0, 0), 0.02, 1e-12);
+  EXPECT_NEAR(two(1, 1), 0.02, 1e-12);
+  EXPECT_NEAR(two(2, 2), 0.0, 1e-12);
+  ChainEdge turn = step;
+  turn.covariance = Eigen::Vector3d(0.0, 0.0, 0.001).asDiagonal();
+  // A heading error at the first node moves the second node's end 1 m further on sideways:
+  // var(y) = 1^2 * 0.001; the heading variance adds up to 0.002.
+  const Eigen::Matrix3d swung = RelativeChainCovariance({turn, turn});
+  EXPECT_NEAR(swung(1, 1), 0.001, 1e-12);
+  EXPECT_NEAR(swung(2, 2), 0.002, 1e-12);
+  EXPECT_NEAR(swung(0, 0), 0.0, 1e-12);
+  EXPECT_EQ(RelativeChainCovariance({}), Eigen::Matrix3d::Zero());
+}
+
+// S for a TR seen again: the relative drift moved onto the later sighting (a heading error
+// swings a point 2 m ahead of the later node sideways), plus both sightings' laser noise; in
+// the odometry frame of an earlier node turned by 90 degrees, x and y swap.
+TEST(LoopGate, InnovationCovarianceOfATrSeenAgain) {
+  const Eigen::Matrix3d rel = Eigen::Vector3d(0.04, 0.01, 0.0025).asDiagonal();
+  const Pose2 earlier(0, 0, 0), later(5, 0, 0);
+  const Eigen::Matrix2d S = TrInnovationCovariance(earlier, later, rel, {7, 0}, 0.1);
+  EXPECT_NEAR(S(0, 0), 0.04 + 0.02, 1e-12);
+  EXPECT_NEAR(S(1, 1), 0.01 + 4 * 0.0025 + 0.02, 1e-12);
+  EXPECT_NEAR(S(0, 1), 0.0, 1e-12);
+  const Eigen::Matrix2d turned = TrInnovationCovariance(Pose2(0, 0, M_PI / 2), Pose2(0, 5, M_PI / 2), rel, {0, 7}, 0.1);
+  EXPECT_NEAR(turned(1, 1), 0.04 + 0.02, 1e-12);
+  EXPECT_NEAR(turned(0, 0), 0.01 + 4 * 0.0025 + 0.02, 1e-12);
 }
 
 }  // namespace

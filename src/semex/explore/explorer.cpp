@@ -76,6 +76,13 @@ class Explorer {
   }
 
  private:
+  struct TrOdom {
+    Eigen::Vector2d midpoint;  ///< odometry frame, as last measured
+    Eigen::Vector2d normal;
+    Eigen::Matrix2d covariance;
+    int node = -1;             ///< the node it was measured from
+  };
+
   static bool IsCorridor(const std::string& label) {
     std::string l = label;
     std::transform(l.begin(), l.end(), l.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
@@ -141,6 +148,7 @@ class Explorer {
       // What this construct saw of it, latest sighting (loop detection compares it with the
       // TR mapped from another construct).
       seen_by_[{id, current_construct_}] = det.gaps[k];
+      seen_by_[{id, current_construct_}].node_id = node;
       if (at_node) sightings_[id].push_back({node, det.gaps[k]});
     }
     planner_dirty_ = true;
@@ -200,8 +208,8 @@ class Explorer {
       const map::ImageNode* p = result_.map.FindNode(prev);
       rel = p->T_odom_node.Between(T);
       const double d = std::max(driven_since_node_, rel.translation().norm());
-      const double s_xy = cfg_.odom_sigma_per_m * d + 0.01;
-      const double s_th = cfg_.odom_sigma_rad_per_m * d + cfg_.odom_sigma_rad_per_rad * turned_since_node_ + 0.005;
+      const double s_xy = cfg_.odom_sigma_per_m * d + cfg_.odom_sigma_m;
+      const double s_th = cfg_.odom_sigma_rad_per_m * d + cfg_.odom_sigma_rad_per_rad * turned_since_node_ + cfg_.odom_sigma_rad;
       Q = Eigen::Vector3d(s_xy * s_xy, s_xy * s_xy, s_th * s_th).asDiagonal();
       Eigen::Matrix3d Ja, Jb;
       ComposeJacobians(p->T_odom_node, rel, &Ja, &Jb);
@@ -209,6 +217,8 @@ class Explorer {
     }
     driven_since_node_ = turned_since_node_ = 0.0;
     const int id = result_.map.AddNode(construct, T, cov, f.stamp_s);
+    chain_.resize(static_cast<size_t>(id) + 1);
+    chain_[static_cast<size_t>(id)] = {prev, {rel, prev >= 0 ? Q : Eigen::Matrix3d::Zero()}};
     map::ImageNode& n = *result_.map.FindNode(id);
     std::vector<double> mean(classifier_.classes().size(), 0.0);
     for (size_t k = 0; k < f.views.size(); ++k) {
@@ -736,36 +746,66 @@ class Explorer {
 
   // A TR the current construct already knows (it was mapped here, or we came through it).
   // Within tr_gate_m, or (drift grows) within twice that and inside the NIS gate.
+  // Only a door seen through in the same direction: two doors facing each other across a
+  // corridor are 2 m apart, and from the corridor one is seen through towards +y, the other -y.
   int KnownHere(const perception::Gap& g, int construct) const {
     for (const map::TransitionRegion& t : result_.map.trs) {
       if (t.construct_a != construct && t.construct_b != construct) continue;
       const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
+      if (!SeenThroughAlike(o.normal, t.construct_a == construct, g.normal)) continue;
       const double d = (o.midpoint - g.midpoint).norm();
-      if (d < cfg_.tr_gate_m || (d < 2 * cfg_.tr_gate_m && TrNis(g.midpoint, g.covariance, o.midpoint, o.covariance) < cfg_.loop_gate_high)) {
+      if (d < cfg_.tr_gate_m || (d < 2 * cfg_.tr_gate_m && SightingNis(g, o) < cfg_.loop_gate_high)) {
         return t.id;
       }
     }
     return -1;
   }
 
+  // NIS of a gap against a mapped TR, with S from the drift between the two nodes they were
+  // seen from (TrInnovationCovariance); without both nodes, from their absolute covariances.
+  double SightingNis(const perception::Gap& g, const TrOdom& o) const {
+    if (g.node_id < 0 || o.node < 0) return TrNis(g.midpoint, g.covariance, o.midpoint, o.covariance);
+    const bool gap_later = g.node_id >= o.node;
+    const int earlier = gap_later ? o.node : g.node_id, later = gap_later ? g.node_id : o.node;
+    std::vector<ChainEdge> edges;
+    for (int n = later; n != earlier; n = chain_[static_cast<size_t>(n)].from) {
+      if (n < 0) return TrNis(g.midpoint, g.covariance, o.midpoint, o.covariance);  // not on one chain
+      edges.push_back(chain_[static_cast<size_t>(n)].edge);
+    }
+    std::reverse(edges.begin(), edges.end());
+    const Eigen::Matrix2d S = TrInnovationCovariance(OdomPose(earlier), OdomPose(later), RelativeChainCovariance(edges),
+                                                     gap_later ? g.midpoint : o.midpoint, cfg_.tr_sigma_m);
+    return Nis(g.midpoint - o.midpoint, S);
+  }
+
+  // Whether a gap seen through along `gap_normal` can be the TR whose mapped normal is
+  // `tr_normal` (as measured from its construct_a): the same direction from that side
+  // (`same_side`), the reverse from the other.
+  bool SeenThroughAlike(const Eigen::Vector2d& tr_normal, bool same_side, const Eigen::Vector2d& gap_normal) const {
+    return (same_side ? 1.0 : -1.0) * tr_normal.dot(gap_normal) > std::cos(cfg_.tr_max_normal_angle_rad);
+  }
+
   // Loop detection, first step (paper Sec. III-D): the TR mapped from another construct,
   // still open on its far side and with a far-side image, that is closest to the gap by NIS,
   // if gate1 < NIS < gate2. S is the gap's covariance (robot pose uncertainty projected onto
   // the midpoint plus laser noise) plus the mapped TR's.
-  int LoopCandidate(const perception::Gap& g, int construct, double* nis_out) const {
+  // `closest` gets that TR even when it is outside the gate (-1: none).
+  int LoopCandidate(const perception::Gap& g, int construct, double* nis_out, int* closest) const {
     int best = -1;
     double best_nis = 0.0;
     for (const map::TransitionRegion& t : result_.map.trs) {
       if (t.construct_a == construct || t.construct_b >= 0 || t.status != map::TrStatus::kVerified) continue;
       if (far_features_.count(t.id) == 0) continue;
       const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
-      const double nis = TrNis(g.midpoint, g.covariance, o.midpoint, o.covariance);
+      if (!SeenThroughAlike(o.normal, false, g.normal)) continue;  // from the far side: reversed
+      const double nis = SightingNis(g, o);
       if (best < 0 || nis < best_nis) {
         best = t.id;
         best_nis = nis;
       }
     }
     *nis_out = best_nis;
+    *closest = best;
     if (best < 0 || !InLoopGate(best_nis, cfg_)) return -1;
     return best;
   }
@@ -808,10 +848,17 @@ class Explorer {
       const auto seen = seen_by_.find({static_cast<int>(k), construct});
       if (seen == seen_by_.end() || open_floor_tracks_.count(static_cast<int>(k))) continue;
       const bool own = track_construct_[k] == construct;
-      const perception::Gap g = own ? tracker_.tracks()[k].best : seen->second;
+      perception::Gap g = own ? tracker_.tracks()[k].best : seen->second;
+      // The track's best sighting may be from the far side: seen through from here, it is
+      // the other way round.
+      if (g.normal.dot(seen->second.normal) < 0.0) g.normal = -g.normal;
       if (KnownHere(g, construct) >= 0) continue;  // e.g. the TR we came through
       double nis = 0.0;
-      const int candidate = LoopCandidate(seen->second, construct, &nis);
+      int closest = -1;
+      const int candidate = LoopCandidate(seen->second, construct, &nis, &closest);
+      if (candidate < 0 && closest >= 0 && (tr_odom_[static_cast<size_t>(closest)].midpoint - g.midpoint).norm() < 2 * cfg_.tr_gate_m) {
+        Log("gap at (" + Fmt(g.midpoint) + ") NIS " + Fmt(nis) + " to TR" + std::to_string(closest) + ": outside the loop gate");
+      }
       // A gap first seen from another construct is that construct's, unless it may close a loop.
       if (!own && candidate < 0) continue;
       map::TransitionRegion tr;
@@ -865,7 +912,7 @@ class Explorer {
         tr.seen_from.push_back(node);
       }
       const int id = result_.map.AddTr(tr);
-      tr_odom_.push_back({tr.midpoint, tr.normal, tr.covariance});
+      tr_odom_.push_back({tr.midpoint, tr.normal, tr.covariance, measured ? node : g.node_id});
       tr_tracks_[id].push_back(static_cast<int>(k));
       Log("gap at (" + Fmt(g.midpoint) + ") -> TR" + std::to_string(id) + " " + map::ToString(tr.status));
       if (tr.status == map::TrStatus::kVerified && measured && cfg_.peek_far_side) Peek(id, *measured, static_cast<int>(k));
@@ -1113,11 +1160,6 @@ class Explorer {
     return best;
   }
 
-  struct TrOdom {
-    Eigen::Vector2d midpoint;  ///< odometry frame, as last measured
-    Eigen::Vector2d normal;
-    Eigen::Matrix2d covariance;
-  };
 
   robot::Robot& robot_;
   const perception::PlaceClassifier& classifier_;
@@ -1157,6 +1199,11 @@ class Explorer {
   perception::ImageFeatures front_features_;              ///< view 0 of the newest node
   long long stored_images_ = 0;
   int chain_node_ = -1;             ///< the node made last (odometry edges chain in time)
+  struct ChainLink {
+    int from = -1;  ///< the node before (-1: the first node)
+    ChainEdge edge;  ///< from that node to this one
+  };
+  std::vector<ChainLink> chain_;    ///< by node id
   double driven_since_node_ = 0.0;  ///< [m] since chain_node_
   double turned_since_node_ = 0.0;  ///< [rad] since chain_node_
   double last_yaw_ = 0.0;
@@ -1170,6 +1217,30 @@ double TrNis(const Eigen::Vector2d& sighting, const Eigen::Matrix2d& sighting_co
 }
 
 bool InLoopGate(double nis, const ExplorerConfig& c) { return nis > c.loop_gate_low && nis < c.loop_gate_high; }
+
+Eigen::Matrix3d RelativeChainCovariance(const std::vector<ChainEdge>& edges) {
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  Pose2 T;
+  for (const ChainEdge& e : edges) {
+    Eigen::Matrix3d Ja, Jb;
+    ComposeJacobians(T, e.T_a_b, &Ja, &Jb);
+    cov = Ja * cov * Ja.transpose() + Jb * e.covariance * Jb.transpose();
+    T = T * e.T_a_b;
+  }
+  return cov;
+}
+
+Eigen::Matrix2d TrInnovationCovariance(const Pose2& T_odom_earlier, const Pose2& T_odom_later,
+                                       const Eigen::Matrix3d& relative_covariance, const Eigen::Vector2d& later_point,
+                                       double sigma_m) {
+  // The later point in the earlier node's frame moves with the relative pose (x, y, yaw):
+  // d/dyaw turns its offset from the later node by 90 degrees.
+  const Eigen::Vector2d lever = T_odom_earlier.Inverse().Rotation() * (later_point - T_odom_later.translation());
+  Eigen::Matrix<double, 2, 3> J;
+  J << 1, 0, -lever.y(), 0, 1, lever.x();
+  const Eigen::Matrix2d R = T_odom_earlier.Rotation();
+  return R * J * relative_covariance * J.transpose() * R.transpose() + 2 * sigma_m * sigma_m * Eigen::Matrix2d::Identity();
+}
 
 ExploreResult Explore(robot::Robot& robot, const perception::PlaceClassifier& classifier, const ExplorerConfig& config,
                       const perception::GapConfig& gap_config, bool keep_images,

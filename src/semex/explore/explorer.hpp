@@ -36,10 +36,15 @@ struct ExplorerConfig {
   double verify_distance_m = 1.1;    ///< gap verification: image taken this far before the gap [m]
   double cross_distance_m = 1.0;     ///< crossing: drive this far beyond the TR [m]
   double reenter_radius_m = 2.0;     ///< beyond a TR, a node of an explored construct this near: back in it [m]
-  double odom_sigma_per_m = 0.02;       ///< odometry position noise per metre driven (1 sigma)
-  double odom_sigma_rad_per_m = 0.003;  ///< odometry heading noise per metre driven [rad/m]
-  double odom_sigma_rad_per_rad = 0.005;///< odometry heading noise per radian turned
+  // The pose source's drift between two nodes (1 sigma, per odometry edge): calibrated on the
+  // scan-matched front end (docs/exploration.md); raw wheel odometry drifts about 4x more.
+  double odom_sigma_m = 0.005;          ///< position noise per edge [m]
+  double odom_sigma_per_m = 0.005;      ///< position noise per metre driven
+  double odom_sigma_rad = 0.001;        ///< heading noise per edge [rad]
+  double odom_sigma_rad_per_m = 0.0003; ///< heading noise per metre driven [rad/m]
+  double odom_sigma_rad_per_rad = 0.001;///< heading noise per radian turned
   double tr_gate_m = 1.0;            ///< a gap within this of a mapped TR is that TR (plus NIS gating)
+  double tr_max_normal_angle_rad = 1.05;  ///< ...and only if seen through from the same side, within this (60 deg) [rad]
   double far_reach_m = 5.0;          ///< far points are taken at most this far along their ray [m]
   int max_nodes_per_construct = 45;  ///< a construct counts as explored after this many nodes
   int max_nodes = 400;
@@ -77,10 +82,13 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("verify_distance_m", c.verify_distance_m, "gap verification image taken this far before the gap [m]");
   v("cross_distance_m", c.cross_distance_m, "crossing: drive this far beyond the TR [m]");
   v("reenter_radius_m", c.reenter_radius_m, "beyond a TR, a node of an explored construct this near means back in it [m]");
-  v("odom_sigma_per_m", c.odom_sigma_per_m, "odometry position noise per metre driven (1 sigma)");
+  v("odom_sigma_m", c.odom_sigma_m, "pose drift between nodes: position noise per odometry edge (1 sigma) [m]");
+  v("odom_sigma_per_m", c.odom_sigma_per_m, "pose drift between nodes: position noise per metre driven (1 sigma)");
+  v("odom_sigma_rad", c.odom_sigma_rad, "pose drift between nodes: heading noise per odometry edge [rad]");
   v("odom_sigma_rad_per_m", c.odom_sigma_rad_per_m, "odometry heading noise per metre driven [rad/m]");
   v("odom_sigma_rad_per_rad", c.odom_sigma_rad_per_rad, "odometry heading noise per radian turned");
   v("tr_gate_m", c.tr_gate_m, "a gap this close to a TR of the same construct is that TR [m]");
+  v("tr_max_normal_angle_rad", c.tr_max_normal_angle_rad, "a gap is a mapped TR only if seen through in the same direction, within this [rad]");
   v("far_reach_m", c.far_reach_m, "far points taken at most this far along their ray [m]");
   v("max_nodes_per_construct", c.max_nodes_per_construct, "a construct counts as explored after this many nodes");
   v("max_nodes", c.max_nodes, "node budget of the whole exploration");
@@ -126,6 +134,25 @@ struct ExploreResult {
 double TrNis(const Eigen::Vector2d& sighting, const Eigen::Matrix2d& sighting_cov, const Eigen::Vector2d& mapped,
              const Eigen::Matrix2d& mapped_cov);
 bool InLoopGate(double nis, const ExplorerConfig& config);
+
+/// One odometry edge of the explorer's node chain: the next node's pose in this node's frame
+/// and the covariance of that (x, y, yaw).
+struct ChainEdge {
+  Pose2 T_a_b;
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+};
+/// Covariance (x, y, yaw) of the last node's pose in the first node's frame, composed along
+/// `edges` in order: the drift between two nodes, without the uncertainty they share.
+Eigen::Matrix3d RelativeChainCovariance(const std::vector<ChainEdge>& edges);
+/// Innovation covariance S of a TR seen again (paper Sec. III-D; docs/exploration.md has our
+/// reading): both sightings carry every pose error made before the earlier of the two nodes
+/// they were seen from, which cancels in the innovation. What is left is the later node's
+/// drift relative to the earlier one (`relative_covariance`, in the earlier node's frame),
+/// moved onto the later sighting's point `later_point` (odometry frame), plus each
+/// sighting's laser noise, `sigma_m` per axis.
+Eigen::Matrix2d TrInnovationCovariance(const Pose2& T_odom_earlier, const Pose2& T_odom_later,
+                                       const Eigen::Matrix3d& relative_covariance, const Eigen::Vector2d& later_point,
+                                       double sigma_m);
 
 /// Runs the exploration; with `keep_images` the result holds every image the map refers to.
 /// `progress` may be empty.
