@@ -16,7 +16,7 @@ ImageFeatures View(const sim::Renderer& r, const Pose2& pose, std::uint64_t seed
 
 // The pair loop detection compares (paper Sec. III-D): a doorway seen from 1.1 m on its far
 // side, and again a little off that pose with other sensor noise, against the view of another
-// door. Same place scores above the explorer's default threshold (0.2), other places below.
+// door. Same place scores above the explorer's default threshold (0.12), other places below.
 TEST(ImageSimilarity, SamePlaceAboveThresholdOtherPlaceBelow) {
   const world::World w = world::LoadWorld("paper-floor");
   const sim::Renderer r(w);
@@ -27,8 +27,8 @@ TEST(ImageSimilarity, SamePlaceAboveThresholdOtherPlaceBelow) {
   ASSERT_GT(a.size(), 50u);
   ASSERT_GT(b.size(), 50u);
   const MatchConfig c;
-  EXPECT_GE(ImageSimilarity(a, a2, c), 0.2);
-  EXPECT_LT(ImageSimilarity(a, b, c), 0.2);
+  EXPECT_GE(ImageSimilarity(a, a2, c), 0.12);
+  EXPECT_LT(ImageSimilarity(a, b, c), 0.12);
   // Symmetric up to RANSAC, bounded by 1; an image with itself is (nearly) all matches.
   EXPECT_NEAR(ImageSimilarity(a, a2, c), ImageSimilarity(a2, a, c), 0.08);
   EXPECT_GT(ImageSimilarity(a, a, c), 0.9);

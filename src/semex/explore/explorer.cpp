@@ -26,7 +26,7 @@ class Explorer {
   Explorer(robot::Robot& robot, const perception::PlaceClassifier& classifier, const ExplorerConfig& config,
            const perception::GapConfig& gaps, bool keep_images,
            const std::function<void(const ExploreProgress&)>& progress)
-      : robot_(robot), classifier_(classifier), cfg_(config), gap_cfg_(gaps), keep_images_(keep_images), progress_(progress) {
+      : robot_(robot), drift_(robot.Info().odometry_drift), classifier_(classifier), cfg_(config), gap_cfg_(gaps), keep_images_(keep_images), progress_(progress) {
     gap_cfg_.laser_x_m = robot.Info().laser_x_m;
     result_.map.classes = classifier.classes();
   }
@@ -208,8 +208,10 @@ class Explorer {
       const map::ImageNode* p = result_.map.FindNode(prev);
       rel = p->T_odom_node.Between(T);
       const double d = std::max(driven_since_node_, rel.translation().norm());
-      const double s_xy = cfg_.odom_sigma_per_m * d + cfg_.odom_sigma_m;
-      const double s_th = cfg_.odom_sigma_rad_per_m * d + cfg_.odom_sigma_rad_per_rad * turned_since_node_ + cfg_.odom_sigma_rad;
+      // The drift the robot reports of its odometry (scan-matched or wheels).
+      const robot::OdometryDrift& dr = drift_;
+      const double s_xy = dr.sigma_per_m * d + dr.sigma_m;
+      const double s_th = dr.sigma_rad_per_m * d + dr.sigma_rad_per_rad * turned_since_node_ + dr.sigma_rad;
       Q = Eigen::Vector3d(s_xy * s_xy, s_xy * s_xy, s_th * s_th).asDiagonal();
       Eigen::Matrix3d Ja, Jb;
       ComposeJacobians(p->T_odom_node, rel, &Ja, &Jb);
@@ -1162,6 +1164,7 @@ class Explorer {
 
 
   robot::Robot& robot_;
+  const robot::OdometryDrift drift_;  ///< what the robot reports of its odometry's drift
   const perception::PlaceClassifier& classifier_;
   ExplorerConfig cfg_;
   perception::GapConfig gap_cfg_;

@@ -36,13 +36,6 @@ struct ExplorerConfig {
   double verify_distance_m = 1.1;    ///< gap verification: image taken this far before the gap [m]
   double cross_distance_m = 1.0;     ///< crossing: drive this far beyond the TR [m]
   double reenter_radius_m = 2.0;     ///< beyond a TR, a node of an explored construct this near: back in it [m]
-  // The pose source's drift between two nodes (1 sigma, per odometry edge): calibrated on the
-  // scan-matched front end (docs/exploration.md); raw wheel odometry drifts about 4x more.
-  double odom_sigma_m = 0.005;          ///< position noise per edge [m]
-  double odom_sigma_per_m = 0.005;      ///< position noise per metre driven
-  double odom_sigma_rad = 0.001;        ///< heading noise per edge [rad]
-  double odom_sigma_rad_per_m = 0.0003; ///< heading noise per metre driven [rad/m]
-  double odom_sigma_rad_per_rad = 0.001;///< heading noise per radian turned
   double tr_gate_m = 1.0;            ///< a gap within this of a mapped TR is that TR (plus NIS gating)
   double tr_max_normal_angle_rad = 1.05;  ///< ...and only if seen through from the same side, within this (60 deg) [rad]
   double far_reach_m = 5.0;          ///< far points are taken at most this far along their ray [m]
@@ -56,7 +49,7 @@ struct ExplorerConfig {
   double min_passage_depth_m = 0.3;  ///< a peek that cannot get this far through rejects the TR [m]
   double loop_gate_low = ChiSquare2Quantile(0.001);  ///< NIS must exceed this (gate1)...
   double loop_gate_high = ChiSquare2Quantile(0.99);  ///< ...and stay below this (gate2)
-  double loop_similarity = 0.2;      ///< S(I1, I2) at or above this confirms a loop (calibrated, see docs)
+  double loop_similarity = 0.12;     ///< S(I1, I2) at or above this confirms a loop (calibrated, see docs)
   double tr_sigma_m = 0.05;          ///< laser measurement of a door's midpoint, per axis [m]
   double tr_sigma_rad = 0.03;        ///< laser measurement of a door's orientation (its wall line) [rad]
   bool tr_sightings_in_graph = true; ///< every laser sighting of a TR from a node joins the pose graph
@@ -82,11 +75,6 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("verify_distance_m", c.verify_distance_m, "gap verification image taken this far before the gap [m]");
   v("cross_distance_m", c.cross_distance_m, "crossing: drive this far beyond the TR [m]");
   v("reenter_radius_m", c.reenter_radius_m, "beyond a TR, a node of an explored construct this near means back in it [m]");
-  v("odom_sigma_m", c.odom_sigma_m, "pose drift between nodes: position noise per odometry edge (1 sigma) [m]");
-  v("odom_sigma_per_m", c.odom_sigma_per_m, "pose drift between nodes: position noise per metre driven (1 sigma)");
-  v("odom_sigma_rad", c.odom_sigma_rad, "pose drift between nodes: heading noise per odometry edge [rad]");
-  v("odom_sigma_rad_per_m", c.odom_sigma_rad_per_m, "odometry heading noise per metre driven [rad/m]");
-  v("odom_sigma_rad_per_rad", c.odom_sigma_rad_per_rad, "odometry heading noise per radian turned");
   v("tr_gate_m", c.tr_gate_m, "a gap this close to a TR of the same construct is that TR [m]");
   v("tr_max_normal_angle_rad", c.tr_max_normal_angle_rad, "a gap is a mapped TR only if seen through in the same direction, within this [rad]");
   v("far_reach_m", c.far_reach_m, "far points taken at most this far along their ray [m]");

@@ -27,6 +27,27 @@ struct MotionResult {
 
 const char* ToString(MotionStatus s);
 
+/// How far the robot's odometry drifts from one pose to the next (1 sigma), as its driver
+/// knows it (ROS: the covariance of nav_msgs/Odometry): per stretch between two poses, a
+/// constant plus terms growing with the distance driven and the angle turned. The explorer's
+/// node covariances and loop gating use it.
+struct OdometryDrift {
+  double sigma_m = 0.01;             ///< position, per stretch [m]
+  double sigma_per_m = 0.02;         ///< position, per metre driven
+  double sigma_rad = 0.005;          ///< heading, per stretch [rad]
+  double sigma_rad_per_m = 0.003;    ///< heading, per metre driven [rad/m]
+  double sigma_rad_per_rad = 0.005;  ///< heading, per radian turned
+};
+
+template <typename V>
+void VisitConfig(OdometryDrift& c, V&& v) {
+  v("sigma_m", c.sigma_m, "odometry drift between two poses (1 sigma): position, per stretch [m]");
+  v("sigma_per_m", c.sigma_per_m, "position, per metre driven");
+  v("sigma_rad", c.sigma_rad, "heading, per stretch [rad]");
+  v("sigma_rad_per_m", c.sigma_rad_per_m, "heading, per metre driven [rad/m]");
+  v("sigma_rad_per_rad", c.sigma_rad_per_rad, "heading, per radian turned");
+}
+
 /// What the robot is: geometry and sensor layout, for planning and perception.
 struct RobotInfo {
   double radius_m = 0.25;
@@ -38,6 +59,7 @@ struct RobotInfo {
   double laser_fov_rad = M_PI;
   double laser_range_max_m = 10.0;
   double laser_range_stddev_m = 0.01;
+  OdometryDrift odometry_drift;
 };
 
 class Robot {

@@ -36,6 +36,7 @@ robot::RobotInfo SimRobot::Info() const {
   info.laser_fov_rad = config_.laser.fov_rad;
   info.laser_range_max_m = config_.laser.range_max_m;
   info.laser_range_stddev_m = config_.laser.range_stddev_m;
+  info.odometry_drift = config_.odometry_drift;
   return info;
 }
 

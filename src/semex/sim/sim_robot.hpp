@@ -30,6 +30,9 @@ struct SimConfig {
   OdometryNoiseConfig odometry;
   CameraConfig camera;
   ControllerConfig controller;
+  /// What the simulated driver reports of its wheel odometry's drift (robot::RobotInfo); the
+  /// defaults suit the default `odometry` noise (drift of about 2 % of the distance).
+  robot::OdometryDrift odometry_drift;
 };
 
 template <typename V>
@@ -44,6 +47,7 @@ void VisitConfig(SimConfig& c, V&& v) {
   v.Section("odometry", c.odometry);
   v.Section("camera", c.camera);
   v.Section("controller", c.controller);
+  v.Section("odometry_drift", c.odometry_drift);
 }
 
 /// One record of the ground-truth log.

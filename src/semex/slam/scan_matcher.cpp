@@ -219,6 +219,12 @@ robot::MotionResult ScanMatchedRobot::FollowPath(const std::vector<Eigen::Vector
 
 robot::MotionResult ScanMatchedRobot::Turn(double angle_rad) { return robot_.Turn(angle_rad); }
 
+robot::RobotInfo ScanMatchedRobot::Info() const {
+  robot::RobotInfo info = robot_.Info();
+  if (config_.enabled) info.odometry_drift = config_.drift;
+  return info;
+}
+
 robot::Odometry ScanMatchedRobot::GetOdometry() const {
   robot::Odometry o = robot_.GetOdometry();
   o.T_odom_robot = T_map_odom_ * o.T_odom_robot;

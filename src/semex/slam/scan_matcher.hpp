@@ -35,6 +35,9 @@ struct ScanMatcherConfig {
   double max_correction_rad = 0.2;  ///< a heading correction beyond this is refused [rad]
   double match_every_m = 0.5;       ///< during a motion, a streamed scan is matched after this much travel [m]
   double match_every_rad = 0.5;     ///< ...or this much turning [rad]
+  /// The matched pose's drift between two poses, as the explorer is told it (RobotInfo):
+  /// calibrated on generated-world runs (docs/exploration.md), about 4x less than the wheels'.
+  robot::OdometryDrift drift{0.005, 0.005, 0.001, 0.0003, 0.001};
 };
 
 template <typename V>
@@ -56,6 +59,7 @@ void VisitConfig(ScanMatcherConfig& c, V&& v) {
   v("max_correction_rad", c.max_correction_rad, "heading corrections larger than this are refused [rad]");
   v("match_every_m", c.match_every_m, "during a motion, a streamed scan is matched after this much travel (0: none) [m]");
   v("match_every_rad", c.match_every_rad, "during a motion, a streamed scan is matched after this much turning (0: none) [rad]");
+  v.Section("drift", c.drift);
 }
 
 /// Distance from any point to the nearest wall point inserted so far, saturating at
@@ -122,7 +126,8 @@ class ScanMatchedRobot : public robot::Robot {
   /// Goals in a frame of the caller's: T_map_goals, composed with the correction.
   void SetGoalFrame(GoalFrame frame) override { goal_frame_ = std::move(frame); }
   double Now() const override { return robot_.Now(); }
-  robot::RobotInfo Info() const override { return robot_.Info(); }
+  /// The wrapped robot's, with the matched pose's drift.
+  robot::RobotInfo Info() const override;
 
   int matches_accepted() const { return accepted_; }
   int matches_refused() const { return refused_; }
