@@ -154,6 +154,24 @@ TEST(LoopGate, NisAndGatesAsComputedByHand) {
   EXPECT_FALSE(InLoopGate(TrNis({0, 0}, half, {0, 0}, half), c));
 }
 
+// Paper Sec. IV-B's corridor: two doors on the left wall (y = 2, seen through towards +y), one
+// on the right (y = 0, towards -y). On the way back the same doors come in reverse order and
+// the other way round in the robot's frame, but each wall's doors keep their order along it.
+TEST(CorridorAssociation, NearestOnTheSameWallKeepsSideAndOrder) {
+  const std::vector<CorridorTr> mapped = {{0, {3.0, 2.0}, {0, 1}}, {1, {5.5, 2.0}, {0, 1}}, {2, {4.0, 0.0}, {0, -1}}};
+  // Drifted 1.1 m along the corridor from door 0 towards door 1: still door 0, the nearer.
+  EXPECT_EQ(NearestOnTheSameWall(mapped, {4.1, 2.05}, {0, 1}, 1.05, 0.5), 0);
+  EXPECT_EQ(NearestOnTheSameWall(mapped, {4.4, 1.95}, {0, 1}, 1.05, 0.5), 1);
+  // The same place seen through the other wall: only the right-hand door.
+  EXPECT_EQ(NearestOnTheSameWall(mapped, {4.1, 0.05}, {0, -1}, 1.05, 0.5), 2);
+  // Seen through the other way (from beyond the left wall): none of them (the right-hand door
+  // faces that way but is on the other wall line).
+  EXPECT_EQ(NearestOnTheSameWall(mapped, {3.0, 2.0}, {0, -1}, 1.05, 0.5), -1);
+  // Off the wall line (an L corridor's other arm, facing the same way): none.
+  EXPECT_EQ(NearestOnTheSameWall({mapped[0], mapped[1]}, {3.0, 5.0}, {0, 1}, 1.05, 0.5), -1);
+  EXPECT_EQ(NearestOnTheSameWall({}, {3.0, 2.0}, {0, 1}, 1.05, 0.5), -1);
+}
+
 // The drift between two nodes, composed along the chain between them: position noise adds up,
 // heading noise swings what follows it by its lever arm.
 TEST(LoopGate, RelativeCovarianceComposesTheChainBetweenTwoNodes) {

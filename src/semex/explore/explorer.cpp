@@ -746,21 +746,36 @@ class Explorer {
     return std::nullopt;
   }
 
-  // A TR the current construct already knows (it was mapped here, or we came through it).
-  // Within tr_gate_m, or (drift grows) within twice that and inside the NIS gate.
+  // A TR the current construct already knows (it was mapped here, or we came through it):
+  // the nearest within tr_gate_m, or (drift grows) within twice that and inside the NIS gate.
   // Only a door seen through in the same direction: two doors facing each other across a
   // corridor are 2 m apart, and from the corridor one is seen through towards +y, the other -y.
+  // In a corridor, only the TR nearest along the gap's wall (association by side and order,
+  // paper Sec. IV-B).
   int KnownHere(const perception::Gap& g, int construct) const {
+    std::vector<CorridorTr> here;
     for (const map::TransitionRegion& t : result_.map.trs) {
       if (t.construct_a != construct && t.construct_b != construct) continue;
       const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
-      if (!SeenThroughAlike(o.normal, t.construct_a == construct, g.normal)) continue;
+      here.push_back({t.id, o.midpoint, t.construct_a == construct ? o.normal : Eigen::Vector2d(-o.normal)});
+    }
+    if (IsCorridor(result_.map.FindConstruct(construct)->label)) {
+      const int nearest = NearestOnTheSameWall(here, g.midpoint, g.normal, cfg_.tr_max_normal_angle_rad, cfg_.corridor_wall_offset_m);
+      here.erase(std::remove_if(here.begin(), here.end(), [&](const CorridorTr& t) { return t.id != nearest; }), here.end());
+    }
+    int best = -1;
+    double best_d = 0.0;
+    for (const CorridorTr& t : here) {
+      if (t.normal.dot(g.normal) <= std::cos(cfg_.tr_max_normal_angle_rad)) continue;
+      const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
       const double d = (o.midpoint - g.midpoint).norm();
+      if (best >= 0 && d >= best_d) continue;
       if (d < cfg_.tr_gate_m || (d < 2 * cfg_.tr_gate_m && SightingNis(g, o) < cfg_.loop_gate_high)) {
-        return t.id;
+        best = t.id;
+        best_d = d;
       }
     }
-    return -1;
+    return best;
   }
 
   // NIS of a gap against a mapped TR, with S from the drift between the two nodes they were
@@ -1220,6 +1235,23 @@ double TrNis(const Eigen::Vector2d& sighting, const Eigen::Matrix2d& sighting_co
 }
 
 bool InLoopGate(double nis, const ExplorerConfig& c) { return nis > c.loop_gate_low && nis < c.loop_gate_high; }
+
+int NearestOnTheSameWall(const std::vector<CorridorTr>& mapped, const Eigen::Vector2d& midpoint,
+                         const Eigen::Vector2d& normal, double max_normal_angle_rad, double max_wall_offset_m) {
+  int best = -1;
+  double best_along = 0.0;
+  for (const CorridorTr& t : mapped) {
+    if (t.normal.dot(normal) <= std::cos(max_normal_angle_rad)) continue;  // the other wall
+    const Eigen::Vector2d d = midpoint - t.midpoint;
+    if (std::abs(d.dot(t.normal)) > max_wall_offset_m) continue;  // another wall line (an L's other arm)
+    const double along = std::abs(d.x() * -t.normal.y() + d.y() * t.normal.x());
+    if (best < 0 || along < best_along) {
+      best = t.id;
+      best_along = along;
+    }
+  }
+  return best;
+}
 
 Eigen::Matrix3d RelativeChainCovariance(const std::vector<ChainEdge>& edges) {
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();

@@ -38,6 +38,7 @@ struct ExplorerConfig {
   double reenter_radius_m = 2.0;     ///< beyond a TR, a node of an explored construct this near: back in it [m]
   double tr_gate_m = 1.0;            ///< a gap within this of a mapped TR is that TR (plus NIS gating)
   double tr_max_normal_angle_rad = 1.05;  ///< ...and only if seen through from the same side, within this (60 deg) [rad]
+  double corridor_wall_offset_m = 0.5;    ///< corridors: a gap this near a TR's wall line is on its wall (order association) [m]
   double far_reach_m = 5.0;          ///< far points are taken at most this far along their ray [m]
   int max_nodes_per_construct = 45;  ///< a construct counts as explored after this many nodes
   int max_nodes = 400;
@@ -77,6 +78,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("reenter_radius_m", c.reenter_radius_m, "beyond a TR, a node of an explored construct this near means back in it [m]");
   v("tr_gate_m", c.tr_gate_m, "a gap this close to a TR of the same construct is that TR [m]");
   v("tr_max_normal_angle_rad", c.tr_max_normal_angle_rad, "a gap is a mapped TR only if seen through in the same direction, within this [rad]");
+  v("corridor_wall_offset_m", c.corridor_wall_offset_m, "corridors: a gap this near a TR's wall line is on its wall, for association by side and order [m]");
   v("far_reach_m", c.far_reach_m, "far points taken at most this far along their ray [m]");
   v("max_nodes_per_construct", c.max_nodes_per_construct, "a construct counts as explored after this many nodes");
   v("max_nodes", c.max_nodes, "node budget of the whole exploration");
@@ -122,6 +124,23 @@ struct ExploreResult {
 double TrNis(const Eigen::Vector2d& sighting, const Eigen::Matrix2d& sighting_cov, const Eigen::Vector2d& mapped,
              const Eigen::Matrix2d& mapped_cov);
 bool InLoopGate(double nis, const ExplorerConfig& config);
+
+/// A TR of a corridor as the order association sees it: its midpoint and the direction it is
+/// seen through from the corridor (out of the corridor, through its wall).
+struct CorridorTr {
+  int id = -1;
+  Eigen::Vector2d midpoint = Eigen::Vector2d::Zero();
+  Eigen::Vector2d normal = Eigen::Vector2d::UnitX();
+};
+/// Corridor TR association by side and order (paper Sec. IV-B: the TRs of a corridor lie on
+/// either side of it, and on the way back "the same TRs would be detected in the reverse order
+/// and in the opposite directions"): of the TRs on the wall a gap (`midpoint`, seen through
+/// along `normal`) lies in — seen through the same way, within `max_normal_angle_rad`, and
+/// within `max_wall_offset_m` of the TR's wall line — the one nearest along the wall. That is
+/// the only TR the gap may be (distance and NIS gates still decide); -1 when none is on its
+/// wall. Nearer along the wall than any other keeps the order whatever the drift across it.
+int NearestOnTheSameWall(const std::vector<CorridorTr>& mapped, const Eigen::Vector2d& midpoint,
+                         const Eigen::Vector2d& normal, double max_normal_angle_rad, double max_wall_offset_m);
 
 /// One odometry edge of the explorer's node chain: the next node's pose in this node's frame
 /// and the covariance of that (x, y, yaw).
