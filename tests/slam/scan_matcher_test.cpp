@@ -86,6 +86,17 @@ TEST(ScanMatcherConfig, BadValuesAreErrorsNamingTheField) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("scan_matching.huber_m"), std::string::npos) << e.what();
   }
+  ScanMatcherConfig drift;
+  drift.drift.sigma_rad_per_m = std::nan("");
+  try {
+    ScanMatchedRobot robot(sim, drift);
+    FAIL() << "no error for a NaN drift";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("scan_matching.drift.sigma_rad_per_m"), std::string::npos) << e.what();
+  }
+  sim::SimConfig sc;
+  sc.odometry_drift.sigma_m = -0.1;
+  EXPECT_THROW(sim::SimRobot(w, Pose2(1.0, 1.0, 0.0), sc), Error);
 }
 
 TEST(ScanPoints, SkipsInvalidAndNoReturnBeams) {

@@ -804,9 +804,8 @@ class Explorer {
 
   // Loop detection, first step (paper Sec. III-D): the TR mapped from another construct,
   // still open on its far side and with a far-side image, that is closest to the gap by NIS,
-  // if gate1 < NIS < gate2. S is the gap's covariance (robot pose uncertainty projected onto
-  // the midpoint plus laser noise) plus the mapped TR's.
-  // `closest` gets that TR even when it is outside the gate (-1: none).
+  // if gate1 < NIS < gate2, with S from the drift between the two nodes (SightingNis).
+  // Seen from the far side, its normal is reversed. `closest` gets that TR even when it is outside the gate (-1: none).
   int LoopCandidate(const perception::Gap& g, int construct, double* nis_out, int* closest) const {
     int best = -1;
     double best_nis = 0.0;
@@ -1176,7 +1175,6 @@ class Explorer {
     }
     return best;
   }
-
 
   robot::Robot& robot_;
   const robot::OdometryDrift drift_;  ///< what the robot reports of its odometry's drift

@@ -1,1 +1,1 @@
-semex_add_module(robot SOURCES robot.cpp DEPS semex::geometry)
+semex_add_module(robot SOURCES robot.cpp DEPS semex::geometry semex::base)

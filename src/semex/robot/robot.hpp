@@ -48,6 +48,9 @@ void VisitConfig(OdometryDrift& c, V&& v) {
   v("sigma_rad_per_rad", c.sigma_rad_per_rad, "heading, per radian turned");
 }
 
+/// Throws semex::Error naming `section`.<field> unless every sigma is finite and >= 0.
+void ValidateOdometryDrift(const OdometryDrift& drift, const std::string& section);
+
 /// What the robot is: geometry and sensor layout, for planning and perception.
 struct RobotInfo {
   double radius_m = 0.25;

@@ -18,6 +18,7 @@ SimRobot::SimRobot(const world::World& world, const Pose2& start, const SimConfi
       T_odom_robot_(start),
       T_world_odom_() {
   if (!(config.dt_s > 0.0)) throw std::invalid_argument("SimConfig.dt_s must be positive");
+  robot::ValidateOdometryDrift(config.odometry_drift, "sim.odometry_drift");
   if (!grid_.DiscFree(start.translation(), config.radius_m)) {
     throw std::invalid_argument("start pose (" + std::to_string(start.x()) + ", " + std::to_string(start.y()) +
                                 ") is not free for a robot of radius " + std::to_string(config.radius_m) + " m");

@@ -144,6 +144,7 @@ ScanMatchedRobot::ScanMatchedRobot(robot::Robot& robot, const ScanMatcherConfig&
     if (!(v > 0.0)) throw Error("", std::string("scan_matching.") + name, "must be positive, not " + std::to_string(v));
   }
   if (config.iterations < 1 || config.point_stride < 1) throw Error("", "scan_matching.iterations / point_stride", "must be at least 1");
+  robot::ValidateOdometryDrift(config.drift, "scan_matching.drift");
   robot_.SetScanListener([this](const robot::LaserScan& scan, const robot::Odometry& odometry) { OnScan(scan, odometry); });
   robot_.SetGoalFrame([this] { return goal_frame_ ? T_map_odom_.Inverse() * goal_frame_() : T_map_odom_.Inverse(); });
 }
