@@ -14,6 +14,7 @@ void AddRelaxCommand(CLI::App& app);
 void AddExploreCommand(CLI::App& app);
 void AddLocalizeCommands(CLI::App& app);
 void AddSimilarityCommand(CLI::App& app);
+void AddLoopsCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 
 }  // namespace semex::app

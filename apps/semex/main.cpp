@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   semex::app::AddExploreCommand(app);
   semex::app::AddLocalizeCommands(app);
   semex::app::AddSimilarityCommand(app);
+  semex::app::AddLoopsCommand(app);
   semex::app::AddBenchCommand(app);
   semex::app::AddConfigCommand(app);
   try {

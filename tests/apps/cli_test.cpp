@@ -328,6 +328,18 @@ TEST(Cli, LocalizeAndEvalLocalizeOnASavedMap) {
   for (const char* k : {"queries", "localized", "within_0.25m_5deg", "median_pos_err_m", "p95_pos_err_m", "median_yaw_err_deg", "ms_per_query"}) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
+  // The loop-detection baselines on the same run's images: both methods and the TR figures.
+  const CliResult loops = Semex("eval-loops " + (dir / "m") + " --json " + (dir / "loops.json"));
+  ASSERT_EQ(loops.code, 0) << loops.out;
+  std::ifstream lpj(dir / "loops.json");
+  const nlohmann::json lp = nlohmann::json::parse(lpj);
+  ASSERT_EQ(lp["methods"].size(), 2u);
+  EXPECT_EQ(lp["methods"][0]["method"], "all_pairs");
+  EXPECT_EQ(lp["methods"][1]["method"], "inverted_index");
+  EXPECT_GE(lp["methods"][0]["comparisons"].get<long long>(), lp["methods"][1]["comparisons"].get<long long>());
+  EXPECT_TRUE(lp["tr"].contains("comparisons"));
+  EXPECT_GT(lp["images"].get<int>(), 0);
+  EXPECT_NE(Semex("eval-loops " + (dir / "nowhere")).code, 0);
   EXPECT_EQ(j["queries"], 5);
   EXPECT_NE(Semex("localize " + (dir / "nowhere") + " " + (dir / "flat.pgm")).code, 0);
 }
