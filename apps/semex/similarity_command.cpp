@@ -112,6 +112,7 @@ std::vector<eval::LoopImage> LoadLoopImages(const std::string& dir, const map::H
 void AddLoopsCommand(CLI::App& app) {
   struct Args {
     std::string map_dir, json, config;
+    double similarity = -1.0;
     eval::LoopBaselineConfig baseline;
   };
   auto a = std::make_shared<Args>();
@@ -119,12 +120,13 @@ void AddLoopsCommand(CLI::App& app) {
   cmd->add_option("map_dir", a->map_dir, "directory written by semex explore (map.json, images/, trajectory_ground_truth.tum)")->required();
   cmd->add_option("--min-separation", a->baseline.min_separation_s, "stored images taken this recently are the same visit [s]")->capture_default_str();
   cmd->add_option("--candidates", a->baseline.index_candidates, "inverted index: stored images verified per query")->capture_default_str();
+  cmd->add_option("--similarity", a->similarity, "threshold for the baselines (default: explore.loop_similarity, the TR method's)");
   cmd->add_option("--json", a->json, "write the figures as JSON");
   cmd->add_option("--config", a->config, "YAML config (explore.matching, explore.loop_similarity, classifier.features)");
   cmd->callback([a]() {
     const AppConfig config = LoadAppConfig(a->config);
     eval::LoopBaselineConfig bc = a->baseline;
-    bc.similarity = config.explore.loop_similarity;
+    bc.similarity = a->similarity >= 0.0 ? a->similarity : config.explore.loop_similarity;
     const map::HybridMap m = io::LoadMap(a->map_dir + "/map.json");
     const perception::PlaceClassifier model = eval::LoadOrTrainDefaultModel(eval::DefaultCacheDir(), {});
     const std::vector<eval::LoopImage> images = LoadLoopImages(a->map_dir, m, config.classifier.features, model.vocabulary());
