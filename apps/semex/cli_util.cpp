@@ -1,5 +1,7 @@
 #include "apps/semex/cli_util.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -9,6 +11,7 @@
 #include "semex/base/error.hpp"
 #include "semex/io/config_yaml.hpp"
 #include "semex/io/files.hpp"
+#include "semex/io/image_io.hpp"
 
 namespace semex::app {
 
@@ -74,5 +77,22 @@ std::vector<Eigen::Vector2d> Densify(const std::vector<Eigen::Vector2d>& path, d
   return out;
 }
 
+
+std::vector<perception::ImageFeatures> ExtractNodeImageFeatures(const std::string& dir, const std::vector<std::string>& paths,
+                                                                const perception::FeatureConfig& features) {
+  std::vector<perception::ImageFeatures> out(paths.size());
+  std::vector<std::string> errors(paths.size());
+  tbb::parallel_for(size_t{0}, paths.size(), [&](size_t i) {
+    try {
+      out[i] = perception::ExtractFeatures(io::ReadImage(paths[i]), features);
+    } catch (const std::exception& e) {
+      errors[i] = e.what();
+    }
+  });
+  for (const std::string& e : errors) {
+    if (!e.empty()) throw Error(dir, "", "cannot read a node image: " + e);
+  }
+  return out;
+}
 
 }  // namespace semex::app

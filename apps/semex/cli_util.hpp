@@ -7,6 +7,7 @@
 
 #include "apps/semex/app_config.hpp"
 #include "semex/geometry/pose2.hpp"
+#include "semex/perception/features.hpp"
 
 namespace semex::app {
 
@@ -18,6 +19,10 @@ AppConfig LoadAppConfig(const std::string& path);
 void WriteJson(const std::string& path, const std::string& json_text);
 /// Waypoints from a file: one "x y" per line (world frame, metres; '#' comments, commas allowed).
 std::vector<Eigen::Vector2d> ReadWaypoints(const std::string& path);
+/// The features of a saved map's node images (`paths`), read and extracted in parallel;
+/// throws semex::Error naming the map directory `dir` when one cannot be read.
+std::vector<perception::ImageFeatures> ExtractNodeImageFeatures(const std::string& dir, const std::vector<std::string>& paths,
+                                                                const perception::FeatureConfig& features);
 /// Splits a polyline into stops at most `spacing` apart (keeping the corners).
 std::vector<Eigen::Vector2d> Densify(const std::vector<Eigen::Vector2d>& path, double spacing);
 

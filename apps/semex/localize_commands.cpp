@@ -1,6 +1,4 @@
 // semex localize / eval-localize: image-based localization in a saved hybrid map (paper Sec. III-E).
-#include <tbb/parallel_for.h>
-
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -37,19 +35,10 @@ LoadedMap LoadForLocalization(const std::string& dir, const perception::FeatureC
       out.images.push_back(std::move(im));
     }
   }
-  std::vector<std::string> errors(out.images.size());
-  tbb::parallel_for(size_t{0}, out.images.size(), [&](size_t i) {
-    localize::MapImage& im = out.images[i];
-    const std::string path = dir + "/" + out.map.FindNode(im.node)->views[static_cast<size_t>(im.view)].image;
-    try {
-      im.features = perception::ExtractFeatures(io::ReadImage(path), features);
-    } catch (const std::exception& e) {
-      errors[i] = e.what();
-    }
-  });
-  for (const std::string& e : errors) {
-    if (!e.empty()) throw Error(dir, "", "cannot read a node image: " + e);
-  }
+  std::vector<std::string> paths;
+  for (const localize::MapImage& im : out.images) paths.push_back(dir + "/" + out.map.FindNode(im.node)->views[static_cast<size_t>(im.view)].image);
+  std::vector<perception::ImageFeatures> f = ExtractNodeImageFeatures(dir, paths, features);
+  for (size_t i = 0; i < out.images.size(); ++i) out.images[i].features = std::move(f[i]);
   return out;
 }
 

@@ -15,7 +15,6 @@
 #include "semex/eval/loop_baselines.hpp"
 #include "semex/eval/place_eval.hpp"
 #include "semex/eval/similarity_eval.hpp"
-#include "semex/io/image_io.hpp"
 #include "semex/io/map_io.hpp"
 #include "semex/io/trajectory_io.hpp"
 #include "semex/world/load.hpp"
@@ -92,18 +91,11 @@ std::vector<eval::LoopImage> LoadLoopImages(const std::string& dir, const map::H
       paths.push_back(dir + "/" + v.image);
     }
   }
-  std::vector<std::string> errors(images.size());
+  std::vector<perception::ImageFeatures> f = ExtractNodeImageFeatures(dir, paths, features);
   tbb::parallel_for(size_t{0}, images.size(), [&](size_t i) {
-    try {
-      images[i].features = perception::ExtractFeatures(io::ReadImage(paths[i]), features);
-      if (images[i].features.size()) images[i].words = vocabulary.Assign(perception::DescriptorsAsFloat(images[i].features));
-    } catch (const std::exception& e) {
-      errors[i] = e.what();
-    }
+    images[i].features = std::move(f[i]);
+    if (images[i].features.size()) images[i].words = vocabulary.Assign(perception::DescriptorsAsFloat(images[i].features));
   });
-  for (const std::string& e : errors) {
-    if (!e.empty()) throw Error(dir, "", "cannot read a node image: " + e);
-  }
   return images;
 }
 

@@ -219,8 +219,7 @@ class Explorer {
     }
     driven_since_node_ = turned_since_node_ = 0.0;
     const int id = result_.map.AddNode(construct, T, cov, f.stamp_s);
-    chain_.resize(static_cast<size_t>(id) + 1);
-    chain_[static_cast<size_t>(id)] = {prev, {rel, prev >= 0 ? Q : Eigen::Matrix3d::Zero()}};
+    chain_.push_back({rel, prev >= 0 ? Q : Eigen::Matrix3d::Zero()});
     map::ImageNode& n = *result_.map.FindNode(id);
     std::vector<double> mean(classifier_.classes().size(), 0.0);
     for (size_t k = 0; k < f.views.size(); ++k) {
@@ -757,6 +756,7 @@ class Explorer {
     for (const map::TransitionRegion& t : result_.map.trs) {
       if (t.construct_a != construct && t.construct_b != construct) continue;
       const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
+      if (!SeenThroughAlike(o.normal, t.construct_a == construct, g.normal)) continue;
       here.push_back({t.id, o.midpoint, t.construct_a == construct ? o.normal : Eigen::Vector2d(-o.normal)});
     }
     if (IsCorridor(result_.map.FindConstruct(construct)->label)) {
@@ -766,7 +766,6 @@ class Explorer {
     int best = -1;
     double best_d = 0.0;
     for (const CorridorTr& t : here) {
-      if (t.normal.dot(g.normal) <= std::cos(cfg_.tr_max_normal_angle_rad)) continue;
       const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
       const double d = (o.midpoint - g.midpoint).norm();
       if (best >= 0 && d >= best_d) continue;
@@ -784,12 +783,7 @@ class Explorer {
     if (g.node_id < 0 || o.node < 0) return TrNis(g.midpoint, g.covariance, o.midpoint, o.covariance);
     const bool gap_later = g.node_id >= o.node;
     const int earlier = gap_later ? o.node : g.node_id, later = gap_later ? g.node_id : o.node;
-    std::vector<ChainEdge> edges;
-    for (int n = later; n != earlier; n = chain_[static_cast<size_t>(n)].from) {
-      if (n < 0) return TrNis(g.midpoint, g.covariance, o.midpoint, o.covariance);  // not on one chain
-      edges.push_back(chain_[static_cast<size_t>(n)].edge);
-    }
-    std::reverse(edges.begin(), edges.end());
+    const std::vector<ChainEdge> edges(chain_.begin() + earlier + 1, chain_.begin() + later + 1);
     const Eigen::Matrix2d S = TrInnovationCovariance(OdomPose(earlier), OdomPose(later), RelativeChainCovariance(edges),
                                                      gap_later ? g.midpoint : o.midpoint, cfg_.tr_sigma_m);
     return Nis(g.midpoint - o.midpoint, S);
@@ -1215,11 +1209,9 @@ class Explorer {
   perception::ImageFeatures front_features_;              ///< view 0 of the newest node
   long long stored_images_ = 0;
   int chain_node_ = -1;             ///< the node made last (odometry edges chain in time)
-  struct ChainLink {
-    int from = -1;  ///< the node before (-1: the first node)
-    ChainEdge edge;  ///< from that node to this one
-  };
-  std::vector<ChainLink> chain_;    ///< by node id
+  /// By node id: the odometry edge from the node made before it (nodes are made in id order,
+  /// one chain in time; the first node's edge is empty).
+  std::vector<ChainEdge> chain_;
   double driven_since_node_ = 0.0;  ///< [m] since chain_node_
   double turned_since_node_ = 0.0;  ///< [rad] since chain_node_
   double last_yaw_ = 0.0;
