@@ -43,5 +43,60 @@ TEST(GridPlanner, UnreachableGoalIsNullopt) {
   EXPECT_FALSE(planner.Plan({2, 1}, {50, 50}).has_value());  // outside the map
 }
 
+// An updated planner is the planner a new one would be: the same clearance in every cell
+// (clamped at the limit) and the same plans, whether the change is a new wall, a wall
+// removed or unknown space becoming free.
+TEST(GridPlanner, UpdateAroundAChangeEqualsANewPlanner) {
+  PlannerConfig pc;
+  pc.unknown_is_free = true;
+  pc.max_clearance_m = pc.preferred_clearance_m;
+  OccupancyGrid g = WallWithGap();
+  for (int iy = 20; iy < 60; ++iy) {
+    for (int ix = 150; ix < 190; ++ix) g.set(ix, iy, Cell::kUnknown);
+  }
+  GridPlanner updated(g, pc);
+  PlanWorkspace workspace;
+  for (int step = 0; step < 3; ++step) {
+    if (step == 0) {
+      for (int ix = 30; ix < 60; ++ix) g.set(ix, 40, Cell::kOccupied);  // a new wall
+    } else if (step == 1) {
+      for (int iy = 0; iy < 30; ++iy) g.set(100, iy, Cell::kFree), g.set(101, iy, Cell::kFree);  // a doorway opens
+    } else {
+      for (int iy = 20; iy < 60; ++iy) {
+        for (int ix = 150; ix < 190; ++ix) g.set(ix, iy, ix == 170 ? Cell::kOccupied : Cell::kFree);
+      }
+    }
+    updated.Update(g);
+    const GridPlanner fresh(g, pc);
+    for (int iy = 0; iy < g.height(); ++iy) {
+      for (int ix = 0; ix < g.width(); ++ix) {
+        const Eigen::Vector2d p = g.CellCenter(ix, iy);
+        ASSERT_FLOAT_EQ(updated.Clearance(p), fresh.Clearance(p)) << "step " << step << " cell " << ix << "," << iy;
+        ASSERT_LE(fresh.Clearance(p), pc.max_clearance_m + 1e-6);
+      }
+    }
+    const auto a = updated.Plan({2, 1}, {8, 1}, &workspace), b = fresh.Plan({2, 1}, {8, 1});
+    ASSERT_EQ(a.has_value(), b.has_value());
+    ASSERT_TRUE(a.has_value());
+    EXPECT_EQ(a->size(), b->size());
+    EXPECT_NEAR(GridPlanner::PathLength(*a), GridPlanner::PathLength(*b), 1e-9);
+  }
+  // Without a limit the clearance far from walls is not clamped.
+  const GridPlanner unlimited(WallWithGap(), PlannerConfig{});
+  EXPECT_GT(unlimited.Clearance({3, 3}), 1.5);
+}
+
+// A workspace reused across plans on different goals gives the plans a fresh one gives.
+TEST(GridPlanner, ReusedWorkspaceGivesTheSamePlans) {
+  const GridPlanner planner(WallWithGap(), PlannerConfig{});
+  PlanWorkspace workspace;
+  for (const Eigen::Vector2d& goal : {Eigen::Vector2d(8, 1), Eigen::Vector2d(3, 5), Eigen::Vector2d(8, 1), Eigen::Vector2d(9, 5)}) {
+    const auto a = planner.Plan({2, 1}, goal, &workspace), b = planner.Plan({2, 1}, goal);
+    ASSERT_TRUE(a && b);
+    ASSERT_EQ(a->size(), b->size());
+    for (size_t i = 0; i < a->size(); ++i) EXPECT_TRUE((*a)[i].isApprox((*b)[i]));
+  }
+}
+
 }  // namespace
 }  // namespace semex::world

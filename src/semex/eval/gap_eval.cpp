@@ -45,6 +45,7 @@ GapRunResult RunOnce(const world::World& w, const world::Region& region, int run
   std::vector<Eigen::Vector2d> route{start};
   std::vector<bool> is_target{true};  // look around (turn once) at every grid target
   Eigen::Vector2d here = start;
+  world::PlanWorkspace workspace;
   while (!todo.empty()) {
     size_t best = 0;
     for (size_t i = 1; i < todo.size(); ++i) {
@@ -52,7 +53,7 @@ GapRunResult RunOnce(const world::World& w, const world::Region& region, int run
     }
     const Eigen::Vector2d goal = todo[best];
     todo.erase(todo.begin() + static_cast<long>(best));
-    const auto path = planner.Plan(here, goal);
+    const auto path = planner.Plan(here, goal, &workspace);
     if (!path) continue;
     route.insert(route.end(), path->begin() + 1, path->end());
     is_target.resize(route.size(), false);

@@ -380,7 +380,7 @@ class Explorer {
 
   bool GoTo(const Eigen::Vector2d& goal) {
     const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
-    const auto path = Planner().Plan(here, goal);
+    const auto path = Planner().Plan(here, goal, &plan_workspace_);
     if (!path) return false;
     const robot::MotionResult r = Follow(std::vector<Eigen::Vector2d>(path->begin() + 1, path->end()));
     // What the laser sees on arrival joins the map and the gap tracker.
@@ -727,12 +727,12 @@ class Explorer {
         }
         if (!start) continue;
         probed.push_back(edge);
-        const auto to_start = seen.Plan(here, *start);
+        const auto to_start = seen.Plan(here, *start, &plan_workspace_);
         if (!to_start) continue;
         // Fits into the unknown from this side: a path to 0.6 m beyond the frontier, planned
         // through unknown, no longer than the one to the start plus 2 m. A hole a grazing beam
         // left in a wall has the outside of the building behind it.
-        const auto into = open.Plan(here, edge + 0.6 * dir);
+        const auto into = open.Plan(here, edge + 0.6 * dir, &plan_workspace_);
         if (!into || world::GridPlanner::PathLength(*into) > world::GridPlanner::PathLength(*to_start) + 2.0) continue;
         // A branch of the corridor is about as wide as the corridor all the way in; a doorway
         // (0.8-1.2 m) whose gap no scan has picked up yet is not, and what lies behind it is a
@@ -1188,6 +1188,7 @@ class Explorer {
   std::map<int, std::vector<Eigen::Vector2d>> blocked_;
   std::map<std::string, int> label_count_;
   std::unique_ptr<world::GridPlanner> planner_;
+  world::PlanWorkspace plan_workspace_;  ///< A*'s scratch arrays, shared by every plan here
   bool planner_dirty_ = true;
   int last_node_ = -1;
   int current_construct_ = -1;

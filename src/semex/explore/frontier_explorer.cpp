@@ -111,7 +111,13 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
   world::PlannerConfig pc;
   pc.robot_radius_m = info.radius_m + config.robot_margin_m;
   pc.unknown_is_free = config.plan_through_unknown;
+  // Clearance only matters up to the preferred clearance: with that limit the planner is
+  // updated around what the last leg's scans changed instead of rebuilt over the whole map
+  // (explore_lite's costmap is updated the same way), which was most of this baseline's time.
+  pc.max_clearance_m = std::max(pc.preferred_clearance_m, pc.robot_radius_m);
+  std::optional<world::GridPlanner> planner;
   const int min_cells = static_cast<int>(std::ceil(config.min_frontier_size_m / config.mapper.resolution));
+  world::PlanWorkspace workspace;
   std::vector<Eigen::Vector2d> blacklist;
   auto add_to_blacklist = [&](const Eigen::Vector2d& p, const std::string& why) {
     blacklist.push_back(p);
@@ -148,7 +154,11 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
       return config.potential_scale * (f.nearest - here).norm() - config.gain_scale * f.size * grid.resolution();
     };
     std::stable_sort(frontiers.begin(), frontiers.end(), [&](const Frontier& a, const Frontier& b) { return cost(a) < cost(b); });
-    const world::GridPlanner planner(grid, pc);
+    if (planner) {
+      planner->Update(grid);
+    } else {
+      planner.emplace(grid, pc);
+    }
     // The cheapest frontier with a path; those without one are blacklisted.
     std::optional<std::vector<Eigen::Vector2d>> path;
     const Frontier* chosen = nullptr;
@@ -160,12 +170,12 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
       // planner moves the goal to the nearest admissible cell within 0.5 m, or finds none.
       double best = std::numeric_limits<double>::infinity();
       for (const Eigen::Vector2d& c : f.cells) {
-        if ((c - f.centroid).squaredNorm() < best && planner.Admissible(c)) {
+        if ((c - f.centroid).squaredNorm() < best && planner->Admissible(c)) {
           best = (c - f.centroid).squaredNorm();
           f.goal = c;
         }
       }
-      path = planner.Plan(here, f.goal);
+      path = planner->Plan(here, f.goal, &workspace);
       if (path && path->size() >= 2) {
         chosen = &f;
         break;

@@ -57,6 +57,7 @@ std::vector<Eigen::Vector2d> DefaultTour(const world::World& world, const Eigen:
   world::PlannerConfig pc;
   pc.robot_radius_m = radius_m + 0.05;
   const world::GridPlanner planner(ObstacleGrid(world), pc);
+  world::PlanWorkspace workspace;
   std::vector<std::pair<int, Eigen::Vector2d>> targets;
   const std::vector<std::optional<Eigen::Vector2d>> interior = world::InteriorPoints(world);
   for (const world::Region& r : world.regions) {
@@ -78,7 +79,7 @@ std::vector<Eigen::Vector2d> DefaultTour(const world::World& world, const Eigen:
     }
     if (best_i == targets.size()) break;
     done[best_i] = true;
-    const auto path = planner.Plan(here, targets[best_i].second);
+    const auto path = planner.Plan(here, targets[best_i].second, &workspace);
     if (!path) continue;  // unreachable region: skipped
     tour.insert(tour.end(), path->begin() + 1, path->end());
     here = targets[best_i].second;

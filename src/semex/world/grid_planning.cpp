@@ -10,26 +10,55 @@ namespace semex::world {
 
 GridPlanner::GridPlanner(const OccupancyGrid& grid, const PlannerConfig& config)
     : grid_(grid), config_(config) {
-  cv::Mat free(grid.height(), grid.width(), CV_8U);
-  for (int iy = 0; iy < grid.height(); ++iy) {
-    for (int ix = 0; ix < grid.width(); ++ix) {
-      const Cell c = grid.at(ix, iy);
-      const bool ok = c == Cell::kFree || (config.unknown_is_free && c == Cell::kUnknown);
-      free.at<std::uint8_t>(iy, ix) = ok ? 255 : 0;
-    }
+  clearance_m_.assign(grid.cells().size(), 0.f);
+  ComputeClearance(0, 0, grid.width(), grid.height());
+}
+
+void GridPlanner::ComputeClearance(int x0, int y0, int x1, int y1) {
+  const double limit = config_.max_clearance_m;
+  // Every obstacle within the limit of a cell in the region lies within this window, so a
+  // distance transform over the window alone gives the region's clamped clearance exactly
+  // (OpenCV counts the space beyond the window as free).
+  const int margin = limit > 0 ? static_cast<int>(std::ceil(limit / grid_.resolution())) + 2 : 1 << 20;
+  const int wx0 = std::max(0, x0 - margin), wy0 = std::max(0, y0 - margin);
+  const int wx1 = std::min(grid_.width(), x1 + margin), wy1 = std::min(grid_.height(), y1 + margin);
+  cv::Mat free(wy1 - wy0, wx1 - wx0, CV_8U);
+  for (int iy = wy0; iy < wy1; ++iy) {
+    for (int ix = wx0; ix < wx1; ++ix) free.at<std::uint8_t>(iy - wy0, ix - wx0) = Passable(grid_.at(ix, iy)) ? 255 : 0;
   }
   cv::Mat dist;
   cv::distanceTransform(free, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
-  clearance_m_.resize(grid.cells().size());
-  for (int iy = 0; iy < grid.height(); ++iy) {
-    for (int ix = 0; ix < grid.width(); ++ix) {
+  for (int iy = y0; iy < y1; ++iy) {
+    for (int ix = x0; ix < x1; ++ix) {
       // distanceTransform measures to the nearest obstacle cell centre; subtract half a cell
       // to measure to its edge.
-      const float d = dist.at<float>(iy, ix);
-      clearance_m_[grid.Index(ix, iy)] =
-          d <= 0.f ? 0.f : static_cast<float>((d - 0.5) * grid.resolution());
+      const float d = dist.at<float>(iy - wy0, ix - wx0);
+      float clear = d <= 0.f ? 0.f : static_cast<float>((d - 0.5) * grid_.resolution());
+      if (limit > 0) clear = std::min(clear, static_cast<float>(limit));
+      clearance_m_[grid_.Index(ix, iy)] = clear;
     }
   }
+}
+
+void GridPlanner::Update(const OccupancyGrid& grid) {
+  if (config_.max_clearance_m <= 0 || grid.width() != grid_.width() || grid.height() != grid_.height() ||
+      grid.resolution() != grid_.resolution() || grid.origin() != grid_.origin()) {
+    *this = GridPlanner(grid, config_);
+    return;
+  }
+  int x0 = grid.width(), y0 = grid.height(), x1 = -1, y1 = -1;
+  for (int iy = 0; iy < grid.height(); ++iy) {
+    for (int ix = 0; ix < grid.width(); ++ix) {
+      if (Passable(grid.at(ix, iy)) == Passable(grid_.at(ix, iy))) continue;
+      x0 = std::min(x0, ix), x1 = std::max(x1, ix);
+      y0 = std::min(y0, iy), y1 = std::max(y1, iy);
+    }
+  }
+  grid_ = grid;
+  if (x1 < 0) return;
+  const int reach = static_cast<int>(std::ceil(config_.max_clearance_m / grid_.resolution())) + 2;
+  ComputeClearance(std::max(0, x0 - reach), std::max(0, y0 - reach), std::min(grid_.width(), x1 + 1 + reach),
+                   std::min(grid_.height(), y1 + 1 + reach));
 }
 
 double GridPlanner::Clearance(const Eigen::Vector2d& p) const {
@@ -79,33 +108,46 @@ double GridPlanner::PathLength(const std::vector<Eigen::Vector2d>& path) {
 }
 
 std::optional<std::vector<Eigen::Vector2d>> GridPlanner::Plan(const Eigen::Vector2d& start,
-                                                              const Eigen::Vector2d& goal) const {
+                                                              const Eigen::Vector2d& goal,
+                                                              PlanWorkspace* workspace) const {
   const auto s = NearestAdmissible(grid_.WorldToCell(start));
   const auto g = NearestAdmissible(grid_.WorldToCell(goal));
   if (!s || !g) return std::nullopt;
   const int w = grid_.width();
   const size_t n = grid_.cells().size();
-  std::vector<float> cost(n, std::numeric_limits<float>::infinity());
-  std::vector<int> parent(n, -1);
-  std::vector<std::uint8_t> closed(n, 0);
+  PlanWorkspace local;
+  PlanWorkspace& ws = workspace ? *workspace : local;
+  if (ws.seen.size() != n || ++ws.plan == 0) {
+    ws.cost.assign(n, 0.f);
+    ws.parent.assign(n, -1);
+    ws.seen.assign(n, 0);
+    ws.closed.assign(n, 0);
+    ws.plan = 1;
+  }
+  const std::uint32_t plan = ws.plan;
+  auto cost = [&](size_t i) { return ws.seen[i] == plan ? ws.cost[i] : std::numeric_limits<float>::infinity(); };
   using Entry = std::pair<float, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   const double res = grid_.resolution();
+  // Octile distance: the exact length of the shortest 8-connected path without obstacles,
+  // so the tightest admissible heuristic for these moves.
   auto h = [&](int idx) {
-    const int x = idx % w, y = idx / w;
-    return static_cast<float>(res * std::hypot(x - g->x(), y - g->y()));
+    const int ax = std::abs(idx % w - g->x()), ay = std::abs(idx / w - g->y());
+    return static_cast<float>(res * (std::max(ax, ay) + (M_SQRT2 - 1.0) * std::min(ax, ay)));
   };
   const int si = static_cast<int>(grid_.Index(s->x(), s->y()));
   const int gi = static_cast<int>(grid_.Index(g->x(), g->y()));
-  cost[static_cast<size_t>(si)] = 0.f;
+  ws.cost[static_cast<size_t>(si)] = 0.f;
+  ws.parent[static_cast<size_t>(si)] = -1;
+  ws.seen[static_cast<size_t>(si)] = plan;
   open.push({h(si), si});
   const int dx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, dy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   bool found = false;
   while (!open.empty()) {
     const int cur = open.top().second;
     open.pop();
-    if (closed[static_cast<size_t>(cur)]) continue;
-    closed[static_cast<size_t>(cur)] = 1;
+    if (ws.closed[static_cast<size_t>(cur)] == plan) continue;
+    ws.closed[static_cast<size_t>(cur)] = plan;
     if (cur == gi) {
       found = true;
       break;
@@ -116,22 +158,23 @@ std::optional<std::vector<Eigen::Vector2d>> GridPlanner::Plan(const Eigen::Vecto
       if (!grid_.InBounds(x, y)) continue;
       const size_t ni = grid_.Index(x, y);
       const float clear = clearance_m_[ni];
-      if (clear < config_.robot_radius_m || closed[ni]) continue;
+      if (clear < config_.robot_radius_m || ws.closed[ni] == plan) continue;
       const double step = res * (k < 4 ? 1.0 : M_SQRT2);
       const double deficit = std::max(0.0, config_.preferred_clearance_m - clear) /
                              std::max(1e-9, config_.preferred_clearance_m);
-      const float c = cost[static_cast<size_t>(cur)] +
+      const float c = ws.cost[static_cast<size_t>(cur)] +
                       static_cast<float>(step * (1.0 + config_.clearance_weight * deficit));
-      if (c < cost[ni]) {
-        cost[ni] = c;
-        parent[ni] = cur;
+      if (c < cost(ni)) {
+        ws.cost[ni] = c;
+        ws.parent[ni] = cur;
+        ws.seen[ni] = plan;
         open.push({c + h(static_cast<int>(ni)), static_cast<int>(ni)});
       }
     }
   }
   if (!found) return std::nullopt;
   std::vector<Eigen::Vector2d> cells;
-  for (int i = gi; i != -1; i = parent[static_cast<size_t>(i)]) cells.push_back(grid_.CellCenter(i % w, i / w));
+  for (int i = gi; i != -1; i = ws.parent[static_cast<size_t>(i)]) cells.push_back(grid_.CellCenter(i % w, i / w));
   std::reverse(cells.begin(), cells.end());
   // Shortcut: keep a waypoint only where the straight line from the last kept one fails.
   std::vector<Eigen::Vector2d> path{start};

@@ -4,6 +4,7 @@
 // line-of-sight shortcutting into a few waypoints.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -16,18 +17,39 @@ struct PlannerConfig {
   double preferred_clearance_m = 0.6;  ///< below this clearance a cell costs extra [m]
   double clearance_weight = 4.0;       ///< extra cost per metre travelled at zero clearance
   bool unknown_is_free = false;        ///< plan through unknown cells (exploration maps)
+  /// Clearance is computed up to this and clamped (0: unlimited). A limit lets Update()
+  /// recompute only the cells within it of what changed; it must be at least the preferred
+  /// clearance and the robot radius, which are all planning reads.
+  double max_clearance_m = 0.0;
+};
+
+/// Scratch arrays of A*, kept between plans on grids of one size so that a plan costs what
+/// it expands, not a pass over the whole grid (the frontier baseline plans several times per
+/// metre driven). Cells are valid when their stamp is the current plan's.
+struct PlanWorkspace {
+  std::vector<float> cost;
+  std::vector<int> parent;
+  std::vector<std::uint32_t> seen, closed;
+  std::uint32_t plan = 0;
 };
 
 class GridPlanner {
  public:
   /// `grid`: free / occupied / unknown; everything not free (unless unknown_is_free) blocks.
   GridPlanner(const OccupancyGrid& grid, const PlannerConfig& config);
+  /// The planner for `grid`, a later version of this planner's grid. With a clearance limit
+  /// and the same size and origin, only the cells within the limit of a cell that changed
+  /// between free and blocked are recomputed (the result is the same as a new planner's);
+  /// otherwise everything is.
+  void Update(const OccupancyGrid& grid);
 
   /// Waypoints from start to goal (both included), or nullopt when the goal is unreachable.
   /// A start or goal inside the clearance margin is moved to the nearest admissible cell
   /// within 0.5 m.
+  /// `workspace`: scratch arrays to reuse (one per thread); nullptr allocates them.
   std::optional<std::vector<Eigen::Vector2d>> Plan(const Eigen::Vector2d& start,
-                                                   const Eigen::Vector2d& goal) const;
+                                                   const Eigen::Vector2d& goal,
+                                                   PlanWorkspace* workspace = nullptr) const;
   /// Length of a polyline [m].
   static double PathLength(const std::vector<Eigen::Vector2d>& path);
   /// Clearance (distance to the nearest obstacle) at a point [m].
@@ -37,6 +59,9 @@ class GridPlanner {
  private:
   std::optional<Eigen::Vector2i> NearestAdmissible(const Eigen::Vector2i& c) const;
   bool LineAdmissible(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
+  bool Passable(Cell c) const { return c == Cell::kFree || (config_.unknown_is_free && c == Cell::kUnknown); }
+  /// Recomputes the clearance of the cells x in [x0, x1), y in [y0, y1).
+  void ComputeClearance(int x0, int y0, int x1, int y1);
 
   OccupancyGrid grid_;
   PlannerConfig config_;
