@@ -192,6 +192,24 @@ std::string Cell(double v, int digits = 2) {
   return b;
 }
 
+// One loop-detection method's figures on one run (eval::LoopMethodResult as eval-loops writes it).
+struct LoopFigures {
+  double comparisons = NAN, seconds = NAN, detections = NAN, false_detections = NAN, events = NAN, detected_events = NAN;
+};
+
+const char* kLoopMethods[] = {"tr", "all_pairs", "inverted_index"};
+
+LoopFigures ReadLoopFigures(const nlohmann::json& j) {
+  LoopFigures f;
+  f.comparisons = Get(j, "comparisons");
+  f.seconds = Get(j, "seconds");
+  f.detections = Get(j, "detections");
+  f.false_detections = Get(j, "false_detections");
+  f.events = Get(j, "events");
+  f.detected_events = Get(j, "detected_events");
+  return f;
+}
+
 // One row of results.csv / the report's run table.
 struct Row {
   std::string world, method, status, terminated;
@@ -200,6 +218,9 @@ struct Row {
   double trs_found = NAN, trs_true = NAN, loops = NAN, false_loops = NAN, comparisons = NAN, all_pairs = NAN, collisions = NAN, nodes = NAN;
   std::vector<Eigen::Vector2d> curve;
   std::string map_png;
+  /// Loop detection on this run's images (semex runs; `semex eval-loops`): "tr" (the
+  /// explorer's own, from summary.json), "all_pairs" and "inverted_index".
+  std::map<std::string, LoopFigures> loop_methods;
 };
 
 Row ReadRow(const Job& j, const std::map<std::string, eval::ExplorationBound>& bounds) {
@@ -245,14 +266,31 @@ Row ReadRow(const Job& j, const std::map<std::string, eval::ExplorationBound>& b
     for (const auto& p : s["coverage_curve"]) r.curve.emplace_back(p[0].get<double>(), p[1].get<double>());
   }
   if (fs::exists(j.dir + "/map.png")) r.map_png = j.dir + "/map.png";
+  if (fs::exists(j.dir + "/loops.json")) {
+    try {
+      const nlohmann::json l = nlohmann::json::parse(ReadAll(j.dir + "/loops.json"));
+      if (l["tr"].is_object()) r.loop_methods["tr"] = ReadLoopFigures(l["tr"]);
+      for (const auto& m : l["methods"]) r.loop_methods[m.value("method", "")] = ReadLoopFigures(m);
+    } catch (const std::exception& e) {
+      r.status = std::string("ok (loop baselines unreadable: ") + e.what() + ")";
+    }
+  } else if (j.method == "semex") {
+    r.status = "ok (loop baselines failed: see " + j.dir + ".loops.log)";
+  }
   return r;
 }
+
+bool RunOk(const Row& r) { return r.status.rfind("ok", 0) == 0; }
 
 std::string Csv(const std::vector<Row>& rows) {
   std::string o =
       "world,seed,method,status,coverage,path_length_m,path_to_90_m,path_to_95_m,bound_path_to_95_m,path_to_95_over_bound,sim_time_s,"
       "wall_time_s,trs_found,trs_true,loops_closed,false_loops,ate_before_m,ate_after_m,image_comparisons,image_comparisons_all_pairs,"
-      "collisions,terminated\n";
+      "collisions,terminated";
+  for (const char* m : kLoopMethods) {
+    for (const char* k : {"comparisons", "detections", "false", "events", "detected_events"}) o += std::string(",") + m + "_" + k;
+  }
+  o += "\n";
   auto f = [](double v) {
     if (!std::isfinite(v)) return std::string();
     char b[32];
@@ -265,7 +303,13 @@ std::string Csv(const std::vector<Row>& rows) {
     o += r.world + "," + std::to_string(r.seed) + "," + r.method + "," + status + "," + f(r.coverage) + "," + f(r.path) + "," + f(r.p90) + "," +
          f(r.p95) + "," + f(r.bound95) + "," + f(r.p95 / r.bound95) + "," + f(r.sim) + "," + f(r.wall) + "," + f(r.trs_found) + "," +
          f(r.trs_true) + "," + f(r.loops) + "," + f(r.false_loops) + "," + f(r.ate_before) + "," + f(r.ate_after) + "," + f(r.comparisons) + "," +
-         f(r.all_pairs) + "," + f(r.collisions) + "," + r.terminated + "\n";
+         f(r.all_pairs) + "," + f(r.collisions) + "," + r.terminated;
+    for (const char* m : kLoopMethods) {
+      const auto l = r.loop_methods.find(m);
+      const LoopFigures x = l == r.loop_methods.end() ? LoopFigures{} : l->second;
+      for (const double v : {x.comparisons, x.detections, x.false_detections, x.events, x.detected_events}) o += "," + f(v);
+    }
+    o += "\n";
   }
   return o;
 }
@@ -276,7 +320,7 @@ nlohmann::json MethodSummary(const std::vector<Row>& rows, const std::string& me
   for (const Row& r : rows) {
     if (r.method != method) continue;
     ++runs;
-    if (r.status != "ok") {
+    if (!RunOk(r)) {
       ++failed;
       continue;
     }
@@ -295,15 +339,41 @@ nlohmann::json MethodSummary(const std::vector<Row>& rows, const std::string& me
   return j;
 }
 
+// Loop detection summed over the semex runs that have all three methods' figures: the same
+// runs' images for every method (docs/baselines.md says how the events differ).
+nlohmann::json LoopSummary(const std::vector<Row>& rows) {
+  nlohmann::json out = nlohmann::json::object();
+  int runs = 0;
+  std::map<std::string, LoopFigures> total;
+  for (const Row& r : rows) {
+    if (r.method != "semex" || r.loop_methods.size() < std::size(kLoopMethods)) continue;
+    ++runs;
+    for (const char* m : kLoopMethods) {
+      const LoopFigures& x = r.loop_methods.at(m);
+      LoopFigures& t = total[m];
+      auto add = [](double& sum, double v) { sum = (std::isfinite(sum) ? sum : 0.0) + (std::isfinite(v) ? v : 0.0); };
+      add(t.comparisons, x.comparisons), add(t.seconds, x.seconds), add(t.detections, x.detections);
+      add(t.false_detections, x.false_detections), add(t.events, x.events), add(t.detected_events, x.detected_events);
+    }
+  }
+  for (const auto& [m, t] : total) {
+    out[m] = {{"runs", runs}, {"comparisons", t.comparisons}, {"seconds", m == "tr" ? nlohmann::json(nullptr) : NumberOrNull(t.seconds)},
+              {"detections", t.detections}, {"false_detections", t.false_detections}, {"events", t.events},
+              {"detected_events", t.detected_events}, {"recall", NumberOrNull(t.detected_events / t.events)},
+              {"precision", NumberOrNull((t.detections - t.false_detections) / t.detections)}};
+  }
+  return out;
+}
+
 // Medians over runs of the headline ratios (docs/benchmarks.md says what each compares).
 nlohmann::json Ratios(const std::vector<Row>& rows) {
   std::map<std::pair<std::string, int>, double> frontier95;
   for (const Row& r : rows) {
-    if (r.method == "frontier" && r.status == "ok") frontier95[{r.world, r.seed}] = r.p95;
+    if (r.method == "frontier" && RunOk(r)) frontier95[{r.world, r.seed}] = r.p95;
   }
   std::vector<double> vs_frontier, vs_bound, frontier_vs_bound, comparisons;
   for (const Row& r : rows) {
-    if (r.status != "ok") continue;
+    if (!RunOk(r)) continue;
     if (r.method == "frontier" && std::isfinite(r.p95 / r.bound95)) frontier_vs_bound.push_back(r.p95 / r.bound95);
     if (r.method != "semex") continue;
     const auto f = frontier95.find({r.world, r.seed});
@@ -316,6 +386,14 @@ nlohmann::json Ratios(const std::vector<Row>& rows) {
           {"path_frontier_over_bound", NumberOrNull(Median(frontier_vs_bound))},
           {"comparisons_tr_over_all_pairs", NumberOrNull(Median(comparisons))},
           {"pairs_compared", vs_frontier.size()}};
+}
+
+// Loop-check comparisons made at TRs over those the image-only baselines made on the same
+// runs' images (totals).
+void AddLoopRatios(nlohmann::json& ratios, const nlohmann::json& loops) {
+  auto total = [&](const char* m) { return loops.contains(m) ? loops[m]["comparisons"].get<double>() : NAN; };
+  ratios["loop_comparisons_tr_over_all_pairs_measured"] = NumberOrNull(total("tr") / total("all_pairs"));
+  ratios["loop_comparisons_tr_over_inverted_index"] = NumberOrNull(total("tr") / total("inverted_index"));
 }
 
 // Mean coverage over runs of a method at path lengths 0, 1, 2, ... m (a run past its end
@@ -357,7 +435,7 @@ std::map<std::string, std::string> Plots(const std::vector<Row>& rows, const std
   for (const char* m : kMethods) {
     std::vector<const Row*> runs;
     for (const Row& r : rows) {
-      if (r.method == m && r.status == "ok") runs.push_back(&r);
+      if (r.method == m && RunOk(r)) runs.push_back(&r);
     }
     pooled.series.push_back({m, MeanCurve(runs), true, ""});
   }
@@ -382,7 +460,15 @@ std::map<std::string, std::string> Plots(const std::vector<Row>& rows, const std
     tr.points.emplace_back(3 * r.nodes, std::max(r.comparisons, 0.5));  // 0 drawn at 0.5 on the log axis
     all.points.emplace_back(3 * r.nodes, r.all_pairs);
   }
-  cmp.series = {tr, all};
+  io::PlotSeries measured{"all-pairs, run on the images", {}, false, "#ff7f0e"}, index{"inverted index, run on the images", {}, false, "#2ca02c"};
+  for (const Row& r : rows) {
+    if (r.method != "semex" || !std::isfinite(r.nodes)) continue;
+    for (auto [name, series] : {std::pair<const char*, io::PlotSeries*>{"all_pairs", &measured}, {"inverted_index", &index}}) {
+      const auto l = r.loop_methods.find(name);
+      if (l != r.loop_methods.end() && std::isfinite(l->second.comparisons)) series->points.emplace_back(3 * r.nodes, std::max(l->second.comparisons, 0.5));
+    }
+  }
+  cmp.series = {tr, all, measured, index};
   svg["comparisons.svg"] = io::SvgPlot(cmp);
   return svg;
 }
@@ -407,8 +493,12 @@ std::string Html(const std::vector<Row>& rows, const nlohmann::json& summary, co
        "</td><td class=\"l\">&le; 0.8" + (r1 <= 0.8 ? "" : " &mdash; <b>not met: semex is not ahead on this set</b>") + "</td></tr>\n";
   h += "<tr><td class=\"l\">semex path to 95 % / offline bound</td><td>" + Cell(ratio("path_semex_over_bound")) + "</td><td class=\"l\">&le; 1.5</td></tr>\n";
   h += "<tr><td class=\"l\">frontier path to 95 % / offline bound</td><td>" + Cell(ratio("path_frontier_over_bound")) + "</td><td class=\"l\">&le; 1.5</td></tr>\n";
-  h += "<tr><td class=\"l\">loop-check comparisons at TRs / all-pairs</td><td>" + Cell(ratio("comparisons_tr_over_all_pairs"), 5) +
-       "</td><td class=\"l\">&le; 0.1</td></tr>\n</table>\n";
+  h += "<tr><td class=\"l\">loop-check comparisons at TRs / all-pairs (the explorer's count of what all-pairs would have cost)</td><td>" +
+       Cell(ratio("comparisons_tr_over_all_pairs"), 5) + "</td><td class=\"l\">&le; 0.1</td></tr>\n";
+  h += "<tr><td class=\"l\">loop-check comparisons at TRs / all-pairs run on the same images (totals)</td><td>" +
+       Cell(ratio("loop_comparisons_tr_over_all_pairs_measured"), 5) + "</td><td class=\"l\">&le; 0.1</td></tr>\n";
+  h += "<tr><td class=\"l\">loop-check comparisons at TRs / inverted index (totals)</td><td>" + Cell(ratio("loop_comparisons_tr_over_inverted_index"), 5) +
+       "</td><td class=\"l\"></td></tr>\n</table>\n";
   h += "<h2>Per method</h2>\n<table id=\"methods\"><tr><th class=\"l\">method</th><th>runs</th><th>failed</th><th>reached 95 %</th><th>collisions</th>"
        "<th>coverage (median)</th><th>path [m] (median)</th><th>path to 95 % [m] (median)</th><th>path to 95 % / bound (median)</th><th>wall [s] (median)</th></tr>\n";
   for (const auto& [m, j] : summary["methods"].items()) {
@@ -417,6 +507,18 @@ std::string Html(const std::vector<Row>& rows, const nlohmann::json& summary, co
          std::to_string(j["reached_95"].get<int>()) + "</td><td>" + std::to_string(j["collisions"].get<int>()) + "</td><td>" + Cell(med("coverage"), 3) + "</td><td>" +
          Cell(med("path_length_m"), 1) + "</td><td>" + Cell(med("path_to_95_m"), 1) + "</td><td>" + Cell(med("path_to_95_over_bound")) + "</td><td>" +
          Cell(med("wall_time_s"), 1) + "</td></tr>\n";
+  }
+  h += "</table>\n<h2>Loop detection on the semex runs' images</h2>\n<p>The same images for every method, each at the explorer's similarity "
+       "threshold. At TRs, an event is a door seen again from its other side; for the image-only methods, an image of a place an earlier visit saw "
+       "(true camera poses within 1 m and 30&deg;). A detection is false when its best match is not the same place.</p>\n"
+       "<table id=\"loops\"><tr><th class=\"l\">method</th><th>runs</th><th>comparisons</th><th>seconds</th><th>detections</th><th>false</th>"
+       "<th>precision</th><th>events</th><th>recall</th></tr>\n";
+  for (const auto& [m, j] : summary["loops"].items()) {
+    auto num = [&](const char* k, int digits) { return j[k].is_number() ? Cell(j[k].get<double>(), digits) : std::string("–"); };
+    const bool bad = j["false_detections"].get<double>() > 0;
+    h += "<tr><td class=\"l\">" + m + "</td><td>" + std::to_string(j["runs"].get<int>()) + "</td><td>" + num("comparisons", 0) + "</td><td>" +
+         num("seconds", 1) + "</td><td>" + num("detections", 0) + "</td><td" + (bad ? " class=\"bad\"" : "") + ">" + num("false_detections", 0) +
+         "</td><td>" + num("precision", 3) + "</td><td>" + num("events", 0) + "</td><td>" + num("recall", 3) + "</td></tr>\n";
   }
   h += "</table>\n<h2>Offline bound per world</h2>\n<table id=\"bounds\"><tr><th class=\"l\">world</th><th>viewpoints</th><th>coverable</th>"
        "<th>tour to 90 % [m]</th><th>tour to 95 % [m]</th><th>full tour [m]</th></tr>\n";
@@ -587,6 +689,12 @@ void AddBenchCommand(CLI::App& app) {
         const auto t0 = std::chrono::steady_clock::now();
         j.exit_code = RunChild(args, j.dir + ".log");
         j.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        // The image-only loop baselines on the same run's images (issue 8's second baseline).
+        if (j.method == "semex" && j.exit_code == 0) {
+          std::vector<std::string> loops = {self, "eval-loops", j.dir, "--json", j.dir + "/loops.json"};
+          if (!a->config.empty()) loops.insert(loops.end(), {"--config", a->config});
+          RunChild(loops, j.dir + ".loops.log");
+        }
         const std::lock_guard<std::mutex> lock(print);
         std::fprintf(stderr, "\r  bench %3zu/%zu runs  %-28s seed %d %-8s %s (%.0f s)        ", ++done, jobs.size(), j.world_id.c_str(), j.seed,
                      j.method.c_str(), j.exit_code == 0 ? "ok" : "FAILED", j.wall_s);
@@ -603,6 +711,8 @@ void AddBenchCommand(CLI::App& app) {
     WriteFileAtomic(a->out + "/results.csv", Csv(rows));
     nlohmann::json summary = {{"methods", nlohmann::json::object()}, {"ratios", Ratios(rows)}, {"worlds", worlds.size()}, {"seeds", a->seeds}};
     for (const char* m : kMethods) summary["methods"][m] = MethodSummary(rows, m);
+    summary["loops"] = LoopSummary(rows);
+    AddLoopRatios(summary["ratios"], summary["loops"]);
     for (const auto& [id, b] : bounds) {
       summary["bounds"][id] = {{"viewpoints", b.viewpoints}, {"coverable", b.coverable}, {"path_to_90_m", b.path_to_90_m},
                                {"path_to_95_m", b.path_to_95_m}, {"path_m", b.path_m}};
@@ -618,7 +728,7 @@ void AddBenchCommand(CLI::App& app) {
     if (a->paper_tables) command += " --paper-tables";
     WriteFileAtomic(a->out + "/report.html", Html(rows, summary, svgs, worlds, bounds, command));
     int failed = 0;
-    for (const Row& r : rows) failed += r.status != "ok";
+    for (const Row& r : rows) failed += !RunOk(r);
     const nlohmann::json& r = summary["ratios"];
     std::printf("bench: %zu worlds x %d seeds x %zu methods = %zu runs (%d failed) in %.0f s\n", worlds.size(), a->seeds, std::size(kMethods), rows.size(),
                 failed, summary["wall_time_s"].get<double>());

@@ -214,6 +214,15 @@ TEST(Cli, BenchQuickRunsEveryMethodAndWritesTheReport) {
   EXPECT_TRUE(s["ratios"]["path_to_95_semex_over_frontier"].is_number());
   EXPECT_LT(s["ratios"]["comparisons_tr_over_all_pairs"].get<double>(), 0.1);
   EXPECT_GT(s["bounds"]["paper-floor"]["path_to_95_m"].get<double>(), 5.0);
+  // The loop baselines ran on both semex runs' images: they compare far more than the TR
+  // method does, and the TR method makes no false detection.
+  const nlohmann::json& loops = s["loops"];
+  for (const char* m : {"tr", "all_pairs", "inverted_index"}) EXPECT_EQ(loops[m]["runs"], 2) << m;
+  EXPECT_EQ(loops["tr"]["false_detections"].get<double>(), 0.0);
+  EXPECT_GT(loops["all_pairs"]["comparisons"].get<double>(), 10 * loops["tr"]["comparisons"].get<double>());
+  EXPECT_GT(loops["all_pairs"]["comparisons"].get<double>(), loops["inverted_index"]["comparisons"].get<double>());
+  EXPECT_GT(loops["inverted_index"]["comparisons"].get<double>(), 0.0);
+  EXPECT_LT(s["ratios"]["loop_comparisons_tr_over_all_pairs_measured"].get<double>(), 0.1);
   // One row per run, every run ok.
   std::ifstream csv(dir / "results.csv");
   std::string line;
@@ -227,7 +236,7 @@ TEST(Cli, BenchQuickRunsEveryMethodAndWritesTheReport) {
   EXPECT_EQ(rows, 4);
   std::ifstream html(dir / "report.html");
   const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
-  for (const char* id : {"id=\"ratios\"", "id=\"methods\"", "id=\"bounds\"", "id=\"runs\"", "<svg", "data:image/png;base64,"}) {
+  for (const char* id : {"id=\"ratios\"", "id=\"methods\"", "id=\"loops\"", "id=\"bounds\"", "id=\"runs\"", "<svg", "data:image/png;base64,"}) {
     EXPECT_NE(page.find(id), std::string::npos) << id;
   }
   EXPECT_EQ(page.find("http://", page.find("<body")), page.find("http://www.w3.org/2000/svg", page.find("<body")));  // nothing fetched

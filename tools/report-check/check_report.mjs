@@ -20,7 +20,7 @@ try {
   const url = 'file://' + (file.startsWith('/') ? file : process.cwd() + '/' + file);
   const response = await page.goto(url, { waitUntil: 'load' });
   if (!response || !response.ok()) failures.push('page did not load: ' + url);
-  for (const id of ['ratios', 'methods', 'bounds', 'runs']) {
+  for (const id of ['ratios', 'methods', 'loops', 'bounds', 'runs']) {
     const table = page.locator('table#' + id);
     if ((await table.count()) !== 1 || !(await table.isVisible())) { failures.push('table #' + id + ' not shown'); continue; }
     const rows = await table.locator('tr').count();
