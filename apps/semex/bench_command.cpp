@@ -17,8 +17,10 @@
 #include <map>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <thread>
+#include <tbb/parallel_for.h>
 
 #include "apps/semex/cli_util.hpp"
 #include "apps/semex/commands.hpp"
@@ -655,17 +657,24 @@ void AddBenchCommand(CLI::App& app) {
     const std::string self = fs::canonical("/proc/self/exe").string();
     const std::vector<BenchWorld> worlds = ResolveWorlds(*a);
     // The offline bound per world (same start as the runs, the laser's range).
-    std::map<std::string, eval::ExplorationBound> bounds;
-    for (const BenchWorld& w : worlds) {
+    // Worlds in parallel: on the large floor plans this is minutes of one core.
+    std::vector<std::optional<eval::ExplorationBound>> bound_of(worlds.size());
+    std::vector<std::string> bound_error(worlds.size());
+    tbb::parallel_for(size_t{0}, worlds.size(), size_t{1}, [&](size_t k) {
       try {
-        const world::World world = world::LoadWorld(w.path);
+        const world::World world = world::LoadWorld(worlds[k].path);
         eval::ExplorationBoundConfig bc;
         bc.laser_range_m = config.sim.laser.range_max_m;
         bc.robot_radius_m = config.sim.radius_m;
-        bounds[w.id] = eval::ComputeExplorationBound(world, sim::DefaultStartPose(world).translation(), bc);
+        bound_of[k] = eval::ComputeExplorationBound(world, sim::DefaultStartPose(world).translation(), bc);
       } catch (const std::exception& e) {
-        std::fprintf(stderr, "bench: %s: no bound: %s\n", w.id.c_str(), e.what());
+        bound_error[k] = e.what();
       }
+    });
+    std::map<std::string, eval::ExplorationBound> bounds;
+    for (size_t k = 0; k < worlds.size(); ++k) {
+      if (bound_of[k]) bounds[worlds[k].id] = *bound_of[k];
+      if (!bound_error[k].empty()) std::fprintf(stderr, "bench: %s: no bound: %s\n", worlds[k].id.c_str(), bound_error[k].c_str());
     }
     std::vector<Job> jobs;
     for (const BenchWorld& w : worlds) {
@@ -679,11 +688,20 @@ void AddBenchCommand(CLI::App& app) {
       for (const Job& j : jobs) have += j.world_id == "paper-floor" && j.method == "semex";
       for (int s = a->seeds + 1; have < 5; ++s, ++have) jobs.push_back({"paper-floor", "paper-floor", "semex", a->out + "/runs/paper-floor_seed" + std::to_string(s) + "_semex", s});
     }
+    // Largest buildings first (by the bound's full tour), so that the long runs do not
+    // start last and leave the other workers idle at the end; the results keep the world order.
+    std::vector<size_t> order(jobs.size());
+    for (size_t k = 0; k < jobs.size(); ++k) order[k] = k;
+    auto size_of = [&](const Job& j) {
+      const auto b = bounds.find(j.world_id);
+      return b == bounds.end() ? 0.0 : b->second.path_m;
+    };
+    std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) { return size_of(jobs[x]) > size_of(jobs[y]); });
     std::atomic<size_t> next{0}, done{0};
     std::mutex print;
     auto worker = [&]() {
-      for (size_t k; (k = next++) < jobs.size();) {
-        Job& j = jobs[k];
+      for (size_t n; (n = next++) < jobs.size();) {
+        Job& j = jobs[order[n]];
         std::vector<std::string> args = {self, j.method == "semex" ? "explore" : "frontier", j.world_path, "--seed", std::to_string(j.seed), "--out", j.dir};
         if (!a->config.empty()) args.insert(args.end(), {"--config", a->config});
         const auto t0 = std::chrono::steady_clock::now();

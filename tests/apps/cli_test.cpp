@@ -242,6 +242,23 @@ TEST(Cli, BenchQuickRunsEveryMethodAndWritesTheReport) {
   EXPECT_EQ(page.find("http://", page.find("<body")), page.find("http://www.w3.org/2000/svg", page.find("<body")));  // nothing fetched
 }
 
+// The bench's generated building 113 (9 rooms), where a version of the frontier baseline
+// stopped the clock (seen: the binary before the fix still at 173 s simulated after 20 minutes):
+// a goal in the corners of its "same goal" box was neither new nor blacklisted, and the
+// progress timeout blacklisted it thousands of times a second. It must end on its own.
+TEST(Cli, FrontierOnGeneratedOffice113EndsOnItsOwn) {
+  semex::testing::TempDir dir;
+  ASSERT_EQ(Semex("world generate --seed 113 --rooms 9 --out " + (dir / "w.yaml")).code, 0);
+  const CliResult r = Semex("frontier " + (dir / "w.yaml") + " --seed 1 --out " + (dir / "f"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(dir / "f/summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["terminated"], "no_frontiers");
+  EXPECT_LT(s["sim_time_s"].get<double>(), 2000.0);
+  EXPECT_GT(s["coverage"].get<double>(), 0.95);
+  EXPECT_EQ(s["collisions"], 0);
+}
+
 // A run that fails (a world file that does not load) is a row of the results, not the end.
 TEST(Cli, BenchReportsAFailedRunAndGoesOn) {
   semex::testing::TempDir dir;

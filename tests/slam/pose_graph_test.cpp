@@ -145,7 +145,9 @@ struct Reference {
   double chi2;
 };
 
-// The real benchmark graphs reach g2o's optima (issue 6 table), within 0.5 %.
+// The real benchmark graphs reach g2o's optima (issue 6 table), within 0.5 %, with GN and
+// with LM at their default settings. MITb has several local minima: g2o's GN stops at 770.664
+// and its LM at 526.334, and so do ours.
 TEST(PoseGraph, RealGraphsReachTheReferenceOptima) {
   const std::vector<Reference> refs = {{"dpgo/M3500.g2o", 137.913}, {"vertigo_manhattan_olson/manhattanOlson3500.g2o", 146.077},
                                        {"dpgo/intel.g2o", 45.0047}, {"dpgo/FR079.g2o", 37.5985},
@@ -153,10 +155,16 @@ TEST(PoseGraph, RealGraphsReachTheReferenceOptima) {
                                        {"vertigo_ring/ring.g2o", 11.1631}, {"dpgo/CSAIL.g2o", 40.5551}};
   const std::string dir = semex::testing::SharedData("pose_graphs_2d");
   SKIP_IF_NO_SHARED(dir);
-  for (const Reference& r : refs) {
-    PoseGraph g = PoseGraph::ReadG2o(dir + "/" + r.file);
-    const OptimizationReport rep = g.Optimize(OptimizerConfig{});
-    EXPECT_NEAR(rep.chi2_final, r.chi2, 0.005 * r.chi2) << r.file;
+  for (const char* method : {"gn", "lm"}) {
+    for (const Reference& r : refs) {
+      PoseGraph g = PoseGraph::ReadG2o(dir + "/" + r.file);
+      OptimizerConfig config;
+      config.method = method;
+      const OptimizationReport rep = g.Optimize(config);
+      const double reference = std::string(method) == "lm" && std::string(r.file) == "dpgo/MITb.g2o" ? 526.334 : r.chi2;
+      EXPECT_NEAR(rep.chi2_final, reference, 0.005 * reference) << method << " " << r.file;
+      EXPECT_TRUE(rep.converged) << method << " " << r.file;
+    }
   }
 }
 

@@ -86,6 +86,18 @@ TEST(GridPlanner, UpdateAroundAChangeEqualsANewPlanner) {
   EXPECT_GT(unlimited.Clearance({3, 3}), 1.5);
 }
 
+// A planned path is admissible all along; a straight line through the wall is not, nor is one
+// that grazes the wall closer than the robot radius.
+TEST(GridPlanner, PathAdmissibleChecksEveryPointAlongThePath) {
+  const GridPlanner planner(WallWithGap(), PlannerConfig{});
+  const auto path = planner.Plan({2, 1}, {8, 1});
+  ASSERT_TRUE(path.has_value());
+  EXPECT_TRUE(planner.PathAdmissible(*path));
+  EXPECT_FALSE(planner.PathAdmissible({{2, 1}, {8, 1}}));
+  EXPECT_FALSE(planner.PathAdmissible({{2, 5.0}, {4.8, 5.0}, {4.8, 1.0}}));  // 0.15 m from the wall at x = 5
+  EXPECT_TRUE(planner.PathAdmissible({{2, 1}, {2, 3}}));
+}
+
 // A workspace reused across plans on different goals gives the plans a fresh one gives.
 TEST(GridPlanner, ReusedWorkspaceGivesTheSamePlans) {
   const GridPlanner planner(WallWithGap(), PlannerConfig{});

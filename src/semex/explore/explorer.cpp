@@ -372,7 +372,14 @@ class Explorer {
   // crossed (crossing drives straight). Rebuilt after new scans or gap decisions.
   world::GridPlanner& Planner() {
     if (planner_dirty_ || !planner_) {
-      planner_ = std::make_unique<world::GridPlanner>(WithGapLines(mapper_.Grid(), false), PlannerConfig());
+      const world::OccupancyGrid grid = WithGapLines(mapper_.Grid(), false);
+      if (planner_) {
+        planner_->Update(grid);  // only around what changed: the same plans, less work on a large map
+      } else {
+        world::PlannerConfig pc = PlannerConfig();
+        pc.max_clearance_m = std::max(pc.preferred_clearance_m, pc.robot_radius_m);  // all Plan() reads
+        planner_ = std::make_unique<world::GridPlanner>(grid, pc);
+      }
       planner_dirty_ = false;
     }
     return *planner_;

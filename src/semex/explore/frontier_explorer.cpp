@@ -21,20 +21,26 @@ bool IsFrontierCell(const world::OccupancyGrid& g, int x, int y) {
   return false;
 }
 
-// The first part of a polyline, `length` long.
-std::vector<Eigen::Vector2d> Truncate(const std::vector<Eigen::Vector2d>& path, double length) {
-  std::vector<Eigen::Vector2d> out{path.front()};
+// A polyline cut `length` along it: the first part and the rest (both hold the cut point;
+// the rest is empty when the polyline is no longer).
+std::pair<std::vector<Eigen::Vector2d>, std::vector<Eigen::Vector2d>> Split(const std::vector<Eigen::Vector2d>& path, double length) {
+  std::vector<Eigen::Vector2d> first{path.front()}, rest;
   double left = length;
   for (size_t i = 1; i < path.size(); ++i) {
     const double d = (path[i] - path[i - 1]).norm();
     if (d >= left) {
-      out.push_back(path[i - 1] + (path[i] - path[i - 1]) * (left / std::max(d, 1e-9)));
-      return out;
+      first.push_back(path[i - 1] + (path[i] - path[i - 1]) * (left / std::max(d, 1e-9)));
+      rest.push_back(first.back());
+      for (size_t j = i; j < path.size(); ++j) {
+        if ((path[j] - rest.back()).norm() > 1e-9) rest.push_back(path[j]);
+      }
+      if (rest.size() < 2) rest.clear();
+      return {first, rest};
     }
     left -= d;
-    out.push_back(path[i]);
+    first.push_back(path[i]);
   }
-  return out;
+  return {first, rest};
 }
 
 }  // namespace
@@ -118,21 +124,38 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
   std::optional<world::GridPlanner> planner;
   const int min_cells = static_cast<int>(std::ceil(config.min_frontier_size_m / config.mapper.resolution));
   world::PlanWorkspace workspace;
+  std::vector<Eigen::Vector2d> rest;  ///< the path to the current goal beyond the last leg
   std::vector<Eigen::Vector2d> blacklist;
   auto add_to_blacklist = [&](const Eigen::Vector2d& p, const std::string& why) {
     blacklist.push_back(p);
     result.log.push_back(why + " " + std::to_string(p.x()) + " " + std::to_string(p.y()));
   };
+  // One notion of "the same goal" for blacklisting and for the progress timeout: with two
+  // (a disc and a box), a goal in the box's corners was neither new nor blacklisted, and its
+  // timeout blacklisted it without end.
+  auto near = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return (a - b).norm() < config.blacklist_radius_m; };
   auto blacklisted = [&](const Eigen::Vector2d& p) {
     return std::any_of(blacklist.begin(), blacklist.end(),
-                       [&](const Eigen::Vector2d& b) { return (b - p).norm() < config.blacklist_radius_m; });
+                       [&](const Eigen::Vector2d& b) { return near(b, p); });
   };
   // Progress towards the current goal (explore_lite's progress timeout).
   Eigen::Vector2d goal = Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   double best_distance = std::numeric_limits<double>::infinity(), last_progress_s = robot.Now();
+  auto same_goal = [&](const Eigen::Vector2d& p) { return near(p, goal); };  // false while goal is NaN
   int failures = 0;
   bool reached_once = false;
+  // Rounds in a row in which the clock did not move: every round should drive, turn or
+  // blacklist, and blacklisting ends; this guard makes a round that does none of them end the
+  // run ("stalled") instead of hanging it.
+  int idle_rounds = 0;
+  double last_clock = robot.Now();
   while (true) {
+    idle_rounds = robot.Now() == last_clock ? idle_rounds + 1 : 0;
+    last_clock = robot.Now();
+    if (idle_rounds > 1000) {
+      result.terminated = "stalled";
+      break;
+    }
     if (robot.Now() > config.max_sim_time_s) {
       result.terminated = "time_budget";
       break;
@@ -144,6 +167,25 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
     const Eigen::Vector2d here = robot.GetOdometry().T_odom_robot.translation();
     const world::OccupancyGrid grid = mapper.SeenGrid();
     std::vector<Frontier> frontiers = FindFrontiers(grid, here, min_cells);
+    if (planner) {
+      planner->Update(grid);
+    } else {
+      planner.emplace(grid, pc);
+    }
+    // Drive to the frontier cell nearest its centroid that the robot fits on; when none does
+    // (planning with unknown cells blocked, every frontier cell borders one), the planner
+    // moves the goal to the nearest admissible cell within 0.5 m, or finds none. Blacklisting
+    // is by that goal: filtering by any other cell let a blacklisted goal come back, and the
+    // progress timeout then blacklisted it again and again with the clock stopped.
+    for (Frontier& f : frontiers) {
+      double best = std::numeric_limits<double>::infinity();
+      for (const Eigen::Vector2d& c : f.cells) {
+        if ((c - f.centroid).squaredNorm() < best && planner->Admissible(c)) {
+          best = (c - f.centroid).squaredNorm();
+          f.goal = c;
+        }
+      }
+    }
     frontiers.erase(std::remove_if(frontiers.begin(), frontiers.end(), [&](const Frontier& f) { return blacklisted(f.goal); }),
                     frontiers.end());
     if (frontiers.empty()) {
@@ -154,25 +196,23 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
       return config.potential_scale * (f.nearest - here).norm() - config.gain_scale * f.size * grid.resolution();
     };
     std::stable_sort(frontiers.begin(), frontiers.end(), [&](const Frontier& a, const Frontier& b) { return cost(a) < cost(b); });
-    if (planner) {
-      planner->Update(grid);
-    } else {
-      planner.emplace(grid, pc);
-    }
     // The cheapest frontier with a path; those without one are blacklisted.
     std::optional<std::vector<Eigen::Vector2d>> path;
     const Frontier* chosen = nullptr;
     int plans = 0;
     for (Frontier& f : frontiers) {
       if (++plans > 8) break;  // the rest wait for the next round
-      // Drive to the frontier cell nearest its centroid that the robot fits on; when none
-      // does (planning with unknown cells blocked, every frontier cell borders one), the
-      // planner moves the goal to the nearest admissible cell within 0.5 m, or finds none.
-      double best = std::numeric_limits<double>::infinity();
-      for (const Eigen::Vector2d& c : f.cells) {
-        if ((c - f.centroid).squaredNorm() < best && planner->Admissible(c)) {
-          best = (c - f.centroid).squaredNorm();
-          f.goal = c;
+      // Still the goal being driven to: the rest of its path, while the robot still fits
+      // along it. New scans mostly add walls to a map planned through unknown space, so a
+      // path still clear is still short; replanning it every leg was most of this
+      // baseline's time on the large floor plans.
+      if (same_goal(f.goal) && !rest.empty()) {
+        std::vector<Eigen::Vector2d> kept{here};
+        kept.insert(kept.end(), rest.begin() + ((rest.front() - here).norm() < 0.05 ? 1 : 0), rest.end());
+        if (kept.size() >= 2 && planner->PathAdmissible(kept)) {
+          path = kept;
+          chosen = &f;
+          break;
         }
       }
       path = planner->Plan(here, f.goal, &workspace);
@@ -183,8 +223,7 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
       add_to_blacklist(f.goal, "no path to the frontier at");
     }
     if (!chosen) continue;  // all blacklisted now: the next round ends
-    if (!(std::abs(chosen->goal.x() - goal.x()) < config.blacklist_radius_m &&
-          std::abs(chosen->goal.y() - goal.y()) < config.blacklist_radius_m)) {
+    if (!same_goal(chosen->goal)) {
       goal = chosen->goal;
       best_distance = std::numeric_limits<double>::infinity();
       last_progress_s = robot.Now();
@@ -201,10 +240,13 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
       last_progress_s = robot.Now();
     } else if (robot.Now() - last_progress_s > config.progress_timeout_s) {
       add_to_blacklist(goal, "no progress towards");
+      rest.clear();
       continue;
     }
-    const std::vector<Eigen::Vector2d> leg = Truncate(*path, config.replan_distance_m);
+    const auto [leg, after_leg] = Split(*path, config.replan_distance_m);
+    rest = after_leg;
     const robot::MotionResult r = drive(robot.FollowPath(std::vector<Eigen::Vector2d>(leg.begin() + 1, leg.end())));
+    if (r.status != robot::MotionStatus::kReached) rest.clear();
     if (r.status == robot::MotionStatus::kBlocked || r.status == robot::MotionStatus::kBumped || failures >= 3) {
       if (++failures >= 3) {
         add_to_blacklist(goal, std::string("motion ") + robot::ToString(r.status) + " three times towards");

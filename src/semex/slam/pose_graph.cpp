@@ -310,7 +310,8 @@ OptimizationReport PoseGraph::OptimizeGaussNewton(const OptimizerConfig& config,
         const double improvement = (chi2 - next) / std::max(chi2, 1e-300);
         chi2 = next;
         if (levenberg) {
-          lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+          // g2o caps the factor at 2/3: an accepted step never raises the damping.
+          lambda *= std::max(1.0 / 3.0, std::min(2.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3)));
           nu = 2.0;
         }
         if (std::abs(improvement) < config.relative_tolerance || chi2 < config.absolute_tolerance) {

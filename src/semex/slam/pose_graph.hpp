@@ -30,7 +30,7 @@ struct PoseGraphEdge {
 
 struct OptimizerConfig {
   std::string method = "gn";       ///< gn, lm or relaxation
-  int max_iterations = 50;
+  int max_iterations = 100;  ///< LM needs 90 on MITb (g2o's damping schedule), GN at most 19
   double relative_tolerance = 1e-6;///< stop when chi2 improves by less than this fraction
   double absolute_tolerance = 1e-12; ///< or when chi2 falls below this
   double relaxation_tolerance_m = 1e-4;  ///< relaxation: stop when no position moves more [m]

@@ -70,6 +70,19 @@ bool GridPlanner::Admissible(const Eigen::Vector2d& p) const {
   return Clearance(p) >= config_.robot_radius_m;
 }
 
+bool GridPlanner::PathAdmissible(const std::vector<Eigen::Vector2d>& path) const {
+  for (size_t i = 0; i < path.size(); ++i) {
+    if (!Admissible(path[i])) return false;
+    if (i == 0) continue;
+    const Eigen::Vector2d a = path[i - 1], b = path[i];
+    const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / (0.5 * grid_.resolution()))));
+    for (int k = 1; k < n; ++k) {
+      if (!Admissible(a + (b - a) * (static_cast<double>(k) / n))) return false;
+    }
+  }
+  return true;
+}
+
 std::optional<Eigen::Vector2i> GridPlanner::NearestAdmissible(const Eigen::Vector2i& c) const {
   const int r = static_cast<int>(std::ceil(0.5 / grid_.resolution()));
   std::optional<Eigen::Vector2i> best;

@@ -55,6 +55,8 @@ class GridPlanner {
   /// Clearance (distance to the nearest obstacle) at a point [m].
   double Clearance(const Eigen::Vector2d& p) const;
   bool Admissible(const Eigen::Vector2d& p) const;
+  /// Whether the robot fits everywhere along the polyline (every half cell).
+  bool PathAdmissible(const std::vector<Eigen::Vector2d>& path) const;
 
  private:
   std::optional<Eigen::Vector2i> NearestAdmissible(const Eigen::Vector2i& c) const;
