@@ -493,12 +493,17 @@ std::string Html(const std::vector<Row>& rows, const nlohmann::json& summary, co
   h += "<h2>Headline</h2>\n<table id=\"ratios\"><tr><th class=\"l\">ratio (median over runs)</th><th>value</th><th class=\"l\">target</th></tr>\n";
   h += "<tr><td class=\"l\">semex path to 95 % coverage / frontier's</td><td" + std::string(r1 <= 0.8 ? "" : " class=\"bad\"") + ">" + Cell(r1) +
        "</td><td class=\"l\">&le; 0.8" + (r1 <= 0.8 ? "" : " &mdash; <b>not met: semex is not ahead on this set</b>") + "</td></tr>\n";
-  h += "<tr><td class=\"l\">semex path to 95 % / offline bound</td><td>" + Cell(ratio("path_semex_over_bound")) + "</td><td class=\"l\">&le; 1.5</td></tr>\n";
-  h += "<tr><td class=\"l\">frontier path to 95 % / offline bound</td><td>" + Cell(ratio("path_frontier_over_bound")) + "</td><td class=\"l\">&le; 1.5</td></tr>\n";
-  h += "<tr><td class=\"l\">loop-check comparisons at TRs / all-pairs (the explorer's count of what all-pairs would have cost)</td><td>" +
-       Cell(ratio("comparisons_tr_over_all_pairs"), 5) + "</td><td class=\"l\">&le; 0.1</td></tr>\n";
-  h += "<tr><td class=\"l\">loop-check comparisons at TRs / all-pairs run on the same images (totals)</td><td>" +
-       Cell(ratio("loop_comparisons_tr_over_all_pairs_measured"), 5) + "</td><td class=\"l\">&le; 0.1</td></tr>\n";
+  // Every target not met is shown in red and says so.
+  auto target_row = [&](const std::string& what, double v, double target, int digits) {
+    const bool met = v <= target;
+    return "<tr><td class=\"l\">" + what + "</td><td" + std::string(met ? "" : " class=\"bad\"") + ">" + Cell(v, digits) + "</td><td class=\"l\">&le; " +
+           Cell(target, 1) + (met ? "" : " &mdash; <b>not met</b>") + "</td></tr>\n";
+  };
+  h += target_row("semex path to 95 % / offline bound", ratio("path_semex_over_bound"), 1.5, 2);
+  h += target_row("frontier path to 95 % / offline bound", ratio("path_frontier_over_bound"), 1.5, 2);
+  h += target_row("loop-check comparisons at TRs / all-pairs (the explorer's count of what all-pairs would have cost)",
+                  ratio("comparisons_tr_over_all_pairs"), 0.1, 5);
+  h += target_row("loop-check comparisons at TRs / all-pairs run on the same images (totals)", ratio("loop_comparisons_tr_over_all_pairs_measured"), 0.1, 5);
   h += "<tr><td class=\"l\">loop-check comparisons at TRs / inverted index (totals)</td><td>" + Cell(ratio("loop_comparisons_tr_over_inverted_index"), 5) +
        "</td><td class=\"l\"></td></tr>\n</table>\n";
   h += "<h2>Per method</h2>\n<table id=\"methods\"><tr><th class=\"l\">method</th><th>runs</th><th>failed</th><th>reached 95 %</th><th>collisions</th>"

@@ -184,14 +184,26 @@ ExplorationBound ComputeExplorationBound(const world::World& w, const Eigen::Vec
   std::vector<int> chosen;
   std::vector<double> fraction_after;
   const double at_start = static_cast<double>(count) / std::max(1, targets);
+  // Lazy greedy (Minoux): a candidate's gain only falls as cells get covered, so its last
+  // computed gain bounds it. Pop the candidate with the highest bound (lowest index on ties),
+  // recompute its gain, and take it when it still beats every other bound: the same choice
+  // as scanning every candidate each round, without rescanning them all.
+  using Key = std::pair<int, int>;  // (gain bound, -index): the largest is the scan's choice
+  std::priority_queue<Key> bounds;
+  for (size_t k = 0; k < cand.size(); ++k) bounds.push({CountNew(sees[k], covered), -static_cast<int>(k)});
   while (true) {
     int best = -1, best_gain = 0;
-    for (size_t k = 0; k < cand.size(); ++k) {
-      const int gain = CountNew(sees[k], covered);
-      if (gain > best_gain) {
+    while (!bounds.empty()) {
+      const int k = -bounds.top().second;
+      bounds.pop();
+      const int gain = CountNew(sees[static_cast<size_t>(k)], covered);
+      if (gain <= 0) continue;  // sees nothing new, and never will
+      if (bounds.empty() || Key(gain, -k) >= bounds.top()) {
+        best = k;
         best_gain = gain;
-        best = static_cast<int>(k);
+        break;
       }
+      bounds.push({gain, -k});
     }
     if (best < 0) break;
     for (size_t k = 0; k < words; ++k) covered[k] |= sees[static_cast<size_t>(best)][k];
