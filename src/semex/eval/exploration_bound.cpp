@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <limits>
 #include <queue>
+#include <tbb/parallel_for.h>
 
 #include "semex/base/error.hpp"
 #include "semex/sim/ray_grid.hpp"
@@ -171,11 +172,12 @@ ExplorationBound ComputeExplorationBound(const world::World& w, const Eigen::Vec
   std::vector<Bits> sees;
   for (int y = step / 2; y < g.height(); y += step) {
     for (int x = step / 2; x < g.width(); x += step) {
-      if (!fits[g.Index(x, y)]) continue;
-      cand.push_back(g.CellCenter(x, y));
-      sees.push_back(visible(cand.back()));
+      if (fits[g.Index(x, y)]) cand.push_back(g.CellCenter(x, y));
     }
   }
+  // Most of the bound's time on a large plan: candidates in parallel (RayGrid is read-only).
+  sees.resize(cand.size());
+  tbb::parallel_for(size_t{0}, cand.size(), [&](size_t k) { sees[k] = visible(cand[k]); });
   // Greedy set cover: the candidate seeing the most cells not yet seen, until none adds any.
   // What the start sees costs no path (the robot looks all round there first).
   Bits covered = visible(start);
