@@ -60,7 +60,7 @@ struct Frontier {
 std::vector<Frontier> FindFrontiers(const world::OccupancyGrid& grid, const Eigen::Vector2d& robot, int min_cells);
 
 struct FrontierResult {
-  std::string terminated;      ///< no_frontiers, time_budget, goal_budget
+  std::string terminated;      ///< no_frontiers, time_budget, goal_budget, stalled (1000 rounds without the clock moving)
   int goals = 0;               ///< goals driven to
   int blacklisted = 0;
   double path_length_m = 0.0;  ///< by odometry
