@@ -201,14 +201,22 @@ struct LoopFigures {
 
 const char* kLoopMethods[] = {"tr", "all_pairs", "inverted_index"};
 
+// Each figure: its key in eval-loops' JSON and summary.json, its results.csv column suffix.
+struct LoopField {
+  const char* key;
+  const char* column;  ///< nullptr: not a results.csv column
+  double LoopFigures::*member;
+};
+const LoopField kLoopFields[] = {{"comparisons", "comparisons", &LoopFigures::comparisons},
+                                 {"seconds", nullptr, &LoopFigures::seconds},
+                                 {"detections", "detections", &LoopFigures::detections},
+                                 {"false_detections", "false", &LoopFigures::false_detections},
+                                 {"events", "events", &LoopFigures::events},
+                                 {"detected_events", "detected_events", &LoopFigures::detected_events}};
+
 LoopFigures ReadLoopFigures(const nlohmann::json& j) {
   LoopFigures f;
-  f.comparisons = Get(j, "comparisons");
-  f.seconds = Get(j, "seconds");
-  f.detections = Get(j, "detections");
-  f.false_detections = Get(j, "false_detections");
-  f.events = Get(j, "events");
-  f.detected_events = Get(j, "detected_events");
+  for (const LoopField& k : kLoopFields) f.*k.member = Get(j, k.key);
   return f;
 }
 
@@ -290,7 +298,9 @@ std::string Csv(const std::vector<Row>& rows) {
       "wall_time_s,trs_found,trs_true,loops_closed,false_loops,ate_before_m,ate_after_m,image_comparisons,image_comparisons_all_pairs,"
       "collisions,terminated";
   for (const char* m : kLoopMethods) {
-    for (const char* k : {"comparisons", "detections", "false", "events", "detected_events"}) o += std::string(",") + m + "_" + k;
+    for (const LoopField& k : kLoopFields) {
+      if (k.column) o += std::string(",") + m + "_" + k.column;
+    }
   }
   o += "\n";
   auto f = [](double v) {
@@ -309,7 +319,9 @@ std::string Csv(const std::vector<Row>& rows) {
     for (const char* m : kLoopMethods) {
       const auto l = r.loop_methods.find(m);
       const LoopFigures x = l == r.loop_methods.end() ? LoopFigures{} : l->second;
-      for (const double v : {x.comparisons, x.detections, x.false_detections, x.events, x.detected_events}) o += "," + f(v);
+      for (const LoopField& k : kLoopFields) {
+        if (k.column) o += "," + f(x.*k.member);
+      }
     }
     o += "\n";
   }
@@ -352,17 +364,17 @@ nlohmann::json LoopSummary(const std::vector<Row>& rows) {
     ++runs;
     for (const char* m : kLoopMethods) {
       const LoopFigures& x = r.loop_methods.at(m);
-      LoopFigures& t = total[m];
-      auto add = [](double& sum, double v) { sum = (std::isfinite(sum) ? sum : 0.0) + (std::isfinite(v) ? v : 0.0); };
-      add(t.comparisons, x.comparisons), add(t.seconds, x.seconds), add(t.detections, x.detections);
-      add(t.false_detections, x.false_detections), add(t.events, x.events), add(t.detected_events, x.detected_events);
+      LoopFigures& t = total.emplace(m, LoopFigures{0, 0, 0, 0, 0, 0}).first->second;
+      for (const LoopField& k : kLoopFields) t.*k.member += std::isfinite(x.*k.member) ? x.*k.member : 0.0;
     }
   }
   for (const auto& [m, t] : total) {
-    out[m] = {{"runs", runs}, {"comparisons", t.comparisons}, {"seconds", m == "tr" ? nlohmann::json(nullptr) : NumberOrNull(t.seconds)},
-              {"detections", t.detections}, {"false_detections", t.false_detections}, {"events", t.events},
-              {"detected_events", t.detected_events}, {"recall", NumberOrNull(t.detected_events / t.events)},
-              {"precision", NumberOrNull((t.detections - t.false_detections) / t.detections)}};
+    nlohmann::json& j = out[m];
+    j["runs"] = runs;
+    for (const LoopField& k : kLoopFields) j[k.key] = t.*k.member;
+    if (m == "tr") j["seconds"] = nullptr;  // the explorer's comparisons are not timed apart
+    j["recall"] = NumberOrNull(t.detected_events / t.events);
+    j["precision"] = NumberOrNull((t.detections - t.false_detections) / t.detections);
   }
   return out;
 }
@@ -489,16 +501,15 @@ std::string Html(const std::vector<Row>& rows, const nlohmann::json& summary, co
   // Headline ratios, stated plainly.
   const nlohmann::json& ratios = summary["ratios"];
   auto ratio = [&](const char* k) { return ratios[k].is_number() ? ratios[k].get<double>() : NAN; };
-  const double r1 = ratio("path_to_95_semex_over_frontier");
-  h += "<h2>Headline</h2>\n<table id=\"ratios\"><tr><th class=\"l\">ratio (median over runs)</th><th>value</th><th class=\"l\">target</th></tr>\n";
-  h += "<tr><td class=\"l\">semex path to 95 % coverage / frontier's</td><td" + std::string(r1 <= 0.8 ? "" : " class=\"bad\"") + ">" + Cell(r1) +
-       "</td><td class=\"l\">&le; 0.8" + (r1 <= 0.8 ? "" : " &mdash; <b>not met: semex is not ahead on this set</b>") + "</td></tr>\n";
   // Every target not met is shown in red and says so.
-  auto target_row = [&](const std::string& what, double v, double target, int digits) {
+  auto target_row = [&](const std::string& what, double v, double target, int digits, const std::string& not_met = "not met") {
     const bool met = v <= target;
     return "<tr><td class=\"l\">" + what + "</td><td" + std::string(met ? "" : " class=\"bad\"") + ">" + Cell(v, digits) + "</td><td class=\"l\">&le; " +
-           Cell(target, 1) + (met ? "" : " &mdash; <b>not met</b>") + "</td></tr>\n";
+           Cell(target, 1) + (met ? "" : " &mdash; <b>" + not_met + "</b>") + "</td></tr>\n";
   };
+  h += "<h2>Headline</h2>\n<table id=\"ratios\"><tr><th class=\"l\">ratio (median over runs)</th><th>value</th><th class=\"l\">target</th></tr>\n";
+  h += target_row("semex path to 95 % coverage / frontier's", ratio("path_to_95_semex_over_frontier"), 0.8, 2,
+                  "not met: semex is not ahead on this set");
   h += target_row("semex path to 95 % / offline bound", ratio("path_semex_over_bound"), 1.5, 2);
   h += target_row("frontier path to 95 % / offline bound", ratio("path_frontier_over_bound"), 1.5, 2);
   h += target_row("loop-check comparisons at TRs / all-pairs (the explorer's count of what all-pairs would have cost)",

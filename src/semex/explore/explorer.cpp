@@ -377,7 +377,7 @@ class Explorer {
         planner_->Update(grid);  // only around what changed: the same plans, less work on a large map
       } else {
         world::PlannerConfig pc = PlannerConfig();
-        pc.max_clearance_m = std::max(pc.preferred_clearance_m, pc.robot_radius_m);  // all Plan() reads
+        pc.max_clearance_m = pc.PlanningClearance();
         planner_ = std::make_unique<world::GridPlanner>(grid, pc);
       }
       planner_dirty_ = false;

@@ -120,7 +120,7 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
   // Clearance only matters up to the preferred clearance: with that limit the planner is
   // updated around what the last leg's scans changed instead of rebuilt over the whole map
   // (explore_lite's costmap is updated the same way), which was most of this baseline's time.
-  pc.max_clearance_m = std::max(pc.preferred_clearance_m, pc.robot_radius_m);
+  pc.max_clearance_m = pc.PlanningClearance();
   std::optional<world::GridPlanner> planner;
   const int min_cells = static_cast<int>(std::ceil(config.min_frontier_size_m / config.mapper.resolution));
   world::PlanWorkspace workspace;

@@ -4,6 +4,7 @@
 // line-of-sight shortcutting into a few waypoints.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -21,6 +22,8 @@ struct PlannerConfig {
   /// recompute only the cells within it of what changed; it must be at least the preferred
   /// clearance and the robot radius, which are all planning reads.
   double max_clearance_m = 0.0;
+  /// The most clearance planning reads: a limit this high changes no plan.
+  double PlanningClearance() const { return std::max(preferred_clearance_m, robot_radius_m); }
 };
 
 /// Scratch arrays of A*, kept between plans on grids of one size so that a plan costs what
