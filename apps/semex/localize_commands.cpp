@@ -44,7 +44,7 @@ LoadedMap LoadForLocalization(const std::string& dir, const perception::FeatureC
 
 nlohmann::json ToJson(const localize::Localization& r) {
   nlohmann::json j = {{"localized", r.localized}, {"reason", r.reason}, {"node", r.node}, {"view", r.view},
-                      {"matches", r.matches}, {"points", r.points}, {"inliers", r.inliers},
+                      {"matches", r.matches}, {"points", r.points}, {"inliers", r.inliers}, {"verified_inliers", r.verified_inliers},
                       {"reprojection_rmse_px", r.reprojection_rmse_px}};
   if (r.localized) {
     j["pose"] = {r.T_map_camera.x(), r.T_map_camera.y(), r.T_map_camera.yaw()};

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <opencv2/features2d.hpp>
+
 #include "semex/sim/camera.hpp"
 #include "semex/world/load.hpp"
 
@@ -70,6 +73,47 @@ TEST(MatchFeatures, GeometricCheckOnlyRemovesMatches) {
   for (const cv::DMatch& m : MatchFeatures(a, b, checked)) {
     ASSERT_LT(static_cast<size_t>(m.queryIdx), a.size());
     ASSERT_LT(static_cast<size_t>(m.trainIdx), b.size());
+  }
+}
+
+// The distance-matrix matcher gives exactly the matches of OpenCV's brute-force matcher
+// (ratio test and mutual check), distances included: SIFT descriptors are whole numbers, so
+// the matrix product is exact.
+TEST(MatchFeatures, EqualsTheBruteForceMatcher) {
+  const world::World w = world::LoadWorld("paper-floor");
+  const sim::Renderer r(w);
+  const ImageFeatures a = View(r, Pose2(7.0, 5.0, 0.3), 4), b = View(r, Pose2(7.6, 5.3, 0.1), 5);
+  ASSERT_GT(a.size(), 50u);
+  for (int row = 0; row < a.descriptors.rows; ++row) {
+    for (int col = 0; col < a.descriptors.cols; ++col) {
+      const float v = a.descriptors.at<float>(row, col);
+      ASSERT_EQ(v, std::round(v));
+    }
+  }
+  for (const bool mutual : {false, true}) {
+    MatchConfig c;
+    c.geometric_check = false;
+    c.mutual = mutual;
+    cv::BFMatcher bf(cv::NORM_L2);
+    std::vector<std::vector<cv::DMatch>> ab, ba;
+    bf.knnMatch(a.descriptors, b.descriptors, ab, 2);
+    bf.knnMatch(b.descriptors, a.descriptors, ba, 2);
+    auto passes = [&](const std::vector<cv::DMatch>& m) { return m.size() == 1 || m[0].distance < c.ratio * m[1].distance; };
+    std::vector<cv::DMatch> expected;
+    for (const auto& m : ab) {
+      if (m.empty() || !passes(m)) continue;
+      const auto& back = ba[static_cast<size_t>(m[0].trainIdx)];
+      if (mutual && (!passes(back) || back[0].trainIdx != m[0].queryIdx)) continue;
+      expected.push_back(m[0]);
+    }
+    const std::vector<cv::DMatch> got = MatchFeatures(a, b, c);
+    ASSERT_EQ(got.size(), expected.size()) << "mutual " << mutual;
+    for (size_t i = 0; i < got.size(); ++i) {
+      EXPECT_EQ(got[i].queryIdx, expected[i].queryIdx);
+      EXPECT_EQ(got[i].trainIdx, expected[i].trainIdx);
+      EXPECT_FLOAT_EQ(got[i].distance, expected[i].distance);
+    }
+    EXPECT_GT(expected.size(), 20u);
   }
 }
 

@@ -3,21 +3,15 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <cstdlib>
 #include <map>
+#include <Eigen/SVD>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/features2d.hpp>
+#include <tbb/parallel_for.h>
 
 namespace semex::localize {
-namespace {
-
-// (x, y, yaw) of the camera from rvec / tvec, for numeric differentiation.
-Eigen::Vector3d PlanarPose(const cv::Vec3d& rvec, const cv::Vec3d& tvec) {
-  Pose2 T;
-  double h = 0.0, tilt = 0.0;
-  CameraFromPnp(rvec, tvec, &T, &h, &tilt);
-  return {T.x(), T.y(), T.yaw()};
-}
-
-}  // namespace
 
 cv::Matx33d CameraMatrix(const map::CameraModel& c) {
   // Our pixel centres sit at integer + 0.5, OpenCV's at integers.
@@ -75,6 +69,94 @@ std::vector<cv::Point3d> Triangulate(const cv::Matx34d& Pa, const cv::Matx34d& P
   return out;
 }
 
+bool TriangulateViews(const std::vector<cv::Matx34d>& P, const std::vector<cv::Point2f>& pixels, double max_error_px, cv::Point3d* X) {
+  if (P.size() < 2 || P.size() != pixels.size()) return false;
+  Eigen::MatrixXd A(2 * P.size(), 4);
+  for (size_t i = 0; i < P.size(); ++i) {
+    for (int c = 0; c < 4; ++c) {
+      A(2 * i, c) = pixels[i].x * P[i](2, c) - P[i](0, c);
+      A(2 * i + 1, c) = pixels[i].y * P[i](2, c) - P[i](1, c);
+    }
+  }
+  const Eigen::Vector4d h = Eigen::JacobiSVD<Eigen::MatrixXd>(A, Eigen::ComputeFullV).matrixV().col(3);
+  if (std::abs(h[3]) < 1e-12) return false;
+  const cv::Vec4d p(h[0] / h[3], h[1] / h[3], h[2] / h[3], 1.0);
+  for (size_t i = 0; i < P.size(); ++i) {
+    const cv::Vec3d q = P[i] * p;
+    if (q[2] <= 0.1 || std::hypot(q[0] / q[2] - pixels[i].x, q[1] / q[2] - pixels[i].y) > max_error_px) return false;
+  }
+  *X = cv::Point3d(p[0], p[1], p[2]);
+  return true;
+}
+
+cv::Matx33d FundamentalFromProjections(const cv::Matx34d& Pa, const cv::Matx34d& Pb) {
+  // F = [e_b]_x Pb Pa^+, with e_b = Pb C_a the epipole of a's centre in b (Hartley & Zisserman 9.2.2).
+  cv::Mat C;
+  cv::SVD::solveZ(cv::Mat(Pa), C);  // camera centre: Pa C = 0
+  const cv::Vec4d Ca(C.at<double>(0), C.at<double>(1), C.at<double>(2), C.at<double>(3));
+  const cv::Vec3d e = Pb * Ca;
+  const cv::Matx33d ex(0, -e[2], e[1], e[2], 0, -e[0], -e[1], e[0], 0);
+  cv::Mat Pa_pinv;
+  cv::invert(cv::Mat(Pa), Pa_pinv, cv::DECOMP_SVD);
+  const cv::Matx43d Pp(Pa_pinv);
+  return ex * (Pb * Pp);
+}
+
+namespace {
+
+// For each keypoint of `a`, the best and second-best keypoint of `b` near its epipolar line
+// (among its `k` nearest descriptors); -1 where the ratio test fails.
+std::vector<int> EpipolarBest(const perception::ImageFeatures& a, const perception::ImageFeatures& b, const cv::Matx33d& F,
+                              double tolerance_px, double ratio, std::vector<float>* distance) {
+  constexpr int kCandidates = 8;
+  cv::BFMatcher matcher(a.binary ? cv::NORM_HAMMING : cv::NORM_L2);
+  std::vector<std::vector<cv::DMatch>> knn;
+  matcher.knnMatch(a.descriptors, b.descriptors, knn, kCandidates);
+  std::vector<int> best(a.size(), -1);
+  distance->assign(a.size(), 0.f);
+  for (const std::vector<cv::DMatch>& row : knn) {
+    if (row.empty()) continue;
+    const cv::Point2f& pa = a.keypoints[static_cast<size_t>(row[0].queryIdx)].pt;
+    const cv::Vec3d l = F * cv::Vec3d(pa.x, pa.y, 1.0);
+    const double norm = std::hypot(l[0], l[1]);
+    if (norm < 1e-12) continue;
+    const cv::DMatch* first = nullptr;
+    const cv::DMatch* second = nullptr;
+    for (const cv::DMatch& m : row) {
+      const cv::Point2f& pb = b.keypoints[static_cast<size_t>(m.trainIdx)].pt;
+      if (std::abs(l[0] * pb.x + l[1] * pb.y + l[2]) / norm > tolerance_px) continue;
+      (first ? second : first) = &m;
+      if (second) break;
+    }
+    if (!first || (second && first->distance >= ratio * second->distance)) continue;
+    best[static_cast<size_t>(first->queryIdx)] = first->trainIdx;
+    (*distance)[static_cast<size_t>(first->queryIdx)] = first->distance;
+  }
+  return best;
+}
+
+// Union-find over keypoint observations (view offset + keypoint).
+int Find(std::vector<int>& parent, int i) {
+  while (parent[static_cast<size_t>(i)] != i) i = parent[static_cast<size_t>(i)] = parent[static_cast<size_t>(parent[static_cast<size_t>(i)])];
+  return i;
+}
+
+}  // namespace
+
+std::vector<cv::DMatch> EpipolarMatches(const perception::ImageFeatures& a, const perception::ImageFeatures& b, const cv::Matx33d& F,
+                                        double tolerance_px, double ratio) {
+  std::vector<cv::DMatch> out;
+  if (a.size() < 2 || b.size() < 2 || a.binary != b.binary || a.descriptors.type() != b.descriptors.type()) return out;
+  std::vector<float> dab, dba;
+  const std::vector<int> ab = EpipolarBest(a, b, F, tolerance_px, ratio, &dab);
+  const std::vector<int> ba = EpipolarBest(b, a, F.t(), tolerance_px, ratio, &dba);
+  for (size_t i = 0; i < ab.size(); ++i) {
+    const int j = ab[i];
+    if (j >= 0 && ba[static_cast<size_t>(j)] == static_cast<int>(i)) out.emplace_back(static_cast<int>(i), j, dab[i]);
+  }
+  return out;
+}
+
 Localizer::Localizer(const map::HybridMap& map, std::vector<MapImage> images, const perception::Vocabulary& vocabulary,
                      const LocalizerConfig& config)
     : camera_(map.camera), images_(std::move(images)), vocabulary_(vocabulary), index_(vocabulary.size()), config_(config) {
@@ -82,36 +164,50 @@ Localizer::Localizer(const map::HybridMap& map, std::vector<MapImage> images, co
     index_.Add(im.features.size() ? vocabulary_.Assign(perception::DescriptorsAsFloat(im.features)) : std::vector<int>{});
   }
   index_.Finalize();
+  if (camera_.fx > 0.0 && camera_.width > 0) BuildPoints();
 }
 
-std::map<int, cv::Point3d> Localizer::ViewPoints(int view) const {
-  const MapImage& A = images_[static_cast<size_t>(view)];
-  // Views of other nodes near this one and facing the same way.
-  std::vector<std::pair<double, int>> near;
-  for (size_t i = 0; i < images_.size(); ++i) {
-    const MapImage& B = images_[i];
-    if (B.node == A.node) continue;
-    const double d = (B.T_map_camera.translation() - A.T_map_camera.translation()).norm();
-    if (d < config_.min_baseline_m || d > config_.max_neighbour_distance_m) continue;
-    if (std::abs(NormalizeAngle(B.T_map_camera.yaw() - A.T_map_camera.yaw())) > config_.max_view_angle_rad) continue;
-    near.push_back({d, static_cast<int>(i)});
+void Localizer::BuildPoints() {
+  const size_t n = images_.size();
+  point_of_keypoint_.assign(n, {});
+  for (size_t i = 0; i < n; ++i) point_of_keypoint_[i].assign(images_[i].features.size(), -1);
+  std::vector<cv::Matx34d> P(n);
+  for (size_t i = 0; i < n; ++i) P[i] = ProjectionMatrix(images_[i].T_map_camera, camera_.height_m, camera_);
+  // The overlapping views of adjacent nodes: each view's nearest few (a pair once).
+  std::vector<std::pair<int, int>> pairs;
+  {
+    std::vector<std::vector<int>> chosen(n);
+    for (size_t a = 0; a < n; ++a) {
+      std::vector<std::pair<double, int>> near;
+      for (size_t b = 0; b < n; ++b) {
+        if (images_[b].node == images_[a].node) continue;
+        const double d = (images_[b].T_map_camera.translation() - images_[a].T_map_camera.translation()).norm();
+        if (d < config_.min_baseline_m || d > config_.max_neighbour_distance_m) continue;
+        if (std::abs(NormalizeAngle(images_[b].T_map_camera.yaw() - images_[a].T_map_camera.yaw())) > config_.max_view_angle_rad) continue;
+        near.push_back({d, static_cast<int>(b)});
+      }
+      std::sort(near.begin(), near.end());
+      for (size_t k = 0; k < near.size() && static_cast<int>(k) < config_.max_neighbours; ++k) {
+        const int b = near[k].second;
+        pairs.push_back({std::min(static_cast<int>(a), b), std::max(static_cast<int>(a), b)});
+      }
+    }
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
   }
-  std::sort(near.begin(), near.end());
-  if (near.size() > static_cast<size_t>(2 * config_.max_neighbours)) near.resize(static_cast<size_t>(2 * config_.max_neighbours));
-  std::vector<std::pair<size_t, int>> ranked;  // (matches, image)
-  std::map<int, std::vector<cv::DMatch>> pair_matches;
-  for (const auto& [d, i] : near) {
-    pair_matches[i] = perception::MatchFeatures(A.features, images_[static_cast<size_t>(i)].features, config_.matching);
-    ranked.push_back({pair_matches[i].size(), i});
-  }
-  std::sort(ranked.rbegin(), ranked.rend());
-  // The best-matching neighbours first: a keypoint keeps the first point it gets.
-  const cv::Matx34d Pa = ProjectionMatrix(A.T_map_camera, camera_.height_m, camera_);
-  std::map<int, cv::Point3d> point_of;  // keypoint of A -> 3D point
-  for (size_t k = 0; k < ranked.size() && static_cast<int>(k) < config_.max_neighbours; ++k) {
-    if (ranked[k].first < 8) break;
-    const MapImage& B = images_[static_cast<size_t>(ranked[k].second)];
-    const std::vector<cv::DMatch>& m = pair_matches[ranked[k].second];
+  // Match and triangulate every pair (in parallel; results kept per pair, so the outcome
+  // does not depend on the schedule).
+  struct PairPoints {
+    std::vector<std::pair<int, int>> keypoints;  // (keypoint of a, keypoint of b)
+    std::vector<cv::Point3d> X;
+  };
+  std::vector<PairPoints> found(pairs.size());
+  tbb::parallel_for(size_t{0}, pairs.size(), [&](size_t k) {
+    const auto [a, b] = pairs[k];
+    const MapImage& A = images_[static_cast<size_t>(a)];
+    const MapImage& B = images_[static_cast<size_t>(b)];
+    const std::vector<cv::DMatch> m = EpipolarMatches(A.features, B.features, FundamentalFromProjections(P[static_cast<size_t>(a)], P[static_cast<size_t>(b)]),
+                                                      config_.epipolar_tolerance_px, config_.guided_ratio);
     std::vector<cv::Point2f> pa, pb;
     for (const cv::DMatch& x : m) {
       pa.push_back(A.features.keypoints[static_cast<size_t>(x.queryIdx)].pt);
@@ -119,21 +215,83 @@ std::map<int, cv::Point3d> Localizer::ViewPoints(int view) const {
     }
     std::vector<int> kept;
     const std::vector<cv::Point3d> X =
-        Triangulate(Pa, ProjectionMatrix(B.T_map_camera, camera_.height_m, camera_), pa, pb, config_.max_triangulation_error_px, &kept);
+        Triangulate(P[static_cast<size_t>(a)], P[static_cast<size_t>(b)], pa, pb, config_.max_triangulation_error_px, &kept);
     const Eigen::Vector3d ca(A.T_map_camera.x(), A.T_map_camera.y(), camera_.height_m);
     const Eigen::Vector3d cb(B.T_map_camera.x(), B.T_map_camera.y(), camera_.height_m);
     for (size_t i = 0; i < X.size(); ++i) {
       // Rays that meet at a small angle fix the depth badly (forward motion, far points).
       const Eigen::Vector3d x(X[i].x, X[i].y, X[i].z);
-      const double cosang = (x - ca).normalized().dot((x - cb).normalized());
-      if (cosang > std::cos(config_.min_parallax_rad)) continue;
-      point_of.emplace(m[static_cast<size_t>(kept[i])].queryIdx, X[i]);
+      if ((x - ca).normalized().dot((x - cb).normalized()) > std::cos(config_.min_parallax_rad)) continue;
+      const cv::DMatch& d = m[static_cast<size_t>(kept[i])];
+      found[k].keypoints.push_back({d.queryIdx, d.trainIdx});
+      found[k].X.push_back(X[i]);
+    }
+  });
+  // Tracks: matches chain keypoints across views.
+  std::vector<int> offset(n + 1, 0);
+  for (size_t i = 0; i < n; ++i) offset[i + 1] = offset[i] + static_cast<int>(images_[i].features.size());
+  std::vector<int> parent(static_cast<size_t>(offset[n]));
+  for (size_t i = 0; i < parent.size(); ++i) parent[i] = static_cast<int>(i);
+  std::vector<bool> linked(parent.size(), false);
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    for (const auto& [ka, kb] : found[k].keypoints) {
+      const int ga = offset[static_cast<size_t>(pairs[k].first)] + ka, gb = offset[static_cast<size_t>(pairs[k].second)] + kb;
+      linked[static_cast<size_t>(ga)] = linked[static_cast<size_t>(gb)] = true;
+      const int u = Find(parent, ga), v = Find(parent, gb);
+      if (u != v) parent[static_cast<size_t>(std::max(u, v))] = std::min(u, v);
     }
   }
-  return point_of;
+  std::map<int, std::vector<std::pair<int, int>>> tracks;  // root -> (view, keypoint), by view
+  for (size_t v = 0; v < n; ++v) {
+    for (int kp = 0; kp < static_cast<int>(images_[v].features.size()); ++kp) {
+      const int g = offset[v] + kp;
+      if (linked[static_cast<size_t>(g)]) tracks[Find(parent, g)].push_back({static_cast<int>(v), kp});
+    }
+  }
+  points_.clear();
+  point_views_.clear();
+  for (const auto& [root, obs] : tracks) {
+    if (obs.size() < 2) continue;
+    bool one_per_view = true;
+    for (size_t i = 1; i < obs.size(); ++i) one_per_view = one_per_view && obs[i].first != obs[i - 1].first;
+    if (!one_per_view) continue;  // a chain through repeated texture: the pairs below decide
+    std::vector<cv::Matx34d> Ps;
+    std::vector<cv::Point2f> px;
+    for (const auto& [v, kp] : obs) {
+      Ps.push_back(P[static_cast<size_t>(v)]);
+      px.push_back(images_[static_cast<size_t>(v)].features.keypoints[static_cast<size_t>(kp)].pt);
+    }
+    cv::Point3d X;
+    if (!TriangulateViews(Ps, px, config_.max_triangulation_error_px, &X)) continue;
+    for (const auto& [v, kp] : obs) point_of_keypoint_[static_cast<size_t>(v)][static_cast<size_t>(kp)] = static_cast<int>(points_.size());
+    points_.push_back(X);
+    point_views_.push_back(obs);
+  }
+  // Keypoints whose track did not triangulate as one keep the point of their first pair.
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    for (size_t i = 0; i < found[k].X.size(); ++i) {
+      int& pa = point_of_keypoint_[static_cast<size_t>(pairs[k].first)][static_cast<size_t>(found[k].keypoints[i].first)];
+      int& pb = point_of_keypoint_[static_cast<size_t>(pairs[k].second)][static_cast<size_t>(found[k].keypoints[i].second)];
+      if (pa >= 0 || pb >= 0) continue;
+      pa = pb = static_cast<int>(points_.size());
+      points_.push_back(found[k].X[i]);
+      point_views_.push_back({{pairs[k].first, found[k].keypoints[i].first}, {pairs[k].second, found[k].keypoints[i].second}});
+    }
+  }
 }
 
-Localization Localizer::Localize(const perception::ImageFeatures& query) const {
+std::map<int, cv::Point3d> Localizer::ViewPoints(int view) const {
+  std::map<int, cv::Point3d> out;
+  if (view < 0 || static_cast<size_t>(view) >= point_of_keypoint_.size()) return out;
+  const std::vector<int>& p = point_of_keypoint_[static_cast<size_t>(view)];
+  for (size_t kp = 0; kp < p.size(); ++kp) {
+    if (p[kp] >= 0) out.emplace(static_cast<int>(kp), points_[static_cast<size_t>(p[kp])]);
+  }
+  return out;
+}
+
+Localization Localizer::Localize(const perception::ImageFeatures& query, std::vector<cv::Point3d>* object_out,
+                                 std::vector<cv::Point2d>* image_out) const {
   Localization r;
   if (camera_.fx <= 0.0 || camera_.width <= 0) {
     r.reason = "the map has no camera model";
@@ -144,61 +302,90 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
     return r;
   }
   // 1. The nearest images: index pre-selection, then descriptor matching (ratio test and a
-  // fundamental-matrix check). The best is "the nearest image"; the next ones that also
-  // match well add their 3D points.
+  // fundamental-matrix check). The best is "the nearest image". The map views around it
+  // (by the map's poses) are verified too: the index's coarse words often rank a
+  // neighbouring view of the same place below look-alikes elsewhere, and those neighbours
+  // hold the 3D points the query sees.
   const std::vector<int> words = vocabulary_.Assign(perception::DescriptorsAsFloat(query));
   std::vector<std::pair<std::vector<cv::DMatch>, int>> verified;
+  std::vector<bool> tried(images_.size(), false);
   for (const auto& [id, score] : index_.Query(words, config_.candidates)) {
     verified.push_back({perception::MatchFeatures(query, images_[static_cast<size_t>(id)].features, config_.matching), id});
+    tried[static_cast<size_t>(id)] = true;
   }
-  std::stable_sort(verified.begin(), verified.end(), [](const auto& a, const auto& b) { return a.first.size() > b.first.size(); });
+  auto by_matches = [](const auto& a, const auto& b) { return a.first.size() > b.first.size(); };
+  std::stable_sort(verified.begin(), verified.end(), by_matches);
   r.matches = verified.empty() ? 0 : static_cast<int>(verified.front().first.size());
   if (r.matches < config_.min_matches) {
     r.reason = "no map image matches (best " + std::to_string(r.matches) + " matches)";
     return r;
   }
+  {
+    const MapImage& N = images_[static_cast<size_t>(verified.front().second)];
+    std::vector<std::pair<double, int>> near;
+    for (size_t i = 0; i < images_.size(); ++i) {
+      if (tried[i]) continue;
+      const double d = (images_[i].T_map_camera.translation() - N.T_map_camera.translation()).norm();
+      if (d > config_.expand_radius_m || std::abs(NormalizeAngle(images_[i].T_map_camera.yaw() - N.T_map_camera.yaw())) > config_.expand_angle_rad) continue;
+      near.push_back({d, static_cast<int>(i)});
+    }
+    std::sort(near.begin(), near.end());
+    for (size_t k = 0; k < near.size() && static_cast<int>(k) < config_.max_expanded; ++k) {
+      verified.push_back({perception::MatchFeatures(query, images_[static_cast<size_t>(near[k].second)].features, config_.matching), near[k].second});
+    }
+    std::stable_sort(verified.begin(), verified.end(), by_matches);
+    r.matches = static_cast<int>(verified.front().first.size());
+  }
   const MapImage& A = images_[static_cast<size_t>(verified.front().second)];
   r.node = A.node;
   r.view = A.view;
-  // 2.-3. Each used view's keypoints triangulated with adjacent node views facing the same
-  // way; the query's verified matches to keypoints with a 3D point are its 2D-3D
-  // correspondences (one per query keypoint, from the best-matching view).
+  // 2.-3. The query's verified matches to map keypoints that have a 3D point are its 2D-3D
+  // correspondences (one per query keypoint and per map point, best-matching view first).
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> image;
-  std::vector<bool> used(query.size(), false);
+  std::vector<bool> used(query.size(), false), point_used(points_.size(), false);
   for (size_t v = 0; v < verified.size() && static_cast<int>(v) < config_.max_views; ++v) {
     if (v > 0 && static_cast<int>(verified[v].first.size()) < config_.min_view_matches) break;
-    const std::map<int, cv::Point3d> point_of = ViewPoints(verified[v].second);
-    r.points += static_cast<int>(point_of.size());
+    const std::vector<int>& point_of = point_of_keypoint_[static_cast<size_t>(verified[v].second)];
     for (const cv::DMatch& m : verified[v].first) {
-      const auto it = point_of.find(m.trainIdx);
-      if (it == point_of.end() || used[static_cast<size_t>(m.queryIdx)]) continue;
+      const int p = point_of[static_cast<size_t>(m.trainIdx)];
+      if (p < 0 || used[static_cast<size_t>(m.queryIdx)] || point_used[static_cast<size_t>(p)]) continue;
       used[static_cast<size_t>(m.queryIdx)] = true;
-      object.push_back(it->second);
-      const cv::Point2f& p = query.keypoints[static_cast<size_t>(m.queryIdx)].pt;
-      image.emplace_back(p.x, p.y);
+      point_used[static_cast<size_t>(p)] = true;
+      ++r.points;
+      object.push_back(points_[static_cast<size_t>(p)]);
+      const cv::Point2f& q = query.keypoints[static_cast<size_t>(m.queryIdx)].pt;
+      image.emplace_back(q.x, q.y);
     }
   }
+  if (object_out) *object_out = object;
+  if (image_out) *image_out = image;
   if (static_cast<int>(object.size()) < std::max(6, config_.min_inliers)) {
     r.reason = "too few 3D points matched (" + std::to_string(object.size()) + ")";
     return r;
   }
+  // 3. PnP with RANSAC: the first hypothesis, from the correspondences alone.
   const cv::Matx33d K = CameraMatrix(camera_);
-  // A level camera at the nearest image's pose is a good start for the iterative solver.
   cv::Vec3d rvec, tvec;
-  {
-    cv::Matx33d R0;
-    LevelCameraExtrinsics(A.T_map_camera, camera_.height_m, &R0, &tvec);
-    cv::Rodrigues(R0, rvec);
-  }
   cv::setRNGSeed(static_cast<int>(config_.seed & 0x7fffffff));
   std::vector<int> inliers;
-  const bool ok = cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, true, config_.ransac_iterations,
-                                     static_cast<float>(config_.ransac_reprojection_px), 0.99, inliers, cv::SOLVEPNP_ITERATIVE);
+  // AP3P minimal samples (4 points) need far fewer iterations than EPnP's 5 at the inlier
+  // ratios here (often below a half).
+  const bool ok = cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, config_.ransac_iterations,
+                                     static_cast<float>(config_.ransac_reprojection_px), 0.99, inliers, cv::SOLVEPNP_AP3P);
   r.inliers = static_cast<int>(inliers.size());
-  if (!ok || r.inliers < config_.min_inliers) {
+  if (!ok || r.inliers < config_.min_ransac_inliers) {
     r.reason = "PnP found too few inliers (" + std::to_string(r.inliers) + ")";
     return r;
+  }
+  // The robot's camera is level at a known height, so the hypothesis is a planar pose
+  // (x, y, yaw): refined on the RANSAC inliers, then grown by matching the map points around
+  // it that project into the query (guided matching: a point only competes with the query
+  // keypoints near where it projects), refined again on all of them.
+  Pose2 T;
+  {
+    double h = 0.0, tilt = 0.0;
+    CameraFromPnp(rvec, tvec, &T, &h, &tilt);
   }
   std::vector<cv::Point3d> obj_in;
   std::vector<cv::Point2d> img_in;
@@ -206,37 +393,61 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
     obj_in.push_back(object[static_cast<size_t>(i)]);
     img_in.push_back(image[static_cast<size_t>(i)]);
   }
-  cv::solvePnPRefineLM(obj_in, img_in, K, cv::noArray(), rvec, tvec);
-  double tilt = 0.0;
-  CameraFromPnp(rvec, tvec, &r.T_map_camera, &r.height_m, &tilt);
-  // Residuals and the covariance of (x, y, yaw): sigma^2 (J^T J)^-1 over the 6 PnP
-  // parameters, carried to the planar pose by numeric differentiation.
-  std::vector<cv::Point2d> proj;
-  cv::Mat J;
-  cv::projectPoints(obj_in, rvec, tvec, K, cv::noArray(), proj, J);
-  double ss = 0.0;
-  for (size_t i = 0; i < proj.size(); ++i) ss += std::pow(proj[i].x - img_in[i].x, 2) + std::pow(proj[i].y - img_in[i].y, 2);
-  r.reprojection_rmse_px = std::sqrt(ss / static_cast<double>(proj.size()));
-  Eigen::MatrixXd Je(J.rows, 6);
-  for (int i = 0; i < J.rows; ++i) {
-    for (int c = 0; c < 6; ++c) Je(i, c) = J.at<double>(i, c);
+  // The 6-DoF solution is not quite level: the planar refinement starts with a wide inlier
+  // threshold and narrows it.
+  const double t = config_.ransac_reprojection_px;
+  for (const double f : {3.0, 2.0, 1.0}) T = RefinePlanarPose(obj_in, img_in, T, camera_, f * t, nullptr);
+  const std::vector<cv::Point3d> ransac_obj = obj_in;
+  const std::vector<cv::Point2d> ransac_img = img_in;
+  for (const double radius : {2.0 * config_.guided_radius_px, config_.guided_radius_px}) {
+    MatchByProjection(query, T, radius, &obj_in, &img_in);
+    obj_in.insert(obj_in.end(), ransac_obj.begin(), ransac_obj.end());
+    img_in.insert(img_in.end(), ransac_img.begin(), ransac_img.end());
+    T = RefinePlanarPose(obj_in, img_in, T, camera_, t, nullptr);
   }
-  const double dof = std::max(1.0, 2.0 * static_cast<double>(proj.size()) - 6.0);
-  const Eigen::Matrix<double, 6, 6> cov6 = (Je.transpose() * Je).ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity()) * (ss / dof);
-  Eigen::Matrix<double, 3, 6> G;
-  const Eigen::Vector3d p0 = PlanarPose(rvec, tvec);
-  for (int c = 0; c < 6; ++c) {
-    cv::Vec3d rv = rvec, tv = tvec;
-    const double h = 1e-6;
-    (c < 3 ? rv[c] : tv[c - 3]) += h;
-    Eigen::Vector3d d = (PlanarPose(rv, tv) - p0) / h;
-    d.z() = NormalizeAngle(d.z() * h) / h;
-    G.col(c) = d;
-  }
-  r.covariance = G * cov6 * G.transpose();
-  if (std::abs(r.height_m - camera_.height_m) > config_.max_height_error_m || tilt > config_.max_tilt_rad) {
-    r.reason = "the solved pose is not a level camera at the robot's camera height";
+  std::vector<int> final_inliers;
+  Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
+  T = RefinePlanarPose(obj_in, img_in, T, camera_, config_.ransac_reprojection_px, &final_inliers, &JtJ, &r.reprojection_rmse_px);
+  r.T_map_camera = T;
+  r.inliers = static_cast<int>(final_inliers.size());
+  if (r.inliers < config_.min_inliers) {
+    r.reason = "PnP found too few inliers (" + std::to_string(r.inliers) + " after guided matching)";
     return r;
+  }
+  // Support counts only correspondences that came from whole-image matching: guided matches
+  // sharpen the pose, but at a wrong pose repeated floor and ceiling tiles also line up.
+  {
+    std::vector<int> verified_inliers;
+    RefinePlanarPose(object, image, T, camera_, t, &verified_inliers, nullptr, nullptr, 0);
+    r.verified_inliers = static_cast<int>(verified_inliers.size());
+    if (r.verified_inliers < config_.min_verified_inliers) {
+      r.reason = "too few matched points agree with the pose (" + std::to_string(r.verified_inliers) + ")";
+      return r;
+    }
+  }
+  // Covariance of (x, y, yaw): sigma^2 (J^T J)^-1 of the planar reprojection problem.
+  const double dof = std::max(1.0, 2.0 * r.inliers - 3.0);
+  r.covariance = JtJ.ldlt().solve(Eigen::Matrix3d::Identity()) * (r.reprojection_rmse_px * r.reprojection_rmse_px * 2.0 * r.inliers / dof);
+  // The same inliers without the planar constraint must still give a level camera at the
+  // camera height: a check that they are one consistent scene rather than a lucky fit.
+  {
+    std::vector<cv::Point3d> o;
+    std::vector<cv::Point2d> q;
+    for (const int i : final_inliers) {
+      o.push_back(obj_in[static_cast<size_t>(i)]);
+      q.push_back(img_in[static_cast<size_t>(i)]);
+    }
+    cv::Matx33d R0;
+    LevelCameraExtrinsics(T, camera_.height_m, &R0, &tvec);
+    cv::Rodrigues(R0, rvec);
+    cv::solvePnPRefineLM(o, q, K, cv::noArray(), rvec, tvec);
+    Pose2 free_pose;
+    double tilt = 0.0;
+    CameraFromPnp(rvec, tvec, &free_pose, &r.height_m, &tilt);
+    if (std::abs(r.height_m - camera_.height_m) > config_.max_height_error_m || tilt > config_.max_tilt_rad) {
+      r.reason = "the solved pose is not a level camera at the robot's camera height";
+      return r;
+    }
   }
   // The query shares many features with the nearest image, so it sees the same scene: a
   // solution far from that view, or facing away from it, is a wrong one.
@@ -247,6 +458,112 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
   }
   r.localized = true;
   return r;
+}
+
+void Localizer::MatchByProjection(const perception::ImageFeatures& query, const Pose2& T, double radius_px,
+                                  std::vector<cv::Point3d>* object, std::vector<cv::Point2d>* image) const {
+  const cv::Matx34d P = ProjectionMatrix(T, camera_.height_m, camera_);
+  // The points of the map views around the pose that could be in its field of view.
+  std::vector<bool> seen(points_.size(), false);
+  struct Candidate {
+    float distance;
+    int point;
+  };
+  std::vector<Candidate> best(query.size(), {std::numeric_limits<float>::max(), -1});
+  for (size_t v = 0; v < images_.size(); ++v) {
+    if ((images_[v].T_map_camera.translation() - T.translation()).norm() > config_.guided_view_radius_m) continue;
+    if (std::abs(NormalizeAngle(images_[v].T_map_camera.yaw() - T.yaw())) > config_.expand_angle_rad + 0.5) continue;
+    for (const int p : point_of_keypoint_[v]) {
+      if (p < 0 || seen[static_cast<size_t>(p)]) continue;
+      seen[static_cast<size_t>(p)] = true;
+      const cv::Point3d& X = points_[static_cast<size_t>(p)];
+      const cv::Vec3d x = P * cv::Vec4d(X.x, X.y, X.z, 1.0);
+      if (x[2] < 0.2) continue;
+      const double u = x[0] / x[2], w = x[1] / x[2];
+      if (u < -radius_px || w < -radius_px || u > camera_.width + radius_px || w > camera_.height + radius_px) continue;
+      // The nearest descriptor among the query keypoints within the radius, against every
+      // view that saw the point; ratio test against the next keypoint there.
+      float d1 = std::numeric_limits<float>::max(), d2 = d1;
+      int k1 = -1;
+      for (size_t k = 0; k < query.size(); ++k) {
+        const cv::Point2f& q = query.keypoints[k].pt;
+        if (std::abs(q.x - u) > radius_px || std::abs(q.y - w) > radius_px) continue;
+        float d = std::numeric_limits<float>::max();
+        for (const auto& [ov, okp] : point_views_[static_cast<size_t>(p)]) {
+          d = std::min(d, static_cast<float>(cv::norm(query.descriptors.row(static_cast<int>(k)),
+                                                      images_[static_cast<size_t>(ov)].features.descriptors.row(okp),
+                                                      query.binary ? cv::NORM_HAMMING : cv::NORM_L2)));
+        }
+        if (d < d1) {
+          d2 = d1;
+          d1 = d;
+          k1 = static_cast<int>(k);
+        } else if (d < d2) {
+          d2 = d;
+        }
+      }
+      if (k1 < 0 || d1 >= config_.projection_ratio * d2) continue;
+      if (d1 < best[static_cast<size_t>(k1)].distance) best[static_cast<size_t>(k1)] = {d1, p};
+    }
+  }
+  object->clear();
+  image->clear();
+  for (size_t k = 0; k < best.size(); ++k) {
+    if (best[k].point < 0) continue;
+    object->push_back(points_[static_cast<size_t>(best[k].point)]);
+    image->emplace_back(query.keypoints[k].pt.x, query.keypoints[k].pt.y);
+  }
+}
+
+Pose2 RefinePlanarPose(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const Pose2& T0,
+                       const map::CameraModel& camera, double inlier_px, std::vector<int>* inliers, Eigen::Matrix3d* JtJ_out,
+                       double* rmse_px, int iterations) {
+  // Gauss-Newton over (x, y, yaw) on the correspondences that reproject within `inlier_px`,
+  // re-selected every iteration (numeric Jacobian: three parameters).
+  auto residual = [&](const Pose2& T, size_t i, Eigen::Vector2d* e) {
+    const cv::Matx34d P = ProjectionMatrix(T, camera.height_m, camera);
+    const cv::Vec3d x = P * cv::Vec4d(object[i].x, object[i].y, object[i].z, 1.0);
+    if (x[2] < 0.1) return false;
+    *e = Eigen::Vector2d(x[0] / x[2] - image[i].x, x[1] / x[2] - image[i].y);
+    return true;
+  };
+  Pose2 T = T0;
+  std::vector<int> in;
+  Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
+  double ss = 0.0;
+  for (int it = 0; it < std::max(1, iterations); ++it) {
+    in.clear();
+    JtJ.setZero();
+    Eigen::Vector3d Jte = Eigen::Vector3d::Zero();
+    ss = 0.0;
+    for (size_t i = 0; i < object.size(); ++i) {
+      Eigen::Vector2d e;
+      if (!residual(T, i, &e) || e.norm() > inlier_px) continue;
+      Eigen::Matrix<double, 2, 3> J;
+      bool ok = true;
+      for (int c = 0; c < 3 && ok; ++c) {
+        const double h = c < 2 ? 1e-5 : 1e-6;
+        Eigen::Vector3d d = Eigen::Vector3d::Zero();
+        d[c] = h;
+        Eigen::Vector2d ep;
+        ok = residual(Pose2(T.x() + d[0], T.y() + d[1], T.yaw() + d[2]), i, &ep);
+        J.col(c) = (ep - e) / h;
+      }
+      if (!ok) continue;
+      in.push_back(static_cast<int>(i));
+      JtJ += J.transpose() * J;
+      Jte += J.transpose() * e;
+      ss += e.squaredNorm();
+    }
+    if (in.size() < 3 || iterations == 0) break;
+    const Eigen::Vector3d step = -(JtJ + 1e-9 * Eigen::Matrix3d::Identity()).ldlt().solve(Jte);
+    T = Pose2(T.x() + step[0], T.y() + step[1], NormalizeAngle(T.yaw() + step[2]));
+    if (step.head<2>().norm() < 1e-5 && std::abs(step[2]) < 1e-6) break;
+  }
+  if (inliers) *inliers = in;
+  if (JtJ_out) *JtJ_out = JtJ;
+  if (rmse_px) *rmse_px = in.empty() ? 0.0 : std::sqrt(ss / static_cast<double>(in.size()));
+  return T;
 }
 
 }  // namespace semex::localize

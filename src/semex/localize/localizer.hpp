@@ -2,8 +2,9 @@
 // Image-based localization in a hybrid map (paper Sec. III-E):
 //  1. the nearest node image: a bag-of-words inverted index pre-selects candidates, which are
 //     verified by descriptor matching (ratio test, mutual check, RANSAC fundamental matrix);
-//  2. an adjacent node's image facing the same way is matched with it and the matches are
-//     triangulated into 3D points from the two nodes' map poses and the camera intrinsics;
+//  2. adjacent nodes' images facing the same way are matched with it and the matches are
+//     triangulated into 3D points from the nodes' map poses and the camera intrinsics (done
+//     once for the whole map, tracks across all the views that see a point);
 //  3. the query's matches to those points give its camera pose by PnP with RANSAC.
 // "Not localized" is a result (with the reason), not an error.
 
@@ -23,19 +24,32 @@
 namespace semex::localize {
 
 struct LocalizerConfig {
-  int candidates = 4;               ///< images the index pre-selects for verification
+  // Step 1: the nearest image.
+  int candidates = 16;              ///< images the index pre-selects for verification
   int min_matches = 12;             ///< the nearest image must share at least this many matches
-  int max_views = 3;                ///< verified map images whose 3D points the query may use
-  int min_view_matches = 12;        ///< matches a view after the nearest needs to be used
-  int max_neighbours = 3;           ///< adjacent node images triangulated with each used view
-  double min_parallax_rad = 0.02;   ///< a 3D point's two rays must meet at least at this angle [rad]
+  double expand_radius_m = 3.0;     ///< map views this close to the nearest image's camera are verified too [m]
+  double expand_angle_rad = 1.2;    ///< ...when they face within this of it [rad]
+  int max_expanded = 6;             ///< at most this many such views (nearest first)
+  int max_views = 6;                ///< verified map images whose 3D points the query may use
+  int min_view_matches = 10;        ///< matches a view after the nearest needs to be used
+  // Step 2: the map's 3D points, triangulated once from overlapping views of adjacent nodes.
+  int max_neighbours = 10;          ///< adjacent node images each view is triangulated with
+  double min_parallax_rad = 0.02;   ///< a 3D point's rays must meet at least at this angle [rad]
   double min_baseline_m = 0.3;      ///< a neighbour closer than this gives no depth [m]
   double max_neighbour_distance_m = 4.0;  ///< neighbours farther than this share too little [m]
-  double max_view_angle_rad = 0.9;  ///< neighbour views must face within this of the nearest view
-  double max_triangulation_error_px = 2.0;  ///< reprojection error of a kept 3D point [px]
-  int min_inliers = 12;             ///< PnP inliers needed to call it localized
-  double ransac_reprojection_px = 4.0;
-  int ransac_iterations = 300;
+  double max_view_angle_rad = 1.2;  ///< neighbour views must face within this of each other [rad]
+  double epipolar_tolerance_px = 3.0;  ///< map-view matches must lie this close to the epipolar line the map poses give [px]
+  double guided_ratio = 0.85;       ///< ratio test among the candidates on the epipolar line
+  double max_triangulation_error_px = 2.0;  ///< reprojection error of a kept 3D point, in every view [px]
+  // Step 3: PnP.
+  int min_ransac_inliers = 6;       ///< RANSAC inliers a first hypothesis needs
+  double guided_radius_px = 6.0;    ///< guided matching looks this far from a map point's projection [px]
+  double guided_view_radius_m = 4.0;///< ...at the points of map views this close to the hypothesis [m]
+  double projection_ratio = 0.9;    ///< ratio test among the query keypoints near a projection
+  int min_inliers = 12;             ///< inliers of the final pose needed to call it localized
+  int min_verified_inliers = 12;    ///< ...and inliers among the correspondences from whole-image matching
+  double ransac_reprojection_px = 4.0;  ///< inlier threshold (RANSAC and the final pose) [px]
+  int ransac_iterations = 1000;
   double max_height_error_m = 0.3;  ///< the solved camera must be this close to the camera height [m]
   double max_tilt_rad = 0.12;       ///< ...and this close to level (cameras are mounted level) [rad]
   double max_offset_from_nearest_m = 3.0;   ///< ...and this close to the nearest image's camera [m]
@@ -49,13 +63,14 @@ struct LocalizerConfig {
 
   static perception::FeatureConfig LocalizationFeatures() {
     perception::FeatureConfig f;
-    f.sift_contrast = 0.01;
-    f.max_features = 1000;
+    f.sift_contrast = 0.005;
+    f.max_features = 2000;
     return f;
   }
   static perception::MatchConfig LocalizationMatching() {
     perception::MatchConfig m;
     m.mutual = false;  // PnP's RANSAC removes what the ratio test lets through
+    m.geometric_method = "usac_fast";  // most ratio-test matches between a query and a look-alike are wrong: RANSAC runs to its cap
     return m;
   }
 };
@@ -64,15 +79,25 @@ template <typename V>
 void VisitConfig(LocalizerConfig& c, V&& v) {
   v("candidates", c.candidates, "images the index pre-selects for verification");
   v("min_matches", c.min_matches, "matches the nearest image needs");
+  v("expand_radius_m", c.expand_radius_m, "map views this close to the nearest image's camera are verified too [m]");
+  v("expand_angle_rad", c.expand_angle_rad, "...when they face within this of it [rad]");
+  v("max_expanded", c.max_expanded, "at most this many such views");
   v("max_views", c.max_views, "verified map images whose 3D points the query may use");
   v("min_view_matches", c.min_view_matches, "matches a view after the nearest needs to be used");
   v("max_neighbours", c.max_neighbours, "adjacent node images triangulated with each used view");
   v("min_parallax_rad", c.min_parallax_rad, "a 3D point's rays must meet at least at this angle [rad]");
   v("min_baseline_m", c.min_baseline_m, "a neighbour closer than this gives no depth [m]");
   v("max_neighbour_distance_m", c.max_neighbour_distance_m, "neighbours farther than this are not used [m]");
-  v("max_view_angle_rad", c.max_view_angle_rad, "neighbour views face within this of the nearest view [rad]");
+  v("max_view_angle_rad", c.max_view_angle_rad, "neighbour views face within this of each other [rad]");
+  v("epipolar_tolerance_px", c.epipolar_tolerance_px, "map-view matches lie this close to the map poses' epipolar line [px]");
+  v("guided_ratio", c.guided_ratio, "ratio test among the candidates on the epipolar line");
   v("max_triangulation_error_px", c.max_triangulation_error_px, "reprojection error of a kept 3D point [px]");
-  v("min_inliers", c.min_inliers, "PnP inliers needed to call it localized");
+  v("min_ransac_inliers", c.min_ransac_inliers, "RANSAC inliers a first hypothesis needs");
+  v("guided_radius_px", c.guided_radius_px, "guided matching looks this far from a map point's projection [px]");
+  v("guided_view_radius_m", c.guided_view_radius_m, "...at the points of map views this close to the hypothesis [m]");
+  v("projection_ratio", c.projection_ratio, "ratio test among the query keypoints near a projection");
+  v("min_inliers", c.min_inliers, "inliers of the final pose needed to call it localized");
+  v("min_verified_inliers", c.min_verified_inliers, "...and inliers among the correspondences from whole-image matching");
   v("ransac_reprojection_px", c.ransac_reprojection_px, "PnP RANSAC inlier threshold [px]");
   v("ransac_iterations", c.ransac_iterations, "PnP RANSAC iterations");
   v("max_height_error_m", c.max_height_error_m, "solved camera height must be this close [m]");
@@ -99,8 +124,9 @@ struct Localization {
   double height_m = 0.0;            ///< the solved camera height (a consistency check)
   int node = -1, view = -1;         ///< the nearest image, which the pose is relative to
   int matches = 0;                  ///< query matches with the nearest image
-  int points = 0;                   ///< triangulated 3D points
-  int inliers = 0;                  ///< PnP inliers
+  int points = 0;                   ///< 2D-3D correspondences (query keypoints matched to map points)
+  int inliers = 0;                  ///< inliers of the final pose (guided matches included)
+  int verified_inliers = 0;         ///< ...of which came from whole-image matching
   double reprojection_rmse_px = 0.0;///< over the inliers
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< of (x, y, yaw), from the PnP residuals
 };
@@ -120,25 +146,64 @@ void CameraFromPnp(const cv::Vec3d& rvec, const cv::Vec3d& tvec, Pose2* T_map_ca
 std::vector<cv::Point3d> Triangulate(const cv::Matx34d& Pa, const cv::Matx34d& Pb, const std::vector<cv::Point2f>& pa,
                                      const std::vector<cv::Point2f>& pb, double max_error_px, std::vector<int>* kept);
 
+/// One point seen in several views (linear least squares over all of them, then the
+/// reprojection check in each): false when it is behind a camera or reprojects farther than
+/// `max_error_px` in any view.
+bool TriangulateViews(const std::vector<cv::Matx34d>& P, const std::vector<cv::Point2f>& pixels, double max_error_px, cv::Point3d* X);
+
+/// Gauss-Newton over a level camera's planar pose (x, y, yaw) at the camera height, on the
+/// correspondences that reproject within `inlier_px` (re-selected every iteration). `inliers`,
+/// `JtJ` (of the last iteration, px^2 per unit^2) and `rmse_px` may be null.
+Pose2 RefinePlanarPose(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const Pose2& T0,
+                       const map::CameraModel& camera, double inlier_px, std::vector<int>* inliers, Eigen::Matrix3d* JtJ = nullptr,
+                       double* rmse_px = nullptr, int iterations = 10);
+
+/// The fundamental matrix two projection matrices imply: x_b^T F x_a = 0.
+cv::Matx33d FundamentalFromProjections(const cv::Matx34d& Pa, const cv::Matx34d& Pb);
+
+/// Matches guided by known geometry: for each keypoint of `a`, only keypoints of `b` within
+/// `tolerance_px` of its epipolar line (F from the two views' map poses) are candidates, and
+/// the best must pass the ratio test against the next such candidate, both ways (mutual).
+/// Repeated textures (floor and ceiling tiles) defeat a ratio test over the whole image; on
+/// the epipolar line few of the repeats remain.
+std::vector<cv::DMatch> EpipolarMatches(const perception::ImageFeatures& a, const perception::ImageFeatures& b, const cv::Matx33d& F,
+                                        double tolerance_px, double ratio);
+
 class Localizer {
  public:
   /// `images` are the map's node views with their features; the index is built here.
   Localizer(const map::HybridMap& map, std::vector<MapImage> images, const perception::Vocabulary& vocabulary,
             const LocalizerConfig& config);
 
-  Localization Localize(const perception::ImageFeatures& query) const;
+  /// `object` / `image` (may be null) get the 2D-3D correspondences PnP was given.
+  Localization Localize(const perception::ImageFeatures& query, std::vector<cv::Point3d>* object_out = nullptr,
+                        std::vector<cv::Point2d>* image_out = nullptr) const;
   int size() const { return static_cast<int>(images_.size()); }
   const std::vector<MapImage>& images() const { return images_; }
   /// 3D points of one map view's keypoints (keypoint index -> map point), triangulated with
   /// the views of adjacent nodes facing the same way.
   std::map<int, cv::Point3d> ViewPoints(int view) const;
+  /// All 3D points of the map.
+  const std::vector<cv::Point3d>& points() const { return points_; }
 
  private:
+  /// Step 2, done once for the whole map: every view is matched with the overlapping views of
+  /// adjacent nodes (EpipolarMatches), matches chain into tracks across views, and each track
+  /// is triangulated from all its views (or, when that fails, each pair keeps its own point).
+  void BuildPoints();
+  /// Correspondences by projection: each map point near `T` that projects into the query is
+  /// matched with the query keypoints within `radius_px` of its projection.
+  void MatchByProjection(const perception::ImageFeatures& query, const Pose2& T, double radius_px, std::vector<cv::Point3d>* object,
+                         std::vector<cv::Point2d>* image) const;
+
   map::CameraModel camera_;
   std::vector<MapImage> images_;
   const perception::Vocabulary& vocabulary_;
   perception::ImageIndex index_;
   LocalizerConfig config_;
+  std::vector<cv::Point3d> points_;
+  std::vector<std::vector<int>> point_of_keypoint_;  ///< per view, per keypoint: index into points_ or -1
+  std::vector<std::vector<std::pair<int, int>>> point_views_;  ///< per point: the (view, keypoint)s that see it
 };
 
 }  // namespace semex::localize

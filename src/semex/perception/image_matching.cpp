@@ -1,19 +1,68 @@
 #include "semex/perception/image_matching.hpp"
 
+#include <Eigen/Core>
 #include <algorithm>
+#include <cmath>
+#include <stdexcept>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 
 namespace semex::perception {
 namespace {
 
-// For every row of `q`, its best and second-best neighbour in `t` (brute force: images hold a
-// few hundred descriptors, where exact search is as fast as an index and deterministic).
-std::vector<std::vector<cv::DMatch>> Knn2(const ImageFeatures& q, const ImageFeatures& t) {
-  cv::BFMatcher matcher(q.binary ? cv::NORM_HAMMING : cv::NORM_L2);
-  std::vector<std::vector<cv::DMatch>> knn;
-  matcher.knnMatch(q.descriptors, t.descriptors, knn, 2);
-  return knn;
+// The two nearest train rows of every query row, both ways. Float (SIFT) descriptors: one
+// matrix product gives all squared distances, |q|^2 + |t|^2 - 2 q.t, in both directions at
+// once. OpenCV's SIFT descriptors hold whole numbers, so every sum here is an integer below
+// 2^24 and exact in float: the distances, and so the matches (ties go to the lower index, as
+// in OpenCV's brute-force matcher), are those of cv::BFMatcher, at a fraction of the cost.
+// Binary descriptors go through the brute-force Hamming matcher.
+struct Knn2Both {
+  std::vector<std::vector<cv::DMatch>> ab, ba;
+};
+
+Knn2Both Knn2(const ImageFeatures& q, const ImageFeatures& t, bool both_ways) {
+  Knn2Both out;
+  if (q.binary || q.descriptors.type() != CV_32F || !q.descriptors.isContinuous() || !t.descriptors.isContinuous()) {
+    cv::BFMatcher matcher(q.binary ? cv::NORM_HAMMING : cv::NORM_L2);
+    matcher.knnMatch(q.descriptors, t.descriptors, out.ab, 2);
+    if (both_ways) matcher.knnMatch(t.descriptors, q.descriptors, out.ba, 2);
+    return out;
+  }
+  using Rows = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  const Eigen::Map<const Rows> Q(q.descriptors.ptr<float>(), q.descriptors.rows, q.descriptors.cols);
+  const Eigen::Map<const Rows> T(t.descriptors.ptr<float>(), t.descriptors.rows, t.descriptors.cols);
+  const Eigen::VectorXf qn = Q.rowwise().squaredNorm(), tn = T.rowwise().squaredNorm();
+  Rows D = -2.0f * (Q * T.transpose());
+  D.colwise() += qn;
+  D.rowwise() += tn.transpose();
+  const int nq = static_cast<int>(D.rows()), nt = static_cast<int>(D.cols());
+  auto top2 = [](auto&& get, int n, int self, std::vector<cv::DMatch>* row) {
+    int i1 = -1, i2 = -1;
+    float d1 = 0.f, d2 = 0.f;
+    for (int j = 0; j < n; ++j) {
+      const float d = std::max(0.f, get(j));
+      if (i1 < 0 || d < d1) {
+        i2 = i1;
+        d2 = d1;
+        i1 = j;
+        d1 = d;
+      } else if (i2 < 0 || d < d2) {
+        i2 = j;
+        d2 = d;
+      }
+    }
+    for (const auto& [i, d] : {std::pair<int, float>{i1, d1}, std::pair<int, float>{i2, d2}}) {
+      if (i < 0) continue;
+      row->emplace_back(self, i, std::sqrt(d));
+    }
+  };
+  out.ab.resize(static_cast<size_t>(nq));
+  for (int i = 0; i < nq; ++i) top2([&](int j) { return D(i, j); }, nt, i, &out.ab[static_cast<size_t>(i)]);
+  if (both_ways) {
+    out.ba.resize(static_cast<size_t>(nt));
+    for (int j = 0; j < nt; ++j) top2([&](int i) { return D(i, j); }, nq, j, &out.ba[static_cast<size_t>(j)]);
+  }
+  return out;
 }
 
 std::vector<int> RatioBest(const std::vector<std::vector<cv::DMatch>>& knn, double ratio, int n) {
@@ -27,16 +76,24 @@ std::vector<int> RatioBest(const std::vector<std::vector<cv::DMatch>>& knn, doub
 
 }  // namespace
 
+void CheckMatchConfig(const MatchConfig& c) {
+  if (c.geometric_method != "ransac" && c.geometric_method != "usac_fast") {
+    throw std::invalid_argument("geometric_method must be ransac or usac_fast, not '" + c.geometric_method + "'");
+  }
+}
+
 std::vector<cv::DMatch> MatchFeatures(const ImageFeatures& a, const ImageFeatures& b, const MatchConfig& c) {
+  CheckMatchConfig(c);
   std::vector<cv::DMatch> out;
   if (a.size() < 2 || b.size() < 2 || a.binary != b.binary || a.descriptors.cols != b.descriptors.cols ||
       a.descriptors.type() != b.descriptors.type()) {
     return out;
   }
-  const auto ab = Knn2(a, b);
+  const Knn2Both knn = Knn2(a, b, c.mutual);
+  const auto& ab = knn.ab;
   const std::vector<int> best_ab = RatioBest(ab, c.ratio, static_cast<int>(a.size()));
   std::vector<int> best_ba;
-  if (c.mutual) best_ba = RatioBest(Knn2(b, a), c.ratio, static_cast<int>(b.size()));
+  if (c.mutual) best_ba = RatioBest(knn.ba, c.ratio, static_cast<int>(b.size()));
   for (const auto& m : ab) {
     if (m.empty()) continue;
     const int i = m[0].queryIdx, j = best_ab[static_cast<size_t>(i)];
@@ -53,7 +110,8 @@ std::vector<cv::DMatch> MatchFeatures(const ImageFeatures& a, const ImageFeature
   }
   cv::setRNGSeed(static_cast<int>(c.seed & 0x7fffffff));
   std::vector<std::uint8_t> inlier;
-  const cv::Mat F = cv::findFundamentalMat(pa, pb, cv::FM_RANSAC, c.ransac_threshold_px, 0.99, inlier);
+  const int method = c.geometric_method == "usac_fast" ? cv::USAC_FAST : cv::FM_RANSAC;
+  const cv::Mat F = cv::findFundamentalMat(pa, pb, method, c.ransac_threshold_px, 0.99, c.ransac_iterations, inlier);
   if (F.empty() || inlier.size() != out.size()) return {};
   std::vector<cv::DMatch> kept;
   for (size_t k = 0; k < out.size(); ++k) {

@@ -6,6 +6,7 @@
 // matches do not count. Loop detection and localization both use it.
 
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 #include "semex/perception/features.hpp"
@@ -18,6 +19,10 @@ struct MatchConfig {
   bool geometric_check = true;     ///< keep only inliers of a RANSAC fundamental matrix
   double ransac_threshold_px = 3.0;///< epipolar distance for an inlier [px]
   int min_matches_for_geometry = 8;///< fewer ratio-test matches than this: similarity 0
+  int ransac_iterations = 1000;    ///< at most this many RANSAC iterations (OpenCV's default)
+  /// "ransac" (OpenCV's FM_RANSAC) or "usac_fast" (USAC_FAST: 7-point samples with local
+  /// optimisation; several times faster where most ratio-test matches are wrong).
+  std::string geometric_method = "ransac";
   std::uint64_t seed = 7;          ///< RANSAC seed (OpenCV's RNG is set from it)
 };
 
@@ -28,8 +33,13 @@ void VisitConfig(MatchConfig& c, V&& v) {
   v("geometric_check", c.geometric_check, "keep only RANSAC fundamental-matrix inliers");
   v("ransac_threshold_px", c.ransac_threshold_px, "epipolar inlier distance [px]");
   v("min_matches_for_geometry", c.min_matches_for_geometry, "fewer matches than this: no match at all");
+  v("ransac_iterations", c.ransac_iterations, "at most this many RANSAC iterations");
+  v("geometric_method", c.geometric_method, "fundamental-matrix estimator: ransac or usac_fast");
   v("seed", c.seed, "RANSAC seed");
 }
+
+/// Throws std::invalid_argument for an unknown geometric_method (configs are validated on load).
+void CheckMatchConfig(const MatchConfig& config);
 
 /// Matches of query descriptors (queryIdx into `a`) to train descriptors (trainIdx into `b`).
 /// Features of different types, or empty ones, give no matches.
