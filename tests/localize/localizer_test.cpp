@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
 #include <opencv2/calib3d.hpp>
 
 #include "semex/sim/camera.hpp"
@@ -117,6 +120,169 @@ TEST(Triangulate, RenderedViewsGiveDepthsLikeTheRenderer) {
     close += std::abs(along - depth) < 0.1 * depth + 0.05;
   }
   EXPECT_GT(close, static_cast<int>(0.8 * X.size())) << close << " of " << X.size();
+}
+
+// A point seen in three views: recovered exactly; one view's pixel moved by 10 px, refused.
+TEST(TriangulateViews, RecoversAPointAndRefusesAnInconsistentOne) {
+  const map::CameraModel cam = Camera();
+  const std::vector<cv::Matx34d> P = {ProjectionMatrix(Pose2(0, 0, 0.0), cam.height_m, cam),
+                                      ProjectionMatrix(Pose2(0.5, 0.8, -0.2), cam.height_m, cam),
+                                      ProjectionMatrix(Pose2(1.0, -0.4, 0.15), cam.height_m, cam)};
+  const cv::Vec4d X(4.0, 0.5, 1.4, 1.0);
+  std::vector<cv::Point2f> px;
+  for (const cv::Matx34d& Pi : P) {
+    const cv::Vec3d q = Pi * X;
+    px.emplace_back(static_cast<float>(q[0] / q[2]), static_cast<float>(q[1] / q[2]));
+  }
+  cv::Point3d out;
+  ASSERT_TRUE(TriangulateViews(P, px, 1.0, &out));
+  EXPECT_LT(cv::norm(out - cv::Point3d(X[0], X[1], X[2])), 1e-3);
+  px[2].x += 10.f;
+  EXPECT_FALSE(TriangulateViews(P, px, 2.0, &out));
+  EXPECT_FALSE(TriangulateViews({P[0]}, {px[0]}, 2.0, &out));
+}
+
+// The fundamental matrix of two projections: x_b^T F x_a = 0 for the images of any point.
+TEST(FundamentalFromProjections, SatisfiesTheEpipolarConstraint) {
+  const map::CameraModel cam = Camera();
+  const cv::Matx34d Pa = ProjectionMatrix(Pose2(1, 2, 0.4), cam.height_m, cam), Pb = ProjectionMatrix(Pose2(1.6, 2.3, 0.1), cam.height_m, cam);
+  const cv::Matx33d F = FundamentalFromProjections(Pa, Pb);
+  for (const cv::Vec4d& X : {cv::Vec4d(5, 4, 0.2, 1), cv::Vec4d(6, 1, 2.1, 1), cv::Vec4d(4, 5, 1.0, 1)}) {
+    const cv::Vec3d a = Pa * X, b = Pb * X;
+    const cv::Vec3d xa(a[0] / a[2], a[1] / a[2], 1.0), xb(b[0] / b[2], b[1] / b[2], 1.0);
+    const cv::Vec3d l = F * xa;
+    EXPECT_LT(std::abs(xb.dot(l)) / std::hypot(l[0], l[1]), 1e-6);  // distance to the line [px]
+  }
+}
+
+// Matching along the epipolar line of the true poses: every match lies on its line, and it
+// finds more matches than a ratio test over the whole image (repeated floor and ceiling
+// tiles fail that one); lifting the line tolerance only adds matches off the line.
+TEST(EpipolarMatches, FollowTheKnownGeometry) {
+  const world::World w = world::LoadWorld("paper-floor");
+  const sim::Renderer r(w);
+  const map::CameraModel cam = Camera();
+  const Pose2 A(6.0, 5.0, 0.3), B(6.4, 5.6, 0.2);
+  robot::Image ia, ib;
+  r.Render(A, sim::CameraConfig{}, 1, &ia, nullptr);
+  r.Render(B, sim::CameraConfig{}, 2, &ib, nullptr);
+  const LocalizerConfig config;
+  const perception::ImageFeatures fa = perception::ExtractFeatures(ia, config.features), fb = perception::ExtractFeatures(ib, config.features);
+  const cv::Matx33d F = FundamentalFromProjections(ProjectionMatrix(A, cam.height_m, cam), ProjectionMatrix(B, cam.height_m, cam));
+  const std::vector<cv::DMatch> m = EpipolarMatches(fa, fb, F, 3.0, 0.85);
+  const std::vector<cv::DMatch> plain = perception::MatchFeatures(fa, fb, perception::MatchConfig{});
+  EXPECT_GT(m.size(), plain.size());
+  EXPECT_GT(m.size(), 40u);
+  for (const cv::DMatch& x : m) {
+    const cv::Point2f& pa = fa.keypoints[static_cast<size_t>(x.queryIdx)].pt;
+    const cv::Point2f& pb = fb.keypoints[static_cast<size_t>(x.trainIdx)].pt;
+    const cv::Vec3d l = F * cv::Vec3d(pa.x, pa.y, 1.0);
+    EXPECT_LE(std::abs(l[0] * pb.x + l[1] * pb.y + l[2]) / std::hypot(l[0], l[1]), 3.0 + 1e-6);
+  }
+  EXPECT_GE(EpipolarMatches(fa, fb, F, 1e6, 0.85).size(), m.size());
+}
+
+// The planar refinement: from 0.2 m and 3 deg off, with a third of the correspondences wrong,
+// back to the true pose, those as outliers.
+TEST(RefinePlanarPose, RecoversThePoseAndTheInliers) {
+  const map::CameraModel cam = Camera();
+  const Pose2 truth(2.0, 1.0, 0.5);
+  const cv::Matx34d P = ProjectionMatrix(truth, cam.height_m, cam);
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> image;
+  for (int i = 0; i < 60; ++i) {
+    const double depth = 2.0 + 0.1 * (i % 13), side = -1.5 + 0.05 * i, up = 0.2 + 0.03 * (i % 40);
+    const cv::Point3d X(truth.x() + depth * std::cos(truth.yaw()) - side * std::sin(truth.yaw()),
+                        truth.y() + depth * std::sin(truth.yaw()) + side * std::cos(truth.yaw()), up);
+    const cv::Vec3d q = P * cv::Vec4d(X.x, X.y, X.z, 1.0);
+    object.push_back(X);
+    image.emplace_back(q[0] / q[2] + (i % 3 == 0 ? 25.0 + i : 0.0), q[1] / q[2]);
+  }
+  std::vector<int> inliers;
+  Eigen::Matrix3d JtJ;
+  double rmse = 1.0;
+  Pose2 T = Pose2(2.2, 0.9, 0.5 + 3.0 * M_PI / 180.0);
+  for (const double t : {12.0, 8.0, 4.0}) T = RefinePlanarPose(object, image, T, cam, t, &inliers, &JtJ, &rmse);
+  EXPECT_NEAR(T.x(), truth.x(), 1e-4);
+  EXPECT_NEAR(T.y(), truth.y(), 1e-4);
+  EXPECT_NEAR(T.yaw(), truth.yaw(), 1e-5);
+  EXPECT_EQ(inliers.size(), 40u);
+  EXPECT_LT(rmse, 1e-3);
+  EXPECT_GT(JtJ.determinant(), 0.0);
+}
+
+// End to end on a small map of exact node poses in the first lab of paper-floor (3 x 3 nodes,
+// 3 views each): its 3D points lie where the renderer's depth says, queries between the nodes
+// are localized within 0.25 m and 5 deg, none is more than 1 m off, and a featureless image is
+// "not localized".
+TEST(Localizer, LocalizesRenderedQueriesInASmallMap) {
+  const world::World w = world::LoadWorld("paper-floor");
+  const sim::Renderer r(w);
+  const sim::CameraConfig camera_config;
+  const LocalizerConfig config;
+  map::HybridMap m;
+  m.camera = Camera();
+  std::vector<MapImage> images;
+  std::vector<cv::Mat> descriptors;
+  std::vector<robot::DepthImage> depths;
+  for (const double x : {4.0, 6.0, 8.0}) {
+    for (const double y : {3.0, 5.0, 7.0}) {
+      for (int k = 0; k < 3; ++k) {
+        MapImage im;
+        im.node = static_cast<int>(images.size()) / 3;
+        im.view = k;
+        im.T_map_camera = Pose2(x, y, 2.0 * M_PI * k / 3.0);
+        robot::Image pixels;
+        depths.emplace_back();
+        r.Render(im.T_map_camera, camera_config, images.size() + 1, &pixels, &depths.back());
+        im.features = perception::ExtractFeatures(pixels, config.features);
+        descriptors.push_back(perception::DescriptorsAsFloat(im.features));
+        images.push_back(std::move(im));
+      }
+    }
+  }
+  perception::VocabularyConfig vc;
+  vc.words = 200;
+  const perception::Vocabulary vocabulary = perception::Vocabulary::Train(descriptors, vc);
+  const Localizer localizer(m, images, vocabulary, config);
+  ASSERT_GT(localizer.points().size(), 500u);
+  int close = 0, total = 0;
+  for (int v = 0; v < localizer.size(); ++v) {
+    const Pose2& T = localizer.images()[static_cast<size_t>(v)].T_map_camera;
+    for (const auto& [kp, X] : localizer.ViewPoints(v)) {
+      const cv::Point2f p = localizer.images()[static_cast<size_t>(v)].features.keypoints[static_cast<size_t>(kp)].pt;
+      const robot::DepthImage& d = depths[static_cast<size_t>(v)];
+      const float depth = d.depth_m[static_cast<size_t>(std::clamp(static_cast<int>(p.y), 0, d.height - 1) * d.width + std::clamp(static_cast<int>(p.x), 0, d.width - 1))];
+      const double along = (X.x - T.x()) * std::cos(T.yaw()) + (X.y - T.y()) * std::sin(T.yaw());
+      close += std::abs(along - depth) < 0.1 * depth + 0.05;
+      ++total;
+    }
+  }
+  EXPECT_GT(close, 0.8 * total) << close << " of " << total;
+  const std::vector<Pose2> queries = {Pose2(5.0, 4.0, 0.3),  Pose2(7.0, 6.0, 2.0), Pose2(5.0, 6.0, -1.5), Pose2(7.0, 4.0, -2.8),
+                                      Pose2(6.0, 5.0, 1.0),  Pose2(4.5, 6.5, 0.8), Pose2(7.5, 3.5, 2.5), Pose2(6.5, 6.5, -0.5),
+                                      Pose2(5.5, 3.5, -2.0), Pose2(6.8, 5.4, 0.0)};
+  int within = 0, wrong = 0;
+  for (size_t q = 0; q < queries.size(); ++q) {
+    robot::Image pixels;
+    r.Render(queries[q], camera_config, 100 + q, &pixels, nullptr);
+    const Localization l = localizer.Localize(perception::ExtractFeatures(pixels, config.features));
+    if (!l.localized) continue;
+    const double e = (l.T_map_camera.translation() - queries[q].translation()).norm();
+    within += e <= 0.25 && std::abs(NormalizeAngle(l.T_map_camera.yaw() - queries[q].yaw())) <= 5.0 * M_PI / 180.0;
+    wrong += e > 1.0;
+    EXPECT_GE(l.inliers, config.min_inliers);
+    EXPECT_GT(l.covariance(0, 0), 0.0);
+  }
+  EXPECT_GE(within, 8) << "of " << queries.size();
+  EXPECT_EQ(wrong, 0);
+  robot::Image flat;
+  flat.width = 320;
+  flat.height = 240;
+  flat.rgb.assign(320 * 240 * 3, 128);
+  const Localization none = localizer.Localize(perception::ExtractFeatures(flat, config.features));
+  EXPECT_FALSE(none.localized);
+  EXPECT_FALSE(none.reason.empty());
 }
 
 }  // namespace

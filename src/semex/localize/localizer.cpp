@@ -128,7 +128,9 @@ std::vector<int> EpipolarBest(const perception::ImageFeatures& a, const percepti
       (first ? second : first) = &m;
       if (second) break;
     }
-    if (!first || (second && first->distance >= ratio * second->distance)) continue;
+    // The match must also be the nearest descriptor in the whole image: on a line through
+    // repeated floor and ceiling tiles, a look-alike tile triangulates to a wrong depth.
+    if (!first || first->distance > row[0].distance || (second && first->distance >= ratio * second->distance)) continue;
     best[static_cast<size_t>(first->queryIdx)] = first->trainIdx;
     (*distance)[static_cast<size_t>(first->queryIdx)] = first->distance;
   }
@@ -321,28 +323,38 @@ Localization Localizer::Localize(const perception::ImageFeatures& query, std::ve
     return r;
   }
   {
-    const MapImage& N = images_[static_cast<size_t>(verified.front().second)];
+    // Around the best few verified images (one of them is often a look-alike elsewhere).
     std::vector<std::pair<double, int>> near;
-    for (size_t i = 0; i < images_.size(); ++i) {
-      if (tried[i]) continue;
-      const double d = (images_[i].T_map_camera.translation() - N.T_map_camera.translation()).norm();
-      if (d > config_.expand_radius_m || std::abs(NormalizeAngle(images_[i].T_map_camera.yaw() - N.T_map_camera.yaw())) > config_.expand_angle_rad) continue;
-      near.push_back({d, static_cast<int>(i)});
+    for (int c = 0; c < config_.expand_around && c < static_cast<int>(verified.size()); ++c) {
+      if (c > 0 && static_cast<int>(verified[static_cast<size_t>(c)].first.size()) < config_.min_view_matches) break;
+      const MapImage& N = images_[static_cast<size_t>(verified[static_cast<size_t>(c)].second)];
+      std::vector<std::pair<double, int>> here;
+      for (size_t i = 0; i < images_.size(); ++i) {
+        if (tried[i]) continue;
+        const double d = (images_[i].T_map_camera.translation() - N.T_map_camera.translation()).norm();
+        if (d > config_.expand_radius_m || std::abs(NormalizeAngle(images_[i].T_map_camera.yaw() - N.T_map_camera.yaw())) > config_.expand_angle_rad) continue;
+        here.push_back({d, static_cast<int>(i)});
+      }
+      std::sort(here.begin(), here.end());
+      for (size_t k = 0; k < here.size() && static_cast<int>(k) < config_.max_expanded; ++k) {
+        tried[static_cast<size_t>(here[k].second)] = true;
+        near.push_back(here[k]);
+      }
     }
-    std::sort(near.begin(), near.end());
-    for (size_t k = 0; k < near.size() && static_cast<int>(k) < config_.max_expanded; ++k) {
-      verified.push_back({perception::MatchFeatures(query, images_[static_cast<size_t>(near[k].second)].features, config_.matching), near[k].second});
+    for (const auto& [d, i] : near) {
+      verified.push_back({perception::MatchFeatures(query, images_[static_cast<size_t>(i)].features, config_.matching), i});
     }
     std::stable_sort(verified.begin(), verified.end(), by_matches);
     r.matches = static_cast<int>(verified.front().first.size());
   }
-  const MapImage& A = images_[static_cast<size_t>(verified.front().second)];
-  r.node = A.node;
-  r.view = A.view;
+  // Until a pose says otherwise, the best-matching image is the nearest.
+  r.node = images_[static_cast<size_t>(verified.front().second)].node;
+  r.view = images_[static_cast<size_t>(verified.front().second)].view;
   // 2.-3. The query's verified matches to map keypoints that have a 3D point are its 2D-3D
   // correspondences (one per query keypoint and per map point, best-matching view first).
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> image;
+  std::vector<int> source;  // the map view each correspondence came from
   std::vector<bool> used(query.size(), false), point_used(points_.size(), false);
   for (size_t v = 0; v < verified.size() && static_cast<int>(v) < config_.max_views; ++v) {
     if (v > 0 && static_cast<int>(verified[v].first.size()) < config_.min_view_matches) break;
@@ -356,6 +368,7 @@ Localization Localizer::Localize(const perception::ImageFeatures& query, std::ve
       object.push_back(points_[static_cast<size_t>(p)]);
       const cv::Point2f& q = query.keypoints[static_cast<size_t>(m.queryIdx)].pt;
       image.emplace_back(q.x, q.y);
+      source.push_back(static_cast<int>(v));
     }
   }
   if (object_out) *object_out = object;
@@ -416,6 +429,7 @@ Localization Localizer::Localize(const perception::ImageFeatures& query, std::ve
   }
   // Support counts only correspondences that came from whole-image matching: guided matches
   // sharpen the pose, but at a wrong pose repeated floor and ceiling tiles also line up.
+  size_t nearest = 0;
   {
     std::vector<int> verified_inliers;
     RefinePlanarPose(object, image, T, camera_, t, &verified_inliers, nullptr, nullptr, 0);
@@ -424,6 +438,14 @@ Localization Localizer::Localize(const perception::ImageFeatures& query, std::ve
       r.reason = "too few matched points agree with the pose (" + std::to_string(r.verified_inliers) + ")";
       return r;
     }
+    // The nearest image is the one whose matches support the pose most: the best-matching
+    // image may be a look-alike elsewhere whose matches RANSAC rejected.
+    std::vector<int> support(verified.size(), 0);
+    for (const int i : verified_inliers) ++support[static_cast<size_t>(source[static_cast<size_t>(i)])];
+    nearest = static_cast<size_t>(std::max_element(support.begin(), support.end()) - support.begin());
+    r.node = images_[static_cast<size_t>(verified[nearest].second)].node;
+    r.view = images_[static_cast<size_t>(verified[nearest].second)].view;
+    r.matches = static_cast<int>(verified[nearest].first.size());
   }
   // Covariance of (x, y, yaw): sigma^2 (J^T J)^-1 of the planar reprojection problem.
   const double dof = std::max(1.0, 2.0 * r.inliers - 3.0);
@@ -451,6 +473,7 @@ Localization Localizer::Localize(const perception::ImageFeatures& query, std::ve
   }
   // The query shares many features with the nearest image, so it sees the same scene: a
   // solution far from that view, or facing away from it, is a wrong one.
+  const MapImage& A = images_[static_cast<size_t>(verified[nearest].second)];
   if ((r.T_map_camera.translation() - A.T_map_camera.translation()).norm() > config_.max_offset_from_nearest_m ||
       std::abs(NormalizeAngle(r.T_map_camera.yaw() - A.T_map_camera.yaw())) > config_.max_turn_from_nearest_rad) {
     r.reason = "the solved pose cannot see what the nearest image sees";

@@ -27,9 +27,10 @@ struct LocalizerConfig {
   // Step 1: the nearest image.
   int candidates = 16;              ///< images the index pre-selects for verification
   int min_matches = 12;             ///< the nearest image must share at least this many matches
-  double expand_radius_m = 3.0;     ///< map views this close to the nearest image's camera are verified too [m]
+  int expand_around = 2;            ///< the map views around this many best-matching images are verified too
+  double expand_radius_m = 3.0;     ///< ...those this close to such an image's camera [m]
   double expand_angle_rad = 1.2;    ///< ...when they face within this of it [rad]
-  int max_expanded = 6;             ///< at most this many such views (nearest first)
+  int max_expanded = 6;             ///< at most this many such views around each (nearest first)
   int max_views = 6;                ///< verified map images whose 3D points the query may use
   int min_view_matches = 10;        ///< matches a view after the nearest needs to be used
   // Step 2: the map's 3D points, triangulated once from overlapping views of adjacent nodes.
@@ -52,8 +53,8 @@ struct LocalizerConfig {
   int ransac_iterations = 1000;
   double max_height_error_m = 0.3;  ///< the solved camera must be this close to the camera height [m]
   double max_tilt_rad = 0.12;       ///< ...and this close to level (cameras are mounted level) [rad]
-  double max_offset_from_nearest_m = 3.0;   ///< ...and this close to the nearest image's camera [m]
-  double max_turn_from_nearest_rad = 1.2;   ///< ...facing within this of that camera [rad]
+  double max_offset_from_nearest_m = 6.0;   ///< ...and this close to the nearest image's camera [m]
+  double max_turn_from_nearest_rad = 1.7;   ///< ...facing within this of that camera (their 120 deg views still overlap) [rad]
   std::uint64_t seed = 11;          ///< RANSAC seed
   /// Features for localization: SIFT like the classifier's (the vocabulary is shared), but
   /// with a lower contrast threshold: rendered walls are low in texture, and geometry needs
@@ -79,9 +80,10 @@ template <typename V>
 void VisitConfig(LocalizerConfig& c, V&& v) {
   v("candidates", c.candidates, "images the index pre-selects for verification");
   v("min_matches", c.min_matches, "matches the nearest image needs");
-  v("expand_radius_m", c.expand_radius_m, "map views this close to the nearest image's camera are verified too [m]");
+  v("expand_around", c.expand_around, "the map views around this many best-matching images are verified too");
+  v("expand_radius_m", c.expand_radius_m, "...those this close to such an image's camera [m]");
   v("expand_angle_rad", c.expand_angle_rad, "...when they face within this of it [rad]");
-  v("max_expanded", c.max_expanded, "at most this many such views");
+  v("max_expanded", c.max_expanded, "at most this many such views around each");
   v("max_views", c.max_views, "verified map images whose 3D points the query may use");
   v("min_view_matches", c.min_view_matches, "matches a view after the nearest needs to be used");
   v("max_neighbours", c.max_neighbours, "adjacent node images triangulated with each used view");
@@ -161,11 +163,11 @@ Pose2 RefinePlanarPose(const std::vector<cv::Point3d>& object, const std::vector
 /// The fundamental matrix two projection matrices imply: x_b^T F x_a = 0.
 cv::Matx33d FundamentalFromProjections(const cv::Matx34d& Pa, const cv::Matx34d& Pb);
 
-/// Matches guided by known geometry: for each keypoint of `a`, only keypoints of `b` within
-/// `tolerance_px` of its epipolar line (F from the two views' map poses) are candidates, and
-/// the best must pass the ratio test against the next such candidate, both ways (mutual).
-/// Repeated textures (floor and ceiling tiles) defeat a ratio test over the whole image; on
-/// the epipolar line few of the repeats remain.
+/// Matches guided by known geometry: a keypoint of `a` matches its nearest descriptor in `b`
+/// when that one lies within `tolerance_px` of its epipolar line (F from the two views' map
+/// poses) and passes the ratio test against the next candidate on that line, both ways
+/// (mutual). Repeated textures defeat a ratio test over the whole image; on the epipolar
+/// line few of the repeats remain.
 std::vector<cv::DMatch> EpipolarMatches(const perception::ImageFeatures& a, const perception::ImageFeatures& b, const cv::Matx33d& F,
                                         double tolerance_px, double ratio);
 
