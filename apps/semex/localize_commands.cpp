@@ -1,4 +1,6 @@
 // semex localize / eval-localize: image-based localization in a saved hybrid map (paper Sec. III-E).
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -11,6 +13,7 @@
 #include "semex/eval/place_eval.hpp"
 #include "semex/io/image_io.hpp"
 #include "semex/io/map_io.hpp"
+#include "semex/io/trajectory_io.hpp"
 #include "semex/sim/tour.hpp"
 #include "semex/world/load.hpp"
 
@@ -52,6 +55,23 @@ nlohmann::json ToJson(const localize::Localization& r) {
     j["covariance"] = std::vector<double>(r.covariance.data(), r.covariance.data() + 9);
   }
   return j;
+}
+
+// Each node's true pose: the ground-truth trajectory at the node's stamp (nearest sample),
+// when the map directory has one.
+std::map<int, eval::NodeTruth> NodeTruthFromTrajectory(const std::string& dir, const map::HybridMap& map) {
+  std::map<int, eval::NodeTruth> out;
+  const std::string path = dir + "/trajectory_ground_truth.tum";
+  if (!std::ifstream(path)) return out;
+  const std::vector<io::StampedPose> truth = io::ReadTum(path);
+  if (truth.empty()) return out;
+  for (const map::ImageNode& n : map.nodes) {
+    auto it = std::lower_bound(truth.begin(), truth.end(), n.stamp_s, [](const io::StampedPose& p, double t) { return p.first < t; });
+    if (it == truth.end() || (it != truth.begin() && n.stamp_s - std::prev(it)->first < it->first - n.stamp_s)) it = std::prev(it);
+    if (std::abs(it->first - n.stamp_s) > 0.5) continue;  // no sample near the node's time
+    out[n.id] = {n.T_map_node, it->second};
+  }
+  return out;
 }
 
 }  // namespace
@@ -108,13 +128,20 @@ void AddLocalizeCommands(CLI::App& app) {
     const world::World w = world::LoadWorld(world);
     const perception::PlaceClassifier model = eval::LoadOrTrainDefaultModel(eval::DefaultCacheDir(), {});
     LoadedMap m = LoadForLocalization(a->map_dir, config.localize.features);
+    const std::map<int, eval::NodeTruth> node_truth = NodeTruthFromTrajectory(a->map_dir, m.map);
     const localize::Localizer localizer(m.map, std::move(m.images), model.vocabulary(), config.localize);
-    const eval::LocalizationEvaluation e = eval::EvaluateLocalization(w, sim::DefaultStartPose(w).translation(), localizer, config.sim.camera,
-                                                                      config.localize.features, a->queries, a->seed);
+    const eval::LocalizationEvaluation e =
+        eval::EvaluateLocalization(w, sim::DefaultStartPose(w).translation(), localizer, config.sim.camera, config.localize.features,
+                                   a->queries, a->seed, node_truth.empty() ? nullptr : &node_truth);
     std::printf("%d queries in a map of %d images: %d localized, %d within 0.25 m and 5 deg (%.1f %%), %d more than 1 m off\n",
                 e.queries, localizer.size(), e.localized, e.within, e.queries ? 100.0 * e.within / e.queries : 0.0, e.wrong);
     std::printf("position error median %.3f m, p95 %.3f m; yaw error median %.2f deg; %.1f ms per query\n", e.median_position_error_m,
                 e.p95_position_error_m, e.median_yaw_error_deg, e.ms_per_query);
+    if (e.node_frame) {
+      std::printf("in the frame of the node each result is relative to (the map's own error removed): %d within 0.25 m and 5 deg, "
+                  "%d more than 1 m off, median %.3f m\n",
+                  e.within_node_frame, e.wrong_node_frame, e.median_node_position_error_m);
+    }
     if (a->per_query) {
       for (const eval::LocalizationQuery& q : e.results) {
         std::printf("truth %.2f %.2f %.2f | nearest node %d view %d matches %d points %d inliers %d | %s\n", q.truth.x(), q.truth.y(),
@@ -131,6 +158,11 @@ void AddLocalizeCommands(CLI::App& app) {
                           {"wrong_over_1m", e.wrong}, {"median_pos_err_m", e.median_position_error_m},
                           {"p95_pos_err_m", e.p95_position_error_m}, {"median_yaw_err_deg", e.median_yaw_error_deg},
                           {"ms_per_query", e.ms_per_query}, {"map_images", localizer.size()}};
+      if (e.node_frame) {
+        j["within_0.25m_5deg_node_frame"] = e.within_node_frame;
+        j["wrong_over_1m_node_frame"] = e.wrong_node_frame;
+        j["median_pos_err_node_frame_m"] = e.median_node_position_error_m;
+      }
       WriteJson(a->json, j.dump(2));
     }
   });

@@ -22,8 +22,10 @@ double Quantile(std::vector<double> v, double q) {
 
 LocalizationEvaluation EvaluateLocalization(const world::World& w, const Eigen::Vector2d& start, const localize::Localizer& localizer,
                                             const sim::CameraConfig& camera, const perception::FeatureConfig& features, int queries,
-                                            std::uint64_t seed) {
+                                            std::uint64_t seed, const std::map<int, NodeTruth>* node_truth) {
   LocalizationEvaluation e;
+  e.node_frame = node_truth != nullptr;
+  std::vector<double> node_pos_err;
   const std::vector<std::uint8_t> reach = world::ReachableMask(w, start, 0.35);
   std::vector<size_t> cells;
   for (size_t i = 0; i < reach.size(); ++i) {
@@ -55,10 +57,21 @@ LocalizationEvaluation EvaluateLocalization(const world::World& w, const Eigen::
       yaw_err.push_back(r.yaw_error_rad * 180.0 / M_PI);
       e.within += r.position_error_m <= 0.25 && r.yaw_error_rad <= 5.0 * M_PI / 180.0;
       e.wrong += r.position_error_m > 1.0;
+      const auto n = node_truth ? node_truth->find(r.result.node) : std::map<int, NodeTruth>::const_iterator{};
+      if (node_truth && n != node_truth->end()) {
+        const Pose2 estimated = n->second.T_map_node.Between(r.result.T_map_camera);
+        const Pose2 actual = n->second.T_world_node.Between(r.truth);
+        r.node_position_error_m = (estimated.translation() - actual.translation()).norm();
+        r.node_yaw_error_rad = std::abs(NormalizeAngle(estimated.yaw() - actual.yaw()));
+        node_pos_err.push_back(r.node_position_error_m);
+        e.within_node_frame += r.node_position_error_m <= 0.25 && r.node_yaw_error_rad <= 5.0 * M_PI / 180.0;
+        e.wrong_node_frame += r.node_position_error_m > 1.0;
+      }
     }
     e.results.push_back(r);
   }
   e.median_position_error_m = Quantile(pos_err, 0.5);
+  e.median_node_position_error_m = Quantile(node_pos_err, 0.5);
   e.p95_position_error_m = Quantile(pos_err, 0.95);
   e.median_yaw_error_deg = Quantile(yaw_err, 0.5);
   e.ms_per_query = total_ms / e.queries;

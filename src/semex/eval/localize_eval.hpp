@@ -3,6 +3,7 @@
 // reachable poses of the world a map was built in, localized, and scored against the truth.
 
 #include <cstdint>
+#include <map>
 #include <vector>
 
 #include "semex/localize/localizer.hpp"
@@ -11,11 +12,19 @@
 
 namespace semex::eval {
 
+/// Where a map node is in the map and where the robot truly was when it took the node's images.
+struct NodeTruth {
+  Pose2 T_map_node, T_world_node;
+};
+
 struct LocalizationQuery {
   Pose2 truth;
   localize::Localization result;
   double position_error_m = 0.0;  ///< when localized
   double yaw_error_rad = 0.0;
+  /// The same errors in the frame of the node the result is relative to (its map pose
+  /// against its true pose): what localization itself gets wrong, without the map's own error.
+  double node_position_error_m = 0.0, node_yaw_error_rad = 0.0;
   double ms = 0.0;                ///< features + localization
 };
 
@@ -24,15 +33,20 @@ struct LocalizationEvaluation {
   int localized = 0;
   int within = 0;                 ///< localized within 0.25 m and 5 deg
   int wrong = 0;                  ///< localized but more than 1 m off
+  bool node_frame = false;        ///< the figures below were computed (node truth given)
+  int within_node_frame = 0, wrong_node_frame = 0;
+  double median_node_position_error_m = 0.0;
   double median_position_error_m = 0.0, p95_position_error_m = 0.0, median_yaw_error_deg = 0.0;
   double ms_per_query = 0.0;
   std::vector<LocalizationQuery> results;
 };
 
 /// `queries` views at poses uniform over the cells reachable from `start` (at least 0.35 m
-/// from any obstacle), yaw uniform; deterministic for `seed` (timings aside).
+/// from any obstacle), yaw uniform; deterministic for `seed` (timings aside). With
+/// `node_truth` (node id -> poses), errors are also scored in the frame of the result's node.
 LocalizationEvaluation EvaluateLocalization(const world::World& world, const Eigen::Vector2d& start,
                                             const localize::Localizer& localizer, const sim::CameraConfig& camera,
-                                            const perception::FeatureConfig& features, int queries, std::uint64_t seed);
+                                            const perception::FeatureConfig& features, int queries, std::uint64_t seed,
+                                            const std::map<int, NodeTruth>* node_truth = nullptr);
 
 }  // namespace semex::eval
