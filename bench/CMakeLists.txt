@@ -6,3 +6,5 @@ target_link_libraries(perception_bench PRIVATE semex::perception semex::eval sem
 add_executable(slam_bench slam_bench.cpp)
 target_link_libraries(slam_bench PRIVATE semex::slam benchmark::benchmark semex_warnings)
 target_compile_definitions(slam_bench PRIVATE SEMEX_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+add_executable(localize_bench localize_bench.cpp)
+target_link_libraries(localize_bench PRIVATE semex::localize semex::eval semex::sim semex::world benchmark::benchmark semex_warnings)

@@ -351,9 +351,12 @@ TEST(Cli, LocalizeAndEvalLocalizeOnASavedMap) {
   ASSERT_EQ(e.code, 0) << e.out;
   std::ifstream ej(dir / "e.json");
   const nlohmann::json j = nlohmann::json::parse(ej);
-  for (const char* k : {"queries", "localized", "within_0.25m_5deg", "median_pos_err_m", "p95_pos_err_m", "median_yaw_err_deg", "ms_per_query"}) {
+  for (const char* k : {"queries", "localized", "within_0.25m_5deg", "median_pos_err_m", "p95_pos_err_m", "median_yaw_err_deg", "ms_per_query",
+                        "within_0.25m_5deg_node_frame", "wrong_over_1m_node_frame", "median_pos_err_node_frame_m"}) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
+  EXPECT_LE(j["within_0.25m_5deg"].get<int>(), j["localized"].get<int>());
+  EXPECT_LE(j["within_0.25m_5deg_node_frame"].get<int>(), j["localized"].get<int>());
   // The loop-detection baselines on the same run's images: both methods and the TR figures.
   const CliResult loops = Semex("eval-loops " + (dir / "m") + " --json " + (dir / "loops.json"));
   ASSERT_EQ(loops.code, 0) << loops.out;
