@@ -1,12 +1,11 @@
 #include "semex/localize/localizer.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <cstdlib>
 #include <map>
-#include <Eigen/SVD>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 #include <tbb/parallel_for.h>
@@ -178,7 +177,6 @@ void Localizer::BuildPoints() {
   // The overlapping views of adjacent nodes: each view's nearest few (a pair once).
   std::vector<std::pair<int, int>> pairs;
   {
-    std::vector<std::vector<int>> chosen(n);
     for (size_t a = 0; a < n; ++a) {
       std::vector<std::pair<double, int>> near;
       for (size_t b = 0; b < n; ++b) {
@@ -449,7 +447,8 @@ Localization Localizer::Localize(const perception::ImageFeatures& query, std::ve
   }
   // Covariance of (x, y, yaw): sigma^2 (J^T J)^-1 of the planar reprojection problem.
   const double dof = std::max(1.0, 2.0 * r.inliers - 3.0);
-  r.covariance = JtJ.ldlt().solve(Eigen::Matrix3d::Identity()) * (r.reprojection_rmse_px * r.reprojection_rmse_px * 2.0 * r.inliers / dof);
+  // sigma^2 per image coordinate: the residuals' sum of squares over 2n - 3 degrees of freedom.
+  r.covariance = JtJ.ldlt().solve(Eigen::Matrix3d::Identity()) * (r.reprojection_rmse_px * r.reprojection_rmse_px * r.inliers / dof);
   // The same inliers without the planar constraint must still give a level camera at the
   // camera height: a check that they are one consistent scene rather than a lucky fit.
   {
