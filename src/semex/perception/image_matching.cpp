@@ -110,7 +110,7 @@ std::vector<cv::DMatch> MatchFeatures(const ImageFeatures& a, const ImageFeature
   }
   cv::setRNGSeed(static_cast<int>(c.seed & 0x7fffffff));
   std::vector<std::uint8_t> inlier;
-  const int method = c.geometric_method == "usac_fast" ? cv::USAC_FAST : cv::FM_RANSAC;
+  const int method = c.geometric_method == "usac_fast" ? static_cast<int>(cv::USAC_FAST) : static_cast<int>(cv::FM_RANSAC);
   const cv::Mat F = cv::findFundamentalMat(pa, pb, method, c.ransac_threshold_px, 0.99, c.ransac_iterations, inlier);
   if (F.empty() || inlier.size() != out.size()) return {};
   std::vector<cv::DMatch> kept;
