@@ -137,6 +137,7 @@ void AddLocalizeCommands(CLI::App& app) {
                 e.queries, localizer.size(), e.localized, e.within, e.queries ? 100.0 * e.within / e.queries : 0.0, e.wrong);
     std::printf("position error median %.3f m, p95 %.3f m; yaw error median %.2f deg; %.1f ms per query\n", e.median_position_error_m,
                 e.p95_position_error_m, e.median_yaw_error_deg, e.ms_per_query);
+    std::printf("%d of the %d localized errors lie inside the 95 %% ellipsoid of their covariance\n", e.inside_covariance_95, e.localized);
     if (e.node_frame) {
       std::printf("in the frame of the node each result is relative to (the map's own error removed): %d within 0.25 m and 5 deg, "
                   "%d more than 1 m off, median %.3f m\n",
@@ -157,7 +158,8 @@ void AddLocalizeCommands(CLI::App& app) {
       nlohmann::json j = {{"queries", e.queries}, {"localized", e.localized}, {"within_0.25m_5deg", e.within},
                           {"wrong_over_1m", e.wrong}, {"median_pos_err_m", e.median_position_error_m},
                           {"p95_pos_err_m", e.p95_position_error_m}, {"median_yaw_err_deg", e.median_yaw_error_deg},
-                          {"ms_per_query", e.ms_per_query}, {"map_images", localizer.size()}};
+                          {"ms_per_query", e.ms_per_query}, {"map_images", localizer.size()},
+                          {"inside_covariance_95", e.inside_covariance_95}};
       if (e.node_frame) {
         j["within_0.25m_5deg_node_frame"] = e.within_node_frame;
         j["wrong_over_1m_node_frame"] = e.wrong_node_frame;

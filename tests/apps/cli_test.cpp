@@ -352,7 +352,7 @@ TEST(Cli, LocalizeAndEvalLocalizeOnASavedMap) {
   std::ifstream ej(dir / "e.json");
   const nlohmann::json j = nlohmann::json::parse(ej);
   for (const char* k : {"queries", "localized", "within_0.25m_5deg", "median_pos_err_m", "p95_pos_err_m", "median_yaw_err_deg", "ms_per_query",
-                        "within_0.25m_5deg_node_frame", "wrong_over_1m_node_frame", "median_pos_err_node_frame_m"}) {
+                        "within_0.25m_5deg_node_frame", "wrong_over_1m_node_frame", "median_pos_err_node_frame_m", "inside_covariance_95"}) {
     EXPECT_TRUE(j.contains(k)) << k;
   }
   EXPECT_LE(j["within_0.25m_5deg"].get<int>(), j["localized"].get<int>());

@@ -1,5 +1,6 @@
 #include "semex/eval/localize_eval.hpp"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -57,6 +58,13 @@ LocalizationEvaluation EvaluateLocalization(const world::World& w, const Eigen::
       yaw_err.push_back(r.yaw_error_rad * 180.0 / M_PI);
       e.within += r.position_error_m <= 0.25 && r.yaw_error_rad <= 5.0 * M_PI / 180.0;
       e.wrong += r.position_error_m > 1.0;
+      {
+        const Eigen::Vector3d d(r.result.T_map_camera.x() - r.truth.x(), r.result.T_map_camera.y() - r.truth.y(),
+                                NormalizeAngle(r.result.T_map_camera.yaw() - r.truth.yaw()));
+        const Eigen::LDLT<Eigen::Matrix3d> ldlt(r.result.covariance);
+        constexpr double kChi2_3dof_95 = 7.815;
+        e.inside_covariance_95 += ldlt.info() == Eigen::Success && ldlt.isPositive() && d.dot(ldlt.solve(d)) <= kChi2_3dof_95;
+      }
       const auto n = node_truth ? node_truth->find(r.result.node) : std::map<int, NodeTruth>::const_iterator{};
       if (node_truth && n != node_truth->end()) {
         const Pose2 estimated = n->second.T_map_node.Between(r.result.T_map_camera);

@@ -33,6 +33,9 @@ struct LocalizationEvaluation {
   int localized = 0;
   int within = 0;                 ///< localized within 0.25 m and 5 deg
   int wrong = 0;                  ///< localized but more than 1 m off
+  /// Localized queries whose error (x, y, yaw) lies inside the 95 % ellipsoid of the reported
+  /// covariance (chi-square, 3 dof): how well the covariance describes the error.
+  int inside_covariance_95 = 0;
   bool node_frame = false;        ///< the figures below were computed (node truth given)
   int within_node_frame = 0, wrong_node_frame = 0;
   double median_node_position_error_m = 0.0;

@@ -165,6 +165,7 @@ Localizer::Localizer(const map::HybridMap& map, std::vector<MapImage> images, co
     index_.Add(im.features.size() ? vocabulary_.Assign(perception::DescriptorsAsFloat(im.features)) : std::vector<int>{});
   }
   index_.Finalize();
+  for (const map::ImageNode& n : map.nodes) node_covariance_[n.id] = n.covariance;
   if (camera_.fx > 0.0 && camera_.width > 0) BuildPoints();
 }
 
@@ -448,6 +449,11 @@ Localization Localizer::Localize(const perception::ImageFeatures& query, std::ve
   // Covariance of (x, y, yaw): sigma^2 (J^T J)^-1 of the planar reprojection problem.
   const double dof = std::max(1.0, 2.0 * r.inliers - 3.0);
   // sigma^2 per image coordinate: the residuals' sum of squares over 2n - 3 degrees of freedom.
+  // The map's own uncertainty adds to it: the pose is relative to the nearest node, whose
+  // covariance the map holds; and the points' errors are shared by every point a map view
+  // triangulated (they come from that view's pose), so they do not average out over the
+  // inliers as independent pixel noise would: `covariance_scale` (measured, docs) widens the
+  // reprojection term accordingly.
   r.covariance = JtJ.ldlt().solve(Eigen::Matrix3d::Identity()) * (r.reprojection_rmse_px * r.reprojection_rmse_px * r.inliers / dof);
   // The same inliers without the planar constraint must still give a level camera at the
   // camera height: a check that they are one consistent scene rather than a lucky fit.
@@ -473,6 +479,8 @@ Localization Localizer::Localize(const perception::ImageFeatures& query, std::ve
   // The query shares many features with the nearest image, so it sees the same scene: a
   // solution far from that view, or facing away from it, is a wrong one.
   const MapImage& A = images_[static_cast<size_t>(verified[nearest].second)];
+  r.covariance *= config_.covariance_scale;
+  if (const auto c = node_covariance_.find(A.node); c != node_covariance_.end()) r.covariance += c->second;
   if ((r.T_map_camera.translation() - A.T_map_camera.translation()).norm() > config_.max_offset_from_nearest_m ||
       std::abs(NormalizeAngle(r.T_map_camera.yaw() - A.T_map_camera.yaw())) > config_.max_turn_from_nearest_rad) {
     r.reason = "the solved pose cannot see what the nearest image sees";

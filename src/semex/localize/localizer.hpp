@@ -55,6 +55,7 @@ struct LocalizerConfig {
   double max_tilt_rad = 0.12;       ///< ...and this close to level (cameras are mounted level) [rad]
   double max_offset_from_nearest_m = 6.0;   ///< ...and this close to the nearest image's camera [m]
   double max_turn_from_nearest_rad = 1.7;   ///< ...facing within this of that camera (their 120 deg views still overlap) [rad]
+  double covariance_scale = 50.0;   ///< widens the reprojection part of the reported covariance (measured: docs/localization.md)
   std::uint64_t seed = 11;          ///< RANSAC seed
   /// Features for localization: SIFT like the classifier's (the vocabulary is shared), but
   /// with a lower contrast threshold: rendered walls are low in texture, and geometry needs
@@ -106,6 +107,7 @@ void VisitConfig(LocalizerConfig& c, V&& v) {
   v("max_tilt_rad", c.max_tilt_rad, "solved camera must be this close to level [rad]");
   v("max_offset_from_nearest_m", c.max_offset_from_nearest_m, "solved camera must be this close to the nearest image's [m]");
   v("max_turn_from_nearest_rad", c.max_turn_from_nearest_rad, "solved camera must face within this of the nearest image's [rad]");
+  v("covariance_scale", c.covariance_scale, "widens the reprojection part of the reported covariance");
   v("seed", c.seed, "RANSAC seed");
   v.Section("features", c.features);
   v.Section("matching", c.matching);
@@ -130,7 +132,9 @@ struct Localization {
   int inliers = 0;                  ///< inliers of the final pose (guided matches included)
   int verified_inliers = 0;         ///< ...of which came from whole-image matching
   double reprojection_rmse_px = 0.0;///< over the inliers
-  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();  ///< of (x, y, yaw), from the PnP residuals
+  /// Of (x, y, yaw) in the map frame: the planar PnP's, widened by `covariance_scale`, plus
+  /// the nearest node's covariance in the map.
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
 };
 
 /// Camera projection P = K [R | t] for a level camera at `T_map_camera` (x forward along its
@@ -206,6 +210,7 @@ class Localizer {
   std::vector<cv::Point3d> points_;
   std::vector<std::vector<int>> point_of_keypoint_;  ///< per view, per keypoint: index into points_ or -1
   std::vector<std::vector<std::pair<int, int>>> point_views_;  ///< per point: the (view, keypoint)s that see it
+  std::map<int, Eigen::Matrix3d> node_covariance_;  ///< the map's covariance of each node's pose
 };
 
 }  // namespace semex::localize
