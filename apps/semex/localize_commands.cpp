@@ -1,5 +1,4 @@
 // semex localize / eval-localize: image-based localization in a saved hybrid map (paper Sec. III-E).
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -66,10 +65,9 @@ std::map<int, eval::NodeTruth> NodeTruthFromTrajectory(const std::string& dir, c
   const std::vector<io::StampedPose> truth = io::ReadTum(path);
   if (truth.empty()) return out;
   for (const map::ImageNode& n : map.nodes) {
-    auto it = std::lower_bound(truth.begin(), truth.end(), n.stamp_s, [](const io::StampedPose& p, double t) { return p.first < t; });
-    if (it == truth.end() || (it != truth.begin() && n.stamp_s - std::prev(it)->first < it->first - n.stamp_s)) it = std::prev(it);
-    if (std::abs(it->first - n.stamp_s) > 0.5) continue;  // no sample near the node's time
-    out[n.id] = {n.T_map_node, it->second};
+    const io::StampedPose& sample = io::NearestInTime(truth, n.stamp_s);
+    if (std::abs(sample.first - n.stamp_s) > 0.5) continue;  // no sample near the node's time
+    out[n.id] = {n.T_map_node, sample.second};
   }
   return out;
 }

@@ -71,12 +71,6 @@ std::vector<eval::LoopImage> LoadLoopImages(const std::string& dir, const map::H
   if (!std::filesystem::exists(gt_path)) throw Error(gt_path, "", "missing: eval-loops scores against the ground truth semex explore writes");
   const std::vector<io::StampedPose> gt = io::ReadTum(gt_path);
   if (gt.empty()) throw Error(gt_path, "", "holds no pose");
-  auto truth_at = [&](double t) {
-    const auto it = std::lower_bound(gt.begin(), gt.end(), t, [](const io::StampedPose& p, double s) { return p.first < s; });
-    if (it == gt.end()) return gt.back().second;
-    if (it == gt.begin() || it->first - t < t - std::prev(it)->first) return it->second;
-    return std::prev(it)->second;
-  };
   std::vector<const map::ImageNode*> nodes;
   for (const map::ImageNode& n : m.nodes) nodes.push_back(&n);
   std::stable_sort(nodes.begin(), nodes.end(), [](const map::ImageNode* a, const map::ImageNode* b) { return a->stamp_s < b->stamp_s; });
@@ -86,7 +80,7 @@ std::vector<eval::LoopImage> LoadLoopImages(const std::string& dir, const map::H
     for (const map::NodeView& v : n->views) {
       eval::LoopImage im;
       im.stamp_s = n->stamp_s;
-      im.T_world_camera = truth_at(n->stamp_s) * Pose2(0, 0, v.yaw_in_robot);
+      im.T_world_camera = io::NearestInTime(gt, n->stamp_s).second * Pose2(0, 0, v.yaw_in_robot);
       images.push_back(std::move(im));
       paths.push_back(dir + "/" + v.image);
     }

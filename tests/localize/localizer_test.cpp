@@ -18,6 +18,22 @@ map::CameraModel Camera() {
   return {K.width, K.height, K.fx, K.fy, K.cx, K.cy, sim::CameraConfig{}.height_m};
 }
 
+// Two views 0.7 m apart in the first lab of paper-floor, with the first one's depth image.
+struct ViewPair {
+  Pose2 A{6.0, 5.0, 0.3}, B{6.4, 5.6, 0.2};
+  robot::Image ia, ib;
+  robot::DepthImage da;
+};
+
+ViewPair RenderViewPair() {
+  const world::World w = world::LoadWorld("paper-floor");
+  const sim::Renderer r(w);
+  ViewPair v;
+  r.Render(v.A, sim::CameraConfig{}, 1, &v.ia, &v.da);
+  r.Render(v.B, sim::CameraConfig{}, 2, &v.ib, nullptr);
+  return v;
+}
+
 // A point straight ahead of a level camera projects to the principal point; one to the left
 // and above projects left of and above it.
 TEST(Projection, MatchesTheRenderersConvention) {
@@ -93,15 +109,11 @@ TEST(Triangulate, RecoversPointsAndPnpRecoversThePose) {
 
 // Rendered views: triangulated points from two map views lie where the renderer's depth says.
 TEST(Triangulate, RenderedViewsGiveDepthsLikeTheRenderer) {
-  const world::World w = world::LoadWorld("paper-floor");
-  const sim::Renderer r(w);
   const map::CameraModel cam = Camera();
-  const Pose2 A(6.0, 5.0, 0.3), B(6.4, 5.6, 0.2);
-  robot::Image ia, ib;
-  robot::DepthImage da;
-  r.Render(A, sim::CameraConfig{}, 1, &ia, &da);
-  r.Render(B, sim::CameraConfig{}, 2, &ib, nullptr);
-  const perception::ImageFeatures fa = perception::ExtractFeatures(ia, {}), fb = perception::ExtractFeatures(ib, {});
+  const ViewPair v = RenderViewPair();
+  const Pose2 &A = v.A, &B = v.B;
+  const robot::DepthImage& da = v.da;
+  const perception::ImageFeatures fa = perception::ExtractFeatures(v.ia, {}), fb = perception::ExtractFeatures(v.ib, {});
   const std::vector<cv::DMatch> m = perception::MatchFeatures(fa, fb, perception::MatchConfig{});
   ASSERT_GT(m.size(), 15u);
   std::vector<cv::Point2f> pa, pb;
@@ -159,15 +171,11 @@ TEST(FundamentalFromProjections, SatisfiesTheEpipolarConstraint) {
 // finds more matches than a ratio test over the whole image (repeated floor and ceiling
 // tiles fail that one); lifting the line tolerance only adds matches off the line.
 TEST(EpipolarMatches, FollowTheKnownGeometry) {
-  const world::World w = world::LoadWorld("paper-floor");
-  const sim::Renderer r(w);
   const map::CameraModel cam = Camera();
-  const Pose2 A(6.0, 5.0, 0.3), B(6.4, 5.6, 0.2);
-  robot::Image ia, ib;
-  r.Render(A, sim::CameraConfig{}, 1, &ia, nullptr);
-  r.Render(B, sim::CameraConfig{}, 2, &ib, nullptr);
+  const ViewPair v = RenderViewPair();
+  const Pose2 &A = v.A, &B = v.B;
   const LocalizerConfig config;
-  const perception::ImageFeatures fa = perception::ExtractFeatures(ia, config.features), fb = perception::ExtractFeatures(ib, config.features);
+  const perception::ImageFeatures fa = perception::ExtractFeatures(v.ia, config.features), fb = perception::ExtractFeatures(v.ib, config.features);
   const cv::Matx33d F = FundamentalFromProjections(ProjectionMatrix(A, cam.height_m, cam), ProjectionMatrix(B, cam.height_m, cam));
   const std::vector<cv::DMatch> m = EpipolarMatches(fa, fb, F, 3.0, 0.85);
   const std::vector<cv::DMatch> plain = perception::MatchFeatures(fa, fb, perception::MatchConfig{});

@@ -1,5 +1,6 @@
 #include "semex/io/trajectory_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -46,6 +47,13 @@ std::vector<StampedPose> ReadTum(const std::string& path) {
     out.push_back({t, Pose2(x, y, yaw)});
   }
   return out;
+}
+
+const StampedPose& NearestInTime(const std::vector<StampedPose>& poses, double t) {
+  const auto it = std::lower_bound(poses.begin(), poses.end(), t, [](const StampedPose& p, double s) { return p.first < s; });
+  if (it == poses.end()) return poses.back();
+  if (it == poses.begin() || it->first - t < t - std::prev(it)->first) return *it;
+  return *std::prev(it);
 }
 
 }  // namespace semex::io

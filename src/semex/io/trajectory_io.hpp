@@ -16,5 +16,8 @@ std::string FormatTum(const std::vector<StampedPose>& poses);
 void WriteTum(const std::string& path, const std::vector<StampedPose>& poses);
 /// Reads a TUM file (comments '#' allowed); throws semex::Error naming the line.
 std::vector<StampedPose> ReadTum(const std::string& path);
+/// The sample of `poses` (sorted by time, not empty) nearest to time `t`; a tie goes to the
+/// earlier one.
+const StampedPose& NearestInTime(const std::vector<StampedPose>& poses, double t);
 
 }  // namespace semex::io

@@ -11,6 +11,17 @@
 #include <tbb/parallel_for.h>
 
 namespace semex::localize {
+namespace {
+
+// The pixel error of X as camera P sees it; false when X is not more than 0.1 m in front.
+bool ReprojectionError(const cv::Matx34d& P, const cv::Point3d& X, const cv::Point2d& pixel, Eigen::Vector2d* e) {
+  const cv::Vec3d q = P * cv::Vec4d(X.x, X.y, X.z, 1.0);
+  if (q[2] <= 0.1) return false;
+  *e = Eigen::Vector2d(q[0] / q[2] - pixel.x, q[1] / q[2] - pixel.y);
+  return true;
+}
+
+}  // namespace
 
 cv::Matx33d CameraMatrix(const map::CameraModel& c) {
   // Our pixel centres sit at integer + 0.5, OpenCV's at integers.
@@ -54,15 +65,13 @@ std::vector<cv::Point3d> Triangulate(const cv::Matx34d& Pa, const cv::Matx34d& P
   for (int i = 0; i < X.cols; ++i) {
     const double w = X.at<double>(3, i);
     if (std::abs(w) < 1e-12) continue;
-    const cv::Vec4d p(X.at<double>(0, i) / w, X.at<double>(1, i) / w, X.at<double>(2, i) / w, 1.0);
-    bool ok = true;
-    for (int cam = 0; cam < 2 && ok; ++cam) {
-      const cv::Vec3d q = (cam == 0 ? Pa : Pb) * p;
-      const cv::Point2f& m = cam == 0 ? pa[static_cast<size_t>(i)] : pb[static_cast<size_t>(i)];
-      ok = q[2] > 0.1 && std::hypot(q[0] / q[2] - m.x, q[1] / q[2] - m.y) < max_error_px;
+    const cv::Point3d p(X.at<double>(0, i) / w, X.at<double>(1, i) / w, X.at<double>(2, i) / w);
+    Eigen::Vector2d ea, eb;
+    if (!ReprojectionError(Pa, p, pa[static_cast<size_t>(i)], &ea) || ea.norm() >= max_error_px ||
+        !ReprojectionError(Pb, p, pb[static_cast<size_t>(i)], &eb) || eb.norm() >= max_error_px) {
+      continue;
     }
-    if (!ok) continue;
-    out.emplace_back(p[0], p[1], p[2]);
+    out.push_back(p);
     if (kept) kept->push_back(i);
   }
   return out;
@@ -79,12 +88,12 @@ bool TriangulateViews(const std::vector<cv::Matx34d>& P, const std::vector<cv::P
   }
   const Eigen::Vector4d h = Eigen::JacobiSVD<Eigen::MatrixXd>(A, Eigen::ComputeFullV).matrixV().col(3);
   if (std::abs(h[3]) < 1e-12) return false;
-  const cv::Vec4d p(h[0] / h[3], h[1] / h[3], h[2] / h[3], 1.0);
+  const cv::Point3d p(h[0] / h[3], h[1] / h[3], h[2] / h[3]);
   for (size_t i = 0; i < P.size(); ++i) {
-    const cv::Vec3d q = P[i] * p;
-    if (q[2] <= 0.1 || std::hypot(q[0] / q[2] - pixels[i].x, q[1] / q[2] - pixels[i].y) > max_error_px) return false;
+    Eigen::Vector2d e;
+    if (!ReprojectionError(P[i], p, pixels[i], &e) || e.norm() > max_error_px) return false;
   }
-  *X = cv::Point3d(p[0], p[1], p[2]);
+  *X = p;
   return true;
 }
 
@@ -291,8 +300,7 @@ std::map<int, cv::Point3d> Localizer::ViewPoints(int view) const {
   return out;
 }
 
-Localization Localizer::Localize(const perception::ImageFeatures& query, std::vector<cv::Point3d>* object_out,
-                                 std::vector<cv::Point2d>* image_out) const {
+Localization Localizer::Localize(const perception::ImageFeatures& query) const {
   Localization r;
   if (camera_.fx <= 0.0 || camera_.width <= 0) {
     r.reason = "the map has no camera model";
@@ -370,8 +378,6 @@ Localization Localizer::Localize(const perception::ImageFeatures& query, std::ve
       source.push_back(static_cast<int>(v));
     }
   }
-  if (object_out) *object_out = object;
-  if (image_out) *image_out = image;
   if (static_cast<int>(object.size()) < std::max(6, config_.min_inliers)) {
     r.reason = "too few 3D points matched (" + std::to_string(object.size()) + ")";
     return r;
@@ -430,8 +436,7 @@ Localization Localizer::Localize(const perception::ImageFeatures& query, std::ve
   // sharpen the pose, but at a wrong pose repeated floor and ceiling tiles also line up.
   size_t nearest = 0;
   {
-    std::vector<int> verified_inliers;
-    RefinePlanarPose(object, image, T, camera_, t, &verified_inliers, nullptr, nullptr, 0);
+    const std::vector<int> verified_inliers = PlanarInliers(object, image, T, camera_, t);
     r.verified_inliers = static_cast<int>(verified_inliers.size());
     if (r.verified_inliers < config_.min_verified_inliers) {
       r.reason = "too few matched points agree with the pose (" + std::to_string(r.verified_inliers) + ")";
@@ -545,39 +550,48 @@ void Localizer::MatchByProjection(const perception::ImageFeatures& query, const 
   }
 }
 
+std::vector<int> PlanarInliers(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const Pose2& T,
+                               const map::CameraModel& camera, double inlier_px) {
+  const cv::Matx34d P = ProjectionMatrix(T, camera.height_m, camera);
+  std::vector<int> in;
+  for (size_t i = 0; i < object.size(); ++i) {
+    Eigen::Vector2d e;
+    if (ReprojectionError(P, object[i], image[i], &e) && e.norm() <= inlier_px) in.push_back(static_cast<int>(i));
+  }
+  return in;
+}
+
 Pose2 RefinePlanarPose(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const Pose2& T0,
                        const map::CameraModel& camera, double inlier_px, std::vector<int>* inliers, Eigen::Matrix3d* JtJ_out,
-                       double* rmse_px, int iterations) {
+                       double* rmse_px) {
   // Gauss-Newton over (x, y, yaw) on the correspondences that reproject within `inlier_px`,
   // re-selected every iteration (numeric Jacobian: three parameters).
-  auto residual = [&](const Pose2& T, size_t i, Eigen::Vector2d* e) {
-    const cv::Matx34d P = ProjectionMatrix(T, camera.height_m, camera);
-    const cv::Vec3d x = P * cv::Vec4d(object[i].x, object[i].y, object[i].z, 1.0);
-    if (x[2] < 0.1) return false;
-    *e = Eigen::Vector2d(x[0] / x[2] - image[i].x, x[1] / x[2] - image[i].y);
-    return true;
-  };
+  constexpr double kStep[3] = {1e-5, 1e-5, 1e-6};
   Pose2 T = T0;
   std::vector<int> in;
   Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
   double ss = 0.0;
-  for (int it = 0; it < std::max(1, iterations); ++it) {
+  for (int it = 0; it < 10; ++it) {
+    // The camera at the pose and at each of its three perturbations.
+    const cv::Matx34d P = ProjectionMatrix(T, camera.height_m, camera);
+    cv::Matx34d Pd[3];
+    for (int c = 0; c < 3; ++c) {
+      Pd[c] = ProjectionMatrix(Pose2(T.x() + (c == 0 ? kStep[0] : 0.0), T.y() + (c == 1 ? kStep[1] : 0.0), T.yaw() + (c == 2 ? kStep[2] : 0.0)),
+                               camera.height_m, camera);
+    }
     in.clear();
     JtJ.setZero();
     Eigen::Vector3d Jte = Eigen::Vector3d::Zero();
     ss = 0.0;
     for (size_t i = 0; i < object.size(); ++i) {
       Eigen::Vector2d e;
-      if (!residual(T, i, &e) || e.norm() > inlier_px) continue;
+      if (!ReprojectionError(P, object[i], image[i], &e) || e.norm() > inlier_px) continue;
       Eigen::Matrix<double, 2, 3> J;
       bool ok = true;
       for (int c = 0; c < 3 && ok; ++c) {
-        const double h = c < 2 ? 1e-5 : 1e-6;
-        Eigen::Vector3d d = Eigen::Vector3d::Zero();
-        d[c] = h;
         Eigen::Vector2d ep;
-        ok = residual(Pose2(T.x() + d[0], T.y() + d[1], T.yaw() + d[2]), i, &ep);
-        J.col(c) = (ep - e) / h;
+        ok = ReprojectionError(Pd[c], object[i], image[i], &ep);
+        J.col(c) = (ep - e) / kStep[c];
       }
       if (!ok) continue;
       in.push_back(static_cast<int>(i));
@@ -585,7 +599,7 @@ Pose2 RefinePlanarPose(const std::vector<cv::Point3d>& object, const std::vector
       Jte += J.transpose() * e;
       ss += e.squaredNorm();
     }
-    if (in.size() < 3 || iterations == 0) break;
+    if (in.size() < 3) break;
     const Eigen::Vector3d step = -(JtJ + 1e-9 * Eigen::Matrix3d::Identity()).ldlt().solve(Jte);
     T = Pose2(T.x() + step[0], T.y() + step[1], NormalizeAngle(T.yaw() + step[2]));
     if (step.head<2>().norm() < 1e-5 && std::abs(step[2]) < 1e-6) break;

@@ -87,7 +87,7 @@ void VisitConfig(LocalizerConfig& c, V&& v) {
   v("max_expanded", c.max_expanded, "at most this many such views around each");
   v("max_views", c.max_views, "verified map images whose 3D points the query may use");
   v("min_view_matches", c.min_view_matches, "matches a view after the nearest needs to be used");
-  v("max_neighbours", c.max_neighbours, "adjacent node images triangulated with each used view");
+  v("max_neighbours", c.max_neighbours, "adjacent node images each view is triangulated with");
   v("min_parallax_rad", c.min_parallax_rad, "a 3D point's rays must meet at least at this angle [rad]");
   v("min_baseline_m", c.min_baseline_m, "a neighbour closer than this gives no depth [m]");
   v("max_neighbour_distance_m", c.max_neighbour_distance_m, "neighbours farther than this are not used [m]");
@@ -162,7 +162,10 @@ bool TriangulateViews(const std::vector<cv::Matx34d>& P, const std::vector<cv::P
 /// `JtJ` (of the last iteration, px^2 per unit^2) and `rmse_px` may be null.
 Pose2 RefinePlanarPose(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const Pose2& T0,
                        const map::CameraModel& camera, double inlier_px, std::vector<int>* inliers, Eigen::Matrix3d* JtJ = nullptr,
-                       double* rmse_px = nullptr, int iterations = 10);
+                       double* rmse_px = nullptr);
+/// The correspondences that reproject within `inlier_px` of a level camera at `T`.
+std::vector<int> PlanarInliers(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const Pose2& T,
+                               const map::CameraModel& camera, double inlier_px);
 
 /// The fundamental matrix two projection matrices imply: x_b^T F x_a = 0.
 cv::Matx33d FundamentalFromProjections(const cv::Matx34d& Pa, const cv::Matx34d& Pb);
@@ -181,9 +184,7 @@ class Localizer {
   Localizer(const map::HybridMap& map, std::vector<MapImage> images, const perception::Vocabulary& vocabulary,
             const LocalizerConfig& config);
 
-  /// `object` / `image` (may be null) get the 2D-3D correspondences PnP was given.
-  Localization Localize(const perception::ImageFeatures& query, std::vector<cv::Point3d>* object_out = nullptr,
-                        std::vector<cv::Point2d>* image_out = nullptr) const;
+  Localization Localize(const perception::ImageFeatures& query) const;
   int size() const { return static_cast<int>(images_.size()); }
   const std::vector<MapImage>& images() const { return images_; }
   /// 3D points of one map view's keypoints (keypoint index -> map point), triangulated with
