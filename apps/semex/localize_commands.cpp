@@ -143,8 +143,15 @@ void AddLocalizeCommands(CLI::App& app) {
     }
     if (a->per_query) {
       for (const eval::LocalizationQuery& q : e.results) {
-        std::printf("truth %.2f %.2f %.2f | nearest node %d view %d matches %d points %d inliers %d | %s\n", q.truth.x(), q.truth.y(),
-                    q.truth.yaw(), q.result.node, q.result.view, q.result.matches, q.result.points, q.result.inliers, q.result.reason.c_str());
+        std::printf("truth %.2f %.2f %.2f | nearest node %d view %d matches %d points %d inliers %d (verified %d) | ", q.truth.x(),
+                    q.truth.y(), q.truth.yaw(), q.result.node, q.result.view, q.result.matches, q.result.points, q.result.inliers,
+                    q.result.verified_inliers);
+        if (q.result.localized) {
+          std::printf("error %.3f m %.2f deg (node frame %.3f m %.2f deg)\n", q.position_error_m, q.yaw_error_rad * 180.0 / M_PI,
+                      q.node_position_error_m, q.node_yaw_error_rad * 180.0 / M_PI);
+        } else {
+          std::printf("%s\n", q.result.reason.c_str());
+        }
       }
     }
     std::map<std::string, int> reasons;

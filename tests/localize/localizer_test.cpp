@@ -219,6 +219,40 @@ TEST(RefinePlanarPose, RecoversThePoseAndTheInliers) {
   EXPECT_GT(JtJ.determinant(), 0.0);
 }
 
+// A scene repeated 3 m to the side (a corridor's pilasters): half the query's correspondences go
+// to each copy, so a second pose 3 m away fits as well as the first. Against a single scene
+// with scattered wrong correspondences, no rival comes close.
+TEST(SecondHypothesis, FindsTheRivalOfARepeatedScene) {
+  const map::CameraModel cam = Camera();
+  const Pose2 truth(2.0, 1.0, 0.3);
+  const cv::Matx34d P = ProjectionMatrix(truth, cam.height_m, cam);
+  std::vector<cv::Point3d> object, single;
+  std::vector<cv::Point2d> image;
+  for (int i = 0; i < 80; ++i) {
+    const double depth = 2.0 + 0.15 * (i % 11), side = -1.6 + 0.04 * i, up = 0.2 + 0.035 * (i % 37);
+    const cv::Point3d X(truth.x() + depth * std::cos(truth.yaw()) - side * std::sin(truth.yaw()),
+                        truth.y() + depth * std::sin(truth.yaw()) + side * std::cos(truth.yaw()), up);
+    const cv::Vec3d q = P * cv::Vec4d(X.x, X.y, X.z, 1.0);
+    image.emplace_back(q[0] / q[2], q[1] / q[2]);
+    object.push_back(i % 2 == 0 ? X : X + cv::Point3d(0.0, 3.0, 0.0));
+    single.push_back(i % 4 == 0 ? X + cv::Point3d(0.3 * (i % 7) - 0.9, 0.5, 0.1 * (i % 5)) : X);
+  }
+  cv::setRNGSeed(5);
+  const std::vector<int> first = PlanarInliers(object, image, truth, cam, 4.0);
+  ASSERT_EQ(first.size(), 40u);
+  const PoseHypothesis rival = SecondHypothesis(object, image, first, cam, 4.0, 300, 6, 0.3);
+  ASSERT_TRUE(rival.found);
+  EXPECT_NEAR(rival.T_map_camera.x(), truth.x(), 1e-3);
+  EXPECT_NEAR(rival.T_map_camera.y(), truth.y() + 3.0, 1e-3);
+  EXPECT_NEAR(rival.T_map_camera.yaw(), truth.yaw(), 1e-4);
+  EXPECT_EQ(rival.support, 40);
+
+  const std::vector<int> only = PlanarInliers(single, image, truth, cam, 4.0);
+  EXPECT_EQ(only.size(), 60u);
+  const PoseHypothesis none = SecondHypothesis(single, image, only, cam, 4.0, 300, 6, 0.3);
+  EXPECT_LT(none.found ? none.support : 0, 0.9 * static_cast<double>(only.size()));
+}
+
 // End to end on a small map of exact node poses in the first lab of paper-floor (3 x 3 nodes,
 // 3 views each): its 3D points lie where the renderer's depth says, queries between the nodes
 // are localized within 0.25 m and 5 deg, none is more than 1 m off, and a featureless image is

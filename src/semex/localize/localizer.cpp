@@ -4,6 +4,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <opencv2/calib3d.hpp>
@@ -450,6 +451,20 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
     r.node = images_[static_cast<size_t>(verified[nearest].second)].node;
     r.view = images_[static_cast<size_t>(verified[nearest].second)].view;
     r.matches = static_cast<int>(verified[nearest].first.size());
+    // Two places that explain the image about equally well (a corridor's repeated pilasters)
+    // are a failure to report, not a coin to toss.
+    if (config_.ambiguity_ratio > 0.0) {
+      const PoseHypothesis second = SecondHypothesis(object, image, verified_inliers, camera_, t, config_.ambiguity_iterations,
+                                                     config_.min_ransac_inliers, config_.max_height_error_m);
+      const double apart = (second.T_map_camera.translation() - T.translation()).norm();
+      if (second.found && apart > config_.ambiguity_distance_m && second.support >= config_.ambiguity_ratio * r.verified_inliers) {
+        char why[128];
+        std::snprintf(why, sizeof(why), "ambiguous: another pose fits almost as well (%.1f m away, %d against %d matched points)", apart,
+                      second.support, r.verified_inliers);
+        r.reason = why;
+        return r;
+      }
+    }
   }
   // Covariance of (x, y, yaw): sigma^2 (J^T J)^-1 of the planar reprojection problem.
   const double dof = std::max(1.0, 2.0 * r.inliers - 3.0);
@@ -493,6 +508,41 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
   }
   r.localized = true;
   return r;
+}
+
+PoseHypothesis SecondHypothesis(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const std::vector<int>& first_inliers,
+                                const map::CameraModel& camera, double threshold_px, int iterations, int min_inliers, double max_height_error_m) {
+  PoseHypothesis h;
+  std::vector<bool> taken(object.size(), false);
+  for (const int i : first_inliers) taken[static_cast<size_t>(i)] = true;
+  std::vector<cv::Point3d> o;
+  std::vector<cv::Point2d> q;
+  for (size_t i = 0; i < object.size(); ++i) {
+    if (taken[i]) continue;
+    o.push_back(object[i]);
+    q.push_back(image[i]);
+  }
+  if (static_cast<int>(o.size()) < std::max(4, min_inliers)) return h;
+  cv::Vec3d rvec, tvec;
+  std::vector<int> inliers;
+  if (!cv::solvePnPRansac(o, q, CameraMatrix(camera), cv::noArray(), rvec, tvec, false, iterations, static_cast<float>(threshold_px), 0.99,
+                          inliers, cv::SOLVEPNP_AP3P) ||
+      static_cast<int>(inliers.size()) < min_inliers) {
+    return h;
+  }
+  double height = 0.0, tilt = 0.0;
+  CameraFromPnp(rvec, tvec, &h.T_map_camera, &height, &tilt);
+  if (std::abs(height - camera.height_m) > max_height_error_m) return h;  // not a pose the robot can be in
+  std::vector<cv::Point3d> oi;
+  std::vector<cv::Point2d> qi;
+  for (const int i : inliers) {
+    oi.push_back(o[static_cast<size_t>(i)]);
+    qi.push_back(q[static_cast<size_t>(i)]);
+  }
+  for (const double f : {3.0, 2.0, 1.0}) h.T_map_camera = RefinePlanarPose(oi, qi, h.T_map_camera, camera, f * threshold_px, nullptr);
+  h.support = static_cast<int>(PlanarInliers(object, image, h.T_map_camera, camera, threshold_px).size());
+  h.found = true;
+  return h;
 }
 
 void Localizer::MatchByProjection(const perception::ImageFeatures& query, const Pose2& T, double radius_px,

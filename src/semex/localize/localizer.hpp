@@ -55,6 +55,9 @@ struct LocalizerConfig {
   double max_tilt_rad = 0.12;       ///< ...and this close to level (cameras are mounted level) [rad]
   double max_offset_from_nearest_m = 6.0;   ///< ...and this close to the nearest image's camera [m]
   double max_turn_from_nearest_rad = 1.7;   ///< ...facing within this of that camera (their 120 deg views still overlap) [rad]
+  double ambiguity_ratio = 0.9;     ///< not localized when a second pose has this share of the support (0: no check)...
+  double ambiguity_distance_m = 1.0;///< ...and lies farther than this from the first [m]
+  int ambiguity_iterations = 300;   ///< RANSAC iterations for that second pose (a rival's inliers are many: found fast)
   double covariance_scale = 50.0;   ///< widens the reprojection part of the reported covariance (measured: docs/localization.md)
   std::uint64_t seed = 11;          ///< RANSAC seed
   /// Features for localization: SIFT like the classifier's (the vocabulary is shared), but
@@ -107,6 +110,9 @@ void VisitConfig(LocalizerConfig& c, V&& v) {
   v("max_tilt_rad", c.max_tilt_rad, "solved camera must be this close to level [rad]");
   v("max_offset_from_nearest_m", c.max_offset_from_nearest_m, "solved camera must be this close to the nearest image's [m]");
   v("max_turn_from_nearest_rad", c.max_turn_from_nearest_rad, "solved camera must face within this of the nearest image's [rad]");
+  v("ambiguity_ratio", c.ambiguity_ratio, "not localized when a second pose far away has this share of the support (0: no check)");
+  v("ambiguity_distance_m", c.ambiguity_distance_m, "...and lies farther than this from the first [m]");
+  v("ambiguity_iterations", c.ambiguity_iterations, "RANSAC iterations for the second pose");
   v("covariance_scale", c.covariance_scale, "widens the reprojection part of the reported covariance");
   v("seed", c.seed, "RANSAC seed");
   v.Section("features", c.features);
@@ -166,6 +172,18 @@ Pose2 RefinePlanarPose(const std::vector<cv::Point3d>& object, const std::vector
 /// The correspondences that reproject within `inlier_px` of a level camera at `T`.
 std::vector<int> PlanarInliers(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const Pose2& T,
                                const map::CameraModel& camera, double inlier_px);
+
+/// A planar pose and its support (correspondences within the threshold).
+struct PoseHypothesis {
+  Pose2 T_map_camera;
+  int support = 0;
+  bool found = false;
+};
+/// The runner-up to a pose: PnP-RANSAC on the correspondences outside `first_inliers`, refined
+/// as a planar pose, its support counted over all of them. Not found when RANSAC keeps fewer
+/// than `min_inliers` or the camera is not at the camera height.
+PoseHypothesis SecondHypothesis(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const std::vector<int>& first_inliers,
+                                const map::CameraModel& camera, double threshold_px, int iterations, int min_inliers, double max_height_error_m);
 
 /// The fundamental matrix two projection matrices imply: x_b^T F x_a = 0.
 cv::Matx33d FundamentalFromProjections(const cv::Matx34d& Pa, const cv::Matx34d& Pb);
