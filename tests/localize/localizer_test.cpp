@@ -5,6 +5,8 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <opencv2/calib3d.hpp>
 
 #include "semex/sim/camera.hpp"
@@ -217,6 +219,21 @@ TEST(RefinePlanarPose, RecoversThePoseAndTheInliers) {
   EXPECT_EQ(inliers.size(), 40u);
   EXPECT_LT(rmse, 1e-3);
   EXPECT_GT(JtJ.determinant(), 0.0);
+}
+
+TEST(CheckLocalizerConfig, NamesTheFieldThatCannotWork) {
+  EXPECT_NO_THROW(CheckLocalizerConfig(LocalizerConfig{}));
+  LocalizerConfig c;
+  c.ambiguity_iterations = 0;
+  try {
+    CheckLocalizerConfig(c);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("localize.ambiguity_iterations"), std::string::npos) << e.what();
+  }
+  c = LocalizerConfig{};
+  c.ransac_reprojection_px = std::nan("");
+  EXPECT_THROW(CheckLocalizerConfig(c), std::invalid_argument);
 }
 
 // A scene repeated 3 m to the side (a corridor's pilasters): half the query's correspondences go

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <stdexcept>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 #include <tbb/parallel_for.h>
@@ -171,6 +172,7 @@ std::vector<cv::DMatch> EpipolarMatches(const perception::ImageFeatures& a, cons
 Localizer::Localizer(const map::HybridMap& map, std::vector<MapImage> images, const perception::Vocabulary& vocabulary,
                      const LocalizerConfig& config)
     : camera_(map.camera), images_(std::move(images)), vocabulary_(vocabulary), index_(vocabulary.size()), config_(config) {
+  CheckLocalizerConfig(config_);
   for (const MapImage& im : images_) {
     index_.Add(im.features.size() ? vocabulary_.Assign(perception::DescriptorsAsFloat(im.features)) : std::vector<int>{});
   }
@@ -508,6 +510,23 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
   }
   r.localized = true;
   return r;
+}
+
+void CheckLocalizerConfig(const LocalizerConfig& c) {
+  const std::pair<const char*, int> counts[] = {{"candidates", c.candidates}, {"max_views", c.max_views},
+                                                {"ransac_iterations", c.ransac_iterations}, {"ambiguity_iterations", c.ambiguity_iterations},
+                                                {"min_ransac_inliers", c.min_ransac_inliers}, {"min_inliers", c.min_inliers}};
+  for (const auto& [name, v] : counts) {
+    if (v < 1) throw std::invalid_argument(std::string("localize.") + name + " must be at least 1, not " + std::to_string(v));
+  }
+  const std::pair<const char*, double> positive[] = {{"ransac_reprojection_px", c.ransac_reprojection_px},
+                                                     {"epipolar_tolerance_px", c.epipolar_tolerance_px},
+                                                     {"max_triangulation_error_px", c.max_triangulation_error_px},
+                                                     {"guided_radius_px", c.guided_radius_px}, {"covariance_scale", c.covariance_scale}};
+  for (const auto& [name, v] : positive) {
+    if (!(v > 0.0)) throw std::invalid_argument(std::string("localize.") + name + " must be positive, not " + std::to_string(v));
+  }
+  perception::CheckMatchConfig(c.matching);
 }
 
 PoseHypothesis SecondHypothesis(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const std::vector<int>& first_inliers,

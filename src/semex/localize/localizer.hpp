@@ -173,6 +173,9 @@ Pose2 RefinePlanarPose(const std::vector<cv::Point3d>& object, const std::vector
 std::vector<int> PlanarInliers(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const Pose2& T,
                                const map::CameraModel& camera, double inlier_px);
 
+/// Throws std::invalid_argument naming the first field of `config` that cannot work.
+void CheckLocalizerConfig(const LocalizerConfig& config);
+
 /// A planar pose and its support (correspondences within the threshold).
 struct PoseHypothesis {
   Pose2 T_map_camera;
