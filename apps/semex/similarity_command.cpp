@@ -78,6 +78,7 @@ std::vector<eval::LoopImage> LoadLoopImages(const std::string& dir, const map::H
   std::vector<std::string> paths;
   for (const map::ImageNode* n : nodes) {
     for (const map::NodeView& v : n->views) {
+      if (v.localization_only) continue;  // loop detection compares the classified views
       eval::LoopImage im;
       im.stamp_s = n->stamp_s;
       im.T_world_camera = io::NearestInTime(gt, n->stamp_s).second * Pose2(0, 0, v.yaw_in_robot);

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "semex/base/error.hpp"
@@ -24,6 +25,7 @@ HybridMap Example() {
   const int n1 = m.AddNode(lab, Pose2(2.5, 2.2, 0.3), Eigen::Vector3d(0.01, 0.01, 0.001).asDiagonal(), 5.0);
   const int n2 = m.AddNode(cor, Pose2(2.6, 0.5, -1.5), Eigen::Vector3d(0.02, 0.02, 0.002).asDiagonal(), 12.5);
   m.FindNode(n1)->views.push_back({"images/node_0001_view_0.png", 0.0, 231, {0.6, 0.2, 0.1, 0.1}, "LAB"});
+  m.FindNode(n1)->views.push_back({"images/node_0001_view_1.png", M_PI / 3, 0, {}, "", true});  // for localization only
   m.FindNode(n1)->probabilities = {0.6, 0.2, 0.1, 0.1};
   m.AddEdge(n0, n1, Pose2(1.5, 0.0, 0.2), Eigen::Vector3d(100, 100, 1000).asDiagonal(), EdgeKind::kOdometry);
   m.AddEdge(n1, n2, Pose2(0.0, -1.7, -1.8), Eigen::Vector3d(50, 50, 500).asDiagonal(), EdgeKind::kOdometry);
@@ -117,6 +119,8 @@ TEST(MapIo, JsonRoundTripIsLossless) {
   EXPECT_EQ(b.nodes[1].T_map_node.Vector(), a.nodes[1].T_map_node.Vector());
   EXPECT_EQ(b.trs[0].covariance, a.trs[0].covariance);
   EXPECT_EQ(b.nodes[1].views[0].image, a.nodes[1].views[0].image);
+  EXPECT_FALSE(b.nodes[1].views[0].localization_only);
+  EXPECT_TRUE(b.nodes[1].views[1].localization_only);
   EXPECT_EQ(b.edges[2].kind, EdgeKind::kLoop);
   EXPECT_EQ(b.trs[1].status, TrStatus::kRejected);
 }
@@ -153,7 +157,20 @@ TEST(MapIo, MalformedMapsAreErrorsNamingTheField) {
   std::string bad_node = text;
   bad_node.replace(bad_node.find("\"construct\": 1"), 14, "\"construct\": 9");
   expect_error(bad_node, "inconsistent map");
+  std::string bad_flag = text;
+  bad_flag.replace(bad_flag.find("\"localization_only\": true"), 25, "\"localization_only\": 1   ");
+  expect_error(bad_flag, "nodes[1].views[1].localization_only");
   EXPECT_THROW(io::LoadMap("/nonexistent/map.json"), Error);
+}
+
+// Maps written before localization-only views existed have no such key: every view is a
+// classified one.
+TEST(MapIo, ViewsWithoutTheLocalizationFlagAreClassifiedViews) {
+  std::string text = io::MapToJson(Example());
+  text = std::regex_replace(text, std::regex("\"localization_only\": (true|false),?\\s*"), "");
+  ASSERT_EQ(text.find("localization_only"), std::string::npos);
+  const HybridMap m = io::MapFromJson(text, "old.json");
+  for (const map::NodeView& v : m.nodes[1].views) EXPECT_FALSE(v.localization_only);
 }
 
 // A door seen from both sides closes a loop through its TR vertex: odometry that reports 10 %

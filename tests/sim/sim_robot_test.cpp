@@ -97,12 +97,38 @@ TEST(SimRobot, SenseCoversTheFullCircle) {
   const world::World w = world::LoadWorld("two-rooms");
   SimRobot robot(w, Pose2(1.5, 2.5, 0.0), SimConfig{});
   const robot::Frame f = robot.Sense();
-  ASSERT_EQ(f.views.size(), 3u);
-  EXPECT_NEAR(f.views[1].yaw_in_robot, 2 * M_PI / 3, 1e-9);
-  EXPECT_NEAR(f.views[2].yaw_in_robot, -2 * M_PI / 3, 1e-9);
+  // 3 classified views from straight ahead, then 3 for localization only between them.
+  ASSERT_EQ(f.views.size(), 6u);
+  const double yaw[] = {0.0, 2 * M_PI / 3, -2 * M_PI / 3, M_PI / 3, M_PI, -M_PI / 3};
+  for (size_t k = 0; k < 6; ++k) {
+    EXPECT_NEAR(std::abs(NormalizeAngle(f.views[k].yaw_in_robot - yaw[k])), 0.0, 1e-9) << k;
+    EXPECT_EQ(f.views[k].localization_only, k >= 3) << k;
+  }
   EXPECT_EQ(f.views[0].image.width, 320);
   EXPECT_EQ(f.views[0].depth.depth_m.size(), 320u * 240u);
   EXPECT_EQ(f.scan.ranges.size(), 361u);
+}
+
+// Localization views are extra: the classified views are the same images with or without them.
+TEST(SimRobot, LocalizationViewsLeaveTheClassifiedViewsAsTheyWere) {
+  const world::World w = world::LoadWorld("two-rooms");
+  SimConfig none;
+  none.camera.localization_views = 0;
+  SimRobot a(w, Pose2(1.5, 2.5, 0.3), SimConfig{});
+  SimRobot b(w, Pose2(1.5, 2.5, 0.3), none);
+  for (int frame = 0; frame < 2; ++frame) {
+    const robot::Frame fa = a.Sense(), fb = b.Sense();
+    ASSERT_EQ(fa.views.size(), 6u);
+    ASSERT_EQ(fb.views.size(), 3u);
+    for (size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(fa.views[k].image.rgb, fb.views[k].image.rgb) << frame << " " << k;
+      EXPECT_EQ(fa.views[k].yaw_in_robot, fb.views[k].yaw_in_robot);
+    }
+    EXPECT_NE(fa.views[3].image.rgb, fa.views[0].image.rgb);
+  }
+  SimConfig too_many;
+  too_many.camera.localization_views = 14;
+  EXPECT_THROW(SimRobot(w, Pose2(1.5, 2.5, 0.0), too_many), std::invalid_argument);
 }
 
 TEST(SimRobot, RejectsStartInsideAWall) {

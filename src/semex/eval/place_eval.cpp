@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <map>
 #include <sstream>
+#include <string_view>
 
 #include "semex/base/atomic_file.hpp"
 #include "semex/base/error.hpp"
@@ -148,6 +149,8 @@ class RecipeWriter {
  public:
   template <typename T>
   void operator()(const char* name, const T& field, const char* /*doc*/) {
+    // Views the map keeps for localization only are never rendered for training.
+    if (std::string_view(name) == "localization_views") return;
     out_ << name << '=';
     Write(field);
     out_ << ';';

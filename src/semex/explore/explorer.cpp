@@ -222,8 +222,19 @@ class Explorer {
     chain_.push_back({rel, prev >= 0 ? Q : Eigen::Matrix3d::Zero()});
     map::ImageNode& n = *result_.map.FindNode(id);
     std::vector<double> mean(classifier_.classes().size(), 0.0);
+    const double classified = static_cast<double>(
+        std::count_if(f.views.begin(), f.views.end(), [](const robot::CameraView& v) { return !v.localization_only; }));
     for (size_t k = 0; k < f.views.size(); ++k) {
       const robot::CameraView& v = f.views[k];
+      if (v.localization_only) {
+        // Kept for the map's localization images only (docs/localization.md).
+        map::NodeView nv;
+        nv.image = SaveImage(v.image, "node_" + std::to_string(id) + "_view_" + std::to_string(k) + ".png");
+        nv.yaw_in_robot = v.yaw_in_robot;
+        nv.localization_only = true;
+        n.views.push_back(nv);
+        continue;
+      }
       perception::ImageFeatures features = perception::ExtractFeatures(v.image, classifier_.config().features);
       const perception::Classification c = classifier_.ClassifyFeatures(features);
       // The all-images alternative to loop detection at TRs compares every new image with
@@ -237,7 +248,7 @@ class Explorer {
       nv.probabilities = c.probabilities;
       nv.label = c.label;
       n.views.push_back(nv);
-      for (size_t i = 0; i < mean.size(); ++i) mean[i] += c.probabilities[i] / static_cast<double>(f.views.size());
+      for (size_t i = 0; i < mean.size(); ++i) mean[i] += c.probabilities[i] / classified;
       // Far points along the horizon row of the depth image.
       const robot::CameraIntrinsics& K = v.intrinsics;
       const int row = static_cast<int>(K.cy);

@@ -96,7 +96,7 @@ std::string MapToJson(const map::HybridMap& m) {
     json views = json::array();
     for (const map::NodeView& v : n.views) {
       views.push_back({{"image", v.image}, {"yaw_in_robot", v.yaw_in_robot}, {"keypoints", v.keypoints},
-                       {"probabilities", v.probabilities}, {"label", v.label}});
+                       {"probabilities", v.probabilities}, {"label", v.label}, {"localization_only", v.localization_only}});
     }
     j["nodes"].push_back({{"id", n.id}, {"construct", n.construct}, {"pose", PoseJson(n.T_map_node)},
                           {"odometry_pose", PoseJson(n.T_odom_node)}, {"covariance", MatJson<3, 3>(n.covariance)}, {"stamp", n.stamp_s},
@@ -185,6 +185,11 @@ map::HybridMap MapFromJson(const std::string& text, const std::string& source) {
       v.keypoints = r.Int(r.At(vs[k], "keypoints", wv), wv + ".keypoints");
       v.probabilities = r.Nums(r.At(vs[k], "probabilities", wv), 0, wv + ".probabilities");
       v.label = r.Str(r.At(vs[k], "label", wv), wv + ".label");
+      if (vs[k].contains("localization_only")) {  // optional: maps written before it have none
+        const json& lo = vs[k]["localization_only"];
+        if (!lo.is_boolean()) r.Fail(wv + ".localization_only", "expected true or false");
+        v.localization_only = lo.get<bool>();
+      }
       n.views.push_back(v);
     }
     m.nodes.push_back(n);

@@ -461,7 +461,7 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
       const double apart = (second.T_map_camera.translation() - T.translation()).norm();
       if (second.found && apart > config_.ambiguity_distance_m && second.support >= config_.ambiguity_ratio * r.verified_inliers) {
         char why[128];
-        std::snprintf(why, sizeof(why), "ambiguous: another pose fits almost as well (%.1f m away, %d against %d matched points)", apart,
+        std::snprintf(why, sizeof(why), "ambiguous: another place fits too (%.1f m away, %d against %d matched points)", apart,
                       second.support, r.verified_inliers);
         r.reason = why;
         return r;

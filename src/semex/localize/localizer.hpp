@@ -55,7 +55,7 @@ struct LocalizerConfig {
   double max_tilt_rad = 0.12;       ///< ...and this close to level (cameras are mounted level) [rad]
   double max_offset_from_nearest_m = 6.0;   ///< ...and this close to the nearest image's camera [m]
   double max_turn_from_nearest_rad = 1.7;   ///< ...facing within this of that camera (their 120 deg views still overlap) [rad]
-  double ambiguity_ratio = 0.9;     ///< not localized when a second pose has this share of the support (0: no check)...
+  double ambiguity_ratio = 0.4;     ///< not localized when a second pose has this share of the support (0: no check)...
   double ambiguity_distance_m = 1.0;///< ...and lies farther than this from the first [m]
   int ambiguity_iterations = 300;   ///< RANSAC iterations for that second pose (a rival's inliers are many: found fast)
   double covariance_scale = 50.0;   ///< widens the reprojection part of the reported covariance (measured: docs/localization.md)

@@ -25,6 +25,7 @@ struct NodeView {
   int keypoints = 0;
   std::vector<double> probabilities; ///< per class (HybridMap::classes)
   std::string label;                 ///< the winning class
+  bool localization_only = false;    ///< stored for localization only: not classified, no probabilities
 };
 
 struct ImageNode {

@@ -55,6 +55,7 @@ struct CameraView {
   DepthImage depth;
   double yaw_in_robot = 0.0;  ///< heading of the optical axis in the robot frame [rad]
   CameraIntrinsics intrinsics;
+  bool localization_only = false;  ///< an extra view for the map's localization images: not classified
 };
 
 /// Odometry: the robot's own dead-reckoned pose in its odometry frame.

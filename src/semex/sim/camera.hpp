@@ -24,6 +24,9 @@ struct CameraConfig {
   int height = 240;                 ///< image height [px]
   double hfov_rad = 2.0943951;      ///< horizontal field of view (120 deg: 3 views cover 360) [rad]
   int views = 3;                    ///< views per node, evenly spread over the full circle
+  /// Views per node for the map's localization images only (not classified), evenly spread
+  /// and turned half a spacing from the classified ones: with 3 and 3, a view every 60 deg.
+  int localization_views = 3;
   double height_m = 1.0;            ///< optical centre above the floor [m]
   double max_depth_m = 30.0;        ///< depth beyond this reads 0 (no stereo match) [m]
   double noise_stddev = 2.0;        ///< per-pixel sensor noise [grey levels]
@@ -36,6 +39,7 @@ void VisitConfig(CameraConfig& c, V&& v) {
   v("height", c.height, "image height [px]");
   v("hfov_rad", c.hfov_rad, "horizontal field of view [rad]");
   v("views", c.views, "views per node, evenly spread over the full circle");
+  v("localization_views", c.localization_views, "extra views per node for localization only (not classified), between the others");
   v("height_m", c.height_m, "optical centre above the floor [m]");
   v("max_depth_m", c.max_depth_m, "depth beyond this reads 0 [m]");
   v("noise_stddev", c.noise_stddev, "per-pixel sensor noise [grey levels]");

@@ -19,6 +19,10 @@ SimRobot::SimRobot(const world::World& world, const Pose2& start, const SimConfi
       T_world_odom_() {
   if (!(config.dt_s > 0.0)) throw std::invalid_argument("SimConfig.dt_s must be positive");
   robot::ValidateOdometryDrift(config.odometry_drift, "sim.odometry_drift");
+  if (config.camera.views < 1 || config.camera.localization_views < 0 || config.camera.views + config.camera.localization_views > 16) {
+    throw std::invalid_argument("sim.camera.views must be at least 1 and localization_views at least 0, at most 16 together (not " +
+                                std::to_string(config.camera.views) + " and " + std::to_string(config.camera.localization_views) + ")");
+  }
   if (!grid_.DiscFree(start.translation(), config.radius_m)) {
     throw std::invalid_argument("start pose (" + std::to_string(start.x()) + ", " + std::to_string(start.y()) +
                                 ") is not free for a robot of radius " + std::to_string(config.radius_m) + " m");
@@ -53,10 +57,14 @@ robot::Frame SimRobot::Sense() {
   frame.stamp_s = time_s_;
   frame.scan = Scan();
   frame.odometry = GetOdometry();
-  const int n = std::max(1, config_.camera.views);
-  for (int k = 0; k < n; ++k) {
+  // The classified views first, evenly spread from straight ahead; then the localization-only
+  // ones, evenly spread and turned half their spacing. Each view's noise has its own seed, so
+  // adding localization views leaves the classified ones as they were.
+  const int n = config_.camera.views, m = config_.camera.localization_views;
+  for (int k = 0; k < n + m; ++k) {
     robot::CameraView view;
-    view.yaw_in_robot = NormalizeAngle(2.0 * M_PI * k / n);
+    view.localization_only = k >= n;
+    view.yaw_in_robot = k < n ? NormalizeAngle(2.0 * M_PI * k / n) : NormalizeAngle(2.0 * M_PI * (k - n + 0.5) / m);
     view.intrinsics = Intrinsics(config_.camera);
     const Pose2 T_world_camera = T_world_robot_ * Pose2(0.0, 0.0, view.yaw_in_robot);
     renderer_.Render(T_world_camera, config_.camera, MixSeed(camera_seed_, frames_ * 16 + static_cast<std::uint64_t>(k)),
