@@ -25,6 +25,32 @@ perception::PlaceClassifier SmallModel() {
   return eval::TrainOnViews(eval::GeneratePlaceDataset({&a, &b}, dc), dc, cc);
 }
 
+// The localization views are stored and nothing else: with or without them the explorer
+// drives, classifies and maps the same (the classified views are the same images).
+TEST(Explorer, LocalizationViewsChangeNothingButTheStoredViews) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = world::LoadWorld("two-rooms");
+  ExploreResult with, without;
+  for (const int extra : {3, 0}) {
+    sim::SimConfig sc;
+    sc.seed = 2;
+    sc.camera.localization_views = extra;
+    sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
+    (extra ? with : without) = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, false);
+  }
+  EXPECT_EQ(with.log, without.log);
+  ASSERT_EQ(with.map.nodes.size(), without.map.nodes.size());
+  for (size_t i = 0; i < with.map.nodes.size(); ++i) {
+    EXPECT_EQ(with.map.nodes[i].T_map_node.Vector(), without.map.nodes[i].T_map_node.Vector());
+    EXPECT_EQ(with.map.nodes[i].probabilities, without.map.nodes[i].probabilities);
+    EXPECT_EQ(with.map.nodes[i].views.size(), 6u);
+    EXPECT_EQ(without.map.nodes[i].views.size(), 3u);
+  }
+  ASSERT_EQ(with.map.constructs.size(), without.map.constructs.size());
+  for (size_t c = 0; c < with.map.constructs.size(); ++c) EXPECT_EQ(with.map.constructs[c].name, without.map.constructs[c].name);
+  EXPECT_EQ(with.image_comparisons_all_pairs, without.image_comparisons_all_pairs);
+}
+
 // The whole loop on the smallest world: a lab and a corridor joined by one door. The robot
 // explores the lab, verifies its gaps by image, crosses the door, explores the corridor and
 // stops with every TR visited, without touching anything, and the map is consistent.

@@ -119,7 +119,9 @@ class Explorer {
 
   int OpenConstruct(const robot::Frame& f, int via_tr) {
     std::vector<std::vector<double>> probs;
-    for (const robot::CameraView& v : f.views) probs.push_back(classifier_.Classify(v.image).probabilities);
+    for (const robot::CameraView& v : f.views) {
+      if (!v.localization_only) probs.push_back(classifier_.Classify(v.image).probabilities);
+    }
     const std::string label = PlaceLabel(probs);
     std::string name = label;
     name[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(name[0])));
