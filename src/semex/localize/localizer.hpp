@@ -48,7 +48,7 @@ struct LocalizerConfig {
   double guided_view_radius_m = 4.0;///< ...at the points of map views this close to the hypothesis [m]
   double projection_ratio = 0.9;    ///< ratio test among the query keypoints near a projection
   int min_inliers = 12;             ///< inliers of the final pose needed to call it localized
-  int min_verified_inliers = 12;    ///< ...and inliers among the correspondences from whole-image matching
+  int min_verified_inliers = 10;    ///< ...and inliers among the correspondences from whole-image matching (measured: docs)
   double ransac_reprojection_px = 4.0;  ///< inlier threshold (RANSAC and the final pose) [px]
   int ransac_iterations = 1000;
   double max_height_error_m = 0.3;  ///< the solved camera must be this close to the camera height [m]
