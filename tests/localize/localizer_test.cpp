@@ -20,6 +20,16 @@ map::CameraModel Camera() {
   return {K.width, K.height, K.fx, K.fy, K.cx, K.cy, sim::CameraConfig{}.height_m};
 }
 
+// The point `depth` ahead of a camera at T, `side` to its left and `up` above the floor.
+cv::Point3d PointAhead(const Pose2& T, double depth, double side, double up) {
+  return {T.x() + depth * std::cos(T.yaw()) - side * std::sin(T.yaw()), T.y() + depth * std::sin(T.yaw()) + side * std::cos(T.yaw()), up};
+}
+
+cv::Point2d Pixel(const cv::Matx34d& P, const cv::Point3d& X) {
+  const cv::Vec3d q = P * cv::Vec4d(X.x, X.y, X.z, 1.0);
+  return {q[0] / q[2], q[1] / q[2]};
+}
+
 // Two views 0.7 m apart in the first lab of paper-floor, with the first one's depth image.
 struct ViewPair {
   Pose2 A{6.0, 5.0, 0.3}, B{6.4, 5.6, 0.2};
@@ -201,12 +211,9 @@ TEST(RefinePlanarPose, RecoversThePoseAndTheInliers) {
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> image;
   for (int i = 0; i < 60; ++i) {
-    const double depth = 2.0 + 0.1 * (i % 13), side = -1.5 + 0.05 * i, up = 0.2 + 0.03 * (i % 40);
-    const cv::Point3d X(truth.x() + depth * std::cos(truth.yaw()) - side * std::sin(truth.yaw()),
-                        truth.y() + depth * std::sin(truth.yaw()) + side * std::cos(truth.yaw()), up);
-    const cv::Vec3d q = P * cv::Vec4d(X.x, X.y, X.z, 1.0);
+    const cv::Point3d X = PointAhead(truth, 2.0 + 0.1 * (i % 13), -1.5 + 0.05 * i, 0.2 + 0.03 * (i % 40));
     object.push_back(X);
-    image.emplace_back(q[0] / q[2] + (i % 3 == 0 ? 25.0 + i : 0.0), q[1] / q[2]);
+    image.push_back(Pixel(P, X) + cv::Point2d(i % 3 == 0 ? 25.0 + i : 0.0, 0.0));
   }
   std::vector<int> inliers;
   Eigen::Matrix3d JtJ;
@@ -246,11 +253,8 @@ TEST(SecondHypothesis, FindsTheRivalOfARepeatedScene) {
   std::vector<cv::Point3d> object, single;
   std::vector<cv::Point2d> image;
   for (int i = 0; i < 80; ++i) {
-    const double depth = 2.0 + 0.15 * (i % 11), side = -1.6 + 0.04 * i, up = 0.2 + 0.035 * (i % 37);
-    const cv::Point3d X(truth.x() + depth * std::cos(truth.yaw()) - side * std::sin(truth.yaw()),
-                        truth.y() + depth * std::sin(truth.yaw()) + side * std::cos(truth.yaw()), up);
-    const cv::Vec3d q = P * cv::Vec4d(X.x, X.y, X.z, 1.0);
-    image.emplace_back(q[0] / q[2], q[1] / q[2]);
+    const cv::Point3d X = PointAhead(truth, 2.0 + 0.15 * (i % 11), -1.6 + 0.04 * i, 0.2 + 0.035 * (i % 37));
+    image.push_back(Pixel(P, X));
     object.push_back(i % 2 == 0 ? X : X + cv::Point3d(0.0, 3.0, 0.0));
     single.push_back(i % 4 == 0 ? X + cv::Point3d(0.3 * (i % 7) - 0.9, 0.5, 0.1 * (i % 5)) : X);
   }

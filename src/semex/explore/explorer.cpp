@@ -228,12 +228,11 @@ class Explorer {
         std::count_if(f.views.begin(), f.views.end(), [](const robot::CameraView& v) { return !v.localization_only; }));
     for (size_t k = 0; k < f.views.size(); ++k) {
       const robot::CameraView& v = f.views[k];
-      if (v.localization_only) {
-        // Kept for the map's localization images only (docs/localization.md).
-        map::NodeView nv;
-        nv.image = SaveImage(v.image, "node_" + std::to_string(id) + "_view_" + std::to_string(k) + ".png");
-        nv.yaw_in_robot = v.yaw_in_robot;
-        nv.localization_only = true;
+      map::NodeView nv;
+      nv.image = SaveImage(v.image, "node_" + std::to_string(id) + "_view_" + std::to_string(k) + ".png");
+      nv.yaw_in_robot = v.yaw_in_robot;
+      nv.localization_only = v.localization_only;
+      if (v.localization_only) {  // kept for the map's localization images only (docs/localization.md)
         n.views.push_back(nv);
         continue;
       }
@@ -243,9 +242,6 @@ class Explorer {
       // every stored one (paper Sec. I): count what that would cost.
       result_.image_comparisons_all_pairs += stored_images_++;
       if (k == 0) front_features_ = std::move(features);
-      map::NodeView nv;
-      nv.image = SaveImage(v.image, "node_" + std::to_string(id) + "_view_" + std::to_string(k) + ".png");
-      nv.yaw_in_robot = v.yaw_in_robot;
       nv.keypoints = c.keypoints;
       nv.probabilities = c.probabilities;
       nv.label = c.label;

@@ -385,39 +385,22 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
     r.reason = "too few 3D points matched (" + std::to_string(object.size()) + ")";
     return r;
   }
-  // 3. PnP with RANSAC: the first hypothesis, from the correspondences alone.
-  const cv::Matx33d K = CameraMatrix(camera_);
-  cv::Vec3d rvec, tvec;
+  // 3. PnP with RANSAC: the first hypothesis, from the correspondences alone. The robot's
+  // camera is level at a known height, so the hypothesis is a planar pose (x, y, yaw): refined
+  // on the RANSAC inliers, then grown by matching the map points around it that project into
+  // the query (guided matching: a point only competes with the query keypoints near where it
+  // projects), refined again on all of them.
+  const double t = config_.ransac_reprojection_px;
   cv::setRNGSeed(static_cast<int>(config_.seed & 0x7fffffff));
-  std::vector<int> inliers;
-  // AP3P minimal samples (4 points) need far fewer iterations than EPnP's 5 at the inlier
-  // ratios here (often below a half).
-  const bool ok = cv::solvePnPRansac(object, image, K, cv::noArray(), rvec, tvec, false, config_.ransac_iterations,
-                                     static_cast<float>(config_.ransac_reprojection_px), 0.99, inliers, cv::SOLVEPNP_AP3P);
-  r.inliers = static_cast<int>(inliers.size());
-  if (!ok || r.inliers < config_.min_ransac_inliers) {
+  const RansacPlanarPose first = PlanarPoseByRansac(object, image, camera_, t, config_.ransac_iterations);
+  r.inliers = static_cast<int>(first.object.size());
+  if (!first.found || r.inliers < config_.min_ransac_inliers) {
     r.reason = "PnP found too few inliers (" + std::to_string(r.inliers) + ")";
     return r;
   }
-  // The robot's camera is level at a known height, so the hypothesis is a planar pose
-  // (x, y, yaw): refined on the RANSAC inliers, then grown by matching the map points around
-  // it that project into the query (guided matching: a point only competes with the query
-  // keypoints near where it projects), refined again on all of them.
-  Pose2 T;
-  {
-    double h = 0.0, tilt = 0.0;
-    CameraFromPnp(rvec, tvec, &T, &h, &tilt);
-  }
-  std::vector<cv::Point3d> obj_in;
-  std::vector<cv::Point2d> img_in;
-  for (const int i : inliers) {
-    obj_in.push_back(object[static_cast<size_t>(i)]);
-    img_in.push_back(image[static_cast<size_t>(i)]);
-  }
-  // The 6-DoF solution is not quite level: the planar refinement starts with a wide inlier
-  // threshold and narrows it.
-  const double t = config_.ransac_reprojection_px;
-  for (const double f : {3.0, 2.0, 1.0}) T = RefinePlanarPose(obj_in, img_in, T, camera_, f * t, nullptr);
+  Pose2 T = first.T_map_camera;
+  std::vector<cv::Point3d> obj_in = first.object;
+  std::vector<cv::Point2d> img_in = first.image;
   const std::vector<cv::Point3d> ransac_obj = obj_in;
   const std::vector<cv::Point2d> ransac_img = img_in;
   for (const double radius : {2.0 * config_.guided_radius_px, config_.guided_radius_px}) {
@@ -487,9 +470,10 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
       q.push_back(img_in[static_cast<size_t>(i)]);
     }
     cv::Matx33d R0;
+    cv::Vec3d rvec, tvec;
     LevelCameraExtrinsics(T, camera_.height_m, &R0, &tvec);
     cv::Rodrigues(R0, rvec);
-    cv::solvePnPRefineLM(o, q, K, cv::noArray(), rvec, tvec);
+    cv::solvePnPRefineLM(o, q, CameraMatrix(camera_), cv::noArray(), rvec, tvec);
     Pose2 free_pose;
     double tilt = 0.0;
     CameraFromPnp(rvec, tvec, &free_pose, &r.height_m, &tilt);
@@ -510,6 +494,28 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
   }
   r.localized = true;
   return r;
+}
+
+RansacPlanarPose PlanarPoseByRansac(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const map::CameraModel& camera,
+                                    double threshold_px, int iterations) {
+  RansacPlanarPose p;
+  cv::Vec3d rvec, tvec;
+  std::vector<int> inliers;
+  // AP3P minimal samples (4 points) need far fewer iterations than EPnP's 5 at the inlier
+  // ratios here (often below a half).
+  p.found = cv::solvePnPRansac(object, image, CameraMatrix(camera), cv::noArray(), rvec, tvec, false, iterations, static_cast<float>(threshold_px),
+                               0.99, inliers, cv::SOLVEPNP_AP3P);
+  for (const int i : inliers) {
+    p.object.push_back(object[static_cast<size_t>(i)]);
+    p.image.push_back(image[static_cast<size_t>(i)]);
+  }
+  if (!p.found) return p;
+  double tilt = 0.0;
+  CameraFromPnp(rvec, tvec, &p.T_map_camera, &p.height_m, &tilt);
+  // The 6-DoF solution is not quite level: the planar refinement starts with a wide inlier
+  // threshold and narrows it.
+  for (const double f : {3.0, 2.0, 1.0}) p.T_map_camera = RefinePlanarPose(p.object, p.image, p.T_map_camera, camera, f * threshold_px, nullptr);
+  return p;
 }
 
 void CheckLocalizerConfig(const LocalizerConfig& c) {
@@ -542,23 +548,10 @@ PoseHypothesis SecondHypothesis(const std::vector<cv::Point3d>& object, const st
     q.push_back(image[i]);
   }
   if (static_cast<int>(o.size()) < std::max(4, min_inliers)) return h;
-  cv::Vec3d rvec, tvec;
-  std::vector<int> inliers;
-  if (!cv::solvePnPRansac(o, q, CameraMatrix(camera), cv::noArray(), rvec, tvec, false, iterations, static_cast<float>(threshold_px), 0.99,
-                          inliers, cv::SOLVEPNP_AP3P) ||
-      static_cast<int>(inliers.size()) < min_inliers) {
-    return h;
-  }
-  double height = 0.0, tilt = 0.0;
-  CameraFromPnp(rvec, tvec, &h.T_map_camera, &height, &tilt);
-  if (std::abs(height - camera.height_m) > max_height_error_m) return h;  // not a pose the robot can be in
-  std::vector<cv::Point3d> oi;
-  std::vector<cv::Point2d> qi;
-  for (const int i : inliers) {
-    oi.push_back(o[static_cast<size_t>(i)]);
-    qi.push_back(q[static_cast<size_t>(i)]);
-  }
-  for (const double f : {3.0, 2.0, 1.0}) h.T_map_camera = RefinePlanarPose(oi, qi, h.T_map_camera, camera, f * threshold_px, nullptr);
+  const RansacPlanarPose p = PlanarPoseByRansac(o, q, camera, threshold_px, iterations);
+  if (!p.found || static_cast<int>(p.object.size()) < min_inliers) return h;
+  if (std::abs(p.height_m - camera.height_m) > max_height_error_m) return h;  // not a pose the robot can be in
+  h.T_map_camera = p.T_map_camera;
   h.support = static_cast<int>(PlanarInliers(object, image, h.T_map_camera, camera, threshold_px).size());
   h.found = true;
   return h;

@@ -173,6 +173,19 @@ Pose2 RefinePlanarPose(const std::vector<cv::Point3d>& object, const std::vector
 std::vector<int> PlanarInliers(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const Pose2& T,
                                const map::CameraModel& camera, double inlier_px);
 
+/// PnP-RANSAC (AP3P minimal samples) on 2D-3D correspondences, made a planar pose of a level
+/// camera and refined on the RANSAC inliers with a narrowing threshold (3, 2, 1 x
+/// `threshold_px`). `found` is false when RANSAC finds no solution.
+struct RansacPlanarPose {
+  bool found = false;
+  Pose2 T_map_camera;
+  double height_m = 0.0;              ///< of RANSAC's 6-DoF solution
+  std::vector<cv::Point3d> object;    ///< RANSAC's inliers
+  std::vector<cv::Point2d> image;
+};
+RansacPlanarPose PlanarPoseByRansac(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const map::CameraModel& camera,
+                                    double threshold_px, int iterations);
+
 /// Throws std::invalid_argument naming the first field of `config` that cannot work.
 void CheckLocalizerConfig(const LocalizerConfig& config);
 
