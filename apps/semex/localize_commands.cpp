@@ -131,6 +131,8 @@ void AddLocalizeCommands(CLI::App& app) {
     const eval::LocalizationEvaluation e =
         eval::EvaluateLocalization(w, sim::DefaultStartPose(w).translation(), localizer, config.sim.camera, config.localize.features,
                                    a->queries, a->seed, node_truth.empty() ? nullptr : &node_truth);
+    std::printf("map: %d images, %zu 3D points (%d of them with their depth from the laser)\n", localizer.size(), localizer.points().size(),
+                localizer.laser_points());
     std::printf("%d queries in a map of %d images: %d localized, %d within 0.25 m and 5 deg (%.1f %%), %d more than 1 m off\n",
                 e.queries, localizer.size(), e.localized, e.within, e.queries ? 100.0 * e.within / e.queries : 0.0, e.wrong);
     std::printf("position error median %.3f m, p95 %.3f m; yaw error median %.2f deg; %.1f ms per query\n", e.median_position_error_m,

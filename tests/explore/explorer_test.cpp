@@ -84,6 +84,9 @@ TEST(Explorer, TwoRoomsEndToEnd) {
       EXPECT_EQ(n.views[k].probabilities.size(), k >= 3 ? 0u : r.map.classes.size());
     }
     EXPECT_EQ(n.probabilities.size(), r.map.classes.size());
+    // ...and the laser scan taken there (localization reads the walls' depth from it).
+    EXPECT_EQ(n.scan.ranges.size(), 361u);
+    EXPECT_GT(n.scan.angle_increment, 0.0);
   }
   semex::testing::TempDir dir;
   io::SaveMap(r.map, dir.str());

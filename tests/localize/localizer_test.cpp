@@ -5,11 +5,15 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <opencv2/calib3d.hpp>
 
+#include "semex/geometry/random.hpp"
 #include "semex/sim/camera.hpp"
+#include "semex/sim/laser.hpp"
 #include "semex/world/load.hpp"
 
 namespace semex::localize {
@@ -346,6 +350,112 @@ TEST(Localizer, LocalizesRenderedQueriesInASmallMap) {
   const Localization none = localizer.Localize(perception::ExtractFeatures(flat, config.features));
   EXPECT_FALSE(none.localized);
   EXPECT_FALSE(none.reason.empty());
+}
+
+// A scan of a wall 2 m ahead of a node turned to face +y: the grid holds it where the node's
+// map pose puts it, and a ray cast towards it stops there.
+TEST(WallGrid, HoldsTheScansAtTheNodesMapPoses) {
+  map::HybridMap m;
+  const int c = m.AddConstruct("lab", "Lab-1");
+  const int n = m.AddNode(c, Pose2(1.0, 2.0, M_PI / 2), Eigen::Matrix3d::Zero(), 0.0);
+  map::NodeScan& sc = m.FindNode(n)->scan;
+  sc = {-0.5, 0.01, 0.05, 10.0, 0.2, {}};
+  for (int i = 0; i <= 100; ++i) {  // a straight wall at x = 2.2 in the laser frame
+    const double a = sc.angle_min + i * sc.angle_increment;
+    sc.ranges.push_back(static_cast<float>(2.2 / std::cos(a)));
+  }
+  sc.ranges[50] = std::numeric_limits<float>::infinity();  // a missing return: neighbours still join
+  const WallGrid g = BuildWallGrid(m, 0.05);
+  ASSERT_GT(g.width, 0);
+  // The wall is the line y = 2 + 0.2 + 2.2 = 4.4 in the map frame.
+  for (const double x : {0.5, 1.0, 1.3}) {
+    const double d = g.Cast(Eigen::Vector2d(x, 2.0), Eigen::Vector2d(0, 1), 8.0);
+    EXPECT_NEAR(d, 2.4, 0.06) << x;
+  }
+  EXPECT_LT(g.Cast(Eigen::Vector2d(1.0, 2.0), Eigen::Vector2d(0, -1), 8.0), 0.0);  // nothing behind
+  EXPECT_LT(g.Cast(Eigen::Vector2d(1.0, 2.0), Eigen::Vector2d(0, 1), 2.0), 0.0);   // beyond the reach
+}
+
+// Points on walls up to a 2.8 m ceiling and a few wrong depths far above it: the ceiling is
+// where the wall points end; too few points above the camera tell nothing.
+TEST(EstimateCeiling, FindsWhereTheWallPointsEnd) {
+  Rng rng(3);
+  std::vector<cv::Point3d> points;
+  for (int i = 0; i < 2000; ++i) points.emplace_back(rng.Uniform(0, 10), rng.Uniform(0, 10), rng.Uniform(0.0, 2.8));
+  for (int i = 0; i < 40; ++i) points.emplace_back(rng.Uniform(0, 10), rng.Uniform(0, 10), rng.Uniform(3.2, 10.0));
+  EXPECT_NEAR(EstimateCeiling(points, 1.0), 2.8, 0.1);
+  points.resize(300);  // about 190 above the camera
+  EXPECT_EQ(EstimateCeiling(points, 1.0), 0.0);
+}
+
+// Laser depth (step 2b) on a small rendered map whose nodes carry their laser scans: it gives
+// points to many keypoints triangulation left without one, adds nothing to those it did not,
+// and the points lie where the renderer's depth image says as often as the triangulated ones
+// do (where a ray passes above furniture the laser saw, or meets a furniture top, the first
+// depth is wrong: the adjacent-view check refuses most of those).
+TEST(Localizer, LaserDepthAddsPointsWhereTheRendererSeesThem) {
+  const world::World w = world::LoadWorld("paper-floor");
+  const sim::Renderer r(w);
+  const sim::RayGrid rays(w);
+  const sim::CameraConfig camera_config;
+  const sim::LaserConfig laser;
+  LocalizerConfig config;
+  map::HybridMap m;
+  m.camera = Camera();
+  const int c = m.AddConstruct("lab", "Lab-1");
+  std::vector<MapImage> images;
+  std::vector<cv::Mat> descriptors;
+  std::vector<robot::DepthImage> depths;
+  constexpr double kLaserX = 0.1;
+  for (const double x : {4.5, 6.0, 7.5}) {
+    for (const double y : {4.0, 5.5, 7.0}) {
+      const Pose2 T(x, y, 0.4 * x);  // the scan covers the front half: headings differ
+      const int id = m.AddNode(c, T, Eigen::Matrix3d::Zero(), 0.0);
+      const robot::LaserScan scan = sim::SimulateScan(rays, T * Pose2(kLaserX, 0, 0), laser, nullptr);
+      m.FindNode(id)->scan = {scan.angle_min, scan.angle_increment, scan.range_min, scan.range_max, kLaserX, scan.ranges};
+      for (int k = 0; k < 6; ++k) {
+        MapImage im;
+        im.node = id;
+        im.view = k;
+        im.T_map_camera = T * Pose2(0, 0, M_PI * k / 3.0);
+        robot::Image pixels;
+        depths.emplace_back();
+        r.Render(im.T_map_camera, camera_config, images.size() + 1, &pixels, &depths.back());
+        im.features = perception::ExtractFeatures(pixels, config.features);
+        descriptors.push_back(perception::DescriptorsAsFloat(im.features));
+        images.push_back(std::move(im));
+      }
+    }
+  }
+  perception::VocabularyConfig vc;
+  vc.words = 200;
+  const perception::Vocabulary vocabulary = perception::Vocabulary::Train(descriptors, vc);
+  const Localizer with(m, images, vocabulary, config);
+  config.laser_depth = false;
+  const Localizer without(m, images, vocabulary, config);
+  EXPECT_EQ(without.laser_points(), 0);
+  ASSERT_GT(with.laser_points(), 300);
+  EXPECT_EQ(with.points().size(), without.points().size() + static_cast<size_t>(with.laser_points()));
+  int close = 0, added = 0;
+  for (int v = 0; v < with.size(); ++v) {
+    const Pose2& T = with.images()[static_cast<size_t>(v)].T_map_camera;
+    const std::map<int, cv::Point3d> triangulated = without.ViewPoints(v);
+    for (const auto& [kp, X] : with.ViewPoints(v)) {
+      if (triangulated.count(kp)) {
+        EXPECT_EQ(triangulated.at(kp), X);  // step 2b only adds
+        continue;
+      }
+      const cv::Point2f p = with.images()[static_cast<size_t>(v)].features.keypoints[static_cast<size_t>(kp)].pt;
+      const robot::DepthImage& d = depths[static_cast<size_t>(v)];
+      const float depth = d.depth_m[static_cast<size_t>(std::clamp(static_cast<int>(p.y), 0, d.height - 1) * d.width + std::clamp(static_cast<int>(p.x), 0, d.width - 1))];
+      const double along = (X.x - T.x()) * std::cos(T.yaw()) + (X.y - T.y()) * std::sin(T.yaw());
+      close += std::abs(along - depth) < 0.1 * depth + 0.05;
+      ++added;
+    }
+  }
+  ASSERT_GT(added, 300);
+  // As good as the triangulated points (81 % within 10 %, above).
+  EXPECT_GT(close, 0.8 * added) << close << " of " << added;
 }
 
 }  // namespace

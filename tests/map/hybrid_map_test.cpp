@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <regex>
 #include <sstream>
 
@@ -27,6 +28,7 @@ HybridMap Example() {
   m.FindNode(n1)->views.push_back({"images/node_0001_view_0.png", 0.0, 231, {0.6, 0.2, 0.1, 0.1}, "LAB"});
   m.FindNode(n1)->views.push_back({"images/node_0001_view_1.png", M_PI / 3, 0, {}, "", true});  // for localization only
   m.FindNode(n1)->probabilities = {0.6, 0.2, 0.1, 0.1};
+  m.FindNode(n1)->scan = {-M_PI / 2, M_PI / 2, 0.05, 10.0, 0.1, {1.25f, std::numeric_limits<float>::infinity(), 3.5f}};
   m.AddEdge(n0, n1, Pose2(1.5, 0.0, 0.2), Eigen::Vector3d(100, 100, 1000).asDiagonal(), EdgeKind::kOdometry);
   m.AddEdge(n1, n2, Pose2(0.0, -1.7, -1.8), Eigen::Vector3d(50, 50, 500).asDiagonal(), EdgeKind::kOdometry);
   m.AddEdge(n0, n2, Pose2(1.6, -1.5, -1.6), Eigen::Vector3d(10, 10, 100).asDiagonal(), EdgeKind::kLoop);
@@ -123,6 +125,16 @@ TEST(MapIo, JsonRoundTripIsLossless) {
   EXPECT_TRUE(b.nodes[1].views[1].localization_only);
   EXPECT_EQ(b.edges[2].kind, EdgeKind::kLoop);
   EXPECT_EQ(b.trs[1].status, TrStatus::kRejected);
+  // The node's scan: no return stays no return (null in JSON), ranges to the millimetre.
+  EXPECT_TRUE(b.nodes[0].scan.empty());
+  const map::NodeScan& sc = b.nodes[1].scan;
+  ASSERT_EQ(sc.ranges.size(), 3u);
+  EXPECT_EQ(sc.ranges[0], 1.25f);
+  EXPECT_TRUE(std::isinf(sc.ranges[1]));
+  EXPECT_EQ(sc.ranges[2], 3.5f);
+  EXPECT_EQ(sc.angle_increment, M_PI / 2);
+  EXPECT_EQ(sc.laser_x_m, 0.1);
+  EXPECT_NE(text.find("\"ranges\""), std::string::npos);
 }
 
 TEST(MapIo, SaveWritesEveryFileAndLoadValidates) {
@@ -160,6 +172,13 @@ TEST(MapIo, MalformedMapsAreErrorsNamingTheField) {
   std::string bad_flag = text;
   bad_flag.replace(bad_flag.find("\"localization_only\": true"), 25, "\"localization_only\": 1   ");
   expect_error(bad_flag, "nodes[1].views[1].localization_only");
+  std::string bad_range = text;
+  bad_range.replace(bad_range.find("1.25"), 4, "-1.0");
+  expect_error(bad_range, "nodes[1].scan.ranges[0]");
+  std::string bad_increment = text;
+  const size_t inc = bad_increment.find("\"angle_increment\": ");
+  bad_increment.replace(inc, bad_increment.find(',', inc) - inc, "\"angle_increment\": 0");
+  expect_error(bad_increment, "nodes[1].scan.angle_increment");
   EXPECT_THROW(io::LoadMap("/nonexistent/map.json"), Error);
 }
 
@@ -171,6 +190,15 @@ TEST(MapIo, ViewsWithoutTheLocalizationFlagAreClassifiedViews) {
   ASSERT_EQ(text.find("localization_only"), std::string::npos);
   const HybridMap m = io::MapFromJson(text, "old.json");
   for (const map::NodeView& v : m.nodes[1].views) EXPECT_FALSE(v.localization_only);
+}
+
+// Maps written before nodes kept their scans have none: localization then triangulates only.
+TEST(MapIo, NodesWithoutAScanHaveAnEmptyOne) {
+  HybridMap a = Example();
+  a.FindNode(1)->scan = {};
+  const std::string text = io::MapToJson(a);
+  ASSERT_EQ(text.find("\"scan\""), std::string::npos);
+  EXPECT_TRUE(io::MapFromJson(text, "old.json").nodes[1].scan.empty());
 }
 
 // A door seen from both sides closes a loop through its TR vertex: odometry that reports 10 %

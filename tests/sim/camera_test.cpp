@@ -22,6 +22,28 @@ cv::Mat Grey(const robot::Image& im) {
   return g;
 }
 
+// Surface noise does not repeat with its texture's period (walls and floors would otherwise be
+// exact copies of themselves every few metres), and keeps the texture's mean and spread.
+TEST(Camera, SurfaceNoiseDoesNotTile) {
+  constexpr int kSize = 256;
+  Rng rng(5);
+  std::vector<std::uint8_t> noise(kSize * kSize);
+  for (std::uint8_t& v : noise) v = static_cast<std::uint8_t>(rng.UniformInt(0, 255));
+  double same = 0, sum = 0, sum2 = 0;
+  constexpr int kSamples = 4000;
+  for (int i = 0; i < kSamples; ++i) {
+    const double x = rng.Uniform(0.0, 4.0 * kSize), y = rng.Uniform(0.0, kSize);
+    const float a = SurfaceNoise(noise, kSize, x, y);
+    same += a == SurfaceNoise(noise, kSize, x + kSize, y) && a == SurfaceNoise(noise, kSize, x, y + kSize);
+    sum += a;
+    sum2 += a * a;
+  }
+  EXPECT_LT(same, 0.02 * kSamples);
+  const double mean = sum / kSamples, sd = std::sqrt(sum2 / kSamples - mean * mean);
+  EXPECT_NEAR(mean, 127.5, 5.0);
+  EXPECT_NEAR(sd, 255.0 / std::sqrt(12.0), 8.0);  // a uniform byte's spread
+}
+
 TEST(Camera, IntrinsicsFromFieldOfView) {
   const robot::CameraIntrinsics k = Intrinsics(CameraConfig{});
   EXPECT_NEAR(k.fx, 160.0 / std::tan(M_PI / 3), 1e-6);

@@ -199,7 +199,7 @@ std::string DefaultModelRecipe(const PlaceDatasetConfig& dc) {
   RecipeWriter cam;
   sim::CameraConfig camera = dc.camera;
   VisitConfig(camera, cam);
-  r << ";camera{" << cam.str() << '}';
+  r << ";camera{" << cam.str() << "};renderer=" << sim::kRendererVersion;
   return r.str();
 }
 

@@ -223,6 +223,7 @@ class Explorer {
     const int id = result_.map.AddNode(construct, T, cov, f.stamp_s);
     chain_.push_back({rel, prev >= 0 ? Q : Eigen::Matrix3d::Zero()});
     map::ImageNode& n = *result_.map.FindNode(id);
+    n.scan = {f.scan.angle_min, f.scan.angle_increment, f.scan.range_min, f.scan.range_max, robot_.Info().laser_x_m, f.scan.ranges};
     std::vector<double> mean(classifier_.classes().size(), 0.0);
     const double classified = static_cast<double>(
         std::count_if(f.views.begin(), f.views.end(), [](const robot::CameraView& v) { return !v.localization_only; }));

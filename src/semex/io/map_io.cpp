@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
@@ -23,6 +24,17 @@ namespace {
 using nlohmann::json;
 
 json PoseJson(const Pose2& p) { return json::array({p.x(), p.y(), p.yaw()}); }
+
+// Ranges to the millimetre (the laser's noise is centimetres); no return (inf, NaN) as null.
+json ScanJson(const map::NodeScan& s) {
+  json ranges = json::array();
+  for (const float r : s.ranges) {
+    if (std::isfinite(r)) ranges.push_back(std::round(static_cast<double>(r) * 1000.0) / 1000.0);
+    else ranges.push_back(nullptr);
+  }
+  return {{"angle_min", s.angle_min}, {"angle_increment", s.angle_increment}, {"range_min", s.range_min},
+          {"range_max", s.range_max}, {"laser_x_m", s.laser_x_m}, {"ranges", ranges}};
+}
 template <int R, int C>
 json MatJson(const Eigen::Matrix<double, R, C>& m) {
   json a = json::array();
@@ -38,6 +50,32 @@ struct Reader {
   const json& At(const json& j, const char* key, const std::string& where) const {
     if (!j.is_object() || !j.contains(key)) Fail(where + "." + key, "missing");
     return j.at(key);
+  }
+  // A node's laser scan; a range of null is "no return" (JSON has no infinity).
+  map::NodeScan ScanOf(const json& j, const std::string& where) const {
+    map::NodeScan s;
+    s.angle_min = Num(At(j, "angle_min", where), where + ".angle_min");
+    s.angle_increment = Num(At(j, "angle_increment", where), where + ".angle_increment");
+    s.range_min = Num(At(j, "range_min", where), where + ".range_min");
+    s.range_max = Num(At(j, "range_max", where), where + ".range_max");
+    s.laser_x_m = Num(At(j, "laser_x_m", where), where + ".laser_x_m");
+    if (!(s.angle_increment > 0.0) || !std::isfinite(s.angle_min)) Fail(where + ".angle_increment", "must be positive, with a finite angle_min");
+    if (!(s.range_min >= 0.0) || !(s.range_max > s.range_min) || !std::isfinite(s.range_max)) {
+      Fail(where + ".range_max", "must be finite and above range_min >= 0");
+    }
+    if (!std::isfinite(s.laser_x_m)) Fail(where + ".laser_x_m", "must be finite");
+    const json& rs = At(j, "ranges", where);
+    if (!rs.is_array() || rs.empty()) Fail(where + ".ranges", "expected a non-empty list of ranges");
+    for (size_t i = 0; i < rs.size(); ++i) {
+      if (rs[i].is_null()) {
+        s.ranges.push_back(std::numeric_limits<float>::infinity());
+        continue;
+      }
+      const double r = Num(rs[i], where + ".ranges[" + std::to_string(i) + "]");
+      if (!(r >= 0.0) || !std::isfinite(r)) Fail(where + ".ranges[" + std::to_string(i) + "]", "must be a range >= 0 or null (no return)");
+      s.ranges.push_back(static_cast<float>(r));
+    }
+    return s;
   }
   double Num(const json& j, const std::string& where) const {
     if (!j.is_number()) Fail(where, "expected a number");
@@ -98,9 +136,11 @@ std::string MapToJson(const map::HybridMap& m) {
       views.push_back({{"image", v.image}, {"yaw_in_robot", v.yaw_in_robot}, {"keypoints", v.keypoints},
                        {"probabilities", v.probabilities}, {"label", v.label}, {"localization_only", v.localization_only}});
     }
-    j["nodes"].push_back({{"id", n.id}, {"construct", n.construct}, {"pose", PoseJson(n.T_map_node)},
-                          {"odometry_pose", PoseJson(n.T_odom_node)}, {"covariance", MatJson<3, 3>(n.covariance)}, {"stamp", n.stamp_s},
-                          {"probabilities", n.probabilities}, {"views", views}});
+    json node = {{"id", n.id}, {"construct", n.construct}, {"pose", PoseJson(n.T_map_node)},
+                 {"odometry_pose", PoseJson(n.T_odom_node)}, {"covariance", MatJson<3, 3>(n.covariance)}, {"stamp", n.stamp_s},
+                 {"probabilities", n.probabilities}, {"views", views}};
+    if (!n.scan.empty()) node["scan"] = ScanJson(n.scan);
+    j["nodes"].push_back(std::move(node));
   }
   j["edges"] = json::array();
   for (const map::MapEdge& e : m.edges) {
@@ -192,6 +232,7 @@ map::HybridMap MapFromJson(const std::string& text, const std::string& source) {
       }
       n.views.push_back(v);
     }
+    if (ns[i].contains("scan")) n.scan = r.ScanOf(ns[i]["scan"], w + ".scan");  // optional: older maps have none
     m.nodes.push_back(n);
   }
   const json& es = list("edges");

@@ -42,6 +42,12 @@ struct LocalizerConfig {
   double epipolar_tolerance_px = 3.0;  ///< map-view matches must lie this close to the epipolar line the map poses give [px]
   double guided_ratio = 0.85;       ///< ratio test among the candidates on the epipolar line
   double max_triangulation_error_px = 2.0;  ///< reprojection error of a kept 3D point, in every view [px]
+  // Step 2b: depth from the laser for the keypoints triangulation left without a point.
+  bool laser_depth = true;          ///< use the nodes' laser scans (walls) and the floor plane
+  double laser_max_depth_m = 8.0;   ///< no laser depth beyond this [m]
+  double laser_confirm_px = 5.0;    ///< an adjacent view must hold a matching keypoint this close to the point's projection [px]
+  double laser_confirm_ratio = 0.9; ///< ...passing a ratio test against the other keypoints near it
+  double laser_confirm_distance = 2.5;  ///< ...with a descriptor distance at most this times the median of the map's epipolar matches
   // Step 3: PnP.
   int min_ransac_inliers = 6;       ///< RANSAC inliers a first hypothesis needs
   double guided_radius_px = 6.0;    ///< guided matching looks this far from a map point's projection [px]
@@ -98,6 +104,11 @@ void VisitConfig(LocalizerConfig& c, V&& v) {
   v("epipolar_tolerance_px", c.epipolar_tolerance_px, "map-view matches lie this close to the map poses' epipolar line [px]");
   v("guided_ratio", c.guided_ratio, "ratio test among the candidates on the epipolar line");
   v("max_triangulation_error_px", c.max_triangulation_error_px, "reprojection error of a kept 3D point [px]");
+  v("laser_depth", c.laser_depth, "keypoints without a triangulated point take their depth from the laser walls or the floor");
+  v("laser_max_depth_m", c.laser_max_depth_m, "...up to this depth [m]");
+  v("laser_confirm_px", c.laser_confirm_px, "...when an adjacent view has a matching keypoint this close to the projection [px]");
+  v("laser_confirm_ratio", c.laser_confirm_ratio, "...passing this ratio test against its neighbours");
+  v("laser_confirm_distance", c.laser_confirm_distance, "...and at most this times the median epipolar match distance");
   v("min_ransac_inliers", c.min_ransac_inliers, "RANSAC inliers a first hypothesis needs");
   v("guided_radius_px", c.guided_radius_px, "guided matching looks this far from a map point's projection [px]");
   v("guided_view_radius_m", c.guided_view_radius_m, "...at the points of map views this close to the hypothesis [m]");
@@ -118,6 +129,24 @@ void VisitConfig(LocalizerConfig& c, V&& v) {
   v.Section("features", c.features);
   v.Section("matching", c.matching);
 }
+
+/// The walls the laser saw: every node's scan drawn at the node's map pose into a grid of hit
+/// cells (consecutive hits closer than 0.2 m joined, so a ray cannot slip between them).
+struct WallGrid {
+  double resolution_m = 0.05;
+  Eigen::Vector2d origin = Eigen::Vector2d::Zero();
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> hit;
+  /// Distance along the unit direction `dir` from `from` to the first hit cell at least
+  /// `start_m` away; -1 when none within `max_m`.
+  double Cast(const Eigen::Vector2d& from, const Eigen::Vector2d& dir, double max_m, double start_m = 0.0) const;
+};
+WallGrid BuildWallGrid(const map::HybridMap& map, double resolution_m);
+/// The ceiling's height from a map's 3D points: where the points above the camera thin out
+/// (walls hold points at every height up to it; wrong depths above it are sparse). The top of
+/// the last 10 cm band, going up from the camera, holding at least a quarter of the median
+/// band count of the 1.5 m above the camera; 0 (unknown) with fewer than 200 points above it.
+double EstimateCeiling(const std::vector<cv::Point3d>& points, double camera_height_m);
 
 /// One stored view of a node with its features.
 struct MapImage {
@@ -226,12 +255,20 @@ class Localizer {
   std::map<int, cv::Point3d> ViewPoints(int view) const;
   /// All 3D points of the map.
   const std::vector<cv::Point3d>& points() const { return points_; }
+  /// How many of them have their depth from the laser (step 2b).
+  int laser_points() const { return laser_points_; }
 
  private:
   /// Step 2, done once for the whole map: every view is matched with the overlapping views of
   /// adjacent nodes (EpipolarMatches), matches chain into tracks across views, and each track
   /// is triangulated from all its views (or, when that fails, each pair keeps its own point).
   void BuildPoints();
+  /// Step 2b: each keypoint still without a point takes the depth its ray has to the walls the
+  /// nodes' laser scans saw (or to the floor, when that is nearer), and keeps the point only
+  /// when an adjacent view sees a matching keypoint where the point projects. `pairs` are the
+  /// adjacent view pairs of step 2, `median_distance` the median descriptor distance of their
+  /// epipolar matches.
+  void AddLaserDepthPoints(const std::vector<std::pair<int, int>>& pairs, double median_distance);
   /// Correspondences by projection: each map point near `T` that projects into the query is
   /// matched with the query keypoints within `radius_px` of its projection.
   void MatchByProjection(const perception::ImageFeatures& query, const Pose2& T, double radius_px, std::vector<cv::Point3d>* object,
@@ -246,6 +283,8 @@ class Localizer {
   std::vector<std::vector<int>> point_of_keypoint_;  ///< per view, per keypoint: index into points_ or -1
   std::vector<std::vector<std::pair<int, int>>> point_views_;  ///< per point: the (view, keypoint)s that see it
   std::map<int, Eigen::Matrix3d> node_covariance_;  ///< the map's covariance of each node's pose
+  WallGrid walls_;  ///< the nodes' laser scans at their map poses
+  int laser_points_ = 0;
 };
 
 }  // namespace semex::localize

@@ -28,6 +28,16 @@ struct NodeView {
   bool localization_only = false;    ///< stored for localization only: not classified, no probabilities
 };
 
+/// The laser scan taken at a node (LaserScan fields, in the laser frame `laser_x_m` ahead of
+/// the node along its x axis). Localization reads the walls' depth from it.
+struct NodeScan {
+  double angle_min = 0.0, angle_increment = 0.0;  ///< [rad]
+  double range_min = 0.0, range_max = 0.0;        ///< [m]
+  double laser_x_m = 0.0;                         ///< laser ahead of the robot's origin [m]
+  std::vector<float> ranges;                      ///< [m]; +inf = no return (REP-117)
+  bool empty() const { return ranges.empty(); }
+};
+
 struct ImageNode {
   int id = 0;
   int construct = -1;                ///< the construct it belongs to
@@ -37,6 +47,7 @@ struct ImageNode {
   double stamp_s = 0.0;
   std::vector<NodeView> views;       ///< the paper's 3 images covering the full circle
   std::vector<double> probabilities; ///< mean over the views
+  NodeScan scan;                     ///< empty in maps written before scans were stored
 };
 
 enum class EdgeKind { kOdometry, kLoop };

@@ -127,15 +127,24 @@ Renderer::Renderer(const world::World& world) : world_(world), grid_(world) {
   }
 }
 
+float SurfaceNoise(const std::vector<std::uint8_t>& noise, int size, double x, double y) {
+  auto at = [&](double a, double b) {
+    const int i = static_cast<int>(std::floor(a)) & (size - 1), j = static_cast<int>(std::floor(b)) & (size - 1);
+    return static_cast<float>(noise[static_cast<size_t>(j * size + i)]);
+  };
+  constexpr double kGolden = 0.6180339887;
+  const float v = 0.5f * (at(x, y) + at(x * kGolden + 173.0, y * kGolden + 91.0));
+  // The mean of two independent lookups spreads 1/sqrt(2) as wide: widen it back.
+  return std::clamp(127.5f + 1.41f * (v - 127.5f), 0.f, 255.f);
+}
+
 const Renderer::RegionLook& Renderer::LookAt(int region_id) const {
   if (region_id < 0 || static_cast<size_t>(region_id) >= looks_.size()) return looks_[0];
   return looks_[static_cast<size_t>(region_id)];
 }
 
 void Renderer::WallColour(const RegionLook& look, double u_w, int face_id, double h, float out[3]) const {
-  const int nu = static_cast<int>(u_w * 90.0) & (kNoiseSize - 1);
-  const int nv = static_cast<int>(h * 90.0 + face_id * 37) & (kNoiseSize - 1);
-  const float n = 0.92f + 0.16f * noise_[static_cast<size_t>(nv * kNoiseSize + nu)] / 255.f;
+  const float n = 0.92f + 0.16f * SurfaceNoise(noise_, kNoiseSize, u_w * 90.0, h * 90.0 + face_id * 37) / 255.f;
   for (int k = 0; k < 3; ++k) out[k] = look.wall[k] * n;
   if (h < 0.1) {  // skirting board
     for (int k = 0; k < 3; ++k) out[k] *= 0.55f;
@@ -270,8 +279,7 @@ void Renderer::FurnitureColour(int index, double u_f, double h, bool top, float 
 
 void Renderer::FloorColour(const Eigen::Vector2d& p, float out[3]) const {
   const RegionLook& look = LookAt(world_.RegionAt(p));
-  const int nu = static_cast<int>(p.x() * 60.0) & (kNoiseSize - 1), nv = static_cast<int>(p.y() * 60.0) & (kNoiseSize - 1);
-  float n = 0.88f + 0.24f * noise_[static_cast<size_t>(nv * kNoiseSize + nu)] / 255.f;
+  float n = 0.88f + 0.24f * SurfaceNoise(noise_, kNoiseSize, p.x() * 60.0, p.y() * 60.0) / 255.f;
   switch (look.floor_material % 3) {
     case 0: {  // tiles
       const double fx = p.x() - std::floor(p.x() / 0.5) * 0.5, fy = p.y() - std::floor(p.y() / 0.5) * 0.5;

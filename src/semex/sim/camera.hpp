@@ -19,6 +19,17 @@
 
 namespace semex::sim {
 
+/// Changes whenever the same world and pose would render a different image (cached models
+/// trained on rendered views name it in their recipe). 2: surface noise no longer tiles.
+constexpr int kRendererVersion = 2;
+
+/// Wall and floor surface noise at (x, y) noise pixels from a `size` x `size` tileable value
+/// noise (`size` a power of two): the sum of two lookups at scales in the golden ratio, so the pattern does not repeat
+/// with the texture's period (one lookup alone made every wall and floor an exact copy of
+/// itself every 2.8 / 4.3 m, a repetition real plaster and floors do not have, and which
+/// made image localization match the wrong copy). Mean and spread as one lookup's, in [0, 255].
+float SurfaceNoise(const std::vector<std::uint8_t>& noise, int size, double x, double y);
+
 struct CameraConfig {
   int width = 320;                  ///< image width [px]
   int height = 240;                 ///< image height [px]
