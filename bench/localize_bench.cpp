@@ -1,14 +1,17 @@
 // Localization speed (paper Sec. III-E; issue 7: <= 100 ms per query on one core for a map of
 // a few hundred images, growing sub-linearly with the map). Maps of exact node poses on a
 // 1.5 m grid over the reachable space of generated office buildings of 4, 8 and 16 rooms
-// (3 views per node), queries rendered at random reachable poses; a query's time is its
-// feature extraction plus Localize, as in `semex eval-localize`.
+// (6 views per node and the node's laser scan, as the explorer stores them), queries rendered
+// at random reachable poses; a query's time is its feature extraction plus Localize, as in
+// `semex eval-localize`.
 #include <benchmark/benchmark.h>
 
 #include "semex/eval/place_eval.hpp"
 #include "semex/geometry/random.hpp"
 #include "semex/localize/localizer.hpp"
 #include "semex/sim/camera.hpp"
+#include "semex/sim/laser.hpp"
+#include "semex/sim/sim_robot.hpp"
 #include "semex/sim/tour.hpp"
 #include "semex/world/generator.hpp"
 #include "semex/world/world_spec.hpp"
@@ -23,11 +26,14 @@ void BM_LocalizeQuery(benchmark::State& state) {
   gc.rooms = static_cast<int>(state.range(0));
   const world::World w = world::RasterizeWorld(world::GenerateOfficeWorld(gc), "generated");
   const sim::Renderer renderer(w);
-  const sim::CameraConfig camera;
+  const sim::RayGrid rays(w);
+  const sim::SimConfig robot;
+  const sim::CameraConfig& camera = robot.camera;
   const localize::LocalizerConfig config;
   const robot::CameraIntrinsics K = sim::Intrinsics(camera);
   map::HybridMap m;
   m.camera = {K.width, K.height, K.fx, K.fy, K.cx, K.cy, camera.height_m};
+  const int construct = m.AddConstruct("building", "Building");
   const std::vector<std::uint8_t> reach = world::ReachableMask(w, sim::DefaultStartPose(w).translation(), 0.35);
   std::vector<Eigen::Vector2d> free;
   for (size_t i = 0; i < reach.size(); ++i) {
@@ -39,11 +45,15 @@ void BM_LocalizeQuery(benchmark::State& state) {
     for (double y = lo.y() + 0.75; y < hi.y(); y += 1.5) {
       const Eigen::Vector2i c = w.grid.WorldToCell({x, y});
       if (!w.grid.InBounds(c.x(), c.y()) || !reach[static_cast<size_t>(c.y() * w.grid.width() + c.x())]) continue;
-      for (int k = 0; k < camera.views; ++k) {
+      const Pose2 T(x, y, 0.0);
+      const int node = m.AddNode(construct, T, Eigen::Matrix3d::Zero(), 0.0);
+      const robot::LaserScan scan = sim::SimulateScan(rays, T * Pose2(robot.laser_x_m, 0, 0), robot.laser, nullptr);
+      m.FindNode(node)->scan = {scan.angle_min, scan.angle_increment, scan.range_min, scan.range_max, robot.laser_x_m, scan.ranges};
+      for (int k = 0; k < camera.views + camera.localization_views; ++k) {
         localize::MapImage im;
-        im.node = static_cast<int>(images.size()) / camera.views;
+        im.node = node;
         im.view = k;
-        im.T_map_camera = Pose2(x, y, 2.0 * M_PI * k / camera.views);
+        im.T_map_camera = T * Pose2(0, 0, sim::ViewYawInRobot(camera, k));
         robot::Image pixels;
         renderer.Render(im.T_map_camera, camera, images.size() + 1, &pixels, nullptr);
         im.features = perception::ExtractFeatures(pixels, config.features);

@@ -13,9 +13,13 @@
 namespace semex::explore {
 namespace {
 
-perception::PlaceClassifier SmallModel() {
+perception::PlaceClassifier SmallModel(bool swap_lab_and_corridor = false) {
   const world::World a = world::LoadWorld("l-office"), b = world::LoadWorld("small-house");
   eval::PlaceDatasetConfig dc;
+  if (swap_lab_and_corridor) {  // a model that takes corridors for labs and labs for corridors
+    for (auto& [label, cls] : dc.class_of_label) cls = "LAB";
+    dc.default_class = "CORRIDOR";
+  }
   dc.views_per_world = 150;
   dc.seed = 3;
   perception::ClassifierConfig cc;
@@ -126,6 +130,39 @@ furniture:
   bool branch = false;
   for (const std::string& l : r.log) branch = branch || l.find("corridor branch") != std::string::npos;
   EXPECT_TRUE(branch);
+}
+
+// A start construct without a single TR is explored once more the other way: with a model that
+// takes the L-shaped corridor for a lab, the room strategy saturates in the first arm and finds
+// no door; explored again as a corridor, its branch and the door are found.
+TEST(Explorer, ExploresAStartWithoutATrAgainTheOtherWay) {
+  const perception::PlaceClassifier model = SmallModel(true);
+  const world::World w = world::RasterizeWorld(world::ParseWorldSpec(R"(
+semex_world: 1
+name: l-corridor
+regions:
+  - {id: 1, label: corridor, name: C, polygon: [[0, 0], [16, 0], [16, 2.2], [2.2, 2.2], [2.2, 12], [0, 12]]}
+  - {id: 2, label: lab, name: L, rect: [2.2, 7, 8, 12]}
+doors:
+  - {name: D, from: [2.2, 9], to: [2.2, 10]}
+furniture:
+  - {kind: desk, center: [6.5, 11.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
+  - {kind: shelf, center: [7.6, 8.5], size: [0.5, 1.6], yaw: 0, height: 1.8}
+)", "l.yaml"), "l.yaml");
+  sim::SimConfig sc;
+  sc.seed = 4;
+  sim::SimRobot robot(w, Pose2(11.0, 1.1, 0.0), sc);
+  const ExploreResult r = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, false);
+  ASSERT_GE(r.map.constructs.size(), 1u);
+  EXPECT_EQ(r.map.constructs[0].label, "lab");  // the wrong label
+  bool again = false, door = false;
+  for (const std::string& l : r.log) again = again || l.find("explored again as a corridor") != std::string::npos;
+  EXPECT_TRUE(again);
+  for (const map::TransitionRegion& t : r.map.trs) {
+    door = door || (t.status == map::TrStatus::kVerified && t.visited && (t.midpoint - w.doors[0].segment.Midpoint()).norm() < 0.8);
+  }
+  EXPECT_TRUE(door);
+  EXPECT_EQ(robot.Collisions(), 0);
 }
 
 // Two doors facing each other across a corridor, 1.9 m apart and offset by half a door: each is

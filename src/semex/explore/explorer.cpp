@@ -54,6 +54,18 @@ class Explorer {
       VerifyGaps(construct);
       // Cross the nearest unvisited verified TR.
       map::TransitionRegion* next = NearestUnvisited();
+      const bool any_verified = std::any_of(result_.map.trs.begin(), result_.map.trs.end(),
+                                            [](const map::TransitionRegion& t) { return t.status == map::TrStatus::kVerified; });
+      if (next == nullptr && !any_verified && !retried_start_) {
+        // Not one verified TR from the start construct: its label may be wrong (a lab taken for a
+        // corridor explores one axis; a corridor taken for a lab saturates at its first nodes,
+        // seeing only its far ends). Explore it once more the other way before giving up.
+        retried_start_ = true;
+        Log("no TR found: " + c.name + " explored again as a " + (IsCorridor(c.label) ? "room" : "corridor"));
+        if (IsCorridor(c.label)) ExploreRoom(construct, &node);
+        else ExploreCorridor(construct, &node);
+        continue;
+      }
       if (next == nullptr) {
         result_.terminated = "all_trs_visited";
         break;
@@ -1196,6 +1208,7 @@ class Explorer {
   std::function<void(const ExploreProgress&)> progress_;
   ExploreResult result_;
   map::OccupancyMapper mapper_;
+  bool retried_start_ = false;  ///< the start construct was explored again the other way
   perception::GapTracker tracker_;
   std::vector<int> track_construct_;
   std::set<int> rejected_tracks_;

@@ -127,6 +127,11 @@ Renderer::Renderer(const world::World& world) : world_(world), grid_(world) {
   }
 }
 
+double ViewYawInRobot(const CameraConfig& c, int k) {
+  const int n = c.views, m = c.localization_views;
+  return k < n ? NormalizeAngle(2.0 * M_PI * k / n) : NormalizeAngle(2.0 * M_PI * (k - n + 0.5) / m);
+}
+
 float SurfaceNoise(const std::vector<std::uint8_t>& noise, int size, double x, double y) {
   auto at = [&](double a, double b) {
     const int i = static_cast<int>(std::floor(a)) & (size - 1), j = static_cast<int>(std::floor(b)) & (size - 1);

@@ -59,6 +59,11 @@ void VisitConfig(CameraConfig& c, V&& v) {
 
 robot::CameraIntrinsics Intrinsics(const CameraConfig& config);
 
+/// The heading of a node's k-th view on the robot: the `views` classified ones evenly spread
+/// from straight ahead, then the `localization_views`, evenly spread and turned half their
+/// spacing (k from 0 to views + localization_views - 1).
+double ViewYawInRobot(const CameraConfig& config, int k);
+
 class Renderer {
  public:
   /// Keeps a reference to `world`, which must outlive the renderer.

@@ -64,7 +64,7 @@ robot::Frame SimRobot::Sense() {
   for (int k = 0; k < n + m; ++k) {
     robot::CameraView view;
     view.localization_only = k >= n;
-    view.yaw_in_robot = k < n ? NormalizeAngle(2.0 * M_PI * k / n) : NormalizeAngle(2.0 * M_PI * (k - n + 0.5) / m);
+    view.yaw_in_robot = ViewYawInRobot(config_.camera, k);
     view.intrinsics = Intrinsics(config_.camera);
     const Pose2 T_world_camera = T_world_robot_ * Pose2(0.0, 0.0, view.yaw_in_robot);
     renderer_.Render(T_world_camera, config_.camera, MixSeed(camera_seed_, frames_ * 16 + static_cast<std::uint64_t>(k)),
