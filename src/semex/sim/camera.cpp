@@ -124,6 +124,19 @@ Renderer::Renderer(const world::World& world) : world_(world), grid_(world) {
   for (size_t i = 0; i < world.furniture.size(); ++i) {
     Rng fr(MixSeed(world.appearance.seed, 0xC000 + i));
     furniture_tint_.push_back(static_cast<float>(fr.Uniform(0.8, 1.15)));
+    // The kind once, not a string comparison per pixel.
+    const std::string& k = world.furniture[i].kind;
+    FurnitureKind kind = FurnitureKind::kOther;
+    if (k == "desk") kind = FurnitureKind::kDesk;
+    if (k == "table") kind = FurnitureKind::kTable;
+    if (k == "counter") kind = FurnitureKind::kCounter;
+    if (k == "bed") kind = FurnitureKind::kBed;
+    if (k == "shelf") kind = FurnitureKind::kShelf;
+    if (k == "cabinet") kind = FurnitureKind::kCabinet;
+    if (k == "screen") kind = FurnitureKind::kScreen;
+    if (k == "plant") kind = FurnitureKind::kPlant;
+    if (k == "sofa") kind = FurnitureKind::kSofa;
+    furniture_kind_.push_back(kind);
   }
 }
 
@@ -132,16 +145,6 @@ double ViewYawInRobot(const CameraConfig& c, int k) {
   return k < n ? NormalizeAngle(2.0 * M_PI * k / n) : NormalizeAngle(2.0 * M_PI * (k - n + 0.5) / m);
 }
 
-float SurfaceNoise(const std::vector<std::uint8_t>& noise, int size, double x, double y) {
-  auto at = [&](double a, double b) {
-    const int i = static_cast<int>(std::floor(a)) & (size - 1), j = static_cast<int>(std::floor(b)) & (size - 1);
-    return static_cast<float>(noise[static_cast<size_t>(j * size + i)]);
-  };
-  constexpr double kGolden = 0.6180339887;
-  const float v = 0.5f * (at(x, y) + at(x * kGolden + 173.0, y * kGolden + 91.0));
-  // The mean of two independent lookups spreads 1/sqrt(2) as wide: widen it back.
-  return std::clamp(127.5f + 1.41f * (v - 127.5f), 0.f, 255.f);
-}
 
 const Renderer::RegionLook& Renderer::LookAt(int region_id) const {
   if (region_id < 0 || static_cast<size_t>(region_id) >= looks_.size()) return looks_[0];
@@ -212,17 +215,17 @@ void Renderer::WallColour(const RegionLook& look, double u_w, int face_id, doubl
 void Renderer::FurnitureColour(int index, double u_f, double h, bool top, float out[3]) const {
   const world::Furniture& f = world_.furniture[static_cast<size_t>(index)];
   const float tint = furniture_tint_[static_cast<size_t>(index)];
-  const std::string& kind = f.kind;
+  const FurnitureKind kind = furniture_kind_[static_cast<size_t>(index)];
   auto set = [&](float r, float g, float b) { out[0] = r * tint; out[1] = g * tint; out[2] = b * tint; };
   const double half = 0.5 * f.size.x();
   if (top) {
-    if (kind == "desk" || kind == "table") set(176, 140, 100);
-    else if (kind == "counter") set(210, 210, 205);
-    else if (kind == "bed") set(225, 225, 235);
+    if (kind == FurnitureKind::kDesk || kind == FurnitureKind::kTable) set(176, 140, 100);
+    else if (kind == FurnitureKind::kCounter) set(210, 210, 205);
+    else if (kind == FurnitureKind::kBed) set(225, 225, 235);
     else set(120, 110, 100);
     return;
   }
-  if (kind == "shelf") {
+  if (kind == FurnitureKind::kShelf) {
     const double board = std::fmod(h, 0.4);
     if (board < 0.03 || std::abs(u_f) > half - 0.03) { set(90, 60, 40); return; }
     const int row = FloorDiv(h / 0.4);
@@ -236,15 +239,15 @@ void Renderer::FurnitureColour(int index, double u_f, double h, bool top, float 
     if (std::abs(board - book_h * 0.6) < 0.012) { out[0] = out[1] = out[2] = 230; }  // spine label
     return;
   }
-  if (kind == "desk" || kind == "table") {
+  if (kind == FurnitureKind::kDesk || kind == FurnitureKind::kTable) {
     if (h > f.height_m - 0.04) { set(150, 115, 80); return; }
     if (std::abs(u_f) > half - 0.06) { set(70, 60, 55); return; }  // legs
-    if (kind == "desk" && std::abs(u_f) < 0.3 && h < f.height_m - 0.1) { set(35, 32, 30); return; }  // knee space
+    if (kind == FurnitureKind::kDesk && std::abs(u_f) < 0.3 && h < f.height_m - 0.1) { set(35, 32, 30); return; }  // knee space
     set(130, 100, 75);
     return;
   }
-  if (kind == "cabinet" || kind == "counter") {
-    const bool counter = kind == "counter";
+  if (kind == FurnitureKind::kCabinet || kind == FurnitureKind::kCounter) {
+    const bool counter = kind == FurnitureKind::kCounter;
     if (counter && h > f.height_m - 0.05) { set(215, 215, 210); return; }
     const double pitch = counter ? 0.6 : 0.3;
     const double along = counter ? u_f + half : h;
@@ -259,24 +262,24 @@ void Renderer::FurnitureColour(int index, double u_f, double h, bool top, float 
     if (counter) set(160, 150, 130); else set(150, 155, 160);
     return;
   }
-  if (kind == "screen") {
+  if (kind == FurnitureKind::kScreen) {
     if (std::abs(u_f) > half - 0.05 || h < f.height_m - 0.75 || h > f.height_m - 0.05) { set(30, 30, 30); return; }
     const int line = FloorDiv(h * 30);
     if (line % 2 == 0 && std::fmod(u_f + 5.0, 0.3) < 0.22) { set(220, 230, 240); return; }
     set(40, 70, 120);
     return;
   }
-  if (kind == "plant") {
+  if (kind == FurnitureKind::kPlant) {
     if (h < 0.3) { set(120, 70, 50); return; }
     const int nv = static_cast<int>(h * 200) & 255, nu = static_cast<int>(u_f * 200 + index * 31) & 255;
     const float n = noise_[static_cast<size_t>(nv * kNoiseSize + nu)] / 255.f;
     out[0] = 40 + 60 * n; out[1] = 90 + 110 * n; out[2] = 40 + 40 * n;
     return;
   }
-  if (kind == "bed" || kind == "sofa") {
+  if (kind == FurnitureKind::kBed || kind == FurnitureKind::kSofa) {
     const int nv = static_cast<int>(h * 120) & 255, nu = static_cast<int>(u_f * 120) & 255;
     const float n = 0.85f + 0.3f * noise_[static_cast<size_t>(nv * kNoiseSize + nu)] / 255.f;
-    if (kind == "bed") set(200 * n, 190 * n, 170 * n); else set(110 * n, 80 * n, 120 * n);
+    if (kind == FurnitureKind::kBed) set(200 * n, 190 * n, 170 * n); else set(110 * n, 80 * n, 120 * n);
     return;
   }
   set(140, 110, 80);
@@ -481,7 +484,7 @@ void Renderer::Render(const Pose2& T, const CameraConfig& cfg, std::uint64_t see
         FurnitureColour(it->index, u_f, h, false, &col[static_cast<size_t>(v * 3)]);
         colz[static_cast<size_t>(v)] = static_cast<float>(z0);
       }
-      if (f.kind == "desk" && std::abs(u_f) < 0.28) {
+      if (furniture_kind_[static_cast<size_t>(it->index)] == FurnitureKind::kDesk && std::abs(u_f) < 0.28) {
         // A monitor standing on the desk.
         const int m0 = std::max(0, static_cast<int>(std::ceil(K.cy - (fh + 0.42 - cam_h) * K.fy / z0 - 0.5)));
         const int m1 = std::min(H, static_cast<int>(std::ceil(K.cy - (fh + 0.05 - cam_h) * K.fy / z0 - 0.5)));

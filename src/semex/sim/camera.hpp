@@ -9,6 +9,7 @@
 // doorways show a dark frame, a lintel and the next space through the opening. Wall and floor
 // materials come from one palette for every region type.
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -28,7 +29,18 @@ constexpr int kRendererVersion = 2;
 /// with the texture's period (one lookup alone made every wall and floor an exact copy of
 /// itself every 2.8 / 4.3 m, a repetition real plaster and floors do not have, and which
 /// made image localization match the wrong copy). Mean and spread as one lookup's, in [0, 255].
-float SurfaceNoise(const std::vector<std::uint8_t>& noise, int size, double x, double y);
+inline float SurfaceNoise(const std::vector<std::uint8_t>& noise, int size, double x, double y) {
+  // Per pixel of every wall and floor: a floor without std::floor (the renderer's hot path).
+  auto cell = [size](double a) {
+    const int i = static_cast<int>(a);
+    return (i - (a < static_cast<double>(i) ? 1 : 0)) & (size - 1);
+  };
+  auto at = [&](double a, double b) { return static_cast<float>(noise[static_cast<size_t>(cell(b) * size + cell(a))]); };
+  constexpr double kGolden = 0.6180339887;
+  const float v = 0.5f * (at(x, y) + at(x * kGolden + 173.0, y * kGolden + 91.0));
+  // The mean of two independent lookups spreads 1/sqrt(2) as wide: widen it back.
+  return std::clamp(127.5f + 1.41f * (v - 127.5f), 0.f, 255.f);
+}
 
 struct CameraConfig {
   int width = 320;                  ///< image width [px]
@@ -98,6 +110,8 @@ class Renderer {
   std::vector<std::uint8_t> noise_; ///< 256 x 256 value noise
   std::vector<Texture> posters_;
   std::vector<float> furniture_tint_;
+  enum class FurnitureKind { kDesk, kTable, kCounter, kBed, kShelf, kCabinet, kScreen, kPlant, kSofa, kOther };
+  std::vector<FurnitureKind> furniture_kind_;
 };
 
 }  // namespace semex::sim
