@@ -27,7 +27,7 @@ struct LocalizerConfig {
   // Step 1: the nearest image.
   int candidates = 16;              ///< images the index pre-selects for verification
   int min_matches = 12;             ///< the nearest image must share at least this many matches
-  int expand_around = 2;            ///< the map views around this many best-matching images are verified too
+  int expand_around = 3;            ///< the map views around this many best-matching images are verified too (measured: docs/localization.md)
   double expand_radius_m = 3.0;     ///< ...those this close to such an image's camera [m]
   double expand_angle_rad = 1.2;    ///< ...when they face within this of it [rad]
   int max_expanded = 6;             ///< at most this many such views around each (nearest first)
