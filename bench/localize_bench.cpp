@@ -48,7 +48,7 @@ void BM_LocalizeQuery(benchmark::State& state) {
       const Pose2 T(x, y, 0.0);
       const int node = m.AddNode(construct, T, Eigen::Matrix3d::Zero(), 0.0);
       const robot::LaserScan scan = sim::SimulateScan(rays, T * Pose2(robot.laser_x_m, 0, 0), robot.laser, nullptr);
-      m.FindNode(node)->scan = {scan.angle_min, scan.angle_increment, scan.range_min, scan.range_max, robot.laser_x_m, scan.ranges};
+      m.FindNode(node)->scan = map::ScanAtNode(scan, robot.laser_x_m);
       for (int k = 0; k < camera.views + camera.localization_views; ++k) {
         localize::MapImage im;
         im.node = node;

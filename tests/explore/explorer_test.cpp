@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "semex/eval/place_eval.hpp"
 #include "semex/io/map_io.hpp"
 #include "semex/sim/sim_robot.hpp"
@@ -97,11 +99,26 @@ TEST(Explorer, TwoRoomsEndToEnd) {
   EXPECT_EQ(io::MapToJson(io::LoadMap(dir / "map.json")), io::MapToJson(r.map));
 }
 
-// An L-shaped corridor whose only door is in the arm the robot does not start in: driving
-// both ends of the first arm is not enough; the branch must be followed to find the door.
-TEST(Explorer, FollowsTheBranchOfAnLShapedCorridor) {
-  const perception::PlaceClassifier model = SmallModel();
-  const world::World w = world::RasterizeWorld(world::ParseWorldSpec(R"(
+// The L-shaped corridor of the two tests below, explored from the far end of its first arm.
+struct LCorridorRun {
+  world::World world;
+  ExploreResult result;
+  int collisions = 0;
+  /// Whether its door was verified and crossed.
+  bool FoundTheDoor() const {
+    for (const map::TransitionRegion& t : result.map.trs) {
+      if (t.status == map::TrStatus::kVerified && t.visited && (t.midpoint - world.doors[0].segment.Midpoint()).norm() < 0.8) return true;
+    }
+    return false;
+  }
+  bool Logged(const std::string& what) const {
+    return std::any_of(result.log.begin(), result.log.end(), [&](const std::string& l) { return l.find(what) != std::string::npos; });
+  }
+};
+
+LCorridorRun ExploreLCorridor(const perception::PlaceClassifier& model) {
+  LCorridorRun run;
+  run.world = world::RasterizeWorld(world::ParseWorldSpec(R"(
 semex_world: 1
 name: l-corridor
 regions:
@@ -115,54 +132,36 @@ furniture:
 )", "l.yaml"), "l.yaml");
   sim::SimConfig sc;
   sc.seed = 4;
-  sim::SimRobot robot(w, Pose2(11.0, 1.1, 0.0), sc);
-  const ExploreResult r = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, false);
+  sim::SimRobot robot(run.world, Pose2(11.0, 1.1, 0.0), sc);
+  run.result = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, false);
+  run.collisions = robot.Collisions();
+  return run;
+}
+
+// An L-shaped corridor whose only door is in the arm the robot does not start in: driving
+// both ends of the first arm is not enough; the branch must be followed to find the door.
+TEST(Explorer, FollowsTheBranchOfAnLShapedCorridor) {
+  const LCorridorRun run = ExploreLCorridor(SmallModel());
+  const ExploreResult& r = run.result;
   ASSERT_GE(r.map.constructs.size(), 1u);
   EXPECT_EQ(r.map.constructs[0].label, "corridor");
   EXPECT_EQ(r.terminated, "all_trs_visited");
-  EXPECT_EQ(robot.Collisions(), 0);
-  bool door = false;
-  for (const map::TransitionRegion& t : r.map.trs) {
-    door = door || (t.status == map::TrStatus::kVerified && t.visited && (t.midpoint - w.doors[0].segment.Midpoint()).norm() < 0.8);
-  }
-  EXPECT_TRUE(door);
+  EXPECT_EQ(run.collisions, 0);
+  EXPECT_TRUE(run.FoundTheDoor());
   EXPECT_GE(r.map.constructs.size(), 2u);
-  bool branch = false;
-  for (const std::string& l : r.log) branch = branch || l.find("corridor branch") != std::string::npos;
-  EXPECT_TRUE(branch);
+  EXPECT_TRUE(run.Logged("corridor branch"));
 }
 
 // A start construct without a single TR is explored once more the other way: with a model that
 // takes the L-shaped corridor for a lab, the room strategy saturates in the first arm and finds
 // no door; explored again as a corridor, its branch and the door are found.
 TEST(Explorer, ExploresAStartWithoutATrAgainTheOtherWay) {
-  const perception::PlaceClassifier model = SmallModel(true);
-  const world::World w = world::RasterizeWorld(world::ParseWorldSpec(R"(
-semex_world: 1
-name: l-corridor
-regions:
-  - {id: 1, label: corridor, name: C, polygon: [[0, 0], [16, 0], [16, 2.2], [2.2, 2.2], [2.2, 12], [0, 12]]}
-  - {id: 2, label: lab, name: L, rect: [2.2, 7, 8, 12]}
-doors:
-  - {name: D, from: [2.2, 9], to: [2.2, 10]}
-furniture:
-  - {kind: desk, center: [6.5, 11.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
-  - {kind: shelf, center: [7.6, 8.5], size: [0.5, 1.6], yaw: 0, height: 1.8}
-)", "l.yaml"), "l.yaml");
-  sim::SimConfig sc;
-  sc.seed = 4;
-  sim::SimRobot robot(w, Pose2(11.0, 1.1, 0.0), sc);
-  const ExploreResult r = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, false);
-  ASSERT_GE(r.map.constructs.size(), 1u);
-  EXPECT_EQ(r.map.constructs[0].label, "lab");  // the wrong label
-  bool again = false, door = false;
-  for (const std::string& l : r.log) again = again || l.find("explored again as a corridor") != std::string::npos;
-  EXPECT_TRUE(again);
-  for (const map::TransitionRegion& t : r.map.trs) {
-    door = door || (t.status == map::TrStatus::kVerified && t.visited && (t.midpoint - w.doors[0].segment.Midpoint()).norm() < 0.8);
-  }
-  EXPECT_TRUE(door);
-  EXPECT_EQ(robot.Collisions(), 0);
+  const LCorridorRun run = ExploreLCorridor(SmallModel(true));
+  ASSERT_GE(run.result.map.constructs.size(), 1u);
+  EXPECT_EQ(run.result.map.constructs[0].label, "lab");  // the wrong label
+  EXPECT_TRUE(run.Logged("explored again as a corridor"));
+  EXPECT_TRUE(run.FoundTheDoor());
+  EXPECT_EQ(run.collisions, 0);
 }
 
 // Two doors facing each other across a corridor, 1.9 m apart and offset by half a door: each is

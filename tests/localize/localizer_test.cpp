@@ -50,6 +50,47 @@ ViewPair RenderViewPair() {
   return v;
 }
 
+// Map views rendered in paper-floor, with each view's depth image: the truth for its 3D points.
+struct RenderedViews {
+  const world::World world = world::LoadWorld("paper-floor");
+  const sim::Renderer renderer{world};
+  std::vector<MapImage> images;
+  std::vector<cv::Mat> descriptors;
+  std::vector<robot::DepthImage> depths;
+
+  RenderedViews() = default;
+  RenderedViews(const RenderedViews&) = delete;  // the renderer refers to `world`
+  RenderedViews& operator=(const RenderedViews&) = delete;
+
+  void Add(int node, int view, const Pose2& T_map_camera, const perception::FeatureConfig& features) {
+    MapImage im;
+    im.node = node;
+    im.view = view;
+    im.T_map_camera = T_map_camera;
+    robot::Image pixels;
+    depths.emplace_back();
+    renderer.Render(T_map_camera, sim::CameraConfig{}, images.size() + 1, &pixels, &depths.back());
+    im.features = perception::ExtractFeatures(pixels, features);
+    descriptors.push_back(perception::DescriptorsAsFloat(im.features));
+    images.push_back(std::move(im));
+  }
+  perception::Vocabulary Vocabulary() const {
+    perception::VocabularyConfig vc;
+    vc.words = 200;
+    return perception::Vocabulary::Train(descriptors, vc);
+  }
+  // Whether the 3D point X of view v's keypoint kp lies where that view's depth image says
+  // (depth along the optical axis within 10 % + 5 cm).
+  bool AtRenderedDepth(const Localizer& localizer, int v, int kp, const cv::Point3d& X) const {
+    const Pose2& T = localizer.images()[static_cast<size_t>(v)].T_map_camera;
+    const cv::Point2f p = localizer.images()[static_cast<size_t>(v)].features.keypoints[static_cast<size_t>(kp)].pt;
+    const robot::DepthImage& d = depths[static_cast<size_t>(v)];
+    const float depth = d.depth_m[static_cast<size_t>(std::clamp(static_cast<int>(p.y), 0, d.height - 1) * d.width + std::clamp(static_cast<int>(p.x), 0, d.width - 1))];
+    const double along = (X.x - T.x()) * std::cos(T.yaw()) + (X.y - T.y()) * std::sin(T.yaw());
+    return std::abs(along - depth) < 0.1 * depth + 0.05;
+  }
+};
+
 // A point straight ahead of a level camera projects to the principal point; one to the left
 // and above projects left of and above it.
 TEST(Projection, MatchesTheRenderersConvention) {
@@ -283,45 +324,24 @@ TEST(SecondHypothesis, FindsTheRivalOfARepeatedScene) {
 // are localized within 0.25 m and 5 deg, none is more than 1 m off, and a featureless image is
 // "not localized".
 TEST(Localizer, LocalizesRenderedQueriesInASmallMap) {
-  const world::World w = world::LoadWorld("paper-floor");
-  const sim::Renderer r(w);
   const sim::CameraConfig camera_config;
   const LocalizerConfig config;
   map::HybridMap m;
   m.camera = Camera();
-  std::vector<MapImage> images;
-  std::vector<cv::Mat> descriptors;
-  std::vector<robot::DepthImage> depths;
+  RenderedViews views;
+  const sim::Renderer& r = views.renderer;
   for (const double x : {4.0, 6.0, 8.0}) {
     for (const double y : {3.0, 5.0, 7.0}) {
-      for (int k = 0; k < 3; ++k) {
-        MapImage im;
-        im.node = static_cast<int>(images.size()) / 3;
-        im.view = k;
-        im.T_map_camera = Pose2(x, y, 2.0 * M_PI * k / 3.0);
-        robot::Image pixels;
-        depths.emplace_back();
-        r.Render(im.T_map_camera, camera_config, images.size() + 1, &pixels, &depths.back());
-        im.features = perception::ExtractFeatures(pixels, config.features);
-        descriptors.push_back(perception::DescriptorsAsFloat(im.features));
-        images.push_back(std::move(im));
-      }
+      for (int k = 0; k < 3; ++k) views.Add(static_cast<int>(views.images.size()) / 3, k, Pose2(x, y, 2.0 * M_PI * k / 3.0), config.features);
     }
   }
-  perception::VocabularyConfig vc;
-  vc.words = 200;
-  const perception::Vocabulary vocabulary = perception::Vocabulary::Train(descriptors, vc);
-  const Localizer localizer(m, images, vocabulary, config);
+  const perception::Vocabulary vocabulary = views.Vocabulary();  // the localizer keeps a reference
+  const Localizer localizer(m, views.images, vocabulary, config);
   ASSERT_GT(localizer.points().size(), 500u);
   int close = 0, total = 0;
   for (int v = 0; v < localizer.size(); ++v) {
-    const Pose2& T = localizer.images()[static_cast<size_t>(v)].T_map_camera;
     for (const auto& [kp, X] : localizer.ViewPoints(v)) {
-      const cv::Point2f p = localizer.images()[static_cast<size_t>(v)].features.keypoints[static_cast<size_t>(kp)].pt;
-      const robot::DepthImage& d = depths[static_cast<size_t>(v)];
-      const float depth = d.depth_m[static_cast<size_t>(std::clamp(static_cast<int>(p.y), 0, d.height - 1) * d.width + std::clamp(static_cast<int>(p.x), 0, d.width - 1))];
-      const double along = (X.x - T.x()) * std::cos(T.yaw()) + (X.y - T.y()) * std::sin(T.yaw());
-      close += std::abs(along - depth) < 0.1 * depth + 0.05;
+      close += views.AtRenderedDepth(localizer, v, kp, X);
       ++total;
     }
   }
@@ -394,62 +414,39 @@ TEST(EstimateCeiling, FindsWhereTheWallPointsEnd) {
 // do (where a ray passes above furniture the laser saw, or meets a furniture top, the first
 // depth is wrong: the adjacent-view check refuses most of those).
 TEST(Localizer, LaserDepthAddsPointsWhereTheRendererSeesThem) {
-  const world::World w = world::LoadWorld("paper-floor");
-  const sim::Renderer r(w);
-  const sim::RayGrid rays(w);
-  const sim::CameraConfig camera_config;
+  RenderedViews views;
+  const sim::RayGrid rays(views.world);
   const sim::LaserConfig laser;
   LocalizerConfig config;
   map::HybridMap m;
   m.camera = Camera();
   const int c = m.AddConstruct("lab", "Lab-1");
-  std::vector<MapImage> images;
-  std::vector<cv::Mat> descriptors;
-  std::vector<robot::DepthImage> depths;
   constexpr double kLaserX = 0.1;
   for (const double x : {4.5, 6.0, 7.5}) {
     for (const double y : {4.0, 5.5, 7.0}) {
       const Pose2 T(x, y, 0.4 * x);  // the scan covers the front half: headings differ
       const int id = m.AddNode(c, T, Eigen::Matrix3d::Zero(), 0.0);
       const robot::LaserScan scan = sim::SimulateScan(rays, T * Pose2(kLaserX, 0, 0), laser, nullptr);
-      m.FindNode(id)->scan = {scan.angle_min, scan.angle_increment, scan.range_min, scan.range_max, kLaserX, scan.ranges};
-      for (int k = 0; k < 6; ++k) {
-        MapImage im;
-        im.node = id;
-        im.view = k;
-        im.T_map_camera = T * Pose2(0, 0, M_PI * k / 3.0);
-        robot::Image pixels;
-        depths.emplace_back();
-        r.Render(im.T_map_camera, camera_config, images.size() + 1, &pixels, &depths.back());
-        im.features = perception::ExtractFeatures(pixels, config.features);
-        descriptors.push_back(perception::DescriptorsAsFloat(im.features));
-        images.push_back(std::move(im));
-      }
+      m.FindNode(id)->scan = map::ScanAtNode(scan, kLaserX);
+      for (int k = 0; k < 6; ++k) views.Add(id, k, T * Pose2(0, 0, M_PI * k / 3.0), config.features);
     }
   }
-  perception::VocabularyConfig vc;
-  vc.words = 200;
-  const perception::Vocabulary vocabulary = perception::Vocabulary::Train(descriptors, vc);
-  const Localizer with(m, images, vocabulary, config);
+  const perception::Vocabulary vocabulary = views.Vocabulary();
+  const Localizer with(m, views.images, vocabulary, config);
   config.laser_depth = false;
-  const Localizer without(m, images, vocabulary, config);
+  const Localizer without(m, views.images, vocabulary, config);
   EXPECT_EQ(without.laser_points(), 0);
   ASSERT_GT(with.laser_points(), 300);
   EXPECT_EQ(with.points().size(), without.points().size() + static_cast<size_t>(with.laser_points()));
   int close = 0, added = 0;
   for (int v = 0; v < with.size(); ++v) {
-    const Pose2& T = with.images()[static_cast<size_t>(v)].T_map_camera;
     const std::map<int, cv::Point3d> triangulated = without.ViewPoints(v);
     for (const auto& [kp, X] : with.ViewPoints(v)) {
       if (triangulated.count(kp)) {
         EXPECT_EQ(triangulated.at(kp), X);  // step 2b only adds
         continue;
       }
-      const cv::Point2f p = with.images()[static_cast<size_t>(v)].features.keypoints[static_cast<size_t>(kp)].pt;
-      const robot::DepthImage& d = depths[static_cast<size_t>(v)];
-      const float depth = d.depth_m[static_cast<size_t>(std::clamp(static_cast<int>(p.y), 0, d.height - 1) * d.width + std::clamp(static_cast<int>(p.x), 0, d.width - 1))];
-      const double along = (X.x - T.x()) * std::cos(T.yaw()) + (X.y - T.y()) * std::sin(T.yaw());
-      close += std::abs(along - depth) < 0.1 * depth + 0.05;
+      close += views.AtRenderedDepth(with, v, kp, X);
       ++added;
     }
   }

@@ -54,9 +54,9 @@ class Explorer {
       VerifyGaps(construct);
       // Cross the nearest unvisited verified TR.
       map::TransitionRegion* next = NearestUnvisited();
-      const bool any_verified = std::any_of(result_.map.trs.begin(), result_.map.trs.end(),
-                                            [](const map::TransitionRegion& t) { return t.status == map::TrStatus::kVerified; });
-      if (next == nullptr && !any_verified && !retried_start_) {
+      if (next == nullptr && !retried_start_ &&
+          std::none_of(result_.map.trs.begin(), result_.map.trs.end(),
+                       [](const map::TransitionRegion& t) { return t.status == map::TrStatus::kVerified; })) {
         // Not one verified TR from the start construct: its label may be wrong (a lab taken for a
         // corridor explores one axis; a corridor taken for a lab saturates at its first nodes,
         // seeing only its far ends). Explore it once more the other way before giving up.
@@ -235,7 +235,7 @@ class Explorer {
     const int id = result_.map.AddNode(construct, T, cov, f.stamp_s);
     chain_.push_back({rel, prev >= 0 ? Q : Eigen::Matrix3d::Zero()});
     map::ImageNode& n = *result_.map.FindNode(id);
-    n.scan = {f.scan.angle_min, f.scan.angle_increment, f.scan.range_min, f.scan.range_max, robot_.Info().laser_x_m, f.scan.ranges};
+    n.scan = map::ScanAtNode(f.scan, robot_.Info().laser_x_m);
     std::vector<double> mean(classifier_.classes().size(), 0.0);
     const double classified = static_cast<double>(
         std::count_if(f.views.begin(), f.views.end(), [](const robot::CameraView& v) { return !v.localization_only; }));

@@ -15,11 +15,18 @@
 namespace semex::localize {
 namespace {
 
+// The pixel where camera P sees X; false when X is not more than 0.1 m in front.
+bool Project(const cv::Matx34d& P, const Eigen::Vector3d& X, Eigen::Vector2d* pixel) {
+  const cv::Vec3d q = P * cv::Vec4d(X.x(), X.y(), X.z(), 1.0);
+  if (q[2] <= 0.1) return false;
+  *pixel = Eigen::Vector2d(q[0] / q[2], q[1] / q[2]);
+  return true;
+}
+
 // The pixel error of X as camera P sees it; false when X is not more than 0.1 m in front.
 bool ReprojectionError(const cv::Matx34d& P, const cv::Point3d& X, const cv::Point2d& pixel, Eigen::Vector2d* e) {
-  const cv::Vec3d q = P * cv::Vec4d(X.x, X.y, X.z, 1.0);
-  if (q[2] <= 0.1) return false;
-  *e = Eigen::Vector2d(q[0] / q[2] - pixel.x, q[1] / q[2] - pixel.y);
+  if (!Project(P, Eigen::Vector3d(X.x, X.y, X.z), e)) return false;
+  *e -= Eigen::Vector2d(pixel.x, pixel.y);
   return true;
 }
 
@@ -299,7 +306,7 @@ void Localizer::BuildPoints() {
     for (const PairPoints& f : found) d.insert(d.end(), f.distances.begin(), f.distances.end());
     if (!d.empty()) {
       std::nth_element(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(d.size() / 2), d.end());
-      AddLaserDepthPoints(pairs, d[d.size() / 2]);
+      AddLaserDepthPoints(pairs, P, d[d.size() / 2]);
     }
   }
 }
@@ -351,14 +358,6 @@ class KeypointCells {
   std::vector<std::vector<int>> cells_;
 };
 
-// The pixel where camera P sees X; false when X is not more than 0.1 m in front.
-bool Project(const cv::Matx34d& P, const Eigen::Vector3d& X, Eigen::Vector2d* pixel) {
-  const cv::Vec3d q = P * cv::Vec4d(X.x(), X.y(), X.z(), 1.0);
-  if (q[2] <= 0.1) return false;
-  *pixel = Eigen::Vector2d(q[0] / q[2], q[1] / q[2]);
-  return true;
-}
-
 }  // namespace
 
 double EstimateCeiling(const std::vector<cv::Point3d>& points, double camera_height_m) {
@@ -380,19 +379,16 @@ double EstimateCeiling(const std::vector<cv::Point3d>& points, double camera_hei
   return camera_height_m + kBand * static_cast<double>(top);
 }
 
-void Localizer::AddLaserDepthPoints(const std::vector<std::pair<int, int>>& pairs, double median_distance) {
+void Localizer::AddLaserDepthPoints(const std::vector<std::pair<int, int>>& pairs, const std::vector<cv::Matx34d>& P,
+                                    double median_distance) {
   const size_t n = images_.size();
   std::vector<std::vector<int>> neighbours(n);
   for (const auto& [a, b] : pairs) {
     neighbours[static_cast<size_t>(a)].push_back(b);
     neighbours[static_cast<size_t>(b)].push_back(a);
   }
-  std::vector<cv::Matx34d> P(n);
   std::vector<KeypointCells> cells;
-  for (size_t i = 0; i < n; ++i) {
-    P[i] = ProjectionMatrix(images_[i].T_map_camera, camera_.height_m, camera_);
-    cells.emplace_back(images_[i].features, camera_.width, camera_.height);
-  }
+  for (const MapImage& im : images_) cells.emplace_back(im.features, camera_.width, camera_.height);
   const double max_distance = config_.laser_confirm_distance * median_distance;
   const double wide_px = 4.0 * config_.laser_confirm_px;  // the ratio test's neighbourhood
   const cv::Matx33d Kinv = CameraMatrix(camera_).inv();
@@ -518,9 +514,8 @@ WallGrid BuildWallGrid(const map::HybridMap& map, double resolution_m) {
   g.height = static_cast<int>(std::ceil((hi.y() - lo.y() + 2.0) / resolution_m)) + 1;
   g.hit.assign(static_cast<size_t>(g.width) * static_cast<size_t>(g.height), 0);
   auto mark = [&](const Eigen::Vector2d& p) {
-    const int ix = static_cast<int>(std::floor((p.x() - g.origin.x()) / resolution_m));
-    const int iy = static_cast<int>(std::floor((p.y() - g.origin.y()) / resolution_m));
-    if (ix >= 0 && iy >= 0 && ix < g.width && iy < g.height) g.hit[static_cast<size_t>(iy) * static_cast<size_t>(g.width) + static_cast<size_t>(ix)] = 1;
+    const std::ptrdiff_t i = g.Index(p);
+    if (i >= 0) g.hit[static_cast<size_t>(i)] = 1;
   };
   for (const std::vector<Eigen::Vector2d>& hits : scans) {
     for (size_t i = 0; i < hits.size(); ++i) {
@@ -535,14 +530,18 @@ WallGrid BuildWallGrid(const map::HybridMap& map, double resolution_m) {
   return g;
 }
 
+std::ptrdiff_t WallGrid::Index(const Eigen::Vector2d& p) const {
+  const int ix = static_cast<int>(std::floor((p.x() - origin.x()) / resolution_m));
+  const int iy = static_cast<int>(std::floor((p.y() - origin.y()) / resolution_m));
+  if (ix < 0 || iy < 0 || ix >= width || iy >= height) return -1;
+  return static_cast<std::ptrdiff_t>(iy) * width + ix;
+}
+
 double WallGrid::Cast(const Eigen::Vector2d& from, const Eigen::Vector2d& dir, double max_m, double start_m) const {
   const double step = 0.5 * resolution_m;
   for (double d = std::max(step, start_m); d <= max_m; d += step) {
-    const Eigen::Vector2d p = from + d * dir;
-    const int ix = static_cast<int>(std::floor((p.x() - origin.x()) / resolution_m));
-    const int iy = static_cast<int>(std::floor((p.y() - origin.y()) / resolution_m));
-    if (ix < 0 || iy < 0 || ix >= width || iy >= height) continue;  // not yet (or no longer) over the grid
-    if (hit[static_cast<size_t>(iy) * static_cast<size_t>(width) + static_cast<size_t>(ix)]) return d;
+    const std::ptrdiff_t i = Index(from + d * dir);  // -1: not yet (or no longer) over the grid
+    if (i >= 0 && hit[static_cast<size_t>(i)]) return d;
   }
   return -1.0;
 }

@@ -9,6 +9,7 @@
 // "Not localized" is a result (with the reason), not an error.
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <opencv2/core.hpp>
 #include <map>
 #include <string>
@@ -140,6 +141,8 @@ struct WallGrid {
   /// Distance along the unit direction `dir` from `from` to the first hit cell at least
   /// `start_m` away; -1 when none within `max_m`.
   double Cast(const Eigen::Vector2d& from, const Eigen::Vector2d& dir, double max_m, double start_m = 0.0) const;
+  /// The cell holding `p` as an index into `hit`; -1 outside the grid.
+  std::ptrdiff_t Index(const Eigen::Vector2d& p) const;
 };
 WallGrid BuildWallGrid(const map::HybridMap& map, double resolution_m);
 /// The ceiling's height from a map's 3D points: where the points above the camera thin out
@@ -266,9 +269,9 @@ class Localizer {
   /// Step 2b: each keypoint still without a point takes the depth its ray has to the walls the
   /// nodes' laser scans saw (or to the floor, when that is nearer), and keeps the point only
   /// when an adjacent view sees a matching keypoint where the point projects. `pairs` are the
-  /// adjacent view pairs of step 2, `median_distance` the median descriptor distance of their
-  /// epipolar matches.
-  void AddLaserDepthPoints(const std::vector<std::pair<int, int>>& pairs, double median_distance);
+  /// adjacent view pairs of step 2, `P` every view's projection matrix, `median_distance` the
+  /// median descriptor distance of their epipolar matches.
+  void AddLaserDepthPoints(const std::vector<std::pair<int, int>>& pairs, const std::vector<cv::Matx34d>& P, double median_distance);
   /// Correspondences by projection: each map point near `T` that projects into the query is
   /// matched with the query keypoints within `radius_px` of its projection.
   void MatchByProjection(const perception::ImageFeatures& query, const Pose2& T, double radius_px, std::vector<cv::Point3d>* object,

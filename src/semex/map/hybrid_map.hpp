@@ -12,6 +12,7 @@
 
 #include "semex/geometry/pose2.hpp"
 #include "semex/geometry/segment2.hpp"
+#include "semex/robot/sensor_data.hpp"
 
 namespace semex::map {
 
@@ -37,6 +38,11 @@ struct NodeScan {
   std::vector<float> ranges;                      ///< [m]; +inf = no return (REP-117)
   bool empty() const { return ranges.empty(); }
 };
+
+/// What a node keeps of the scan a laser `laser_x_m` ahead of the robot took there.
+inline NodeScan ScanAtNode(const robot::LaserScan& s, double laser_x_m) {
+  return {s.angle_min, s.angle_increment, s.range_min, s.range_max, laser_x_m, s.ranges};
+}
 
 struct ImageNode {
   int id = 0;
