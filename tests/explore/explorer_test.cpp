@@ -164,6 +164,57 @@ TEST(Explorer, ExploresAStartWithoutATrAgainTheOtherWay) {
   EXPECT_EQ(run.collisions, 0);
 }
 
+// A straight 20 m corridor entered from a room 4 m from its west end, with the other door near
+// the east end: through the door the west end is in view and the east end is not, so the first
+// leg goes west and the corridor is covered in about 2 x 4 + 20 m, not 2 x 16 + 4 m.
+TEST(Explorer, DrivesToTheNearerEndOfACorridorFirst) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = world::RasterizeWorld(world::ParseWorldSpec(R"(
+semex_world: 1
+name: long-corridor
+regions:
+  - {id: 1, label: lab, name: A, rect: [0, -4, 7, 0]}
+  - {id: 2, label: corridor, name: C, rect: [0, 0, 20, 2.2]}
+  - {id: 3, label: lab, name: B, rect: [14, 2.2, 20, 8]}
+doors:
+  - {name: D1, from: [3.5, 0], to: [4.5, 0]}
+  - {name: D2, from: [16, 2.2], to: [17, 2.2]}
+furniture:
+  - {kind: desk, center: [1.5, -3.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
+  - {kind: desk, center: [18.5, 7.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
+)", "c.yaml"), "c.yaml");
+  std::vector<ExploreResult> runs;
+  std::vector<double> paths;
+  for (const bool nearer_first : {true, false}) {
+    sim::SimConfig sc;
+    sc.seed = 5;
+    sim::SimRobot robot(w, Pose2(4.0, -2.0, M_PI / 2), sc);
+    ExplorerConfig ec;
+    ec.corridor_nearer_end_first = nearer_first;
+    runs.push_back(Explore(robot, model, ec, perception::GapConfig{}, false));
+    EXPECT_EQ(robot.Collisions(), 0);
+    EXPECT_EQ(runs.back().terminated, "all_trs_visited");
+    double path = 0.0;
+    const auto& traj = robot.Trajectory();
+    for (size_t i = 1; i < traj.size(); ++i) path += (traj[i].T_world_robot.translation() - traj[i - 1].T_world_robot.translation()).norm();
+    paths.push_back(path);
+  }
+  const auto logged = [](const ExploreResult& r, const std::string& what) {
+    return std::any_of(r.log.begin(), r.log.end(), [&](const std::string& l) { return l.find(what) != std::string::npos; });
+  };
+  EXPECT_TRUE(logged(runs[0], "the nearer end first"));
+  EXPECT_FALSE(logged(runs[1], "the nearer end first"));
+  // The corridor's first node after the one it was entered at lies west of the door.
+  const map::Construct* corridor = nullptr;
+  for (const map::Construct& c : runs[0].map.constructs) if (c.label == "corridor") corridor = &c;
+  ASSERT_NE(corridor, nullptr);
+  ASSERT_GE(corridor->nodes.size(), 2u);
+  EXPECT_LT(runs[0].map.FindNode(corridor->nodes[1])->T_map_node.x(), 3.0);
+  // Without the rule this robot goes east first (the way the axis happens to point): 79 m
+  // against 52 m for the seed.
+  EXPECT_LT(paths[0], paths[1] - 15.0);
+}
+
 // Two doors facing each other across a corridor, 1.9 m apart and offset by half a door: each is
 // its own TR (one is seen through towards +y, the other towards -y), not the same TR seen
 // twice.
@@ -242,6 +293,42 @@ TEST(CorridorAssociation, NearestOnTheSameWallKeepsSideAndOrder) {
   // Off the wall line (an L corridor's other arm, facing the same way): none.
   EXPECT_EQ(NearestOnTheSameWall({mapped[0], mapped[1]}, {3.0, 5.0}, {0, 1}, 1.05, 0.5), -1);
   EXPECT_EQ(NearestOnTheSameWall({}, {3.0, 2.0}, {0, 1}, 1.05, 0.5), -1);
+}
+
+// A corridor 20 m long (x from 0 to 20, y from 0 to 2), seen by the laser up to 6 m from x = 4:
+// the west end wall is in view, the east end is not; a door jamb beside the robot.
+TEST(CorridorStrategy, RunsAlongTheGridAndGoesToTheNearerEndFirst) {
+  world::OccupancyGrid g(440, 60, 0.05, {-1.0, -0.5}, world::Cell::kUnknown);
+  auto fill = [&](double x0, double y0, double x1, double y1, world::Cell c) {
+    for (double x = x0; x < x1; x += 0.025) {
+      for (double y = y0; y < y1; y += 0.025) {
+        const Eigen::Vector2i i = g.WorldToCell({x, y});
+        if (g.InBounds(i.x(), i.y())) g.set(i.x(), i.y(), c);
+      }
+    }
+  };
+  fill(0.0, 0.0, 10.0, 2.0, world::Cell::kFree);     // seen: x from 0 to 10
+  fill(-0.1, 0.0, 0.0, 2.0, world::Cell::kOccupied);  // the west end wall
+  fill(3.9, 1.05, 4.1, 1.15, world::Cell::kOccupied); // a jamb on the robot's own line, 0.1 m west
+  const Eigen::Vector2d at(4.2, 1.1);
+  const CorridorRun east = CorridorRunAlong(g, at, {1, 0}, 0.3, 20.0);
+  const CorridorRun west = CorridorRunAlong(g, at, {-1, 0}, 0.3, 20.0);
+  EXPECT_NEAR(east.distance_m, 5.8, 0.05);
+  EXPECT_FALSE(east.end_seen);  // unknown beyond x = 10: the corridor goes on
+  EXPECT_NEAR(west.distance_m, 4.2, 0.05);  // past the jamb, on a ray beside it
+  EXPECT_TRUE(west.end_seen);
+  EXPECT_TRUE(NearerEndBehind(east, west));
+  EXPECT_FALSE(NearerEndBehind(west, east));
+  // A single ray stops at the jamb.
+  EXPECT_LT(CorridorRunAlong(g, at, {-1, 0}, 0.0, 20.0).distance_m, 0.2);
+  // Both ends in view: the nearer one; neither: keep the way the robot faces.
+  EXPECT_TRUE(NearerEndBehind({8.0, true}, {3.0, true}));
+  EXPECT_FALSE(NearerEndBehind({3.0, true}, {8.0, true}));
+  EXPECT_FALSE(NearerEndBehind({5.0, false}, {5.0, false}));
+  // Capped at max_m, never seen.
+  const CorridorRun capped = CorridorRunAlong(g, at, {1, 0}, 0.3, 2.0);
+  EXPECT_NEAR(capped.distance_m, 2.0, 1e-9);
+  EXPECT_FALSE(capped.end_seen);
 }
 
 // The drift between two nodes, composed along the chain between them: position noise adds up,

@@ -522,7 +522,17 @@ class Explorer {
   // follow every branch (an L-, T- or cross-shaped corridor) to its end: see CorridorBranch().
   void ExploreCorridor(int construct, int* node) {
     const Pose2 T0 = robot_.GetOdometry().T_odom_robot;
-    const Eigen::Vector2d axis = CorridorAxis({std::cos(T0.yaw()), std::sin(T0.yaw())}, true);
+    Eigen::Vector2d axis = CorridorAxis({std::cos(T0.yaw()), std::sin(T0.yaw())}, true);
+    if (cfg_.corridor_nearer_end_first) {
+      const world::OccupancyGrid g = mapper_.SeenGrid();
+      const double reach = 2.0 * robot_.Info().laser_range_max_m;
+      const CorridorRun ahead = CorridorRunAlong(g, T0.translation(), axis, 0.3, reach);
+      const CorridorRun behind = CorridorRunAlong(g, T0.translation(), -axis, 0.3, reach);
+      if (NearerEndBehind(ahead, behind)) {
+        axis = -axis;
+        Log("corridor: the nearer end first (" + Fmt(behind.distance_m) + " m against " + (ahead.end_seen ? Fmt(ahead.distance_m) + " m" : "not seen") + ")");
+      }
+    }
     const Eigen::Vector2d last = DriveCorridorLeg(construct, node, axis);
     DriveCorridorLeg(construct, node, -last);  // the second pass goes the other way
     std::vector<Eigen::Vector2d> tried;
@@ -1272,6 +1282,30 @@ int NearestOnTheSameWall(const std::vector<CorridorTr>& mapped, const Eigen::Vec
     }
   }
   return best;
+}
+
+CorridorRun CorridorRunAlong(const world::OccupancyGrid& grid, const Eigen::Vector2d& from, const Eigen::Vector2d& dir,
+                             double lateral_m, double max_m) {
+  const Eigen::Vector2d u = dir.normalized();
+  const Eigen::Vector2d side(-u.y(), u.x());
+  const double step = 0.5 * grid.resolution();
+  CorridorRun best;
+  for (const double offset : {0.0, -lateral_m, lateral_m}) {
+    CorridorRun run{max_m, false};
+    for (double t = 0.0; t < max_m; t += step) {
+      const Eigen::Vector2i c = grid.WorldToCell(from + offset * side + t * u);
+      const world::Cell cell = grid.InBounds(c.x(), c.y()) ? grid.at(c.x(), c.y()) : world::Cell::kUnknown;
+      if (cell == world::Cell::kFree) continue;
+      run = {t, cell == world::Cell::kOccupied};
+      break;
+    }
+    if (run.distance_m > best.distance_m) best = run;
+  }
+  return best;
+}
+
+bool NearerEndBehind(const CorridorRun& ahead, const CorridorRun& behind) {
+  return behind.end_seen && (!ahead.end_seen || behind.distance_m < ahead.distance_m);
 }
 
 Eigen::Matrix3d RelativeChainCovariance(const std::vector<ChainEdge>& edges) {

@@ -29,6 +29,7 @@ struct ExplorerConfig {
   double node_spacing_m = 1.0;       ///< a step shorter than this makes no new node [m]
   double corridor_node_spacing_m = 2.5;
   double corridor_scan_spacing_m = 0.6;  ///< corridors: a scan for gap identification this often [m]
+  bool corridor_nearer_end_first = true;  ///< corridors: the first leg goes to the end seen nearer (docs/exploration.md)
   int corridor_max_branches = 8;     ///< corridors: branches (frontiers of the corridor) followed after both ends
   double corridor_branch_min_m = 1.0;///< corridors: a frontier shorter than this is no branch [m]
   double corridor_open_floor_fraction = 0.75;  ///< corridors: a gap across the way this wide (of the corridor) is open floor
@@ -69,6 +70,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("node_spacing_m", c.node_spacing_m, "a step shorter than this makes no new node [m]");
   v("corridor_node_spacing_m", c.corridor_node_spacing_m, "node spacing along a corridor [m]");
   v("corridor_scan_spacing_m", c.corridor_scan_spacing_m, "corridors: a scan for gap identification this often [m]");
+  v("corridor_nearer_end_first", c.corridor_nearer_end_first, "corridors: the first leg goes to the end the grid shows nearer (false: the way the robot faces)");
   v("corridor_max_branches", c.corridor_max_branches, "corridors: branches followed after both ends (0: both ends only)");
   v("corridor_branch_min_m", c.corridor_branch_min_m, "corridors: a frontier shorter than this is no branch [m]");
   v("corridor_open_floor_fraction", c.corridor_open_floor_fraction, "corridors: a gap across the way at least this fraction of the corridor's width is open floor");
@@ -141,6 +143,22 @@ struct CorridorTr {
 /// wall. Nearer along the wall than any other keeps the order whatever the drift across it.
 int NearestOnTheSameWall(const std::vector<CorridorTr>& mapped, const Eigen::Vector2d& midpoint,
                          const Eigen::Vector2d& normal, double max_normal_angle_rad, double max_wall_offset_m);
+
+/// How far a corridor runs from `from` along `dir` on the explorer's grid: the longest free
+/// run of three rays (on the line and `lateral_m` to either side of it, so that a door's jamb
+/// beside the robot does not end it), up to `max_m`; `end_seen` when that run ends at a wall
+/// (an end of the corridor in view), not at unknown cells (it goes on beyond what was seen).
+struct CorridorRun {
+  double distance_m = 0.0;
+  bool end_seen = false;
+};
+CorridorRun CorridorRunAlong(const world::OccupancyGrid& grid, const Eigen::Vector2d& from, const Eigen::Vector2d& dir,
+                             double lateral_m, double max_m);
+/// Whether the corridor strategy's first leg should go along -dir rather than +dir: covering
+/// a corridor from a point inside it costs 2 x near + far going to the nearer end first and
+/// 2 x far + near the other way round, so it goes first to an end seen nearer than the other
+/// (or seen at all when the other is not).
+bool NearerEndBehind(const CorridorRun& ahead, const CorridorRun& behind);
 
 /// One odometry edge of the explorer's node chain: the next node's pose in this node's frame
 /// and the covariance of that (x, y, yaw).
