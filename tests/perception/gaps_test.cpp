@@ -48,6 +48,40 @@ TEST(DetectGaps, FindsADoorAheadWithItsWidthAndNormal) {
   EXPECT_TRUE(det.diagnostics.empty());
 }
 
+// A door at the room's corner: one jamb is the side wall, which is not part of the door's
+// own wall line, so only the corner step pairs the door's wall end with it.
+TEST(DetectGaps, FindsADoorAtTheRoomsCorner) {
+  world::WorldSpec s;
+  s.name = "corner-door";
+  s.rooms.push_back({1, "lab", "A", {{0, 0}, {6, 0}, {6, 5}, {0, 5}}});
+  s.rooms.push_back({2, "corridor", "C", {{-4, 5}, {10, 5}, {10, 7}, {-4, 7}}});
+  s.doors.push_back({"D", {{0.0, 5}, {1.0, 5}}});
+  const world::World w = world::RasterizeWorld(s, "corner-door");
+  for (const Pose2& pose : {Pose2(3.0, 2.0, 2.2), Pose2(1.0, 2.5, M_PI / 2), Pose2(2.5, 1.5, 2.3)}) {
+    GapConfig on, off;
+    on.corner_gaps = true;
+    off.corner_gaps = false;
+    const GapDetection with = DetectGaps(ScanFrom(w, pose), pose, Eigen::Matrix3d::Zero(), on);
+    const GapDetection without = DetectGaps(ScanFrom(w, pose), pose, Eigen::Matrix3d::Zero(), off);
+    EXPECT_TRUE(without.gaps.empty()) << pose.Vector().transpose();
+    ASSERT_EQ(with.gaps.size(), 1u) << pose.Vector().transpose();
+    const Gap& g = with.gaps[0];
+    EXPECT_NEAR(g.midpoint.x(), 0.54, 0.1);
+    EXPECT_NEAR(g.midpoint.y(), 4.925, 0.06);
+    EXPECT_NEAR(g.width_m, 0.9, 0.15);
+    EXPECT_NEAR(g.normal.y(), 1.0, 0.01);
+  }
+  // The room's closed corners are no openings.
+  for (const double yaw : {0.0, M_PI / 2, M_PI, -M_PI / 2}) {
+    const Pose2 p(3.0, 2.5, yaw);
+    GapConfig on;
+    on.corner_gaps = true;
+    for (const Gap& g : DetectGaps(ScanFrom(w, p), p, Eigen::Matrix3d::Zero(), on).gaps) {
+      EXPECT_LT((g.midpoint - Eigen::Vector2d(0.54, 4.925)).norm(), 0.15) << "yaw " << yaw;
+    }
+  }
+}
+
 class DoorAtAngle : public ::testing::TestWithParam<double> {};
 
 TEST_P(DoorAtAngle, IsFoundFromOffAxisPoses) {

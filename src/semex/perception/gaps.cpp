@@ -240,6 +240,80 @@ GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, 
   R << cos_t, -sin_t, sin_t, cos_t;
   const double sphi = std::sqrt(config.bearing_stddev_rad * config.bearing_stddev_rad +
                                 scan.angle_increment * scan.angle_increment / 12.0);
+  // Width, visibility check (step 6) and the gap of one candidate: `dir` is the wall line the
+  // opening lies in, beam_a / beam_b the readings at its ends (for the covariance).
+  const auto consider = [&](GapCandidate cand, const Eigen::Vector2d& dir, int beam_a, int beam_b) {
+    cand.width_m = cand.segment.Length();
+    cand.width_ok = cand.width_m >= config.min_width_m && cand.width_m <= config.max_width_m;
+    if (cand.width_ok) {
+      // 6. Visibility check: every sample must lie in front of the actual reading. Next to
+      // an end the opening is bounded by the jamb, whose face a ray can meet behind the
+      // wall line; that end zone is not checked.
+      const Eigen::Vector2d w_dir = (cand.segment.b - cand.segment.a) / cand.width_m;
+      auto end_zone = [&](const Eigen::Vector2d& e) {
+        const Eigen::Vector2d u = (e - laser).normalized();
+        const double sin_inc = std::abs(u.x() * w_dir.y() - u.y() * w_dir.x());
+        const double cos_inc = std::abs(u.dot(w_dir));
+        return config.visibility_end_margin_m + config.jamb_depth_m * cos_inc / std::max(sin_inc, 0.15);
+      };
+      // A jamb turns its face to the robot when the laser stands on the opening's side of
+      // that end (both ends when seen head-on, only the far end when seen obliquely).
+      const bool face_a = (laser - cand.segment.a).dot(w_dir) > 0.0;
+      const bool face_b = (laser - cand.segment.b).dot(-w_dir) > 0.0;
+      const double z0 = face_a ? end_zone(cand.segment.a) : config.visibility_end_margin_m;
+      const double z1 = face_b ? end_zone(cand.segment.b) : config.visibility_end_margin_m;
+      const double usable = cand.width_m - z0 - z1;
+      cand.visible = usable >= config.min_checked_width_m;
+      const int ns = static_cast<int>(std::floor(cand.width_m / config.visibility_spacing_m)) + 1;
+      for (int q = 0; q < ns; ++q) {
+        const double along = ns == 1 ? 0.5 * cand.width_m : cand.width_m * q / (ns - 1);
+        const Eigen::Vector2d p = cand.segment.a + along * w_dir;
+        if (along < z0 || along > cand.width_m - z1) {
+          cand.skipped.push_back(p);
+          continue;
+        }
+        const Eigen::Vector2d pl = p - laser;
+        const double r = pl.norm(), theta = std::atan2(pl.y(), pl.x());
+        const double fi = (theta - scan.angle_min) / scan.angle_increment;
+        const long beam = std::lround(fi);
+        bool ok = false;
+        if (beam >= 0 && beam < static_cast<long>(n)) {
+          const float rr = scan.ranges[static_cast<size_t>(beam)];
+          if (std::isinf(rr) || (!std::isnan(rr) && rr >= scan.range_max)) ok = true;  // nothing up to max range
+          else if (!std::isnan(rr) && rr >= scan.range_min) ok = rr - r > config.visibility_margin_m;
+        }
+        cand.samples.push_back(p);
+        cand.sample_visible.push_back(ok);
+        cand.visible = cand.visible && ok;
+      }
+    }
+    if (cand.width_ok && cand.visible) {
+      Gap gap;
+      const Eigen::Vector2d mid_r = cand.segment.Midpoint();
+      gap.midpoint = T_map_robot * mid_r;
+      gap.endpoints = {T_map_robot * cand.segment.a, T_map_robot * cand.segment.b};
+      gap.width_m = cand.width_m;
+      // The normal of the wall line the opening lies in (fitted over all its segments), not
+      // of the two end points: seen at an angle, one end is the jamb's far corner.
+      Eigen::Vector2d nr(-dir.y(), dir.x());
+      if (nr.dot(mid_r) < 0) nr = -nr;  // points away from the robot, through the gap
+      gap.normal = R * nr;
+      gap.T_map_robot = T_map_robot;
+      gap.range_m = mid_r.norm();
+      // Covariance: the endpoints' range/bearing noise, then the pose.
+      const auto endpoint_cov = [&](int beam) {
+        const double rr = scan.ranges[static_cast<size_t>(beam)];
+        return PointCovariance(rr, scan.AngleOf(static_cast<size_t>(beam)), config.range_stddev_m, sphi);
+      };
+      const Eigen::Matrix2d cov_r = 0.25 * (endpoint_cov(beam_a) + endpoint_cov(beam_b));
+      Eigen::Matrix<double, 2, 3> Jp;
+      const Eigen::Vector2d rot_mid = R * mid_r;
+      Jp << 1, 0, -rot_mid.y(), 0, 1, rot_mid.x();
+      gap.covariance = Jp * pose_cov * Jp.transpose() + R * cov_r * R.transpose();
+      det.gaps.push_back(gap);
+    }
+    det.candidates.push_back(std::move(cand));
+  };
   for (int g = 0; g < det.groups; ++g) {
     std::vector<int> members;
     Eigen::Vector2d dir = Eigen::Vector2d::Zero();
@@ -286,76 +360,61 @@ GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, 
       cand.segment = {a.p_hi + ca * gap_dir, b.p_lo - cb * gap_dir};
       cand.segment_a = a.seg;
       cand.segment_b = b.seg;
-      cand.width_m = cand.segment.Length();
-      cand.width_ok = cand.width_m >= config.min_width_m && cand.width_m <= config.max_width_m;
-      if (cand.width_ok) {
-        // 6. Visibility check: every sample must lie in front of the actual reading. Next to
-        // an end the opening is bounded by the jamb, whose face a ray can meet behind the
-        // wall line; that end zone is not checked.
-        const Eigen::Vector2d w_dir = (cand.segment.b - cand.segment.a) / cand.width_m;
-        auto end_zone = [&](const Eigen::Vector2d& e) {
-          const Eigen::Vector2d u = (e - laser).normalized();
-          const double sin_inc = std::abs(u.x() * w_dir.y() - u.y() * w_dir.x());
-          const double cos_inc = std::abs(u.dot(w_dir));
-          return config.visibility_end_margin_m + config.jamb_depth_m * cos_inc / std::max(sin_inc, 0.15);
-        };
-        // A jamb turns its face to the robot when the laser stands on the opening's side of
-        // that end (both ends when seen head-on, only the far end when seen obliquely).
-        const bool face_a = (laser - cand.segment.a).dot(w_dir) > 0.0;
-        const bool face_b = (laser - cand.segment.b).dot(-w_dir) > 0.0;
-        const double z0 = face_a ? end_zone(cand.segment.a) : config.visibility_end_margin_m;
-        const double z1 = face_b ? end_zone(cand.segment.b) : config.visibility_end_margin_m;
-        const double usable = cand.width_m - z0 - z1;
-        cand.visible = usable >= config.min_checked_width_m;
-        const int ns = static_cast<int>(std::floor(cand.width_m / config.visibility_spacing_m)) + 1;
-        for (int q = 0; q < ns; ++q) {
-          const double along = ns == 1 ? 0.5 * cand.width_m : cand.width_m * q / (ns - 1);
-          const Eigen::Vector2d p = cand.segment.a + along * w_dir;
-          if (along < z0 || along > cand.width_m - z1) {
-            cand.skipped.push_back(p);
-            continue;
-          }
-          const Eigen::Vector2d pl = p - laser;
-          const double r = pl.norm(), theta = std::atan2(pl.y(), pl.x());
-          const double fi = (theta - scan.angle_min) / scan.angle_increment;
-          const long beam = std::lround(fi);
-          bool ok = false;
-          if (beam >= 0 && beam < static_cast<long>(n)) {
-            const float rr = scan.ranges[static_cast<size_t>(beam)];
-            if (std::isinf(rr) || (!std::isnan(rr) && rr >= scan.range_max)) ok = true;  // nothing up to max range
-            else if (!std::isnan(rr) && rr >= scan.range_min) ok = rr - r > config.visibility_margin_m;
-          }
-          cand.samples.push_back(p);
-          cand.sample_visible.push_back(ok);
-          cand.visible = cand.visible && ok;
+      consider(std::move(cand), dir, a.beam_hi, b.beam_lo);
+    }
+  }
+  // 5b. Openings at a corner (our extension, docs/gaps.md): a door next to a room's corner has
+  // the side wall for one jamb, not a piece of its own wall line, so step 5 pairs nothing.
+  // From a segment's end the opening runs on along its line to where a segment across it
+  // (within corner_min_angle_rad of perpendicular) ends on that line, reaching from there
+  // into the robot's side; the nearest such end, with no piece of the wall's own group
+  // between (that opening is step 5's).
+  if (config.corner_gaps) {
+    for (int i = 0; i < m; ++i) {
+      const LineSegment& s = det.segments[static_cast<size_t>(i)];
+      for (const bool at_b : {false, true}) {
+        const Eigen::Vector2d e = at_b ? s.segment.b : s.segment.a;
+        const Eigen::Vector2d u = (e - (at_b ? s.segment.a : s.segment.b)).normalized();  // beyond the end
+        const Eigen::Vector2d n(-u.y(), u.x());
+        const double robot_side = (laser - e).dot(n);
+        if (std::abs(robot_side) < config.min_width_m) continue;  // seen edge-on
+        int best = -1;
+        bool best_at_b = false;
+        double best_along = config.max_width_m;
+        for (int j = 0; j < m; ++j) {
+          const LineSegment& t = det.segments[static_cast<size_t>(j)];
+          if (j == i || std::abs(t.direction.dot(s.direction)) > std::cos(config.corner_min_angle_rad)) continue;
+          const double da = (t.segment.a - e).dot(n), db = (t.segment.b - e).dot(n);
+          const bool near_b = std::abs(db) < std::abs(da);
+          const double off = near_b ? db : da, reach = near_b ? da : db;
+          if (std::abs(off) > config.corner_max_offset_m || reach * robot_side <= 0.0) continue;
+          const double along = ((near_b ? t.segment.b : t.segment.a) - e).dot(u);
+          if (along < config.min_width_m || along > best_along) continue;
+          best = j;
+          best_at_b = near_b;
+          best_along = along;
         }
+        if (best < 0) continue;
+        bool own_wall_between = false;
+        for (int k = 0; k < m && !own_wall_between; ++k) {
+          const LineSegment& w = det.segments[static_cast<size_t>(k)];
+          if (k == i || w.group != s.group) continue;
+          const double ta = (w.segment.a - e).dot(u), tb = (w.segment.b - e).dot(u);
+          own_wall_between = std::max(ta, tb) > 0.0 && std::min(ta, tb) < best_along;
+        }
+        if (own_wall_between) continue;
+        const LineSegment& t = det.segments[static_cast<size_t>(best)];
+        // The last wall hit lies up to a beam spacing beyond the opening's end (as in step 5).
+        const double r = (e - laser).norm();
+        const double sin_inc = std::max(0.2, std::abs((e - laser).normalized().dot(n)));
+        const double in = std::min({0.1, 0.5 * r * scan.angle_increment / sin_inc, 0.25 * best_along});
+        GapCandidate cand;
+        cand.segment = {e + in * u, e + best_along * u};
+        cand.segment_a = i;
+        cand.segment_b = best;
+        consider(std::move(cand), u, det.beam_of_point[static_cast<size_t>(at_b ? s.last_point : s.first_point)],
+                 det.beam_of_point[static_cast<size_t>(best_at_b ? t.last_point : t.first_point)]);
       }
-      if (cand.width_ok && cand.visible) {
-        Gap gap;
-        const Eigen::Vector2d mid_r = cand.segment.Midpoint();
-        gap.midpoint = T_map_robot * mid_r;
-        gap.endpoints = {T_map_robot * cand.segment.a, T_map_robot * cand.segment.b};
-        gap.width_m = cand.width_m;
-        // The normal of the wall line the opening lies in (fitted over all its segments), not
-        // of the two end points: seen at an angle, one end is the jamb's far corner.
-        Eigen::Vector2d nr(-dir.y(), dir.x());
-        if (nr.dot(mid_r) < 0) nr = -nr;  // points away from the robot, through the gap
-        gap.normal = R * nr;
-        gap.T_map_robot = T_map_robot;
-        gap.range_m = mid_r.norm();
-        // Covariance: the endpoints' range/bearing noise, then the pose.
-        const auto endpoint_cov = [&](int beam) {
-          const double rr = scan.ranges[static_cast<size_t>(beam)];
-          return PointCovariance(rr, scan.AngleOf(static_cast<size_t>(beam)), config.range_stddev_m, sphi);
-        };
-        const Eigen::Matrix2d cov_r = 0.25 * (endpoint_cov(a.beam_hi) + endpoint_cov(b.beam_lo));
-        Eigen::Matrix<double, 2, 3> Jp;
-        const Eigen::Vector2d rot_mid = R * mid_r;
-        Jp << 1, 0, -rot_mid.y(), 0, 1, rot_mid.x();
-        gap.covariance = Jp * pose_cov * Jp.transpose() + R * cov_r * R.transpose();
-        det.gaps.push_back(gap);
-      }
-      det.candidates.push_back(std::move(cand));
     }
   }
   return det;

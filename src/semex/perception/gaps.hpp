@@ -34,6 +34,9 @@ struct GapConfig {
   double group_offset_m = 0.2;           ///< offset tolerance between grouped (near-collinear) lines [m]
   double min_width_m = 0.6;              ///< narrowest candidate gap [m]
   double max_width_m = 2.0;              ///< widest candidate gap [m]
+  bool corner_gaps = false;              ///< also openings whose one jamb is a wall across (a door at a corner)
+  double corner_max_offset_m = 0.35;     ///< ...that wall ending this near the opening's line [m]
+  double corner_min_angle_rad = 1.05;    ///< ...at least this far from parallel to it [rad]
   double visibility_margin_m = 0.3;      ///< r' - r must exceed this at every sample [m]
   double visibility_spacing_m = 0.05;    ///< spacing of the samples on the connecting segment [m]
   double visibility_end_margin_m = 0.08; ///< samples this close to the endpoints are skipped [m]
@@ -59,6 +62,9 @@ void VisitConfig(GapConfig& c, V&& v) {
   v("group_offset_m", c.group_offset_m, "offset tolerance between grouped lines [m]");
   v("min_width_m", c.min_width_m, "narrowest candidate gap [m]");
   v("max_width_m", c.max_width_m, "widest candidate gap [m]");
+  v("corner_gaps", c.corner_gaps, "also openings whose one jamb is a wall across the opening's line (a door at a room's corner)");
+  v("corner_max_offset_m", c.corner_max_offset_m, "...that wall ending this near the opening's line [m]");
+  v("corner_min_angle_rad", c.corner_min_angle_rad, "...at least this far from parallel to it [rad]");
   v("visibility_margin_m", c.visibility_margin_m, "r' - r must exceed this at every sample [m]");
   v("visibility_spacing_m", c.visibility_spacing_m, "spacing of visibility samples [m]");
   v("visibility_end_margin_m", c.visibility_end_margin_m, "samples this close to the endpoints are skipped [m]");
