@@ -375,8 +375,8 @@ GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, 
       for (const bool at_b : {false, true}) {
         const Eigen::Vector2d e = at_b ? s.segment.b : s.segment.a;
         const Eigen::Vector2d u = (e - (at_b ? s.segment.a : s.segment.b)).normalized();  // beyond the end
-        const Eigen::Vector2d n(-u.y(), u.x());
-        const double robot_side = (laser - e).dot(n);
+        const Eigen::Vector2d across(-u.y(), u.x());
+        const double robot_side = (laser - e).dot(across);
         if (std::abs(robot_side) < config.min_width_m) continue;  // seen edge-on
         int best = -1;
         bool best_at_b = false;
@@ -384,7 +384,7 @@ GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, 
         for (int j = 0; j < m; ++j) {
           const LineSegment& t = det.segments[static_cast<size_t>(j)];
           if (j == i || std::abs(t.direction.dot(s.direction)) > std::cos(config.corner_min_angle_rad)) continue;
-          const double da = (t.segment.a - e).dot(n), db = (t.segment.b - e).dot(n);
+          const double da = (t.segment.a - e).dot(across), db = (t.segment.b - e).dot(across);
           const bool near_b = std::abs(db) < std::abs(da);
           const double off = near_b ? db : da, reach = near_b ? da : db;
           if (std::abs(off) > config.corner_max_offset_m || reach * robot_side <= 0.0) continue;
@@ -406,7 +406,7 @@ GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, 
         const LineSegment& t = det.segments[static_cast<size_t>(best)];
         // The last wall hit lies up to a beam spacing beyond the opening's end (as in step 5).
         const double r = (e - laser).norm();
-        const double sin_inc = std::max(0.2, std::abs((e - laser).normalized().dot(n)));
+        const double sin_inc = std::max(0.2, std::abs((e - laser).normalized().dot(across)));
         const double in = std::min({0.1, 0.5 * r * scan.angle_increment / sin_inc, 0.25 * best_along});
         GapCandidate cand;
         cand.segment = {e + in * u, e + best_along * u};
