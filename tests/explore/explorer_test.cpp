@@ -99,6 +99,11 @@ TEST(Explorer, TwoRoomsEndToEnd) {
   EXPECT_EQ(io::MapToJson(io::LoadMap(dir / "map.json")), io::MapToJson(r.map));
 }
 
+// Whether some line of the explorer's log contains `what`.
+bool Logged(const ExploreResult& r, const std::string& what) {
+  return std::any_of(r.log.begin(), r.log.end(), [&](const std::string& l) { return l.find(what) != std::string::npos; });
+}
+
 // The L-shaped corridor of the two tests below, explored from the far end of its first arm.
 struct LCorridorRun {
   world::World world;
@@ -111,9 +116,7 @@ struct LCorridorRun {
     }
     return false;
   }
-  bool Logged(const std::string& what) const {
-    return std::any_of(result.log.begin(), result.log.end(), [&](const std::string& l) { return l.find(what) != std::string::npos; });
-  }
+  bool Logged(const std::string& what) const { return semex::explore::Logged(result, what); }
 };
 
 LCorridorRun ExploreLCorridor(const perception::PlaceClassifier& model) {
@@ -194,16 +197,10 @@ furniture:
     runs.push_back(Explore(robot, model, ec, perception::GapConfig{}, false));
     EXPECT_EQ(robot.Collisions(), 0);
     EXPECT_EQ(runs.back().terminated, "all_trs_visited");
-    double path = 0.0;
-    const auto& traj = robot.Trajectory();
-    for (size_t i = 1; i < traj.size(); ++i) path += (traj[i].T_world_robot.translation() - traj[i - 1].T_world_robot.translation()).norm();
-    paths.push_back(path);
+    paths.push_back(robot.TruePathLength());
   }
-  const auto logged = [](const ExploreResult& r, const std::string& what) {
-    return std::any_of(r.log.begin(), r.log.end(), [&](const std::string& l) { return l.find(what) != std::string::npos; });
-  };
-  EXPECT_TRUE(logged(runs[0], "the nearer end first"));
-  EXPECT_FALSE(logged(runs[1], "the nearer end first"));
+  EXPECT_TRUE(Logged(runs[0], "the nearer end first"));
+  EXPECT_FALSE(Logged(runs[1], "the nearer end first"));
   // The corridor's first node after the one it was entered at lies west of the door.
   const map::Construct* corridor = nullptr;
   for (const map::Construct& c : runs[0].map.constructs) if (c.label == "corridor") corridor = &c;

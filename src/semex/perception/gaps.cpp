@@ -314,6 +314,13 @@ GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, 
     }
     det.candidates.push_back(std::move(cand));
   };
+  // The last wall hits lie up to one beam spacing outside an opening: each end `e` moves in
+  // along the wall (`along`) by half the spacing of the beams on the wall there.
+  const auto half_spacing = [&](const Eigen::Vector2d& e, const Eigen::Vector2d& along) {
+    const Eigen::Vector2d u = (e - laser).normalized();
+    const double sin_inc = std::max(0.2, std::abs(u.x() * along.y() - u.y() * along.x()));
+    return std::min(0.1, 0.5 * (e - laser).norm() * scan.angle_increment / sin_inc);
+  };
   for (int g = 0; g < det.groups; ++g) {
     std::vector<int> members;
     Eigen::Vector2d dir = Eigen::Vector2d::Zero();
@@ -347,16 +354,9 @@ GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, 
       const Span& b = spans[k + 1];
       if (b.lo <= a.hi) continue;  // overlapping along the line: no opening between them
       GapCandidate cand;
-      // The last wall hits lie up to one beam spacing outside the opening: move each end in
-      // by half the spacing of the beams along the wall there.
       const Eigen::Vector2d gap_dir = (b.p_lo - a.p_hi).normalized();
-      auto half_spacing = [&](const Eigen::Vector2d& e) {
-        const Eigen::Vector2d u = (e - laser).normalized();
-        const double sin_inc = std::max(0.2, std::abs(u.x() * gap_dir.y() - u.y() * gap_dir.x()));
-        return std::min(0.1, 0.5 * (e - laser).norm() * scan.angle_increment / sin_inc);
-      };
       const double open = (b.p_lo - a.p_hi).norm();
-      const double ca = std::min(half_spacing(a.p_hi), 0.25 * open), cb = std::min(half_spacing(b.p_lo), 0.25 * open);
+      const double ca = std::min(half_spacing(a.p_hi, gap_dir), 0.25 * open), cb = std::min(half_spacing(b.p_lo, gap_dir), 0.25 * open);
       cand.segment = {a.p_hi + ca * gap_dir, b.p_lo - cb * gap_dir};
       cand.segment_a = a.seg;
       cand.segment_b = b.seg;
@@ -404,10 +404,7 @@ GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, 
         }
         if (own_wall_between) continue;
         const LineSegment& t = det.segments[static_cast<size_t>(best)];
-        // The last wall hit lies up to a beam spacing beyond the opening's end (as in step 5).
-        const double r = (e - laser).norm();
-        const double sin_inc = std::max(0.2, std::abs((e - laser).normalized().dot(across)));
-        const double in = std::min({0.1, 0.5 * r * scan.angle_increment / sin_inc, 0.25 * best_along});
+        const double in = std::min(half_spacing(e, u), 0.25 * best_along);
         GapCandidate cand;
         cand.segment = {e + in * u, e + best_along * u};
         cand.segment_a = i;
