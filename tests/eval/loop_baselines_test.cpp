@@ -12,7 +12,11 @@ namespace {
 
 // A short run on paper-floor: three views, a revisit of the first place 100 s later (a little
 // off its pose, other sensor noise), and a view of somewhere else.
-TEST(LoopBaselines, AllPairsAndTheIndexFindTheRevisit) {
+struct Revisit {
+  std::vector<LoopImage> images;
+  perception::Vocabulary voc;
+};
+Revisit RevisitImages() {
   const world::World w = world::LoadWorld("paper-floor");
   const sim::Renderer r(w);
   const std::vector<std::pair<double, Pose2>> taken = {{0, Pose2(12.1, 6.9, M_PI)},    {10, Pose2(16.9, 1.1, M_PI / 2)},
@@ -27,7 +31,7 @@ TEST(LoopBaselines, AllPairsAndTheIndexFindTheRevisit) {
     li.stamp_s = taken[k].first;
     li.T_world_camera = taken[k].second;
     li.features = perception::ExtractFeatures(im, perception::FeatureConfig{});
-    ASSERT_GT(li.features.size(), 10u);
+    EXPECT_GT(li.features.size(), 10u);
     descriptors.push_back(perception::DescriptorsAsFloat(li.features));
     images.push_back(std::move(li));
   }
@@ -35,6 +39,13 @@ TEST(LoopBaselines, AllPairsAndTheIndexFindTheRevisit) {
   vc.words = 60;
   const perception::Vocabulary voc = perception::Vocabulary::Train(descriptors, vc);
   for (LoopImage& im : images) im.words = voc.Assign(perception::DescriptorsAsFloat(im.features));
+  return {images, voc};
+}
+
+TEST(LoopBaselines, AllPairsAndTheIndexFindTheRevisit) {
+  Revisit run = RevisitImages();
+  std::vector<LoopImage>& images = run.images;
+  const perception::Vocabulary& voc = run.voc;
   LoopBaselineConfig c;
   c.index_candidates = 2;
   const std::vector<LoopMethodResult> res = EvaluateLoopBaselines(images, voc.size(), perception::MatchConfig{}, c);
@@ -58,6 +69,41 @@ TEST(LoopBaselines, AllPairsAndTheIndexFindTheRevisit) {
   EXPECT_THROW(EvaluateLoopBaselines(reversed, voc.size(), perception::MatchConfig{}, c), Error);
   images[0].words.push_back(voc.size());
   EXPECT_THROW(EvaluateLoopBaselines(images, voc.size(), perception::MatchConfig{}, c), Error);
+}
+
+// The geometric check is skipped for pairs whose ratio-test matches cannot reach the threshold
+// or beat the best so far: the detections are those of computing every similarity in full
+// (here with thresholds low enough for false detections and for the best to change).
+TEST(LoopBaselines, SkippingHopelessPairsChangesNoDetection) {
+  const Revisit run = RevisitImages();
+  const std::vector<LoopImage>& images = run.images;
+  for (const double threshold : {0.005, 0.02, 0.12}) {
+    LoopBaselineConfig c;
+    c.similarity = threshold;
+    c.min_separation_s = 5.0;
+    const LoopMethodResult all = EvaluateLoopBaselines(images, run.voc.size(), perception::MatchConfig{}, c)[0];
+    int detections = 0, false_detections = 0;
+    for (size_t i = 0; i < images.size(); ++i) {
+      int best = -1;
+      double score = 0.0;
+      for (size_t j = 0; j < i; ++j) {
+        if (images[j].stamp_s > images[i].stamp_s - c.min_separation_s) continue;
+        const double sim = perception::ImageSimilarity(images[i].features, images[j].features, perception::MatchConfig{});
+        if (best < 0 || sim > score) {
+          best = static_cast<int>(j);
+          score = sim;
+        }
+      }
+      if (best < 0 || score < threshold) continue;
+      ++detections;
+      false_detections += !SamePlace(images[i].T_world_camera, images[static_cast<size_t>(best)].T_world_camera, c);
+    }
+    EXPECT_EQ(all.detections, detections) << threshold;
+    EXPECT_EQ(all.false_detections, false_detections) << threshold;
+    if (threshold < 0.01) {
+      EXPECT_GT(false_detections, 0);  // the case where the best so far matters
+    }
+  }
 }
 
 TEST(LoopBaselines, SamePlaceNeedsPositionAndHeading) {

@@ -246,6 +246,87 @@ furniture:
   }
 }
 
+// Two labs side by side on a corridor, with a door between them: a loop. With
+// far_side_on_demand and no peek, no TR's far side is looked at when it is verified; the
+// robot, back at the labs' door from the second lab, goes through it, compares its view with
+// the first lab's verification image and closes the loop there, on a shorter path than the
+// peek at every TR takes.
+TEST(Explorer, ChecksALoopFromTheFarSideOnDemand) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = world::RasterizeWorld(world::ParseWorldSpec(R"(
+semex_world: 1
+name: two-labs-loop
+regions:
+  - {id: 1, label: lab, name: A, rect: [0, -5, 6, 0]}
+  - {id: 2, label: lab, name: B, rect: [6, -5, 12, 0]}
+  - {id: 3, label: corridor, name: C, rect: [0, 0, 12, 2.2]}
+doors:
+  - {name: D1, from: [2.5, 0], to: [3.5, 0]}
+  - {name: D2, from: [8.5, 0], to: [9.5, 0]}
+  - {name: D3, from: [6, -3], to: [6, -2]}
+furniture:
+  - {kind: desk, center: [1.0, -4.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
+  - {kind: desk, center: [11.0, -4.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
+)", "l.yaml"), "l.yaml");
+  std::vector<ExploreResult> runs;
+  std::vector<double> paths;
+  for (const bool on_demand : {true, false}) {
+    sim::SimConfig sc;
+    sc.seed = 1;
+    sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
+    ExplorerConfig ec;
+    ec.peek_far_side = !on_demand;
+    ec.far_side_on_demand = on_demand;
+    runs.push_back(Explore(robot, model, ec, perception::GapConfig{}, false));
+    EXPECT_EQ(robot.Collisions(), 0);
+    EXPECT_EQ(runs.back().terminated, "all_trs_visited");
+    paths.push_back(robot.TruePathLength());
+  }
+  const ExploreResult& r = runs[0];
+  EXPECT_TRUE(Logged(r, "seen from its far side"));
+  EXPECT_FALSE(Logged(runs[1], "seen from its far side"));
+  ASSERT_EQ(r.loops_closed, 1);
+  for (const map::TransitionRegion& t : r.map.trs) {
+    if (!t.loop_closed) continue;
+    EXPECT_LT((t.midpoint - w.doors[2].segment.Midpoint()).norm(), 0.3);  // the labs' door
+    EXPECT_GE(t.loop_similarity, ExplorerConfig{}.loop_similarity);
+    EXPECT_GT(t.depth_m, 0.0);  // measured from both sides when the loop closed
+    EXPECT_GE(t.observations.size(), 2u);  // seen from both labs
+  }
+  EXPECT_LT(paths[0], paths[1] - 4.0);  // 41.5 m against 49.4 m for the seed
+}
+
+// A screen 0.7 m behind a door stops the crossing 0.4-0.5 m beyond the door line: through all
+// the same (clear of the opening), the second room is opened and the TR visited. Before, the
+// crossing failed, the TR was marked unreachable and the robot stayed in the doorway, from
+// where the planner (the gap line drawn) found no path to anything.
+TEST(Explorer, CrossesADoorWithAScreenJustBehindIt) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = world::RasterizeWorld(world::ParseWorldSpec(R"(
+semex_world: 1
+name: screen-behind-the-door
+regions:
+  - {id: 1, label: lab, name: A, rect: [0, 0, 5, 5]}
+  - {id: 2, label: lab, name: B, rect: [5, 0, 10, 5]}
+doors:
+  - {name: D1, from: [5, 2], to: [5, 3]}
+furniture:
+  - {kind: shelf, center: [5.75, 2.5], size: [0.1, 1.2], yaw: 0, height: 1.8}
+  - {kind: desk, center: [1.0, 4.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
+)", "s.yaml"), "s.yaml");
+  sim::SimConfig sc;
+  sc.seed = 1;
+  sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
+  const ExploreResult r = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, false);
+  EXPECT_EQ(robot.Collisions(), 0);
+  EXPECT_EQ(r.terminated, "all_trs_visited");
+  EXPECT_TRUE(Logged(r, "m beyond it"));
+  ASSERT_EQ(r.map.constructs.size(), 2u);
+  int visited = 0;
+  for (const map::TransitionRegion& t : r.map.trs) visited += t.visited && (t.midpoint - w.doors[0].segment.Midpoint()).norm() < 0.3;
+  EXPECT_EQ(visited, 1);
+}
+
 TEST(Explorer, DeterministicForASeed) {
   const perception::PlaceClassifier model = SmallModel();
   const world::World w = world::LoadWorld("two-rooms");

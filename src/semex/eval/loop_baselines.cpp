@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -18,6 +19,26 @@ struct Found {
   int best = -1;
   double score = 0.0;
   long long comparisons = 0;
+
+  // Compares image a with stored image b (index j). The outcome that matters is whether the
+  // best match reaches the threshold and which it is; a pair whose ratio-test matches are too
+  // few to reach the threshold, or to beat the best so far, cannot change it, so its geometric
+  // check (RANSAC, most of a comparison's cost when there is one) is skipped and it scores 0
+  // (the geometric check only removes matches). Same detections as computing every pair fully.
+  void Compare(const perception::ImageFeatures& a, const perception::ImageFeatures& b, int j, const perception::MatchConfig& matching,
+               double threshold) {
+    ++comparisons;
+    const double n = static_cast<double>(std::min(a.size(), b.size()));
+    perception::MatchConfig m = matching;
+    int needed = static_cast<int>(std::ceil(threshold * n - 1e-9));                    // s >= threshold
+    if (best >= 0 && score >= threshold) needed = std::max(needed, static_cast<int>(std::floor(score * n - 1e-9)) + 1);  // s > score
+    m.min_matches_for_geometry = std::max(m.min_matches_for_geometry, needed);
+    const double s = perception::ImageSimilarity(a, b, m);
+    if (best < 0 || s > score) {
+      best = j;
+      score = s;
+    }
+  }
 };
 
 bool Eligible(const std::vector<LoopImage>& images, size_t i, size_t j, const LoopBaselineConfig& c) {
@@ -64,13 +85,7 @@ std::vector<LoopMethodResult> EvaluateLoopBaselines(const std::vector<LoopImage>
     const Clock::time_point t0 = Clock::now();
     tbb::parallel_for(size_t{0}, images.size(), [&](size_t i) {
       for (size_t j = 0; j < i; ++j) {
-        if (!Eligible(images, i, j, c)) continue;
-        const double s = perception::ImageSimilarity(images[i].features, images[j].features, matching);
-        ++found[i].comparisons;
-        if (found[i].best < 0 || s > found[i].score) {
-          found[i].best = static_cast<int>(j);
-          found[i].score = s;
-        }
+        if (Eligible(images, i, j, c)) found[i].Compare(images[i].features, images[j].features, static_cast<int>(j), matching, c.similarity);
       }
     });
     out.push_back(Score("all_pairs", images, found, std::chrono::duration<double>(Clock::now() - t0).count(), c));
@@ -97,14 +112,7 @@ std::vector<LoopMethodResult> EvaluateLoopBaselines(const std::vector<LoopImage>
       }
     }
     tbb::parallel_for(size_t{0}, images.size(), [&](size_t i) {
-      for (const int j : candidates[i]) {
-        const double s = perception::ImageSimilarity(images[i].features, images[static_cast<size_t>(j)].features, matching);
-        ++found[i].comparisons;
-        if (found[i].best < 0 || s > found[i].score) {
-          found[i].best = j;
-          found[i].score = s;
-        }
-      }
+      for (const int j : candidates[i]) found[i].Compare(images[i].features, images[static_cast<size_t>(j)].features, j, matching, c.similarity);
     });
     out.push_back(Score("inverted_index", images, found, std::chrono::duration<double>(Clock::now() - t0).count(), c));
   }

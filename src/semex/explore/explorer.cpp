@@ -844,7 +844,9 @@ class Explorer {
     double best_nis = 0.0;
     for (const map::TransitionRegion& t : result_.map.trs) {
       if (t.construct_a == construct || t.construct_b >= 0 || t.status != map::TrStatus::kVerified) continue;
-      if (far_features_.count(t.id) == 0) continue;
+      // Something to compare with: the far-side image, or (on demand) the verification image
+      // the robot's view from the far side will be compared with.
+      if (far_features_.count(t.id) == 0 && !(cfg_.far_side_on_demand && near_features_.count(t.id))) continue;
       const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
       if (!SeenThroughAlike(o.normal, false, g.normal)) continue;  // from the far side: reversed
       const double nis = SightingNis(g, o);
@@ -893,14 +895,35 @@ class Explorer {
 
   void VerifyGaps(int construct) {
     const bool corridor = IsCorridor(result_.map.FindConstruct(construct)->label);
-    for (size_t k = 0; k < tracker_.tracks().size() && !Budget(); ++k) {
+    // The gap of track k as this construct sees it: the track's best sighting, or this
+    // construct's own for a gap first seen from elsewhere. The best sighting may be from the
+    // far side: seen through from here, it is the other way round.
+    const auto gap_seen_here = [&](size_t k) {
+      const perception::Gap& here = seen_by_.at({static_cast<int>(k), construct});
+      perception::Gap g = track_construct_[k] == construct ? tracker_.tracks()[k].best : here;
+      if (g.normal.dot(here.normal) < 0.0) g.normal = -g.normal;
+      return g;
+    };
+    std::vector<size_t> pending;
+    for (size_t k = 0; k < tracker_.tracks().size(); ++k) {
+      if (seen_by_.count({static_cast<int>(k), construct}) && !open_floor_tracks_.count(static_cast<int>(k))) pending.push_back(k);
+    }
+    while (!pending.empty() && !Budget()) {
+      // Nearest first (verify_nearest_first): the gap whose stand point is nearest to where the
+      // robot is now; otherwise in the order the gaps were first seen.
+      auto next = pending.begin();
+      if (cfg_.verify_nearest_first) {
+        const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
+        next = std::min_element(pending.begin(), pending.end(), [&](size_t a, size_t b) {
+          const perception::Gap ga = gap_seen_here(a), gb = gap_seen_here(b);
+          return (ga.midpoint - cfg_.verify_distance_m * ga.normal - here).norm() < (gb.midpoint - cfg_.verify_distance_m * gb.normal - here).norm();
+        });
+      }
+      const size_t k = *next;
+      pending.erase(next);
       const auto seen = seen_by_.find({static_cast<int>(k), construct});
-      if (seen == seen_by_.end() || open_floor_tracks_.count(static_cast<int>(k))) continue;
       const bool own = track_construct_[k] == construct;
-      perception::Gap g = own ? tracker_.tracks()[k].best : seen->second;
-      // The track's best sighting may be from the far side: seen through from here, it is
-      // the other way round.
-      if (g.normal.dot(seen->second.normal) < 0.0) g.normal = -g.normal;
+      const perception::Gap g = gap_seen_here(k);
       if (KnownHere(g, construct) >= 0) continue;  // e.g. the TR we came through
       double nis = 0.0;
       int closest = -1;
@@ -921,7 +944,7 @@ class Explorer {
       tr.closest_node = g.node_id;
       // Corridors skip verification (paper Sec. IV-A), but the robot still measures the TR up
       // close when loop detection needs its far-side image or the gap may close a loop.
-      const bool approach = !corridor || cfg_.peek_far_side || candidate >= 0;
+      const bool approach = !corridor || cfg_.peek_far_side || cfg_.far_side_on_demand || candidate >= 0;
       std::optional<perception::Gap> measured;
       int node = -1;
       if (approach) {
@@ -935,7 +958,9 @@ class Explorer {
         if (candidate >= 0) {
           // Loop detection, second step: the image facing the gap against the TR's far-side image.
           ++result_.image_comparisons;
-          const double sim = perception::ImageSimilarity(front_features_, far_features_.at(candidate), cfg_.matching);
+          const auto far = far_features_.find(candidate);
+          const double sim = far != far_features_.end() ? perception::ImageSimilarity(front_features_, far->second, cfg_.matching)
+                                                        : SimilarityFromTheFarSide(candidate, *measured);
           Log("gap at (" + Fmt(g.midpoint) + ") NIS " + Fmt(nis) + " to TR" + std::to_string(candidate) + ", similarity " + Fmt(sim));
           if (sim >= cfg_.loop_similarity) {
             CloseLoop(candidate, construct, node, *measured, sim, static_cast<int>(k));
@@ -963,6 +988,7 @@ class Explorer {
       const int id = result_.map.AddTr(tr);
       tr_odom_.push_back({tr.midpoint, tr.normal, tr.covariance, measured ? node : g.node_id});
       tr_tracks_[id].push_back(static_cast<int>(k));
+      if (cfg_.far_side_on_demand && measured && tr.status == map::TrStatus::kVerified) near_features_[id] = front_features_;
       Log("gap at (" + Fmt(g.midpoint) + ") -> TR" + std::to_string(id) + " " + map::ToString(tr.status));
       if (tr.status == map::TrStatus::kVerified && measured && cfg_.peek_far_side) Peek(id, *measured, static_cast<int>(k));
     }
@@ -990,12 +1016,7 @@ class Explorer {
       // The laser sees each side's opening in that side's wall face: the two are the wall's
       // thickness apart. Measured now, seconds apart (no drift between), it moves every
       // observation of this TR to the middle of the wall, where both sides agree.
-      const double depth = (other.midpoint - g.midpoint).dot(g.normal);
-      if (depth > 0.0 && depth < 0.6) {
-        map::TransitionRegion& t = result_.map.trs[static_cast<size_t>(tr_id)];
-        t.depth_m = depth;
-        for (map::TrObservation& o : t.observations) o.T_node_tr = o.T_node_tr * Pose2(0.5 * depth, 0, 0);
-      }
+      SetDepth(tr_id, (other.midpoint - g.midpoint).dot(g.normal));
     } else {
       Log("TR" + std::to_string(tr_id) + ": no far-side image (" + robot::ToString(r.status) + ")");
       // Not even through the opening: a niche (e.g. between cabinets), not a passage.
@@ -1010,6 +1031,43 @@ class Explorer {
     // Back (the far side's stand-before moves happened beyond the opening).
     crossing_steps_.insert(trail_.size());
     Drive(g.midpoint - cfg_.verify_distance_m * g.normal);
+  }
+
+  // The wall's thickness at a TR, from its opening measured on both sides seconds apart: every
+  // observation of the TR moves to the middle of the wall, where both sides agree. Once.
+  void SetDepth(int tr_id, double depth) {
+    map::TransitionRegion& t = result_.map.trs[static_cast<size_t>(tr_id)];
+    if (t.depth_m > 0.0 || depth <= 0.0 || depth >= 0.6) return;
+    t.depth_m = depth;
+    for (map::TrObservation& o : t.observations) o.T_node_tr = o.T_node_tr * Pose2(0.5 * depth, 0, 0);
+  }
+
+  // Loop detection's image check when the candidate TR has no far-side image
+  // (far_side_on_demand, docs/exploration.md): the robot, standing before the gap `g` it sees,
+  // goes through it, turns round, stands before it from the other side -- where the TR's
+  // verification image was taken, facing the same way -- compares the two views and comes
+  // back. The peek at every verified TR is thus made only for those that may close a loop.
+  double SimilarityFromTheFarSide(int tr_id, const perception::Gap& g) {
+    Report(result_.map.FindConstruct(current_construct_)->name, "loop check from the far side of TR" + std::to_string(tr_id));
+    const robot::MotionResult r = Drive(g.midpoint + cfg_.verify_distance_m * g.normal);
+    crossing_steps_.insert(trail_.size() - 1);
+    double sim = 0.0;
+    if (r.status == robot::MotionStatus::kReached) {
+      perception::Gap far = g;
+      far.normal = -g.normal;
+      const perception::Gap other = StandBefore(far);
+      const perception::ImageFeatures view = perception::ExtractFeatures(robot_.Sense().views[0].image, classifier_.config().features);
+      result_.image_comparisons_all_pairs += stored_images_++;
+      sim = perception::ImageSimilarity(view, near_features_.at(tr_id), cfg_.matching);
+      Log("TR" + std::to_string(tr_id) + " seen from its far side: similarity " + Fmt(sim) + " with its verification image");
+      // Measured from this side and from the other (the wall between), seconds apart.
+      if (sim >= cfg_.loop_similarity) SetDepth(tr_id, (other.midpoint - g.midpoint).dot(g.normal));
+    } else {
+      Log("TR" + std::to_string(tr_id) + ": no view from its far side (" + robot::ToString(r.status) + ")");
+    }
+    crossing_steps_.insert(trail_.size());
+    Drive(g.midpoint - cfg_.verify_distance_m * g.normal);
+    return sim;
   }
 
   void TakeFarSideImage(int tr_id, const robot::Frame& f) {
@@ -1093,13 +1151,21 @@ class Explorer {
     return b;
   }
 
+  // The unvisited verified TR to cross next: the nearest, as the crow flies or (with
+  // cross_nearest_by_path) by the planned path to its approach point; one the grid has no
+  // path to (reached through the semantic graph instead) counts twice its straight distance.
   map::TransitionRegion* NearestUnvisited() {
     map::TransitionRegion* best = nullptr;
     double best_d = 1e18;
     const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
     for (map::TransitionRegion& t : result_.map.trs) {
       if (t.visited || t.status != map::TrStatus::kVerified) continue;
-      const double d = (tr_odom_[static_cast<size_t>(t.id)].midpoint - here).norm();
+      const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
+      double d = (o.midpoint - here).norm();
+      if (cfg_.cross_nearest_by_path) {
+        const auto path = Planner().Plan(here, o.midpoint - 0.8 * o.normal, &plan_workspace_);
+        d = path ? world::GridPlanner::PathLength(*path) : 2.0 * d;
+      }
       if (d < best_d) {
         best_d = d;
         best = &t;
@@ -1111,18 +1177,29 @@ class Explorer {
   // From 0.8 m before the doorway at `mid` (normal `n` pointing through it), re-measured
   // there, straight through to `cross_distance_m` beyond: crossing by the laser, not by the
   // grid, whose inflated obstacles may close a narrow door.
-  bool ThroughDoor(const Eigen::Vector2d& mid, const Eigen::Vector2d& n) {
+  bool ThroughDoor(const Eigen::Vector2d& mid, const Eigen::Vector2d& n, perception::Gap* seen = nullptr) {
     Face(mid);
     // Only through an opening the laser sees now: a stale estimate (drift) would drive the
     // robot into the wall beside it.
     const auto again = Remeasure(mid);
     if (!again || again->normal.dot(n) < 0.5) return false;
+    if (seen) *seen = *again;
     Drive(again->midpoint - 0.8 * again->normal);
     Face(again->midpoint);
+    const Eigen::Vector2d start = robot_.GetOdometry().T_odom_robot.translation();
     const Eigen::Vector2d through = again->midpoint + cfg_.cross_distance_m * again->normal;
     const robot::MotionResult r = Drive(through);
     crossing_steps_.insert(trail_.size() - 1);
-    return r.status == robot::MotionStatus::kReached;
+    if (r.status == robot::MotionStatus::kReached) return true;
+    // Stopped on the way (something just behind the door): through all the same if the robot
+    // is clear of the opening by the depth the peek asks of a passage; otherwise back out of
+    // the doorway, whose gap line would leave it nowhere to plan from.
+    const double beyond = (robot_.GetOdometry().T_odom_robot.translation() - again->midpoint).dot(again->normal);
+    Log("through the opening at (" + Fmt(again->midpoint) + "): " + robot::ToString(r.status) + " " + Fmt(beyond) + " m beyond it");
+    if (beyond >= cfg_.min_passage_depth_m) return true;
+    crossing_steps_.insert(trail_.size());
+    Drive(start);
+    return false;
   }
 
   // Goes to `goal` in construct `goal_construct`: on a planned path when the grid has one,
@@ -1164,9 +1241,20 @@ class Explorer {
     const int tr_id = tr->id;
     const Eigen::Vector2d mid = tr_odom_[static_cast<size_t>(tr_id)].midpoint, n = tr_odom_[static_cast<size_t>(tr_id)].normal;
     Report(result_.map.FindConstruct(*construct)->name, "crossing TR" + std::to_string(tr_id));
-    if (!NavigateTo(mid - 0.8 * n, tr->construct_a)) return false;
-    if (!ThroughDoor(mid, n)) return false;
+    if (!NavigateTo(mid - 0.8 * n, tr->construct_a)) {
+      Log("TR" + std::to_string(tr_id) + ": no way to its approach point (" + Fmt(Eigen::Vector2d(mid - 0.8 * n)) + ")");
+      return false;
+    }
+    perception::Gap near;
+    if (!ThroughDoor(mid, n, &near)) {
+      Log("TR" + std::to_string(tr_id) + ": not through the opening");
+      return false;
+    }
     Rotate(M_PI);
+    // A TR no peek measured from both sides (far_side_on_demand): its wall's thickness now.
+    if (const auto other = Remeasure(near.midpoint); other && other->normal.dot(near.normal) < -0.5) {
+      SetDepth(tr_id, (other->midpoint - near.midpoint).dot(near.normal));
+    }
     // The peek's image, taken at the verification distance like the one a loop check takes,
     // stays the far-side image.
     if (far_features_.count(tr_id) == 0) TakeFarSideImage(tr_id, robot_.Sense());
@@ -1240,6 +1328,7 @@ class Explorer {
   std::map<int, std::pair<bool, size_t>> driven_;  ///< track -> (driven across, trail length checked)
   std::vector<TrOdom> tr_odom_;                           ///< by TR id
   std::map<int, perception::ImageFeatures> far_features_; ///< far-side image features by TR id
+  std::map<int, perception::ImageFeatures> near_features_;  ///< verification image features by TR id (far_side_on_demand)
   std::map<std::pair<int, int>, perception::Gap> seen_by_;  ///< (track, construct) -> latest direct sighting
   struct Sighting {
     int node;

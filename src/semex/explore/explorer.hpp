@@ -35,7 +35,9 @@ struct ExplorerConfig {
   double corridor_open_floor_fraction = 0.75;  ///< corridors: a gap across the way this wide (of the corridor) is open floor
   double corridor_branch_min_width_m = 1.25;  ///< corridors: the way into a branch is this wide throughout (a door is not) [m]
   double verify_distance_m = 1.1;    ///< gap verification: image taken this far before the gap [m]
+  bool verify_nearest_first = true;  ///< verify a construct's gaps nearest first, not in the order first seen
   double cross_distance_m = 1.0;     ///< crossing: drive this far beyond the TR [m]
+  bool cross_nearest_by_path = true; ///< the next TR to cross: nearest by planned path, not straight line
   double reenter_radius_m = 2.0;     ///< beyond a TR, a node of an explored construct this near: back in it [m]
   double tr_gate_m = 1.0;            ///< a gap within this of a mapped TR is that TR (plus NIS gating)
   double tr_max_normal_angle_rad = 1.05;  ///< ...and only if seen through from the same side, within this (60 deg) [rad]
@@ -47,8 +49,9 @@ struct ExplorerConfig {
   int column_stride = 8;             ///< image columns sampled for far features
 
   // Loop detection at TRs (paper Sec. III-D) and closure; docs/exploration.md explains each.
-  bool peek_far_side = true;         ///< after verifying a TR, step through, turn 180 deg, take its far-side image
-  double min_passage_depth_m = 0.3;  ///< a peek that cannot get this far through rejects the TR [m]
+  bool peek_far_side = false;        ///< after verifying a TR, step through, turn 180 deg, take its far-side image
+  double min_passage_depth_m = 0.3;  ///< a peek stopped short of this rejects the TR; a crossing stopped beyond it is through [m]
+  bool far_side_on_demand = true;    ///< a loop candidate without a far-side image: go through it then (docs)
   double loop_gate_low = ChiSquare2Quantile(0.001);  ///< NIS must exceed this (gate1)...
   double loop_gate_high = ChiSquare2Quantile(0.99);  ///< ...and stay below this (gate2)
   double loop_similarity = 0.12;     ///< S(I1, I2) at or above this confirms a loop (calibrated, see docs)
@@ -76,7 +79,9 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("corridor_open_floor_fraction", c.corridor_open_floor_fraction, "corridors: a gap across the way at least this fraction of the corridor's width is open floor");
   v("corridor_branch_min_width_m", c.corridor_branch_min_width_m, "corridors: the way into a branch is this wide throughout (a door is not) [m]");
   v("verify_distance_m", c.verify_distance_m, "gap verification image taken this far before the gap [m]");
+  v("verify_nearest_first", c.verify_nearest_first, "verify a construct's gaps nearest first (from where the robot is), not in the order they were first seen");
   v("cross_distance_m", c.cross_distance_m, "crossing: drive this far beyond the TR [m]");
+  v("cross_nearest_by_path", c.cross_nearest_by_path, "the next TR to cross is the nearest by planned path (false: by straight line)");
   v("reenter_radius_m", c.reenter_radius_m, "beyond a TR, a node of an explored construct this near means back in it [m]");
   v("tr_gate_m", c.tr_gate_m, "a gap this close to a TR of the same construct is that TR [m]");
   v("tr_max_normal_angle_rad", c.tr_max_normal_angle_rad, "a gap is a mapped TR only if seen through in the same direction, within this [rad]");
@@ -87,7 +92,9 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("max_sim_time_s", c.max_sim_time_s, "time budget of the whole exploration [s]");
   v("column_stride", c.column_stride, "image columns sampled for far features");
   v("peek_far_side", c.peek_far_side, "take the far-side image of every verified TR (loop detection)");
-  v("min_passage_depth_m", c.min_passage_depth_m, "a peek that cannot get this far through the opening rejects it [m]");
+  v("min_passage_depth_m", c.min_passage_depth_m, "a peek stopped short of this beyond the opening rejects it; a crossing stopped beyond it is through [m]");
+  v("far_side_on_demand", c.far_side_on_demand,
+    "a loop candidate TR with no far-side image: go through it, turn round and compare that view with its verification image");
   v("loop_gate_low", c.loop_gate_low, "gate1: NIS must exceed this for a loop check");
   v("loop_gate_high", c.loop_gate_high, "gate2: NIS must stay below this for a loop check");
   v("loop_similarity", c.loop_similarity, "image similarity that confirms a loop");
