@@ -248,9 +248,9 @@ furniture:
 
 // Two labs side by side on a corridor, with a door between them: a loop. With
 // far_side_on_demand and no peek, no TR's far side is looked at when it is verified; the
-// robot, back at the labs' door from the second lab, goes through it, compares its view with
-// the first lab's verification image and closes the loop there, on a shorter path than the
-// peek at every TR takes.
+// robot, back at a mapped door from its other side, goes through it, compares its view with
+// that TR's verification image and closes the loop there, on a shorter path than the peek at
+// every TR takes.
 TEST(Explorer, ChecksALoopFromTheFarSideOnDemand) {
   const perception::PlaceClassifier model = SmallModel();
   const world::World w = world::RasterizeWorld(world::ParseWorldSpec(R"(
@@ -288,10 +288,12 @@ furniture:
   ASSERT_EQ(r.loops_closed, 1);
   for (const map::TransitionRegion& t : r.map.trs) {
     if (!t.loop_closed) continue;
-    EXPECT_LT((t.midpoint - w.doors[2].segment.Midpoint()).norm(), 0.3);  // the labs' door
+    double nearest = 1e9;  // a real door (which one depends on the order the doors are crossed)
+    for (const world::Door& d : w.doors) nearest = std::min(nearest, (t.midpoint - d.segment.Midpoint()).norm());
+    EXPECT_LT(nearest, 0.3);
     EXPECT_GE(t.loop_similarity, ExplorerConfig{}.loop_similarity);
     EXPECT_GT(t.depth_m, 0.0);  // measured from both sides when the loop closed
-    EXPECT_GE(t.observations.size(), 2u);  // seen from both labs
+    EXPECT_GE(t.observations.size(), 2u);  // seen from both sides
   }
   EXPECT_LT(paths[0], paths[1] - 4.0);  // 41.5 m against 49.4 m for the seed
 }

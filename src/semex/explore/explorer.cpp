@@ -956,7 +956,8 @@ class Explorer {
         tr.status = map::TrStatus::kUnreachable;
       } else {
         if (candidate >= 0) {
-          // Loop detection, second step: the image facing the gap against the TR's far-side image.
+          // Loop detection, second step: the image facing the gap against the TR's far-side
+          // image, or (none taken yet) the view from its far side against its verification image.
           ++result_.image_comparisons;
           const auto far = far_features_.find(candidate);
           const double sim = far != far_features_.end() ? perception::ImageSimilarity(front_features_, far->second, cfg_.matching)
@@ -1006,19 +1007,15 @@ class Explorer {
   // then comes back; the TR stays unvisited.
   void Peek(int tr_id, const perception::Gap& g, int track) {
     Report(result_.map.FindConstruct(current_construct_)->name, "far side of TR" + std::to_string(tr_id));
-    const robot::MotionResult r = Drive(g.midpoint + cfg_.verify_distance_m * g.normal);
-    crossing_steps_.insert(trail_.size() - 1);
-    if (r.status == robot::MotionStatus::kReached) {
-      perception::Gap far = g;  // the same door seen from the other side: normal reversed
-      far.normal = -g.normal;
-      const perception::Gap other = StandBefore(far);
-      TakeFarSideImage(tr_id, robot_.Sense());
+    const FarSideLook look = LookFromTheFarSide(g);
+    if (look.status == robot::MotionStatus::kReached) {
+      TakeFarSideImage(tr_id, look.frame);
       // The laser sees each side's opening in that side's wall face: the two are the wall's
       // thickness apart. Measured now, seconds apart (no drift between), it moves every
       // observation of this TR to the middle of the wall, where both sides agree.
-      SetDepth(tr_id, (other.midpoint - g.midpoint).dot(g.normal));
+      SetDepth(tr_id, (look.other.midpoint - g.midpoint).dot(g.normal));
     } else {
-      Log("TR" + std::to_string(tr_id) + ": no far-side image (" + robot::ToString(r.status) + ")");
+      Log("TR" + std::to_string(tr_id) + ": no far-side image (" + robot::ToString(look.status) + ")");
       // Not even through the opening: a niche (e.g. between cabinets), not a passage.
       const double beyond = (robot_.GetOdometry().T_odom_robot.translation() - g.midpoint).dot(g.normal);
       if (beyond < cfg_.min_passage_depth_m) {
@@ -1028,7 +1025,30 @@ class Explorer {
         Log("TR" + std::to_string(tr_id) + " rejected: no passage behind it");
       }
     }
-    // Back (the far side's stand-before moves happened beyond the opening).
+    BackFromTheFarSide(g);
+  }
+
+  // Through the gap `g` (seen from where the robot stands before it) to the verification
+  // distance beyond, then square before it from the other side, facing it: where a far-side
+  // image is taken. `status` is the drive through's; the frame is sensed only when it got there.
+  struct FarSideLook {
+    robot::MotionStatus status = robot::MotionStatus::kReached;
+    perception::Gap other;  ///< the opening re-measured from the far side
+    robot::Frame frame;
+  };
+  FarSideLook LookFromTheFarSide(const perception::Gap& g) {
+    FarSideLook look;
+    look.status = Drive(g.midpoint + cfg_.verify_distance_m * g.normal).status;
+    crossing_steps_.insert(trail_.size() - 1);
+    if (look.status != robot::MotionStatus::kReached) return look;
+    perception::Gap far = g;  // the same door seen from the other side: normal reversed
+    far.normal = -g.normal;
+    look.other = StandBefore(far);
+    look.frame = robot_.Sense();
+    return look;
+  }
+  // Back to the verification distance before `g` (the far side's moves happened beyond it).
+  void BackFromTheFarSide(const perception::Gap& g) {
     crossing_steps_.insert(trail_.size());
     Drive(g.midpoint - cfg_.verify_distance_m * g.normal);
   }
@@ -1049,24 +1069,19 @@ class Explorer {
   // back. The peek at every verified TR is thus made only for those that may close a loop.
   double SimilarityFromTheFarSide(int tr_id, const perception::Gap& g) {
     Report(result_.map.FindConstruct(current_construct_)->name, "loop check from the far side of TR" + std::to_string(tr_id));
-    const robot::MotionResult r = Drive(g.midpoint + cfg_.verify_distance_m * g.normal);
-    crossing_steps_.insert(trail_.size() - 1);
+    const FarSideLook look = LookFromTheFarSide(g);
     double sim = 0.0;
-    if (r.status == robot::MotionStatus::kReached) {
-      perception::Gap far = g;
-      far.normal = -g.normal;
-      const perception::Gap other = StandBefore(far);
-      const perception::ImageFeatures view = perception::ExtractFeatures(robot_.Sense().views[0].image, classifier_.config().features);
+    if (look.status == robot::MotionStatus::kReached) {
+      const perception::ImageFeatures view = perception::ExtractFeatures(look.frame.views[0].image, classifier_.config().features);
       result_.image_comparisons_all_pairs += stored_images_++;
       sim = perception::ImageSimilarity(view, near_features_.at(tr_id), cfg_.matching);
       Log("TR" + std::to_string(tr_id) + " seen from its far side: similarity " + Fmt(sim) + " with its verification image");
       // Measured from this side and from the other (the wall between), seconds apart.
-      if (sim >= cfg_.loop_similarity) SetDepth(tr_id, (other.midpoint - g.midpoint).dot(g.normal));
+      if (sim >= cfg_.loop_similarity) SetDepth(tr_id, (look.other.midpoint - g.midpoint).dot(g.normal));
     } else {
-      Log("TR" + std::to_string(tr_id) + ": no view from its far side (" + robot::ToString(r.status) + ")");
+      Log("TR" + std::to_string(tr_id) + ": no view from its far side (" + robot::ToString(look.status) + ")");
     }
-    crossing_steps_.insert(trail_.size());
-    Drive(g.midpoint - cfg_.verify_distance_m * g.normal);
+    BackFromTheFarSide(g);
     return sim;
   }
 
