@@ -846,7 +846,7 @@ class Explorer {
       if (t.construct_a == construct || t.construct_b >= 0 || t.status != map::TrStatus::kVerified) continue;
       // Something to compare with: the far-side image, or (on demand) the verification image
       // the robot's view from the far side will be compared with.
-      if (far_features_.count(t.id) == 0 && !(cfg_.far_side_on_demand && near_features_.count(t.id))) continue;
+      if (far_features_.count(t.id) == 0 && near_features_.count(t.id) == 0) continue;
       const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
       if (!SeenThroughAlike(o.normal, false, g.normal)) continue;  // from the far side: reversed
       const double nis = SightingNis(g, o);
@@ -865,9 +865,14 @@ class Explorer {
   // the verification distance and faces it. Returns the re-measured gap (odometry frame), or
   // nothing when the gap cannot be reached.
   std::optional<perception::Gap> Approach(const perception::Gap& g) {
-    if (!GoTo(g.midpoint - cfg_.verify_distance_m * g.normal)) return std::nullopt;
+    if (!GoTo(StandPoint(g))) return std::nullopt;
     return StandBefore(g);
   }
+
+  // Where images of a gap are taken from: the verification distance before it, on its near side.
+  Eigen::Vector2d StandPoint(const perception::Gap& g) const { return g.midpoint - cfg_.verify_distance_m * g.normal; }
+  // How far the robot is beyond the line of gap g, along its normal [m].
+  double BeyondDoorLine(const perception::Gap& g) const { return (robot_.GetOdometry().T_odom_robot.translation() - g.midpoint).dot(g.normal); }
 
   // Re-measures the gap expected at `g` from where the robot is, stands square to it at the
   // verification distance, faces it and measures it once more: images of a TR taken this way
@@ -876,7 +881,7 @@ class Explorer {
     Face(g.midpoint);
     perception::Gap measured = g;
     if (const auto again = Remeasure(g.midpoint)) {
-      Drive(again->midpoint - cfg_.verify_distance_m * again->normal);
+      Drive(StandPoint(*again));
       Face(again->midpoint);
       measured = *again;
       if (const auto third = Remeasure(again->midpoint)) measured = *third;
@@ -915,8 +920,7 @@ class Explorer {
       if (cfg_.verify_nearest_first) {
         const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
         next = std::min_element(pending.begin(), pending.end(), [&](size_t a, size_t b) {
-          const perception::Gap ga = gap_seen_here(a), gb = gap_seen_here(b);
-          return (ga.midpoint - cfg_.verify_distance_m * ga.normal - here).norm() < (gb.midpoint - cfg_.verify_distance_m * gb.normal - here).norm();
+          return (StandPoint(gap_seen_here(a)) - here).norm() < (StandPoint(gap_seen_here(b)) - here).norm();
         });
       }
       const size_t k = *next;
@@ -1013,12 +1017,11 @@ class Explorer {
       // The laser sees each side's opening in that side's wall face: the two are the wall's
       // thickness apart. Measured now, seconds apart (no drift between), it moves every
       // observation of this TR to the middle of the wall, where both sides agree.
-      SetDepth(tr_id, (look.other.midpoint - g.midpoint).dot(g.normal));
+      SetDepth(tr_id, look.depth);
     } else {
       Log("TR" + std::to_string(tr_id) + ": no far-side image (" + robot::ToString(look.status) + ")");
       // Not even through the opening: a niche (e.g. between cabinets), not a passage.
-      const double beyond = (robot_.GetOdometry().T_odom_robot.translation() - g.midpoint).dot(g.normal);
-      if (beyond < cfg_.min_passage_depth_m) {
+      if (BeyondDoorLine(g) < cfg_.min_passage_depth_m) {
         map::TransitionRegion& t = result_.map.trs[static_cast<size_t>(tr_id)];
         t.status = map::TrStatus::kRejected;
         RejectTrack(track);
@@ -1034,6 +1037,7 @@ class Explorer {
   struct FarSideLook {
     robot::MotionStatus status = robot::MotionStatus::kReached;
     perception::Gap other;  ///< the opening re-measured from the far side
+    double depth = 0.0;     ///< from `other` and `g`: the wall's thickness there [m]
     robot::Frame frame;
   };
   FarSideLook LookFromTheFarSide(const perception::Gap& g) {
@@ -1044,13 +1048,14 @@ class Explorer {
     perception::Gap far = g;  // the same door seen from the other side: normal reversed
     far.normal = -g.normal;
     look.other = StandBefore(far);
+    look.depth = (look.other.midpoint - g.midpoint).dot(g.normal);
     look.frame = robot_.Sense();
     return look;
   }
   // Back to the verification distance before `g` (the far side's moves happened beyond it).
   void BackFromTheFarSide(const perception::Gap& g) {
     crossing_steps_.insert(trail_.size());
-    Drive(g.midpoint - cfg_.verify_distance_m * g.normal);
+    Drive(StandPoint(g));
   }
 
   // The wall's thickness at a TR, from its opening measured on both sides seconds apart: every
@@ -1077,7 +1082,7 @@ class Explorer {
       sim = perception::ImageSimilarity(view, near_features_.at(tr_id), cfg_.matching);
       Log("TR" + std::to_string(tr_id) + " seen from its far side: similarity " + Fmt(sim) + " with its verification image");
       // Measured from this side and from the other (the wall between), seconds apart.
-      if (sim >= cfg_.loop_similarity) SetDepth(tr_id, (look.other.midpoint - g.midpoint).dot(g.normal));
+      if (sim >= cfg_.loop_similarity) SetDepth(tr_id, look.depth);
     } else {
       Log("TR" + std::to_string(tr_id) + ": no view from its far side (" + robot::ToString(look.status) + ")");
     }
@@ -1209,7 +1214,7 @@ class Explorer {
     // Stopped on the way (something just behind the door): through all the same if the robot
     // is clear of the opening by the depth the peek asks of a passage; otherwise back out of
     // the doorway, whose gap line would leave it nowhere to plan from.
-    const double beyond = (robot_.GetOdometry().T_odom_robot.translation() - again->midpoint).dot(again->normal);
+    const double beyond = BeyondDoorLine(*again);
     Log("through the opening at (" + Fmt(again->midpoint) + "): " + robot::ToString(r.status) + " " + Fmt(beyond) + " m beyond it");
     if (beyond >= cfg_.min_passage_depth_m) return true;
     crossing_steps_.insert(trail_.size());
