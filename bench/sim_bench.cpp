@@ -67,7 +67,7 @@ void BM_ScanMatch(benchmark::State& state) {
   for (int k = 0; k < 40; ++k) {
     sim.Turn(2 * M_PI / 40);
     const auto points = semex::slam::ScanPoints(sim.Scan(), sim.Info().laser_x_m);
-    for (const Eigen::Vector2d& p : points) field.Add(sim.TruePose() * p);
+    field.AddScan(points, sim.TruePose(), semex::slam::ScanMatcherConfig{}.normal_radius_m);
     scans.push_back(points);
   }
   const semex::Pose2 truth = sim.TruePose();
@@ -92,7 +92,7 @@ void BM_LikelihoodFieldInsertScan(benchmark::State& state) {
     state.PauseTiming();
     semex::slam::LikelihoodField field(0.05, 0.6);
     state.ResumeTiming();
-    for (const Eigen::Vector2d& p : points) field.Add(sim.TruePose() * p);
+    field.AddScan(points, sim.TruePose(), semex::slam::ScanMatcherConfig{}.normal_radius_m);
     benchmark::DoNotOptimize(field);
   }
 }

@@ -227,11 +227,19 @@ class Explorer {
       const double s_xy = dr.sigma_per_m * d + dr.sigma_m;
       const double s_th = dr.sigma_rad_per_m * d + dr.sigma_rad_per_rad * turned_since_node_ + dr.sigma_rad;
       Q = Eigen::Vector3d(s_xy * s_xy, s_xy * s_xy, s_th * s_th).asDiagonal();
+      if (cfg_.reported_drift) {
+        // What the robot's localizer says it could not fix since the last node, in that
+        // node's frame: along a corridor it is most of the drift, across it almost none.
+        const Eigen::Matrix2d R = p->T_odom_node.Rotation();
+        const Eigen::Matrix2d D = f.odometry.covariance.topLeftCorner<2, 2>() - reported_at_chain_node_;
+        Q.topLeftCorner<2, 2>() += R.transpose() * D * R;
+      }
       Eigen::Matrix3d Ja, Jb;
       ComposeJacobians(p->T_odom_node, rel, &Ja, &Jb);
       cov = Ja * p->covariance * Ja.transpose() + Jb * Q * Jb.transpose();
     }
     driven_since_node_ = turned_since_node_ = 0.0;
+    reported_at_chain_node_ = f.odometry.covariance.topLeftCorner<2, 2>();
     const int id = result_.map.AddNode(construct, T, cov, f.stamp_s);
     chain_.push_back({rel, prev >= 0 ? Q : Eigen::Matrix3d::Zero()});
     map::ImageNode& n = *result_.map.FindNode(id);
@@ -1364,6 +1372,7 @@ class Explorer {
   std::vector<ChainEdge> chain_;
   double driven_since_node_ = 0.0;  ///< [m] since chain_node_
   double turned_since_node_ = 0.0;  ///< [rad] since chain_node_
+  Eigen::Matrix2d reported_at_chain_node_ = Eigen::Matrix2d::Zero();  ///< the robot's drift covariance (x, y) there
   double last_yaw_ = 0.0;
 };
 

@@ -58,6 +58,9 @@ struct ExplorerConfig {
   double tr_sigma_m = 0.05;          ///< laser measurement of a door's midpoint, per axis [m]
   double tr_sigma_rad = 0.03;        ///< laser measurement of a door's orientation (its wall line) [rad]
   bool tr_sightings_in_graph = true; ///< every laser sighting of a TR from a node joins the pose graph
+  /// Odometry edges add the drift the robot reports (robot::Odometry::covariance) to the drift
+  /// model: the scan matcher knows a corridor leaves its length open
+  bool reported_drift = true;
   double sighting_max_range_m = 6.0; ///< sightings farther than this stay out of the graph [m]
   double sighting_max_angle_rad = 1.13;  ///< ...and those seen more obliquely than this (65 deg) [rad]
   perception::MatchConfig matching;  ///< descriptor matching for the similarity
@@ -101,6 +104,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("tr_sigma_m", c.tr_sigma_m, "door midpoint measurement noise [m]");
   v("tr_sigma_rad", c.tr_sigma_rad, "door orientation measurement noise [rad]");
   v("tr_sightings_in_graph", c.tr_sightings_in_graph, "every laser sighting of a TR from a node joins the pose graph");
+  v("reported_drift", c.reported_drift, "odometry edges add the drift the robot reports (scan matcher: along corridors) to the drift model");
   v("sighting_max_range_m", c.sighting_max_range_m, "sightings farther than this stay out of the graph [m]");
   v("sighting_max_angle_rad", c.sighting_max_angle_rad, "sightings more oblique than this stay out of the graph [rad]");
   v.Section("matching", c.matching);

@@ -62,6 +62,12 @@ struct CameraView {
 struct Odometry {
   double stamp_s = 0.0;
   Pose2 T_odom_robot;
+  /// The drift accumulated since the start, as the driver estimates it (x, y, yaw in the odom
+  /// frame; ROS: nav_msgs/Odometry's pose covariance): the drift between two poses is the
+  /// difference. A localizer knows which directions it fixes (a corridor's walls fix its
+  /// width, not its length); wheels alone do not. Zero: not reported, the drift model of
+  /// RobotInfo stands alone.
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
 };
 
 /// Everything the robot senses at one instant.

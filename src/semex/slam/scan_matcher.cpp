@@ -1,6 +1,7 @@
 #include "semex/slam/scan_matcher.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 
 #include "semex/base/error.hpp"
 #include <algorithm>
@@ -30,13 +31,14 @@ void LikelihoodField::EnsureCovers(const Eigen::Vector2d& p) {
   const int w = static_cast<int>(std::ceil((hi.x() - new_origin.x()) / resolution_));
   const int h = static_cast<int>(std::ceil((hi.y() - new_origin.y()) / resolution_));
   std::vector<float> d(static_cast<size_t>(w) * static_cast<size_t>(h), static_cast<float>(max_distance_));
-  std::vector<Eigen::Vector2f> nearest(d.size(), Eigen::Vector2f::Zero());
+  std::vector<Eigen::Vector2f> nearest(d.size(), Eigen::Vector2f::Zero()), normal(d.size(), Eigen::Vector2f::Zero());
   for (int y = 0; y < height_; ++y) {
     for (int x = 0; x < width_; ++x) {
       const size_t from = static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x);
       const size_t to = static_cast<size_t>(y + shift.y()) * static_cast<size_t>(w) + static_cast<size_t>(x + shift.x());
       d[to] = distance_[from];
       nearest[to] = nearest_[from];
+      normal[to] = normal_[from];
     }
   }
   origin_ = new_origin;
@@ -44,9 +46,10 @@ void LikelihoodField::EnsureCovers(const Eigen::Vector2d& p) {
   height_ = h;
   distance_.swap(d);
   nearest_.swap(nearest);
+  normal_.swap(normal);
 }
 
-void LikelihoodField::Add(const Eigen::Vector2d& p) {
+void LikelihoodField::Add(const Eigen::Vector2d& p, const Eigen::Vector2d& normal) {
   if (!p.allFinite()) return;
   EnsureCovers(p);
   const int cx = static_cast<int>(std::floor((p.x() - origin_.x()) / resolution_));
@@ -65,7 +68,9 @@ void LikelihoodField::Add(const Eigen::Vector2d& p) {
       const float dist = static_cast<float>((centre - p).norm());
       if (dist < cell) {
         cell = dist;
-        nearest_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)] = p.cast<float>();
+        const size_t i = static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x);
+        nearest_[i] = p.cast<float>();
+        normal_[i] = normal.cast<float>();
       }
     }
   }
@@ -83,6 +88,55 @@ double LikelihoodField::Distance(const Eigen::Vector2d& p, Eigen::Vector2d* dire
   const double d = e.norm();
   if (direction && d > 1e-9) *direction = e / d;
   return std::min(d, max_distance_);
+}
+
+void LikelihoodField::AddScan(const std::vector<Eigen::Vector2d>& points, const Pose2& T_map_robot, double normal_radius_m) {
+  const std::vector<Eigen::Vector2d> normals = ScanNormals(points, normal_radius_m);
+  const Eigen::Matrix2d R = T_map_robot.Rotation();
+  for (size_t i = 0; i < points.size(); ++i) Add(T_map_robot * points[i], R * normals[i]);
+}
+
+bool LikelihoodField::Nearest(const Eigen::Vector2d& p, Eigen::Vector2d* point, Eigen::Vector2d* normal) const {
+  if (width_ == 0 || !p.allFinite()) return false;
+  const double u = std::floor((p.x() - origin_.x()) / resolution_), v = std::floor((p.y() - origin_.y()) / resolution_);
+  if (u < 0 || v < 0 || u >= width_ || v >= height_) return false;
+  const size_t c = static_cast<size_t>(v) * static_cast<size_t>(width_) + static_cast<size_t>(u);
+  if (distance_[c] >= max_distance_) return false;
+  *point = nearest_[c].cast<double>();
+  *normal = normal_[c].cast<double>();
+  return (p - *point).norm() < max_distance_;
+}
+
+std::vector<Eigen::Vector2d> ScanNormals(const std::vector<Eigen::Vector2d>& points, double radius_m) {
+  std::vector<Eigen::Vector2d> normals(points.size(), Eigen::Vector2d::Zero());
+  const int n = static_cast<int>(points.size());
+  // The neighbours in beam order, either side until one is farther than `radius`, at most
+  // `reach` beams away.
+  auto window = [&](int i, double radius, int reach, int* lo, int* hi) {
+    *lo = *hi = i;
+    while (*lo > 0 && i - *lo < reach && (points[*lo - 1] - points[i]).norm() <= radius) --*lo;
+    while (*hi + 1 < n && *hi - i < reach && (points[*hi + 1] - points[i]).norm() <= radius) ++*hi;
+  };
+  for (int i = 0; i < n; ++i) {
+    // Near the robot the points are a centimetre or two apart, as close as the range noise:
+    // the line needs the whole radius to be a line. Far away, or on a wall seen at a grazing
+    // angle, the beams are farther apart than that: the next beam either side.
+    int lo, hi;
+    window(i, radius_m, n, &lo, &hi);
+    if (hi - lo + 1 < 3) window(i, std::max(radius_m, 0.2 * points[i].norm()), 1, &lo, &hi);
+    const int count = hi - lo + 1;
+    if (count < 3) continue;
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (int j = lo; j <= hi; ++j) mean += points[j];
+    mean /= count;
+    Eigen::Matrix2d C = Eigen::Matrix2d::Zero();
+    for (int j = lo; j <= hi; ++j) C += (points[j] - mean) * (points[j] - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(C);
+    // A corner or clutter is no line: no normal.
+    if (es.eigenvalues()(0) > count * 0.03 * 0.03) continue;
+    normals[i] = es.eigenvectors().col(0);  // the smallest spread: across the line
+  }
+  return normals;
 }
 
 std::vector<Eigen::Vector2d> ScanPoints(const robot::LaserScan& scan, double laser_x_m, int stride) {
@@ -103,6 +157,9 @@ ScanMatch MatchScan(const std::vector<Eigen::Vector2d>& points, const Likelihood
   if (points.empty() || field.empty()) return m;
   Eigen::Vector3d x = prior.Vector();
   const double w_point = 1.0 / (config.point_sigma_m * config.point_sigma_m);
+  const std::vector<Eigen::Vector2d> normals =
+      config.point_to_line ? ScanNormals(points, config.normal_radius_m) : std::vector<Eigen::Vector2d>(points.size(), Eigen::Vector2d::Zero());
+  const double min_cos = std::cos(config.max_normal_angle_deg * M_PI / 180.0);
   for (int it = 0; it < config.iterations; ++it) {
     m.iterations = it + 1;
     Eigen::Vector3d e = x - prior.Vector();
@@ -110,17 +167,38 @@ ScanMatch MatchScan(const std::vector<Eigen::Vector2d>& points, const Likelihood
     Eigen::Matrix3d H = prior_information;
     Eigen::Vector3d g = prior_information * e;
     const double c = std::cos(x.z()), s = std::sin(x.z());
-    for (const Eigen::Vector2d& p : points) {
+    for (size_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector2d& p = points[i];
       const Eigen::Vector2d q(x.x() + c * p.x() - s * p.y(), x.y() + s * p.x() + c * p.y());
+      Eigen::Vector2d wall, n;
+      if (!field.Nearest(q, &wall, &n)) continue;  // no wall near: no information
+      double r = 0.0;
       Eigen::Vector2d grad;
-      const double d = field.Distance(q, &grad);
-      if (d >= config.max_distance_m || grad.squaredNorm() == 0.0) continue;  // no wall near: no information
-      const double w = (d <= config.huber_m ? 1.0 : config.huber_m / d) * w_point;
+      if (config.point_to_line) {
+        if (n.squaredNorm() < 0.5) continue;  // a wall point without a line: no direction to trust
+        // Point to line: only the offset across the mapped wall counts. Point to point, a
+        // scan point beyond the end of the wall mapped so far (a corridor's walls grow at the
+        // laser's range as the robot drives) is pulled back to the end point, and the
+        // sparse points of walls seen at grazing angles pull along the wall.
+        const Eigen::Vector2d& ns = normals[i];
+        if (ns.squaredNorm() > 0.5 && std::abs(n.dot(Eigen::Vector2d(c * ns.x() - s * ns.y(), s * ns.x() + c * ns.y()))) < min_cos) {
+          continue;  // another surface (a wall's corner, a door jamb)
+        }
+        r = n.dot(q - wall);
+        grad = n;
+      } else {
+        r = (q - wall).norm();
+        if (r < 1e-9) continue;
+        grad = (q - wall) / r;
+      }
+      const double w = (std::abs(r) <= config.huber_m ? 1.0 : config.huber_m / std::abs(r)) * w_point;
       const Eigen::Vector3d J(grad.x(), grad.y(), grad.dot(Eigen::Vector2d(-s * p.x() - c * p.y(), c * p.x() - s * p.y())));
       H += w * J * J.transpose();
-      g += w * d * J;
+      g += w * r * J;
     }
-    const Eigen::Vector3d step = -H.ldlt().solve(g);
+    const Eigen::LDLT<Eigen::Matrix3d> ldlt(H);
+    m.covariance = ldlt.solve(Eigen::Matrix3d::Identity());
+    const Eigen::Vector3d step = -ldlt.solve(g);
     if (!step.allFinite()) break;
     x += step;
     if (step.head<2>().norm() < 1e-4 && std::abs(step.z()) < 1e-5) break;
@@ -170,14 +248,16 @@ void ScanMatchedRobot::Correct(const robot::LaserScan& scan, const Pose2& T_odom
     if (m.accepted) {
       T = m.T_map_robot;
       T_map_odom_ = T * T_odom_robot.Inverse();
+      drift_covariance_ += m.covariance;
       ++accepted_;
     } else {
+      drift_covariance_ += info.inverse();
       ++refused_;
     }
   }
   // New walls join the field at the best pose there is: a refused match (little overlap: a
   // new room coming into view) maps them at the prior.
-  for (const Eigen::Vector2d& p : points) field_.Add(T * p);
+  field_.AddScan(points, T, config_.normal_radius_m);
   last_odom_ = T_odom_robot;
   have_last_ = true;
 }
@@ -186,6 +266,7 @@ robot::Frame ScanMatchedRobot::Sense() {
   robot::Frame f = robot_.Sense();
   Correct(f.scan, f.odometry.T_odom_robot);
   f.odometry.T_odom_robot = T_map_odom_ * f.odometry.T_odom_robot;
+  if (config_.enabled) f.odometry.covariance = drift_covariance_;
   return f;
 }
 
@@ -208,6 +289,7 @@ void ScanMatchedRobot::OnScan(const robot::LaserScan& scan, const robot::Odometr
   if (listener_) {
     robot::Odometry o = odometry;
     o.T_odom_robot = T_map_odom_ * o.T_odom_robot;
+    if (config_.enabled) o.covariance = drift_covariance_;
     listener_(scan, o);
   }
 }
@@ -229,6 +311,7 @@ robot::RobotInfo ScanMatchedRobot::Info() const {
 robot::Odometry ScanMatchedRobot::GetOdometry() const {
   robot::Odometry o = robot_.GetOdometry();
   o.T_odom_robot = T_map_odom_ * o.T_odom_robot;
+  if (config_.enabled) o.covariance = drift_covariance_;
   return o;
 }
 

@@ -33,6 +33,12 @@ struct ScanMatcherConfig {
   double min_inlier_fraction = 0.5; ///< points within 2 cells of a wall, or the match is refused
   double max_correction_m = 0.5;    ///< a correction beyond this is refused [m]
   double max_correction_rad = 0.2;  ///< a heading correction beyond this is refused [rad]
+  /// Residuals along the mapped wall's normal (point to line) where the wall point has one;
+  /// off: the distance to the nearest wall point (point to point)
+  bool point_to_line = true;
+  double normal_radius_m = 0.25;    ///< scan neighbours within this give a point's surface normal [m]
+  /// A point is paired with a wall only when their normals are within this angle [deg]
+  double max_normal_angle_deg = 45.0;
   double match_every_m = 0.5;       ///< during a motion, a streamed scan is matched after this much travel [m]
   double match_every_rad = 0.5;     ///< ...or this much turning [rad]
   /// The matched pose's drift between two poses, as the explorer is told it (RobotInfo):
@@ -57,6 +63,9 @@ void VisitConfig(ScanMatcherConfig& c, V&& v) {
   v("min_inlier_fraction", c.min_inlier_fraction, "fraction of points near a wall below which the match is refused");
   v("max_correction_m", c.max_correction_m, "corrections larger than this are refused [m]");
   v("max_correction_rad", c.max_correction_rad, "heading corrections larger than this are refused [rad]");
+  v("point_to_line", c.point_to_line, "residuals along the mapped wall's normal (off: distance to the nearest wall point)");
+  v("normal_radius_m", c.normal_radius_m, "scan neighbours within this give a point's surface normal [m]");
+  v("max_normal_angle_deg", c.max_normal_angle_deg, "a point pairs with a wall only when their normals are within this angle [deg]");
   v("match_every_m", c.match_every_m, "during a motion, a streamed scan is matched after this much travel (0: none) [m]");
   v("match_every_rad", c.match_every_rad, "during a motion, a streamed scan is matched after this much turning (0: none) [rad]");
   v.Section("drift", c.drift);
@@ -69,10 +78,17 @@ void VisitConfig(ScanMatcherConfig& c, V&& v) {
 class LikelihoodField {
  public:
   LikelihoodField(double resolution_m, double max_distance_m);
-  void Add(const Eigen::Vector2d& p);
+  /// `normal`: the wall's unit normal at p, zero when unknown.
+  /// Point to line, a point without one is no match (MatchScan).
+  void Add(const Eigen::Vector2d& p, const Eigen::Vector2d& normal = Eigen::Vector2d::Zero());
+  /// A scan's points (robot frame, beam order) at T_map_robot, with their normals (ScanNormals).
+  void AddScan(const std::vector<Eigen::Vector2d>& points, const Pose2& T_map_robot, double normal_radius_m);
   /// Distance [m] from p to the wall point nearest to p's cell, and the unit direction from
   /// that point to p (the distance's gradient); max_distance_m and zero where no wall is near.
   double Distance(const Eigen::Vector2d& p, Eigen::Vector2d* direction = nullptr) const;
+  /// The wall point nearest to p's cell and its normal (zero when unknown); false where no
+  /// wall is within max_distance_m.
+  bool Nearest(const Eigen::Vector2d& p, Eigen::Vector2d* point, Eigen::Vector2d* normal) const;
   bool empty() const { return points_ == 0; }
 
  private:
@@ -84,11 +100,15 @@ class LikelihoodField {
   int width_ = 0, height_ = 0;
   std::vector<float> distance_;
   std::vector<Eigen::Vector2f> nearest_;
+  std::vector<Eigen::Vector2f> normal_;  ///< of each cell's nearest point
   long long points_ = 0;
 };
 
 struct ScanMatch {
   Pose2 T_map_robot;     ///< the aligned pose (the prior when refused)
+  /// Its covariance (x, y, yaw): the inverse of the prior's and the points' information, so
+  /// a direction the walls leave open keeps the prior's uncertainty
+  Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   bool accepted = false;
   double inlier_fraction = 0.0;
   int points = 0;
@@ -98,6 +118,10 @@ struct ScanMatch {
 /// Wall points of a scan in the robot frame (laser `laser_x_m` ahead of the centre); beams
 /// without a return and invalid readings are left out.
 std::vector<Eigen::Vector2d> ScanPoints(const robot::LaserScan& scan, double laser_x_m, int stride = 1);
+
+/// Unit surface normals of scan points in beam order, from a line fitted to each point and
+/// its neighbours (up to two either side) within `radius_m`; zero where fewer than three.
+std::vector<Eigen::Vector2d> ScanNormals(const std::vector<Eigen::Vector2d>& points, double radius_m);
 
 /// Aligns `points` (robot frame) to `field`, starting from and pulled towards `prior`
 /// (information `prior_information`, order x, y, yaw).
@@ -142,6 +166,9 @@ class ScanMatchedRobot : public robot::Robot {
   LikelihoodField field_;
   Pose2 T_map_odom_;
   Pose2 last_odom_;       ///< raw odometry at the last matched scan
+  /// The drift accumulated over the matches so far: each match's covariance (the prior's when
+  /// refused), reported with the odometry (robot::Odometry::covariance)
+  Eigen::Matrix3d drift_covariance_ = Eigen::Matrix3d::Zero();
   bool have_last_ = false;
   int accepted_ = 0, refused_ = 0;
   ScanListener listener_;
