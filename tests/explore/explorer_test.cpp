@@ -1,13 +1,16 @@
 #include "semex/explore/explorer.hpp"
 
+#include <Eigen/LU>
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <set>
 
 #include "semex/eval/place_eval.hpp"
 #include "semex/io/map_io.hpp"
 #include "semex/sim/sim_robot.hpp"
 #include "semex/sim/tour.hpp"
+#include "semex/slam/scan_matcher.hpp"
 #include "semex/world/load.hpp"
 #include "semex/world/world_spec.hpp"
 #include "support/eigen_testing.hpp"
@@ -210,6 +213,54 @@ furniture:
   // Without the rule this robot goes east first (the way the axis happens to point): 79 m
   // against 52 m for the seed.
   EXPECT_LT(paths[0], paths[1] - 15.0);
+}
+
+// The odometry edges of a scan-matched robot carry the drift it reports: along a corridor
+// (whose walls fix its width, not its length) a leg between two nodes is far more uncertain
+// along the corridor than across it; with the reported drift off, the drift model alone is
+// the same both ways.
+TEST(Explorer, CorridorLegsAreUncertainAlongTheCorridorOnly) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = world::RasterizeWorld(world::ParseWorldSpec(R"(
+semex_world: 1
+name: long-corridor
+regions:
+  - {id: 1, label: lab, name: A, rect: [0, -4, 7, 0]}
+  - {id: 2, label: corridor, name: C, rect: [0, 0, 20, 2.2]}
+doors:
+  - {name: D1, from: [3.5, 0], to: [4.5, 0]}
+furniture:
+  - {kind: desk, center: [1.5, -3.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
+)", "c.yaml"), "c.yaml");
+  std::vector<double> ratios;
+  for (const bool reported : {true, false}) {
+    sim::SimConfig sc;
+    sc.seed = 5;
+    sim::SimRobot sim(w, Pose2(4.0, -2.0, M_PI / 2), sc);
+    slam::ScanMatchedRobot robot(sim, slam::ScanMatcherConfig{});
+    ExplorerConfig ec;
+    ec.reported_drift = reported;
+    const ExploreResult r = Explore(robot, model, ec, perception::GapConfig{}, false);
+    const map::Construct* corridor = nullptr;
+    for (const map::Construct& c : r.map.constructs) if (c.label == "corridor") corridor = &c;
+    ASSERT_NE(corridor, nullptr);
+    const std::set<int> in_corridor(corridor->nodes.begin(), corridor->nodes.end());
+    // Of every odometry edge between two corridor nodes, the variance along the corridor (the
+    // world's x axis) over the variance across it (y), in the world frame.
+    std::vector<double> along_over_across;
+    for (const map::MapEdge& e : r.map.edges) {
+      if (e.kind != map::EdgeKind::kOdometry || !in_corridor.count(e.from) || !in_corridor.count(e.to)) continue;
+      if (e.T_from_to.translation().norm() < 1.5) continue;  // a leg, not a turn on the spot
+      const Eigen::Matrix2d R = r.map.FindNode(e.from)->T_map_node.Rotation();
+      const Eigen::Matrix2d cov = R * e.information.inverse().topLeftCorner<2, 2>() * R.transpose();
+      along_over_across.push_back(cov(0, 0) / cov(1, 1));
+    }
+    ASSERT_GE(along_over_across.size(), 4u) << "reported " << reported;
+    std::sort(along_over_across.begin(), along_over_across.end());
+    ratios.push_back(along_over_across[along_over_across.size() / 2]);
+  }
+  EXPECT_GT(ratios[0], 3.0);            // reported: mostly along the corridor (measured 4.8)
+  EXPECT_NEAR(ratios[1], 1.0, 0.05);    // the drift model alone: isotropic
 }
 
 // Two doors facing each other across a corridor, 1.9 m apart and offset by half a door: each is
