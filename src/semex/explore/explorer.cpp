@@ -237,6 +237,10 @@ class Explorer {
       Eigen::Matrix3d Ja, Jb;
       ComposeJacobians(p->T_odom_node, rel, &Ja, &Jb);
       cov = Ja * p->covariance * Ja.transpose() + Jb * Q * Jb.transpose();
+      // A localizer that keeps seeing the walls it mapped bounds the heading's drift; the
+      // position's drift through it then grows with the distance from the start, not with
+      // every turn ever made (a random walk of heading made 600 m of an ipa plan 2.8 m uncertain).
+      BoundHeading(&cov, drift_.sigma_rad_max);
     }
     driven_since_node_ = turned_since_node_ = 0.0;
     reported_at_chain_node_ = f.odometry.covariance.topLeftCorner<2, 2>();
@@ -831,7 +835,7 @@ class Explorer {
     const bool gap_later = g.node_id >= o.node;
     const int earlier = gap_later ? o.node : g.node_id, later = gap_later ? g.node_id : o.node;
     const std::vector<ChainEdge> edges(chain_.begin() + earlier + 1, chain_.begin() + later + 1);
-    const Eigen::Matrix2d S = TrInnovationCovariance(OdomPose(earlier), OdomPose(later), RelativeChainCovariance(edges),
+    const Eigen::Matrix2d S = TrInnovationCovariance(OdomPose(earlier), OdomPose(later), RelativeChainCovariance(edges, drift_.sigma_rad_max),
                                                      gap_later ? g.midpoint : o.midpoint, cfg_.tr_sigma_m);
     return Nis(g.midpoint - o.midpoint, S);
   }
@@ -1426,16 +1430,26 @@ bool NearerEndBehind(const CorridorRun& ahead, const CorridorRun& behind) {
   return behind.end_seen && (!ahead.end_seen || behind.distance_m < ahead.distance_m);
 }
 
-Eigen::Matrix3d RelativeChainCovariance(const std::vector<ChainEdge>& edges) {
+Eigen::Matrix3d RelativeChainCovariance(const std::vector<ChainEdge>& edges, double max_sigma_rad) {
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   Pose2 T;
   for (const ChainEdge& e : edges) {
     Eigen::Matrix3d Ja, Jb;
     ComposeJacobians(T, e.T_a_b, &Ja, &Jb);
     cov = Ja * cov * Ja.transpose() + Jb * e.covariance * Jb.transpose();
+    BoundHeading(&cov, max_sigma_rad);
     T = T * e.T_a_b;
   }
   return cov;
+}
+
+void BoundHeading(Eigen::Matrix3d* covariance, double max_sigma_rad) {
+  if (!(max_sigma_rad > 0.0) || (*covariance)(2, 2) <= max_sigma_rad * max_sigma_rad) return;
+  // D P D with D = diag(1, 1, s): the heading's variance becomes s² of it, its covariances
+  // with the position s of them, and the matrix stays positive semi-definite.
+  const double s = max_sigma_rad / std::sqrt((*covariance)(2, 2));
+  covariance->row(2) *= s;
+  covariance->col(2) *= s;
 }
 
 Eigen::Matrix2d TrInnovationCovariance(const Pose2& T_odom_earlier, const Pose2& T_odom_later,

@@ -178,8 +178,12 @@ struct ChainEdge {
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
 };
 /// Covariance (x, y, yaw) of the last node's pose in the first node's frame, composed along
-/// `edges` in order: the drift between two nodes, without the uncertainty they share.
-Eigen::Matrix3d RelativeChainCovariance(const std::vector<ChainEdge>& edges);
+/// `edges` in order: the drift between two nodes, without the uncertainty they share. The
+/// heading's variance is kept below max_sigma_rad² when that is positive (BoundHeading).
+Eigen::Matrix3d RelativeChainCovariance(const std::vector<ChainEdge>& edges, double max_sigma_rad = 0.0);
+/// Scales the heading row and column of a pose covariance so that its heading sigma is at
+/// most max_sigma_rad (0: unchanged); it stays positive semi-definite.
+void BoundHeading(Eigen::Matrix3d* covariance, double max_sigma_rad);
 /// Innovation covariance S of a TR seen again (paper Sec. III-D; docs/exploration.md has our
 /// reading): both sightings carry every pose error made before the earlier of the two nodes
 /// they were seen from, which cancels in the innovation. What is left is the later node's

@@ -37,6 +37,9 @@ struct OdometryDrift {
   double sigma_rad = 0.005;          ///< heading, per stretch [rad]
   double sigma_rad_per_m = 0.003;    ///< heading, per metre driven [rad/m]
   double sigma_rad_per_rad = 0.005;  ///< heading, per radian turned
+  /// The heading drift between any two poses stays below this (1 sigma): a localizer that
+  /// keeps seeing the walls it mapped bounds it, wheels do not (0: unbounded) [rad]
+  double sigma_rad_max = 0.0;
 };
 
 template <typename V>
@@ -46,6 +49,7 @@ void VisitConfig(OdometryDrift& c, V&& v) {
   v("sigma_rad", c.sigma_rad, "heading, per stretch [rad]");
   v("sigma_rad_per_m", c.sigma_rad_per_m, "heading, per metre driven [rad/m]");
   v("sigma_rad_per_rad", c.sigma_rad_per_rad, "heading, per radian turned");
+  v("sigma_rad_max", c.sigma_rad_max, "heading drift between any two poses stays below this (0: unbounded) [rad]");
 }
 
 /// Throws semex::Error naming `section`.<field> unless every sigma is finite and >= 0.

@@ -43,7 +43,9 @@ struct ScanMatcherConfig {
   double match_every_rad = 0.5;     ///< ...or this much turning [rad]
   /// The matched pose's drift between two poses, as the explorer is told it (RobotInfo):
   /// calibrated on generated-world runs (docs/exploration.md), about 4x less than the wheels'.
-  robot::OdometryDrift drift{0.005, 0.005, 0.001, 0.0003, 0.001};
+  /// Its heading drift is bounded (the walls it mapped are seen again): 0.011-0.017 rad RMS
+  /// between node pairs at any distance on the generated worlds, so 0.03 (1 sigma).
+  robot::OdometryDrift drift{0.005, 0.005, 0.001, 0.0003, 0.001, 0.03};
 };
 
 template <typename V>
