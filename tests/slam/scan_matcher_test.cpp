@@ -132,6 +132,17 @@ TEST(ScanMatcherConfig, BadValuesAreErrorsNamingTheField) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("scan_matching.huber_m"), std::string::npos) << e.what();
   }
+  ScanMatcherConfig angle;
+  angle.max_normal_angle_deg = 120.0;
+  try {
+    ScanMatchedRobot robot(sim, angle);
+    FAIL() << "no error for a normal angle of 120 deg";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("scan_matching.max_normal_angle_deg"), std::string::npos) << e.what();
+  }
+  ScanMatcherConfig radius;
+  radius.normal_radius_m = 0.0;
+  EXPECT_THROW(ScanMatchedRobot(sim, radius), Error);
   ScanMatcherConfig drift;
   drift.drift.sigma_rad_per_m = std::nan("");
   try {
