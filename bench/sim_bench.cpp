@@ -67,7 +67,7 @@ void BM_ScanMatch(benchmark::State& state) {
   for (int k = 0; k < 40; ++k) {
     sim.Turn(2 * M_PI / 40);
     const auto points = semex::slam::ScanPoints(sim.Scan(), sim.Info().laser_x_m);
-    field.AddScan(points, sim.TruePose(), semex::slam::ScanMatcherConfig{}.normal_radius_m);
+    field.AddScan(points, semex::slam::ScanNormals(points, semex::slam::ScanMatcherConfig{}.normal_radius_m), sim.TruePose());
     scans.push_back(points);
   }
   const semex::Pose2 truth = sim.TruePose();
@@ -92,7 +92,7 @@ void BM_LikelihoodFieldInsertScan(benchmark::State& state) {
     state.PauseTiming();
     semex::slam::LikelihoodField field(0.05, 0.6);
     state.ResumeTiming();
-    field.AddScan(points, sim.TruePose(), semex::slam::ScanMatcherConfig{}.normal_radius_m);
+    field.AddScan(points, semex::slam::ScanNormals(points, semex::slam::ScanMatcherConfig{}.normal_radius_m), sim.TruePose());
     benchmark::DoNotOptimize(field);
   }
 }

@@ -119,6 +119,16 @@ TEST(MatchScan, RefusesWhatDoesNotFit) {
   EXPECT_FALSE(MatchScan(points, LikelihoodField(0.05, 0.6), Pose2(), Eigen::Matrix3d::Identity(), c).accepted);
 }
 
+// A matcher built with `config` on `sim` throws an error naming `field`.
+void ExpectErrorNaming(robot::Robot& sim, const ScanMatcherConfig& config, const std::string& field) {
+  try {
+    ScanMatchedRobot robot(sim, config);
+    ADD_FAILURE() << "no error for a bad " << field;
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+  }
+}
+
 TEST(ScanMatcherConfig, BadValuesAreErrorsNamingTheField) {
   EXPECT_THROW(LikelihoodField(0.0, 0.6), Error);
   EXPECT_THROW(LikelihoodField(0.05, std::nan("")), Error);
@@ -126,31 +136,16 @@ TEST(ScanMatcherConfig, BadValuesAreErrorsNamingTheField) {
   sim::SimRobot sim(w, Pose2(1.0, 1.0, 0.0), sim::SimConfig{});
   ScanMatcherConfig c;
   c.huber_m = -1.0;
-  try {
-    ScanMatchedRobot robot(sim, c);
-    FAIL() << "no error for a negative huber_m";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("scan_matching.huber_m"), std::string::npos) << e.what();
-  }
+  ExpectErrorNaming(sim, c, "scan_matching.huber_m");
   ScanMatcherConfig angle;
   angle.max_normal_angle_deg = 120.0;
-  try {
-    ScanMatchedRobot robot(sim, angle);
-    FAIL() << "no error for a normal angle of 120 deg";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("scan_matching.max_normal_angle_deg"), std::string::npos) << e.what();
-  }
+  ExpectErrorNaming(sim, angle, "scan_matching.max_normal_angle_deg");
   ScanMatcherConfig radius;
   radius.normal_radius_m = 0.0;
-  EXPECT_THROW(ScanMatchedRobot(sim, radius), Error);
+  ExpectErrorNaming(sim, radius, "scan_matching.normal_radius_m");
   ScanMatcherConfig drift;
   drift.drift.sigma_rad_per_m = std::nan("");
-  try {
-    ScanMatchedRobot robot(sim, drift);
-    FAIL() << "no error for a NaN drift";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("scan_matching.drift.sigma_rad_per_m"), std::string::npos) << e.what();
-  }
+  ExpectErrorNaming(sim, drift, "scan_matching.drift.sigma_rad_per_m");
   sim::SimConfig sc;
   sc.odometry_drift.sigma_m = -0.1;
   EXPECT_THROW(sim::SimRobot(w, Pose2(1.0, 1.0, 0.0), sc), Error);

@@ -234,13 +234,7 @@ class Explorer {
         const Eigen::Matrix2d D = f.odometry.covariance.topLeftCorner<2, 2>() - reported_at_chain_node_;
         Q.topLeftCorner<2, 2>() += R.transpose() * D * R;
       }
-      Eigen::Matrix3d Ja, Jb;
-      ComposeJacobians(p->T_odom_node, rel, &Ja, &Jb);
-      cov = Ja * p->covariance * Ja.transpose() + Jb * Q * Jb.transpose();
-      // A localizer that keeps seeing the walls it mapped bounds the heading's drift; the
-      // position's drift through it then grows with the distance from the start, not with
-      // every turn ever made (a random walk of heading made 600 m of an ipa plan 2.8 m uncertain).
-      BoundHeading(&cov, drift_.sigma_rad_max);
+      cov = ComposeCovariance(p->T_odom_node, p->covariance, rel, Q, drift_.sigma_rad_max);
     }
     driven_since_node_ = turned_since_node_ = 0.0;
     reported_at_chain_node_ = f.odometry.covariance.topLeftCorner<2, 2>();
@@ -881,6 +875,8 @@ class Explorer {
     return StandBefore(g);
   }
 
+  // Where a crossing starts: 0.8 m before the doorway at `mid` (normal `n` pointing through it).
+  static Eigen::Vector2d ApproachPoint(const Eigen::Vector2d& mid, const Eigen::Vector2d& n) { return mid - 0.8 * n; }
   // Where images of a gap are taken from: the verification distance before it, on its near side.
   Eigen::Vector2d StandPoint(const perception::Gap& g) const { return g.midpoint - cfg_.verify_distance_m * g.normal; }
   // How far the robot is beyond the line of gap g, along its normal [m].
@@ -1195,7 +1191,7 @@ class Explorer {
       const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
       double d = (o.midpoint - here).norm();
       if (cfg_.cross_nearest_by_path) {
-        const auto path = Planner().Plan(here, o.midpoint - 0.8 * o.normal, &plan_workspace_);
+        const auto path = Planner().Plan(here, ApproachPoint(o.midpoint, o.normal), &plan_workspace_);
         d = path ? world::GridPlanner::PathLength(*path) : 2.0 * d;
       }
       if (d < best_d) {
@@ -1216,7 +1212,7 @@ class Explorer {
     const auto again = Remeasure(mid);
     if (!again || again->normal.dot(n) < 0.5) return false;
     if (seen) *seen = *again;
-    Drive(again->midpoint - 0.8 * again->normal);
+    Drive(ApproachPoint(again->midpoint, again->normal));
     Face(again->midpoint);
     const Eigen::Vector2d start = robot_.GetOdometry().T_odom_robot.translation();
     const Eigen::Vector2d through = again->midpoint + cfg_.cross_distance_m * again->normal;
@@ -1263,7 +1259,7 @@ class Explorer {
       const map::TransitionRegion& t = result_.map.trs[static_cast<size_t>(tr)];
       const Eigen::Vector2d n = t.construct_a == from ? o.normal : Eigen::Vector2d(-o.normal);
       Log("route: through TR" + std::to_string(tr));
-      if (!GoTo(o.midpoint - 0.8 * n) || !ThroughDoor(o.midpoint, n)) return false;
+      if (!GoTo(ApproachPoint(o.midpoint, n)) || !ThroughDoor(o.midpoint, n)) return false;
       here_construct_ = t.construct_a == from ? t.construct_b : t.construct_a;
     }
     return GoTo(goal);
@@ -1273,8 +1269,8 @@ class Explorer {
     const int tr_id = tr->id;
     const Eigen::Vector2d mid = tr_odom_[static_cast<size_t>(tr_id)].midpoint, n = tr_odom_[static_cast<size_t>(tr_id)].normal;
     Report(result_.map.FindConstruct(*construct)->name, "crossing TR" + std::to_string(tr_id));
-    if (!NavigateTo(mid - 0.8 * n, tr->construct_a)) {
-      Log("TR" + std::to_string(tr_id) + ": no way to its approach point (" + Fmt(Eigen::Vector2d(mid - 0.8 * n)) + ")");
+    if (!NavigateTo(ApproachPoint(mid, n), tr->construct_a)) {
+      Log("TR" + std::to_string(tr_id) + ": no way to its approach point (" + Fmt(ApproachPoint(mid, n)) + ")");
       return false;
     }
     perception::Gap near;
@@ -1434,12 +1430,21 @@ Eigen::Matrix3d RelativeChainCovariance(const std::vector<ChainEdge>& edges, dou
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   Pose2 T;
   for (const ChainEdge& e : edges) {
-    Eigen::Matrix3d Ja, Jb;
-    ComposeJacobians(T, e.T_a_b, &Ja, &Jb);
-    cov = Ja * cov * Ja.transpose() + Jb * e.covariance * Jb.transpose();
-    BoundHeading(&cov, max_sigma_rad);
+    cov = ComposeCovariance(T, cov, e.T_a_b, e.covariance, max_sigma_rad);
     T = T * e.T_a_b;
   }
+  return cov;
+}
+
+Eigen::Matrix3d ComposeCovariance(const Pose2& T_a, const Eigen::Matrix3d& cov_a, const Pose2& T_a_b, const Eigen::Matrix3d& step,
+                                  double max_sigma_rad) {
+  Eigen::Matrix3d Ja, Jb;
+  ComposeJacobians(T_a, T_a_b, &Ja, &Jb);
+  Eigen::Matrix3d cov = Ja * cov_a * Ja.transpose() + Jb * step * Jb.transpose();
+  // A localizer that keeps seeing the walls it mapped bounds the heading's drift; the
+  // position's drift through it then grows with the distance from the start, not with every
+  // turn ever made (a random walk of heading made 600 m of an ipa plan 2.8 m uncertain).
+  BoundHeading(&cov, max_sigma_rad);
   return cov;
 }
 

@@ -181,6 +181,10 @@ struct ChainEdge {
 /// `edges` in order: the drift between two nodes, without the uncertainty they share. The
 /// heading's variance is kept below max_sigma_rad² when that is positive (BoundHeading).
 Eigen::Matrix3d RelativeChainCovariance(const std::vector<ChainEdge>& edges, double max_sigma_rad = 0.0);
+/// One step of a chain: the covariance of T_a * T_a_b from T_a's (`cov_a`) and the step's own
+/// (`step`, in a's frame), the heading bounded (BoundHeading).
+Eigen::Matrix3d ComposeCovariance(const Pose2& T_a, const Eigen::Matrix3d& cov_a, const Pose2& T_a_b, const Eigen::Matrix3d& step,
+                                  double max_sigma_rad);
 /// Scales the heading row and column of a pose covariance so that its heading sigma is at
 /// most max_sigma_rad (0: unchanged); it stays positive semi-definite.
 void BoundHeading(Eigen::Matrix3d* covariance, double max_sigma_rad);

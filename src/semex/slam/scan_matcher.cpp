@@ -76,34 +76,37 @@ void LikelihoodField::Add(const Eigen::Vector2d& p, const Eigen::Vector2d& norma
   }
 }
 
+long long LikelihoodField::CellNearAWall(const Eigen::Vector2d& p) const {
+  if (width_ == 0 || !p.allFinite()) return -1;
+  const double u = std::floor((p.x() - origin_.x()) / resolution_), v = std::floor((p.y() - origin_.y()) / resolution_);
+  if (u < 0 || v < 0 || u >= width_ || v >= height_) return -1;
+  const size_t c = static_cast<size_t>(v) * static_cast<size_t>(width_) + static_cast<size_t>(u);
+  return distance_[c] >= max_distance_ ? -1 : static_cast<long long>(c);
+}
+
 double LikelihoodField::Distance(const Eigen::Vector2d& p, Eigen::Vector2d* direction) const {
   if (direction) direction->setZero();
-  if (width_ == 0 || !p.allFinite()) return max_distance_;
-  const double u = std::floor((p.x() - origin_.x()) / resolution_), v = std::floor((p.y() - origin_.y()) / resolution_);
-  if (u < 0 || v < 0 || u >= width_ || v >= height_) return max_distance_;
-  const size_t c = static_cast<size_t>(v) * static_cast<size_t>(width_) + static_cast<size_t>(u);
-  if (distance_[c] >= max_distance_) return max_distance_;
+  const long long c = CellNearAWall(p);
+  if (c < 0) return max_distance_;
   // The distance to the wall point nearest to this cell's centre, from p itself.
-  const Eigen::Vector2d e = p - nearest_[c].cast<double>();
+  const Eigen::Vector2d e = p - nearest_[static_cast<size_t>(c)].cast<double>();
   const double d = e.norm();
   if (direction && d > 1e-9) *direction = e / d;
   return std::min(d, max_distance_);
 }
 
-void LikelihoodField::AddScan(const std::vector<Eigen::Vector2d>& points, const Pose2& T_map_robot, double normal_radius_m) {
-  const std::vector<Eigen::Vector2d> normals = ScanNormals(points, normal_radius_m);
+void LikelihoodField::AddScan(const std::vector<Eigen::Vector2d>& points, const std::vector<Eigen::Vector2d>& normals,
+                              const Pose2& T_map_robot) {
+  if (normals.size() != points.size()) throw Error("", "normals", "one per scan point, not " + std::to_string(normals.size()) + " for " + std::to_string(points.size()));
   const Eigen::Matrix2d R = T_map_robot.Rotation();
   for (size_t i = 0; i < points.size(); ++i) Add(T_map_robot * points[i], R * normals[i]);
 }
 
 bool LikelihoodField::Nearest(const Eigen::Vector2d& p, Eigen::Vector2d* point, Eigen::Vector2d* normal) const {
-  if (width_ == 0 || !p.allFinite()) return false;
-  const double u = std::floor((p.x() - origin_.x()) / resolution_), v = std::floor((p.y() - origin_.y()) / resolution_);
-  if (u < 0 || v < 0 || u >= width_ || v >= height_) return false;
-  const size_t c = static_cast<size_t>(v) * static_cast<size_t>(width_) + static_cast<size_t>(u);
-  if (distance_[c] >= max_distance_) return false;
-  *point = nearest_[c].cast<double>();
-  *normal = normal_[c].cast<double>();
+  const long long c = CellNearAWall(p);
+  if (c < 0) return false;
+  *point = nearest_[static_cast<size_t>(c)].cast<double>();
+  *normal = normal_[static_cast<size_t>(c)].cast<double>();
   return (p - *point).norm() < max_distance_;
 }
 
@@ -151,14 +154,18 @@ std::vector<Eigen::Vector2d> ScanPoints(const robot::LaserScan& scan, double las
 
 ScanMatch MatchScan(const std::vector<Eigen::Vector2d>& points, const LikelihoodField& field, const Pose2& prior,
                     const Eigen::Matrix3d& prior_information, const ScanMatcherConfig& config) {
+  return MatchScan(points, ScanNormals(points, config.normal_radius_m), field, prior, prior_information, config);
+}
+
+ScanMatch MatchScan(const std::vector<Eigen::Vector2d>& points, const std::vector<Eigen::Vector2d>& normals, const LikelihoodField& field,
+                    const Pose2& prior, const Eigen::Matrix3d& prior_information, const ScanMatcherConfig& config) {
+  if (normals.size() != points.size()) throw Error("", "normals", "one per scan point, not " + std::to_string(normals.size()) + " for " + std::to_string(points.size()));
   ScanMatch m;
   m.T_map_robot = prior;
   m.points = static_cast<int>(points.size());
   if (points.empty() || field.empty()) return m;
   Eigen::Vector3d x = prior.Vector();
   const double w_point = 1.0 / (config.point_sigma_m * config.point_sigma_m);
-  const std::vector<Eigen::Vector2d> normals =
-      config.point_to_line ? ScanNormals(points, config.normal_radius_m) : std::vector<Eigen::Vector2d>(points.size(), Eigen::Vector2d::Zero());
   const double min_cos = std::cos(config.max_normal_angle_deg * M_PI / 180.0);
   for (int it = 0; it < config.iterations; ++it) {
     m.iterations = it + 1;
@@ -240,6 +247,7 @@ void ScanMatchedRobot::Correct(const robot::LaserScan& scan, const Pose2& T_odom
   if (!config_.enabled) return;
   const Pose2 prior = T_map_odom_ * T_odom_robot;
   const std::vector<Eigen::Vector2d> points = ScanPoints(scan, robot_.Info().laser_x_m, config_.point_stride);
+  const std::vector<Eigen::Vector2d> normals = ScanNormals(points, config_.normal_radius_m);  // for the match and the map
   Pose2 T = prior;
   if (!field_.empty() && have_last_) {
     // The prior's uncertainty grows with the motion since the last scan.
@@ -248,7 +256,7 @@ void ScanMatchedRobot::Correct(const robot::LaserScan& scan, const Pose2& T_odom
     const double s_xy = config_.prior_sigma_m + config_.prior_sigma_per_m * d;
     const double s_th = config_.prior_sigma_rad + config_.prior_sigma_rad_per_rad * turned + config_.prior_sigma_rad_per_m * d;
     const Eigen::Matrix3d info = Eigen::Vector3d(1 / (s_xy * s_xy), 1 / (s_xy * s_xy), 1 / (s_th * s_th)).asDiagonal();
-    const ScanMatch m = MatchScan(points, field_, prior, info, config_);
+    const ScanMatch m = MatchScan(points, normals, field_, prior, info, config_);
     if (m.accepted) {
       T = m.T_map_robot;
       T_map_odom_ = T * T_odom_robot.Inverse();
@@ -261,7 +269,7 @@ void ScanMatchedRobot::Correct(const robot::LaserScan& scan, const Pose2& T_odom
   }
   // New walls join the field at the best pose there is: a refused match (little overlap: a
   // new room coming into view) maps them at the prior.
-  field_.AddScan(points, T, config_.normal_radius_m);
+  field_.AddScan(points, normals, T);
   last_odom_ = T_odom_robot;
   have_last_ = true;
 }

@@ -83,8 +83,8 @@ class LikelihoodField {
   /// `normal`: the wall's unit normal at p, zero when unknown.
   /// Point to line, a point without one is no match (MatchScan).
   void Add(const Eigen::Vector2d& p, const Eigen::Vector2d& normal = Eigen::Vector2d::Zero());
-  /// A scan's points (robot frame, beam order) at T_map_robot, with their normals (ScanNormals).
-  void AddScan(const std::vector<Eigen::Vector2d>& points, const Pose2& T_map_robot, double normal_radius_m);
+  /// A scan's points at T_map_robot, with their normals (both in the robot frame; ScanNormals).
+  void AddScan(const std::vector<Eigen::Vector2d>& points, const std::vector<Eigen::Vector2d>& normals, const Pose2& T_map_robot);
   /// Distance [m] from p to the wall point nearest to p's cell, and the unit direction from
   /// that point to p (the distance's gradient); max_distance_m and zero where no wall is near.
   double Distance(const Eigen::Vector2d& p, Eigen::Vector2d* direction = nullptr) const;
@@ -95,6 +95,8 @@ class LikelihoodField {
 
  private:
   void EnsureCovers(const Eigen::Vector2d& p);
+  /// The index of p's cell when it lies in the grid within max_distance_m of a wall, else -1.
+  long long CellNearAWall(const Eigen::Vector2d& p) const;
 
   double resolution_, max_distance_;
   int radius_cells_;
@@ -129,6 +131,10 @@ std::vector<Eigen::Vector2d> ScanNormals(const std::vector<Eigen::Vector2d>& poi
 /// (information `prior_information`, order x, y, yaw).
 ScanMatch MatchScan(const std::vector<Eigen::Vector2d>& points, const LikelihoodField& field, const Pose2& prior,
                     const Eigen::Matrix3d& prior_information, const ScanMatcherConfig& config);
+/// The same, with the points' normals (ScanNormals) already computed: a robot that also maps
+/// the scan computes them once.
+ScanMatch MatchScan(const std::vector<Eigen::Vector2d>& points, const std::vector<Eigen::Vector2d>& normals, const LikelihoodField& field,
+                    const Pose2& prior, const Eigen::Matrix3d& prior_information, const ScanMatcherConfig& config);
 
 /// A robot whose odometry is the scan-matched pose. Goals given in that frame reach the
 /// wrapped robot through its goal frame, the correction T_map_odom (ROS's map -> odom
