@@ -286,6 +286,25 @@ TEST(CheckLocalizerConfig, NamesTheFieldThatCannotWork) {
   c = LocalizerConfig{};
   c.ransac_reprojection_px = std::nan("");
   EXPECT_THROW(CheckLocalizerConfig(c), std::invalid_argument);
+  auto expect_named = [](const LocalizerConfig& bad, const std::string& field) {
+    try {
+      CheckLocalizerConfig(bad);
+      ADD_FAILURE() << field << ": no error";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  };
+  c = LocalizerConfig{};
+  c.retrieval = "flann";
+  expect_named(c, "localize.retrieval");
+  c = LocalizerConfig{};
+  c.vocabulary_tree.branching = 1;
+  expect_named(c, "localize.vocabulary_tree.branching");
+  c.retrieval = "classifier";  // the tree is not used
+  EXPECT_NO_THROW(CheckLocalizerConfig(c));
+  c = LocalizerConfig{};
+  c.max_places = 0;
+  expect_named(c, "localize.max_places");
 }
 
 // A scene repeated 3 m to the side (a corridor's pilasters): half the query's correspondences go

@@ -9,6 +9,7 @@
 #include <map>
 #include <stdexcept>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/hal/hal.hpp>
 #include <opencv2/features2d.hpp>
 #include <tbb/parallel_for.h>
 
@@ -178,11 +179,13 @@ std::vector<cv::DMatch> EpipolarMatches(const perception::ImageFeatures& a, cons
 
 Localizer::Localizer(const map::HybridMap& map, std::vector<MapImage> images, const perception::Vocabulary& vocabulary,
                      const LocalizerConfig& config)
-    : camera_(map.camera), images_(std::move(images)), vocabulary_(vocabulary), index_(vocabulary.size()), config_(config) {
+    : camera_(map.camera), images_(std::move(images)), vocabulary_(vocabulary), index_(1), config_(config) {
   CheckLocalizerConfig(config_);
-  for (const MapImage& im : images_) {
-    index_.Add(im.features.size() ? vocabulary_.Assign(perception::DescriptorsAsFloat(im.features)) : std::vector<int>{});
-  }
+  std::vector<cv::Mat> descriptors;
+  for (const MapImage& im : images_) descriptors.push_back(perception::DescriptorsAsFloat(im.features));
+  if (config_.retrieval == "tree") tree_ = perception::VocabularyTree::Train(descriptors, config_.vocabulary_tree);
+  index_ = perception::ImageIndex(config_.retrieval == "tree" ? tree_.size() : vocabulary_.size());
+  for (const cv::Mat& d : descriptors) index_.Add(Words(d));
   index_.Finalize();
   for (const map::ImageNode& n : map.nodes) node_covariance_[n.id] = n.covariance;
   if (config_.laser_depth) walls_ = BuildWallGrid(map, 0.05);
@@ -546,6 +549,11 @@ double WallGrid::Cast(const Eigen::Vector2d& from, const Eigen::Vector2d& dir, d
   return -1.0;
 }
 
+std::vector<int> Localizer::Words(const cv::Mat& descriptors) const {
+  if (descriptors.empty()) return {};
+  return config_.retrieval == "tree" ? tree_.Assign(descriptors) : vocabulary_.Assign(descriptors);
+}
+
 std::map<int, cv::Point3d> Localizer::ViewPoints(int view) const {
   std::map<int, cv::Point3d> out;
   if (view < 0 || static_cast<size_t>(view) >= point_of_keypoint_.size()) return out;
@@ -555,6 +563,17 @@ std::map<int, cv::Point3d> Localizer::ViewPoints(int view) const {
   }
   return out;
 }
+
+namespace {
+
+std::string AmbiguityReason(double apart_m, int rival_support, int support) {
+  char why[128];
+  std::snprintf(why, sizeof(why), "ambiguous: another place fits too (%.1f m away, %d against %d matched points)", apart_m, rival_support,
+                support);
+  return why;
+}
+
+}  // namespace
 
 Localization Localizer::Localize(const perception::ImageFeatures& query) const {
   Localization r;
@@ -571,8 +590,8 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
   // (by the map's poses) are verified too: the index's coarse words often rank a
   // neighbouring view of the same place below look-alikes elsewhere, and those neighbours
   // hold the 3D points the query sees.
-  const std::vector<int> words = vocabulary_.Assign(perception::DescriptorsAsFloat(query));
-  std::vector<std::pair<std::vector<cv::DMatch>, int>> verified;
+  const std::vector<int> words = Words(perception::DescriptorsAsFloat(query));
+  std::vector<VerifiedView> verified;
   std::vector<bool> tried(images_.size(), false);
   for (const auto& [id, score] : index_.Query(words, config_.candidates)) {
     verified.push_back({perception::MatchFeatures(query, images_[static_cast<size_t>(id)].features, config_.matching), id});
@@ -610,30 +629,97 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
     std::stable_sort(verified.begin(), verified.end(), by_matches);
     r.matches = static_cast<int>(verified.front().first.size());
   }
-  // Until a pose says otherwise, the best-matching image is the nearest.
-  r.node = images_[static_cast<size_t>(verified.front().second)].node;
-  r.view = images_[static_cast<size_t>(verified.front().second)].view;
-  // 2.-3. The query's verified matches to map keypoints that have a 3D point are its 2D-3D
-  // correspondences (one per query keypoint and per map point, best-matching view first).
-  std::vector<cv::Point3d> object;
-  std::vector<cv::Point2d> image;
-  std::vector<int> source;  // the map view each correspondence came from
+  // 2.-3. Each place the verified views show is solved on its own: the views are grouped by
+  // their map poses (a seed view and the verified views near it, facing its way), so a
+  // look-alike elsewhere with many matches cannot crowd out, or claim the query keypoints
+  // of, the right place's correspondences. The place whose pose the most verified
+  // correspondences support wins; another place almost as well supported makes it ambiguous.
+  std::vector<PlaceCorrespondences> places;
+  for (const std::vector<size_t>& place : GroupIntoPlaces(verified)) places.push_back(Correspondences(query, verified, place));
+  // Most correspondences first: a place with fewer than the ambiguity share of the best
+  // pose's support can neither win nor make it ambiguous, and is not solved.
+  std::stable_sort(places.begin(), places.end(), [](const auto& a, const auto& b) { return a.object.size() > b.object.size(); });
+  std::vector<Localization> solved;
+  size_t best = 0;
+  for (const PlaceCorrespondences& place : places) {
+    if (!solved.empty() && solved[best].localized &&
+        static_cast<double>(place.object.size()) < std::max(config_.ambiguity_ratio, 1e-9) * solved[best].verified_inliers) {
+      break;
+    }
+    solved.push_back(SolvePlace(query, verified, place));
+    const Localization& s = solved.back();
+    if (s.localized && (!solved[best].localized || s.verified_inliers > solved[best].verified_inliers)) best = solved.size() - 1;
+  }
+  r = solved[best];
+  if (!r.localized || config_.ambiguity_ratio <= 0.0) return r;
+  for (size_t i = 0; i < solved.size(); ++i) {
+    if (i == best || solved[i].verified_inliers < config_.min_ransac_inliers) continue;
+    const double apart = (solved[i].T_map_camera.translation() - r.T_map_camera.translation()).norm();
+    if (apart > config_.ambiguity_distance_m && solved[i].verified_inliers >= config_.ambiguity_ratio * r.verified_inliers) {
+      r.localized = false;
+      r.reason = AmbiguityReason(apart, solved[i].verified_inliers, r.verified_inliers);
+      return r;
+    }
+  }
+  return r;
+}
+
+std::vector<std::vector<size_t>> Localizer::GroupIntoPlaces(const std::vector<VerifiedView>& verified) const {
+  std::vector<std::vector<size_t>> places;
+  std::vector<int> seeds;  // the map image each place is around
+  for (size_t v = 0; v < verified.size(); ++v) {
+    if (v > 0 && static_cast<int>(verified[v].first.size()) < config_.min_view_matches) break;  // sorted by matches
+    const MapImage& I = images_[static_cast<size_t>(verified[v].second)];
+    bool joined = false;
+    for (size_t p = 0; p < places.size() && !joined; ++p) {
+      const MapImage& S = images_[static_cast<size_t>(seeds[p])];
+      if ((I.T_map_camera.translation() - S.T_map_camera.translation()).norm() > config_.expand_radius_m ||
+          std::abs(NormalizeAngle(I.T_map_camera.yaw() - S.T_map_camera.yaw())) > config_.expand_angle_rad) {
+        continue;
+      }
+      joined = true;
+      if (static_cast<int>(places[p].size()) < config_.max_views) places[p].push_back(v);
+    }
+    if (!joined && static_cast<int>(places.size()) < config_.max_places) {
+      places.push_back({v});
+      seeds.push_back(verified[v].second);
+    }
+  }
+  return places;
+}
+
+Localizer::PlaceCorrespondences Localizer::Correspondences(const perception::ImageFeatures& query, const std::vector<VerifiedView>& verified,
+                                                           const std::vector<size_t>& place) const {
+  PlaceCorrespondences c;
+  c.first_view = place.front();
   std::vector<bool> used(query.size(), false), point_used(points_.size(), false);
-  for (size_t v = 0; v < verified.size() && static_cast<int>(v) < config_.max_views; ++v) {
-    if (v > 0 && static_cast<int>(verified[v].first.size()) < config_.min_view_matches) break;
+  for (const size_t v : place) {  // best-matching view first
     const std::vector<int>& point_of = point_of_keypoint_[static_cast<size_t>(verified[v].second)];
     for (const cv::DMatch& m : verified[v].first) {
       const int p = point_of[static_cast<size_t>(m.trainIdx)];
       if (p < 0 || used[static_cast<size_t>(m.queryIdx)] || point_used[static_cast<size_t>(p)]) continue;
       used[static_cast<size_t>(m.queryIdx)] = true;
       point_used[static_cast<size_t>(p)] = true;
-      ++r.points;
-      object.push_back(points_[static_cast<size_t>(p)]);
+      c.object.push_back(points_[static_cast<size_t>(p)]);
       const cv::Point2f& q = query.keypoints[static_cast<size_t>(m.queryIdx)].pt;
-      image.emplace_back(q.x, q.y);
-      source.push_back(static_cast<int>(v));
+      c.image.emplace_back(q.x, q.y);
+      c.source.push_back(v);
     }
   }
+  return c;
+}
+
+Localization Localizer::SolvePlace(const perception::ImageFeatures& query, const std::vector<VerifiedView>& verified,
+                                   const PlaceCorrespondences& place) const {
+  Localization r;
+  // Until a pose says otherwise, the place's best-matching image is the nearest.
+  r.node = images_[static_cast<size_t>(verified[place.first_view].second)].node;
+  r.view = images_[static_cast<size_t>(verified[place.first_view].second)].view;
+  r.matches = static_cast<int>(verified[place.first_view].first.size());
+  const std::vector<cv::Point3d>& object = place.object;
+  const std::vector<cv::Point2d>& image = place.image;
+  const std::vector<size_t>& source = place.source;
+  r.points = static_cast<int>(object.size());
   if (static_cast<int>(object.size()) < std::max(6, config_.min_inliers)) {
     r.reason = "too few 3D points matched (" + std::to_string(object.size()) + ")";
     return r;
@@ -684,7 +770,7 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
     // The nearest image is the one whose matches support the pose most: the best-matching
     // image may be a look-alike elsewhere whose matches RANSAC rejected.
     std::vector<int> support(verified.size(), 0);
-    for (const int i : verified_inliers) ++support[static_cast<size_t>(source[static_cast<size_t>(i)])];
+    for (const int i : verified_inliers) ++support[source[static_cast<size_t>(i)]];
     nearest = static_cast<size_t>(std::max_element(support.begin(), support.end()) - support.begin());
     r.node = images_[static_cast<size_t>(verified[nearest].second)].node;
     r.view = images_[static_cast<size_t>(verified[nearest].second)].view;
@@ -696,10 +782,7 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
                                                      config_.min_ransac_inliers, config_.max_height_error_m);
       const double apart = (second.T_map_camera.translation() - T.translation()).norm();
       if (second.found && apart > config_.ambiguity_distance_m && second.support >= config_.ambiguity_ratio * r.verified_inliers) {
-        char why[128];
-        std::snprintf(why, sizeof(why), "ambiguous: another place fits too (%.1f m away, %d against %d matched points)", apart,
-                      second.support, r.verified_inliers);
-        r.reason = why;
+        r.reason = AmbiguityReason(apart, second.support, r.verified_inliers);
         return r;
       }
     }
@@ -749,6 +832,7 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
   return r;
 }
 
+
 RansacPlanarPose PlanarPoseByRansac(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const map::CameraModel& camera,
                                     double threshold_px, int iterations) {
   RansacPlanarPose p;
@@ -772,11 +856,21 @@ RansacPlanarPose PlanarPoseByRansac(const std::vector<cv::Point3d>& object, cons
 }
 
 void CheckLocalizerConfig(const LocalizerConfig& c) {
-  const std::pair<const char*, int> counts[] = {{"candidates", c.candidates}, {"max_views", c.max_views},
+  const std::pair<const char*, int> counts[] = {{"candidates", c.candidates}, {"max_views", c.max_views}, {"max_places", c.max_places},
                                                 {"ransac_iterations", c.ransac_iterations}, {"ambiguity_iterations", c.ambiguity_iterations},
                                                 {"min_ransac_inliers", c.min_ransac_inliers}, {"min_inliers", c.min_inliers}};
   for (const auto& [name, v] : counts) {
     if (v < 1) throw std::invalid_argument(std::string("localize.") + name + " must be at least 1, not " + std::to_string(v));
+  }
+  if (c.retrieval != "tree" && c.retrieval != "classifier") {
+    throw std::invalid_argument("localize.retrieval must be tree or classifier, not '" + c.retrieval + "'");
+  }
+  if (c.retrieval == "tree") {
+    try {
+      perception::CheckVocabularyTreeConfig(c.vocabulary_tree);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("localize.") + e.what());
+    }
   }
   const std::pair<const char*, double> positive[] = {{"ransac_reprojection_px", c.ransac_reprojection_px},
                                                      {"epipolar_tolerance_px", c.epipolar_tolerance_px},
@@ -823,6 +917,35 @@ void Localizer::MatchByProjection(const perception::ImageFeatures& query, const 
     int point;
   };
   std::vector<Candidate> best(query.size(), {std::numeric_limits<float>::max(), -1});
+  // The query keypoints in buckets of radius_px, so each projection looks at the keypoints of
+  // the 3 x 3 buckets around it only.
+  const double cell = std::max(1.0, radius_px);
+  const int bw = static_cast<int>(std::ceil((camera_.width + 2.0 * cell) / cell)) + 1;
+  const int bh = static_cast<int>(std::ceil((camera_.height + 2.0 * cell) / cell)) + 1;
+  auto bucket_of = [&](double u, double w) {
+    const int bx = std::clamp(static_cast<int>(std::floor((u + cell) / cell)), 0, bw - 1);
+    const int by = std::clamp(static_cast<int>(std::floor((w + cell) / cell)), 0, bh - 1);
+    return std::pair<int, int>(bx, by);
+  };
+  std::vector<std::vector<int>> buckets(static_cast<size_t>(bw) * static_cast<size_t>(bh));
+  for (size_t k = 0; k < query.size(); ++k) {
+    const auto [bx, by] = bucket_of(query.keypoints[k].pt.x, query.keypoints[k].pt.y);
+    buckets[static_cast<size_t>(by) * static_cast<size_t>(bw) + static_cast<size_t>(bx)].push_back(static_cast<int>(k));
+  }
+  // Squared distances: the ratio test compares them with the ratio squared.
+  auto distance2 = [&](int k, int view, int keypoint) -> float {
+    const cv::Mat& other = images_[static_cast<size_t>(view)].features.descriptors;
+    if (query.binary) {
+      const float d = static_cast<float>(cv::hal::normHamming(query.descriptors.ptr<uchar>(k), other.ptr<uchar>(keypoint), query.descriptors.cols));
+      return d * d;
+    }
+    const float* a = query.descriptors.ptr<float>(k);
+    const float* b = other.ptr<float>(keypoint);
+    float sum = 0.0f;
+    for (int i = 0; i < query.descriptors.cols; ++i) sum += (a[i] - b[i]) * (a[i] - b[i]);
+    return sum;
+  };
+  const float ratio2 = static_cast<float>(config_.projection_ratio * config_.projection_ratio);
   for (size_t v = 0; v < images_.size(); ++v) {
     if ((images_[v].T_map_camera.translation() - T.translation()).norm() > config_.guided_view_radius_m) continue;
     if (std::abs(NormalizeAngle(images_[v].T_map_camera.yaw() - T.yaw())) > config_.expand_angle_rad + 0.5) continue;
@@ -838,24 +961,25 @@ void Localizer::MatchByProjection(const perception::ImageFeatures& query, const 
       // view that saw the point; ratio test against the next keypoint there.
       float d1 = std::numeric_limits<float>::max(), d2 = d1;
       int k1 = -1;
-      for (size_t k = 0; k < query.size(); ++k) {
-        const cv::Point2f& q = query.keypoints[k].pt;
-        if (std::abs(q.x - u) > radius_px || std::abs(q.y - w) > radius_px) continue;
-        float d = std::numeric_limits<float>::max();
-        for (const auto& [ov, okp] : point_views_[static_cast<size_t>(p)]) {
-          d = std::min(d, static_cast<float>(cv::norm(query.descriptors.row(static_cast<int>(k)),
-                                                      images_[static_cast<size_t>(ov)].features.descriptors.row(okp),
-                                                      query.binary ? cv::NORM_HAMMING : cv::NORM_L2)));
-        }
-        if (d < d1) {
-          d2 = d1;
-          d1 = d;
-          k1 = static_cast<int>(k);
-        } else if (d < d2) {
-          d2 = d;
+      const auto [cx, cy] = bucket_of(u, w);
+      for (int by = std::max(0, cy - 1); by <= std::min(bh - 1, cy + 1); ++by) {
+        for (int bx = std::max(0, cx - 1); bx <= std::min(bw - 1, cx + 1); ++bx) {
+          for (const int k : buckets[static_cast<size_t>(by) * static_cast<size_t>(bw) + static_cast<size_t>(bx)]) {
+            const cv::Point2f& q = query.keypoints[static_cast<size_t>(k)].pt;
+            if (std::abs(q.x - u) > radius_px || std::abs(q.y - w) > radius_px) continue;
+            float d = std::numeric_limits<float>::max();
+            for (const auto& [ov, okp] : point_views_[static_cast<size_t>(p)]) d = std::min(d, distance2(k, ov, okp));
+            if (d < d1) {
+              d2 = d1;
+              d1 = d;
+              k1 = k;
+            } else if (d < d2) {
+              d2 = d;
+            }
+          }
         }
       }
-      if (k1 < 0 || d1 >= config_.projection_ratio * d2) continue;
+      if (k1 < 0 || d1 >= ratio2 * d2) continue;
       if (d1 < best[static_cast<size_t>(k1)].distance) best[static_cast<size_t>(k1)] = {d1, p};
     }
   }

@@ -21,18 +21,25 @@
 #include "semex/perception/image_index.hpp"
 #include "semex/perception/image_matching.hpp"
 #include "semex/perception/vocabulary.hpp"
+#include "semex/perception/vocabulary_tree.hpp"
 
 namespace semex::localize {
 
 struct LocalizerConfig {
   // Step 1: the nearest image.
+  /// The words the index retrieves by: "tree", a vocabulary tree trained on the map's own
+  /// images when the map is loaded (fine words: docs/localization.md), or "classifier", the
+  /// place classifier's vocabulary (1000 words trained for LAB / CORRIDOR / TR / HTC).
+  std::string retrieval = "tree";
+  perception::VocabularyTreeConfig vocabulary_tree;
   int candidates = 16;              ///< images the index pre-selects for verification
   int min_matches = 12;             ///< the nearest image must share at least this many matches
   int expand_around = 3;            ///< the map views around this many best-matching images are verified too (measured: docs/localization.md)
   double expand_radius_m = 3.0;     ///< ...those this close to such an image's camera [m]
   double expand_angle_rad = 1.2;    ///< ...when they face within this of it [rad]
   int max_expanded = 6;             ///< at most this many such views around each (nearest first)
-  int max_views = 6;                ///< verified map images whose 3D points the query may use
+  int max_views = 6;                ///< verified map images of one place whose 3D points the query may use
+  int max_places = 3;               ///< places (a view and the verified views near it) solved on their own
   int min_view_matches = 10;        ///< matches a view after the nearest needs to be used
   // Step 2: the map's 3D points, triangulated once from overlapping views of adjacent nodes.
   int max_neighbours = 10;          ///< adjacent node images each view is triangulated with
@@ -89,13 +96,16 @@ struct LocalizerConfig {
 
 template <typename V>
 void VisitConfig(LocalizerConfig& c, V&& v) {
+  v("retrieval", c.retrieval, "words the index retrieves by: tree (trained on the map's images at load) or classifier");
+  v.Section("vocabulary_tree", c.vocabulary_tree);
   v("candidates", c.candidates, "images the index pre-selects for verification");
   v("min_matches", c.min_matches, "matches the nearest image needs");
   v("expand_around", c.expand_around, "the map views around this many best-matching images are verified too");
   v("expand_radius_m", c.expand_radius_m, "...those this close to such an image's camera [m]");
   v("expand_angle_rad", c.expand_angle_rad, "...when they face within this of it [rad]");
   v("max_expanded", c.max_expanded, "at most this many such views around each");
-  v("max_views", c.max_views, "verified map images whose 3D points the query may use");
+  v("max_views", c.max_views, "verified map images of one place whose 3D points the query may use");
+  v("max_places", c.max_places, "places (a verified view and the verified views near it) solved on their own");
   v("min_view_matches", c.min_view_matches, "matches a view after the nearest needs to be used");
   v("max_neighbours", c.max_neighbours, "adjacent node images each view is triangulated with");
   v("min_parallax_rad", c.min_parallax_rad, "a 3D point's rays must meet at least at this angle [rad]");
@@ -272,14 +282,40 @@ class Localizer {
   /// adjacent view pairs of step 2, `P` every view's projection matrix, `median_distance` the
   /// median descriptor distance of their epipolar matches.
   void AddLaserDepthPoints(const std::vector<std::pair<int, int>>& pairs, const std::vector<cv::Matx34d>& P, double median_distance);
+  /// A verified map view: the query's matches with it and its index in images_.
+  using VerifiedView = std::pair<std::vector<cv::DMatch>, int>;
+  /// The verified views (sorted by matches) grouped into places: each place is a view with at
+  /// least min_view_matches (the first: any) that no earlier place's first view lies near
+  /// (expand_radius_m, expand_angle_rad), and the later views near it; at most max_places
+  /// places of max_views views. Indices into `verified`.
+  std::vector<std::vector<size_t>> GroupIntoPlaces(const std::vector<VerifiedView>& verified) const;
+  /// One place's 2D-3D correspondences: the query's verified matches to map keypoints that
+  /// have a 3D point, one per query keypoint and per map point, best-matching view first.
+  struct PlaceCorrespondences {
+    size_t first_view = 0;           ///< the place's best-matching view (index into verified)
+    std::vector<cv::Point3d> object;
+    std::vector<cv::Point2d> image;
+    std::vector<size_t> source;      ///< the verified view each came from
+  };
+  PlaceCorrespondences Correspondences(const perception::ImageFeatures& query, const std::vector<VerifiedView>& verified,
+                                       const std::vector<size_t>& place) const;
+  /// Step 3 on one place's correspondences: PnP, guided matching and the checks. Not
+  /// localized (with the reason) when any check fails; T_map_camera and verified_inliers are
+  /// set once a pose is found.
+  Localization SolvePlace(const perception::ImageFeatures& query, const std::vector<VerifiedView>& verified,
+                          const PlaceCorrespondences& place) const;
   /// Correspondences by projection: each map point near `T` that projects into the query is
   /// matched with the query keypoints within `radius_px` of its projection.
   void MatchByProjection(const perception::ImageFeatures& query, const Pose2& T, double radius_px, std::vector<cv::Point3d>* object,
                          std::vector<cv::Point2d>* image) const;
 
+  /// The retrieval words of one image's float descriptors (config retrieval).
+  std::vector<int> Words(const cv::Mat& descriptors) const;
+
   map::CameraModel camera_;
   std::vector<MapImage> images_;
   const perception::Vocabulary& vocabulary_;
+  perception::VocabularyTree tree_;  ///< trained on the map's images (retrieval "tree")
   perception::ImageIndex index_;
   LocalizerConfig config_;
   std::vector<cv::Point3d> points_;
