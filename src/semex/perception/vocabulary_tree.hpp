@@ -18,7 +18,7 @@ namespace semex::perception {
 
 struct VocabularyTreeConfig {
   int branching = 10;                     ///< centres per node (k of each k-means)
-  int depth = 4;                          ///< levels: up to branching^depth words
+  int depth = 5;                          ///< levels: up to branching^depth words (measured: docs/localization.md)
   int iterations = 8;                     ///< Lloyd iterations per node
   int max_training_descriptors = 100000;  ///< the tree is trained on at most this many (seeded subsample)
   std::uint64_t seed = 1;
