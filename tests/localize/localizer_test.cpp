@@ -341,10 +341,16 @@ TEST(SecondHypothesis, FindsTheRivalOfARepeatedScene) {
 // End to end on a small map of exact node poses in the first lab of paper-floor (3 x 3 nodes,
 // 3 views each): its 3D points lie where the renderer's depth says, queries between the nodes
 // are localized within 0.25 m and 5 deg, none is more than 1 m off, and a featureless image is
-// "not localized".
-TEST(Localizer, LocalizesRenderedQueriesInASmallMap) {
+// "not localized"; with either retrieval (the map's vocabulary tree, the default, or the
+// classifier's vocabulary).
+class LocalizerEndToEnd : public ::testing::TestWithParam<std::string> {};
+
+INSTANTIATE_TEST_SUITE_P(Retrieval, LocalizerEndToEnd, ::testing::Values("tree", "classifier"));
+
+TEST_P(LocalizerEndToEnd, LocalizesRenderedQueriesInASmallMap) {
   const sim::CameraConfig camera_config;
-  const LocalizerConfig config;
+  LocalizerConfig config;
+  config.retrieval = GetParam();
   map::HybridMap m;
   m.camera = Camera();
   RenderedViews views;

@@ -587,9 +587,9 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
   }
   // 1. The nearest images: index pre-selection, then descriptor matching (ratio test and a
   // fundamental-matrix check). The best is "the nearest image". The map views around it
-  // (by the map's poses) are verified too: the index's coarse words often rank a
-  // neighbouring view of the same place below look-alikes elsewhere, and those neighbours
-  // hold the 3D points the query sees.
+  // (by the map's poses) are verified too: the index may rank a neighbouring view of the
+  // same place below look-alikes elsewhere, and those neighbours hold the 3D points the
+  // query sees.
   const std::vector<int> words = Words(perception::DescriptorsAsFloat(query));
   std::vector<VerifiedView> verified;
   std::vector<bool> tried(images_.size(), false);
@@ -831,7 +831,6 @@ Localization Localizer::SolvePlace(const perception::ImageFeatures& query, const
   r.localized = true;
   return r;
 }
-
 
 RansacPlanarPose PlanarPoseByRansac(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const map::CameraModel& camera,
                                     double threshold_px, int iterations) {

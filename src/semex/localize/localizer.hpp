@@ -1,11 +1,14 @@
 #pragma once
 // Image-based localization in a hybrid map (paper Sec. III-E):
-//  1. the nearest node image: a bag-of-words inverted index pre-selects candidates, which are
-//     verified by descriptor matching (ratio test, mutual check, RANSAC fundamental matrix);
+//  1. the nearest node image: a bag-of-words inverted index (words of a vocabulary tree
+//     trained on the map's own images) pre-selects candidates, which are verified by
+//     descriptor matching (ratio test, RANSAC fundamental matrix);
 //  2. adjacent nodes' images facing the same way are matched with it and the matches are
 //     triangulated into 3D points from the nodes' map poses and the camera intrinsics (done
 //     once for the whole map, tracks across all the views that see a point);
-//  3. the query's matches to those points give its camera pose by PnP with RANSAC.
+//  3. the query's matches to those points give its camera pose by PnP with RANSAC, solved
+//     for each place the verified views show (views near one another), the best supported
+//     place winning.
 // "Not localized" is a result (with the reason), not an error.
 
 #include <Eigen/Core>
