@@ -397,6 +397,27 @@ TEST_P(LocalizerEndToEnd, LocalizesRenderedQueriesInASmallMap) {
   EXPECT_FALSE(none.reason.empty());
 }
 
+// A map without images, or whose images have no features: the vocabulary tree has one word,
+// and any query is "not localized" with a reason.
+TEST(Localizer, AMapWithoutFeaturesLocalizesNothing) {
+  RenderedViews views;
+  views.Add(0, 0, Pose2(5.0, 5.0, 0.0), LocalizerConfig{}.features);
+  const perception::Vocabulary vocabulary = views.Vocabulary();
+  map::HybridMap m;
+  m.camera = Camera();
+  const perception::ImageFeatures query = views.images.front().features;
+  ASSERT_GT(query.size(), 50u);
+  MapImage blank;
+  blank.node = 0;
+  for (const std::vector<MapImage>& images : {std::vector<MapImage>{}, std::vector<MapImage>{blank, blank}}) {
+    const Localizer localizer(m, images, vocabulary, LocalizerConfig{});
+    EXPECT_TRUE(localizer.points().empty());
+    const Localization l = localizer.Localize(query);
+    EXPECT_FALSE(l.localized);
+    EXPECT_NE(l.reason.find("no map image matches"), std::string::npos) << l.reason;
+  }
+}
+
 // A scan of a wall 2 m ahead of a node turned to face +y: the grid holds it where the node's
 // map pose puts it, and a ray cast towards it stops there.
 TEST(WallGrid, HoldsTheScansAtTheNodesMapPoses) {

@@ -60,6 +60,7 @@ TEST(VocabularyTree, SmallNodesAreLeavesAndBadInputIsNamed) {
   const VocabularyTree empty = VocabularyTree::Train({}, c);
   EXPECT_EQ(empty.size(), 1);
   EXPECT_TRUE(empty.Assign(cv::Mat()).empty());
+  EXPECT_EQ(empty.Assign(cv::Mat(3, 128, CV_32F, cv::Scalar(1))), std::vector<int>(3, 0));
   // 30 descriptors, branching 10: the root splits once, and its children are leaves.
   const cv::Mat few = Clustered(5, nullptr).rowRange(0, 30).clone();
   const VocabularyTree small = VocabularyTree::Train({few}, c);

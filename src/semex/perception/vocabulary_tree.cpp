@@ -84,6 +84,8 @@ int VocabularyTree::Build(const RowMatrixXf& X, int level, const VocabularyTreeC
 
 std::vector<int> VocabularyTree::Assign(const cv::Mat& descriptors) const {
   if (descriptors.empty() || nodes_.empty()) return {};
+  // Trained on nothing: one word, whatever the descriptors.
+  if (dims_ == 0) return std::vector<int>(static_cast<size_t>(descriptors.rows), 0);
   if (descriptors.type() != CV_32F || descriptors.cols != dims_) {
     throw std::invalid_argument("descriptors do not match the vocabulary tree (" + std::to_string(descriptors.cols) + " columns, the tree has " +
                                 std::to_string(dims_) + ")");

@@ -46,7 +46,8 @@ class VocabularyTree {
 
   /// Words (leaves), numbered 0 .. size() - 1.
   int size() const { return leaves_; }
-  /// The word of every row of `descriptors` (float; the training columns).
+  /// The word of every row of `descriptors` (float; the training columns; any, for a tree
+  /// trained on nothing, whose one word they all get).
   std::vector<int> Assign(const cv::Mat& descriptors) const;
 
  private:
