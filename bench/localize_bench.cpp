@@ -2,10 +2,11 @@
 // a few hundred images, growing sub-linearly with the map). Maps of exact node poses on a
 // 1.5 m grid over the reachable space of generated office buildings of 4, 8 and 16 rooms
 // (6 views per node and the node's laser scan, as the explorer stores them), queries rendered
-// at random reachable poses; a query's time is its feature extraction plus Localize, as in
-// `semex eval-localize`.
+// at the random reachable poses `semex eval-localize` samples (32, each queried twice); a
+// query's time is its feature extraction plus Localize, as in `semex eval-localize`.
 #include <benchmark/benchmark.h>
 
+#include "semex/eval/localize_eval.hpp"
 #include "semex/eval/place_eval.hpp"
 #include "semex/geometry/random.hpp"
 #include "semex/localize/localizer.hpp"
@@ -35,10 +36,6 @@ void BM_LocalizeQuery(benchmark::State& state) {
   m.camera = {K.width, K.height, K.fx, K.fy, K.cx, K.cy, camera.height_m};
   const int construct = m.AddConstruct("building", "Building");
   const std::vector<std::uint8_t> reach = world::ReachableMask(w, sim::DefaultStartPose(w).translation(), 0.35);
-  std::vector<Eigen::Vector2d> free;
-  for (size_t i = 0; i < reach.size(); ++i) {
-    if (reach[i]) free.push_back(w.grid.CellCenter(static_cast<int>(i % static_cast<size_t>(w.grid.width())), static_cast<int>(i / static_cast<size_t>(w.grid.width()))));
-  }
   std::vector<localize::MapImage> images;
   const Eigen::Vector2d lo = w.grid.origin(), hi = lo + w.grid.Size();
   for (double x = lo.x() + 0.75; x < hi.x(); x += 1.5) {
@@ -63,14 +60,10 @@ void BM_LocalizeQuery(benchmark::State& state) {
   }
   const perception::PlaceClassifier model = eval::LoadOrTrainDefaultModel(eval::DefaultCacheDir());
   const localize::Localizer localizer(m, std::move(images), model.vocabulary(), config);
-  Rng rng(7);
-  std::vector<robot::Image> queries(32);
-  std::vector<Pose2> truth;
-  for (size_t q = 0; q < queries.size(); ++q) {
-    const Eigen::Vector2d p = free[static_cast<size_t>(rng.UniformInt(0, static_cast<int>(free.size()) - 1))];
-    truth.emplace_back(p, rng.Uniform(-M_PI, M_PI));
-    renderer.Render(truth.back(), camera, 1000 + q, &queries[q], nullptr);
-  }
+  // The queries eval-localize would render (seed 7).
+  const std::vector<Pose2> truth = eval::SampleQueryPoses(w, sim::DefaultStartPose(w).translation(), 32, 7);
+  std::vector<robot::Image> queries(truth.size());
+  for (size_t q = 0; q < queries.size(); ++q) renderer.Render(truth[q], camera, eval::QueryRenderSeed(7, static_cast<int>(q)), &queries[q], nullptr);
   size_t i = 0, localized = 0, within = 0;
   for (auto _ : state) {
     const localize::Localization r = localizer.Localize(perception::ExtractFeatures(queries[i % queries.size()], config.features));

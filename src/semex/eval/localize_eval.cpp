@@ -21,30 +21,42 @@ double Quantile(std::vector<double> v, double q) {
 
 }  // namespace
 
+std::vector<Pose2> SampleQueryPoses(const world::World& w, const Eigen::Vector2d& start, int count, std::uint64_t seed) {
+  const std::vector<std::uint8_t> reach = world::ReachableMask(w, start, 0.35);
+  std::vector<size_t> cells;
+  for (size_t i = 0; i < reach.size(); ++i) {
+    if (reach[i]) cells.push_back(i);
+  }
+  std::vector<Pose2> poses;
+  if (cells.empty()) return poses;
+  Rng rng(MixSeed(seed, 0x10C));
+  for (int q = 0; q < count; ++q) {
+    const size_t c = cells[static_cast<size_t>(rng.UniformInt(0, static_cast<int>(cells.size()) - 1))];
+    const int ix = static_cast<int>(c % static_cast<size_t>(w.grid.width())), iy = static_cast<int>(c / static_cast<size_t>(w.grid.width()));
+    const Eigen::Vector2d p = w.grid.CellCenter(ix, iy);
+    poses.emplace_back(p.x(), p.y(), rng.Uniform(-M_PI, M_PI));
+  }
+  return poses;
+}
+
+std::uint64_t QueryRenderSeed(std::uint64_t seed, int index) { return MixSeed(seed, static_cast<std::uint64_t>(index) + 1); }
+
 LocalizationEvaluation EvaluateLocalization(const world::World& w, const Eigen::Vector2d& start, const localize::Localizer& localizer,
                                             const sim::CameraConfig& camera, const perception::FeatureConfig& features, int queries,
                                             std::uint64_t seed, const std::map<int, NodeTruth>* node_truth) {
   LocalizationEvaluation e;
   e.node_frame = node_truth != nullptr;
   std::vector<double> node_pos_err;
-  const std::vector<std::uint8_t> reach = world::ReachableMask(w, start, 0.35);
-  std::vector<size_t> cells;
-  for (size_t i = 0; i < reach.size(); ++i) {
-    if (reach[i]) cells.push_back(i);
-  }
-  if (cells.empty() || queries <= 0) return e;
+  const std::vector<Pose2> poses = SampleQueryPoses(w, start, queries, seed);
+  if (poses.empty()) return e;
   const sim::Renderer renderer(w);
-  Rng rng(MixSeed(seed, 0x10C));
   std::vector<double> pos_err, yaw_err;
   double total_ms = 0.0;
-  for (int q = 0; q < queries; ++q) {
-    const size_t c = cells[static_cast<size_t>(rng.UniformInt(0, static_cast<int>(cells.size()) - 1))];
-    const int ix = static_cast<int>(c % static_cast<size_t>(w.grid.width())), iy = static_cast<int>(c / static_cast<size_t>(w.grid.width()));
-    const Eigen::Vector2d p = w.grid.CellCenter(ix, iy);
+  for (int q = 0; q < static_cast<int>(poses.size()); ++q) {
     LocalizationQuery r;
-    r.truth = Pose2(p.x(), p.y(), rng.Uniform(-M_PI, M_PI));
+    r.truth = poses[static_cast<size_t>(q)];
     robot::Image image;
-    renderer.Render(r.truth, camera, MixSeed(seed, static_cast<std::uint64_t>(q) + 1), &image, nullptr);
+    renderer.Render(r.truth, camera, QueryRenderSeed(seed, q), &image, nullptr);
     const auto t0 = std::chrono::steady_clock::now();
     r.result = localizer.Localize(perception::ExtractFeatures(image, features));
     r.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();

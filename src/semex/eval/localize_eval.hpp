@@ -44,8 +44,14 @@ struct LocalizationEvaluation {
   std::vector<LocalizationQuery> results;
 };
 
-/// `queries` views at poses uniform over the cells reachable from `start` (at least 0.35 m
-/// from any obstacle), yaw uniform; deterministic for `seed` (timings aside). With
+/// `count` query poses uniform over the cells reachable from `start` (at least 0.35 m from any
+/// obstacle), yaw uniform; deterministic for `seed`. Empty when no cell is reachable.
+std::vector<Pose2> SampleQueryPoses(const world::World& world, const Eigen::Vector2d& start, int count, std::uint64_t seed);
+/// The noise seed of the `index`-th query view rendered for `seed`.
+std::uint64_t QueryRenderSeed(std::uint64_t seed, int index);
+
+/// `queries` views at the poses SampleQueryPoses gives, rendered with QueryRenderSeed;
+/// deterministic for `seed` (timings aside). With
 /// `node_truth` (node id -> poses), errors are also scored in the frame of the result's node.
 LocalizationEvaluation EvaluateLocalization(const world::World& world, const Eigen::Vector2d& start,
                                             const localize::Localizer& localizer, const sim::CameraConfig& camera,
