@@ -8,7 +8,6 @@
 
 #include "semex/eval/localize_eval.hpp"
 #include "semex/eval/place_eval.hpp"
-#include "semex/geometry/random.hpp"
 #include "semex/localize/localizer.hpp"
 #include "semex/sim/camera.hpp"
 #include "semex/sim/laser.hpp"
