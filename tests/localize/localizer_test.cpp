@@ -397,6 +397,33 @@ TEST_P(LocalizerEndToEnd, LocalizesRenderedQueriesInASmallMap) {
   EXPECT_FALSE(none.reason.empty());
 }
 
+// Places: views near the best one (3 m, facing within 1.2 rad) join its place; a view far
+// from it, or facing away, starts the next; a view with too few matches ends the list; and
+// max_places / max_views cap what is kept.
+TEST(GroupIntoPlaces, GroupsViewsByWhereTheyAreAndWhereTheyFace) {
+  std::vector<MapImage> images(6);
+  const Pose2 poses[] = {Pose2(0, 0, 0), Pose2(10, 0, 0), Pose2(1, 0, 0.3), Pose2(0.5, 0, 3.0), Pose2(10, 1, 0), Pose2(20, 0, 0)};
+  for (size_t i = 0; i < images.size(); ++i) images[i].T_map_camera = poses[i];
+  auto view = [](int image, int matches) { return VerifiedView(std::vector<cv::DMatch>(static_cast<size_t>(matches)), image); };
+  LocalizerConfig config;  // expand_radius_m 3, expand_angle_rad 1.2, min_view_matches 10
+  // Sorted by matches: image 0 (40), 1 (30), 2 (25), 3 (20), 4 (15), 5 (5: too few).
+  const std::vector<VerifiedView> verified = {view(0, 40), view(1, 30), view(2, 25), view(3, 20), view(4, 15), view(5, 5)};
+  std::vector<std::vector<size_t>> places = GroupIntoPlaces(images, verified, config);
+  ASSERT_EQ(places.size(), 3u);
+  EXPECT_EQ(places[0], (std::vector<size_t>{0, 2}));  // image 2 is 1 m from image 0, facing its way
+  EXPECT_EQ(places[1], (std::vector<size_t>{1, 4}));
+  EXPECT_EQ(places[2], (std::vector<size_t>{3}));     // 0.5 m from image 0 but facing away
+  config.max_places = 2;
+  config.max_views = 1;
+  places = GroupIntoPlaces(images, verified, config);
+  ASSERT_EQ(places.size(), 2u);
+  EXPECT_EQ(places[0], (std::vector<size_t>{0}));
+  EXPECT_EQ(places[1], (std::vector<size_t>{1}));
+  // The best view starts a place whatever its matches.
+  EXPECT_EQ(GroupIntoPlaces(images, {view(5, 3)}, LocalizerConfig{}), (std::vector<std::vector<size_t>>{{0}}));
+  EXPECT_TRUE(GroupIntoPlaces(images, {}, LocalizerConfig{}).empty());
+}
+
 // A map without images, or whose images have no features: the vocabulary tree has one word,
 // and any query is "not localized" with a reason.
 TEST(Localizer, AMapWithoutFeaturesLocalizesNothing) {

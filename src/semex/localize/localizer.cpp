@@ -635,7 +635,7 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
   // of, the right place's correspondences. The place whose pose the most verified
   // correspondences support wins; another place almost as well supported makes it ambiguous.
   std::vector<PlaceCorrespondences> places;
-  for (const std::vector<size_t>& place : GroupIntoPlaces(verified)) places.push_back(Correspondences(query, verified, place));
+  for (const std::vector<size_t>& place : GroupIntoPlaces(images_, verified, config_)) places.push_back(Correspondences(query, verified, place));
   // Most correspondences first: a place with fewer than the ambiguity share of the best
   // pose's support can neither win nor make it ambiguous, and is not solved.
   std::stable_sort(places.begin(), places.end(), [](const auto& a, const auto& b) { return a.object.size() > b.object.size(); });
@@ -664,23 +664,24 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
   return r;
 }
 
-std::vector<std::vector<size_t>> Localizer::GroupIntoPlaces(const std::vector<VerifiedView>& verified) const {
+std::vector<std::vector<size_t>> GroupIntoPlaces(const std::vector<MapImage>& images, const std::vector<VerifiedView>& verified,
+                                                 const LocalizerConfig& config) {
   std::vector<std::vector<size_t>> places;
   std::vector<int> seeds;  // the map image each place is around
   for (size_t v = 0; v < verified.size(); ++v) {
-    if (v > 0 && static_cast<int>(verified[v].first.size()) < config_.min_view_matches) break;  // sorted by matches
-    const MapImage& I = images_[static_cast<size_t>(verified[v].second)];
+    if (v > 0 && static_cast<int>(verified[v].first.size()) < config.min_view_matches) break;  // sorted by matches
+    const MapImage& I = images[static_cast<size_t>(verified[v].second)];
     bool joined = false;
     for (size_t p = 0; p < places.size() && !joined; ++p) {
-      const MapImage& S = images_[static_cast<size_t>(seeds[p])];
-      if ((I.T_map_camera.translation() - S.T_map_camera.translation()).norm() > config_.expand_radius_m ||
-          std::abs(NormalizeAngle(I.T_map_camera.yaw() - S.T_map_camera.yaw())) > config_.expand_angle_rad) {
+      const MapImage& S = images[static_cast<size_t>(seeds[p])];
+      if ((I.T_map_camera.translation() - S.T_map_camera.translation()).norm() > config.expand_radius_m ||
+          std::abs(NormalizeAngle(I.T_map_camera.yaw() - S.T_map_camera.yaw())) > config.expand_angle_rad) {
         continue;
       }
       joined = true;
-      if (static_cast<int>(places[p].size()) < config_.max_views) places[p].push_back(v);
+      if (static_cast<int>(places[p].size()) < config.max_views) places[p].push_back(v);
     }
-    if (!joined && static_cast<int>(places.size()) < config_.max_places) {
+    if (!joined && static_cast<int>(places.size()) < config.max_places) {
       places.push_back({v});
       seeds.push_back(verified[v].second);
     }

@@ -257,6 +257,16 @@ cv::Matx33d FundamentalFromProjections(const cv::Matx34d& Pa, const cv::Matx34d&
 std::vector<cv::DMatch> EpipolarMatches(const perception::ImageFeatures& a, const perception::ImageFeatures& b, const cv::Matx33d& F,
                                         double tolerance_px, double ratio);
 
+/// A verified map view: the query's matches with it and its index into the map's images.
+using VerifiedView = std::pair<std::vector<cv::DMatch>, int>;
+/// The verified views (sorted by matches, most first) grouped into places: a place is a view
+/// near no earlier place's first view (within config.expand_radius_m, facing within
+/// config.expand_angle_rad) and the later views near that first view. Views after the first
+/// with fewer than config.min_view_matches matches are left out; at most config.max_places
+/// places of config.max_views views. Indices into `verified`, best-matching first.
+std::vector<std::vector<size_t>> GroupIntoPlaces(const std::vector<MapImage>& images, const std::vector<VerifiedView>& verified,
+                                                 const LocalizerConfig& config);
+
 class Localizer {
  public:
   /// `images` are the map's node views with their features; the index is built here.
@@ -285,13 +295,6 @@ class Localizer {
   /// adjacent view pairs of step 2, `P` every view's projection matrix, `median_distance` the
   /// median descriptor distance of their epipolar matches.
   void AddLaserDepthPoints(const std::vector<std::pair<int, int>>& pairs, const std::vector<cv::Matx34d>& P, double median_distance);
-  /// A verified map view: the query's matches with it and its index in images_.
-  using VerifiedView = std::pair<std::vector<cv::DMatch>, int>;
-  /// The verified views (sorted by matches) grouped into places: each place is a view with at
-  /// least min_view_matches (the first: any) that no earlier place's first view lies near
-  /// (expand_radius_m, expand_angle_rad), and the later views near it; at most max_places
-  /// places of max_views views. Indices into `verified`.
-  std::vector<std::vector<size_t>> GroupIntoPlaces(const std::vector<VerifiedView>& verified) const;
   /// One place's 2D-3D correspondences: the query's verified matches to map keypoints that
   /// have a 3D point, one per query keypoint and per map point, best-matching view first.
   struct PlaceCorrespondences {
