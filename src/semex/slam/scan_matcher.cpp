@@ -49,6 +49,16 @@ void LikelihoodField::EnsureCovers(const Eigen::Vector2d& p) {
   normal_.swap(normal);
 }
 
+namespace {
+
+void CheckOneNormalPerPoint(const std::vector<Eigen::Vector2d>& points, const std::vector<Eigen::Vector2d>& normals) {
+  if (normals.size() != points.size()) {
+    throw Error("", "normals", "one per scan point, not " + std::to_string(normals.size()) + " for " + std::to_string(points.size()));
+  }
+}
+
+}  // namespace
+
 void LikelihoodField::Add(const Eigen::Vector2d& p, const Eigen::Vector2d& normal) {
   if (!p.allFinite()) return;
   EnsureCovers(p);
@@ -64,11 +74,10 @@ void LikelihoodField::Add(const Eigen::Vector2d& p, const Eigen::Vector2d& norma
       const int x = cx + dx, y = cy + dy;
       if (x < 0 || y < 0 || x >= width_ || y >= height_) continue;
       const Eigen::Vector2d centre = origin_ + resolution_ * Eigen::Vector2d(x + 0.5, y + 0.5);
-      float& cell = distance_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)];
+      const size_t i = static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x);
       const float dist = static_cast<float>((centre - p).norm());
-      if (dist < cell) {
-        cell = dist;
-        const size_t i = static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x);
+      if (dist < distance_[i]) {
+        distance_[i] = dist;
         nearest_[i] = p.cast<float>();
         normal_[i] = normal.cast<float>();
       }
@@ -97,7 +106,7 @@ double LikelihoodField::Distance(const Eigen::Vector2d& p, Eigen::Vector2d* dire
 
 void LikelihoodField::AddScan(const std::vector<Eigen::Vector2d>& points, const std::vector<Eigen::Vector2d>& normals,
                               const Pose2& T_map_robot) {
-  if (normals.size() != points.size()) throw Error("", "normals", "one per scan point, not " + std::to_string(normals.size()) + " for " + std::to_string(points.size()));
+  CheckOneNormalPerPoint(points, normals);
   const Eigen::Matrix2d R = T_map_robot.Rotation();
   for (size_t i = 0; i < points.size(); ++i) Add(T_map_robot * points[i], R * normals[i]);
 }
@@ -159,7 +168,7 @@ ScanMatch MatchScan(const std::vector<Eigen::Vector2d>& points, const Likelihood
 
 ScanMatch MatchScan(const std::vector<Eigen::Vector2d>& points, const std::vector<Eigen::Vector2d>& normals, const LikelihoodField& field,
                     const Pose2& prior, const Eigen::Matrix3d& prior_information, const ScanMatcherConfig& config) {
-  if (normals.size() != points.size()) throw Error("", "normals", "one per scan point, not " + std::to_string(normals.size()) + " for " + std::to_string(points.size()));
+  CheckOneNormalPerPoint(points, normals);
   ScanMatch m;
   m.T_map_robot = prior;
   m.points = static_cast<int>(points.size());
@@ -277,8 +286,7 @@ void ScanMatchedRobot::Correct(const robot::LaserScan& scan, const Pose2& T_odom
 robot::Frame ScanMatchedRobot::Sense() {
   robot::Frame f = robot_.Sense();
   Correct(f.scan, f.odometry.T_odom_robot);
-  f.odometry.T_odom_robot = T_map_odom_ * f.odometry.T_odom_robot;
-  if (config_.enabled) f.odometry.covariance = drift_covariance_;
+  f.odometry = Matched(f.odometry);
   return f;
 }
 
@@ -298,12 +306,7 @@ void ScanMatchedRobot::OnScan(const robot::LaserScan& scan, const robot::Odometr
     const bool turned = config_.match_every_rad > 0.0 && std::abs(motion.yaw()) >= config_.match_every_rad;
     if (moved || turned) Correct(scan, odometry.T_odom_robot);
   }
-  if (listener_) {
-    robot::Odometry o = odometry;
-    o.T_odom_robot = T_map_odom_ * o.T_odom_robot;
-    if (config_.enabled) o.covariance = drift_covariance_;
-    listener_(scan, o);
-  }
+  if (listener_) listener_(scan, Matched(odometry));
 }
 
 robot::MotionResult ScanMatchedRobot::Move(const Eigen::Vector2d& goal) { return robot_.Move(goal); }
@@ -320,11 +323,12 @@ robot::RobotInfo ScanMatchedRobot::Info() const {
   return info;
 }
 
-robot::Odometry ScanMatchedRobot::GetOdometry() const {
-  robot::Odometry o = robot_.GetOdometry();
-  o.T_odom_robot = T_map_odom_ * o.T_odom_robot;
-  if (config_.enabled) o.covariance = drift_covariance_;
-  return o;
+robot::Odometry ScanMatchedRobot::GetOdometry() const { return Matched(robot_.GetOdometry()); }
+
+robot::Odometry ScanMatchedRobot::Matched(robot::Odometry odometry) const {
+  odometry.T_odom_robot = T_map_odom_ * odometry.T_odom_robot;
+  if (config_.enabled) odometry.covariance = drift_covariance_;
+  return odometry;
 }
 
 }  // namespace semex::slam

@@ -124,7 +124,9 @@ struct ScanMatch {
 std::vector<Eigen::Vector2d> ScanPoints(const robot::LaserScan& scan, double laser_x_m, int stride = 1);
 
 /// Unit surface normals of scan points in beam order, from a line fitted to each point and
-/// its neighbours (up to two either side) within `radius_m`; zero where fewer than three.
+/// its contiguous beam neighbours within `radius_m` (where fewer than three are, the next beam
+/// either side within max(radius_m, 0.2 x the point's distance from the robot)); zero where still
+/// fewer than three, or they do not lie on a line (a corner, clutter).
 std::vector<Eigen::Vector2d> ScanNormals(const std::vector<Eigen::Vector2d>& points, double radius_m);
 
 /// Aligns `points` (robot frame) to `field`, starting from and pulled towards `prior`
@@ -168,6 +170,8 @@ class ScanMatchedRobot : public robot::Robot {
   void Correct(const robot::LaserScan& scan, const Pose2& T_odom_robot);
   /// A scan streamed during a motion: matched once the robot has moved or turned enough.
   void OnScan(const robot::LaserScan& scan, const robot::Odometry& odometry);
+  /// The wrapped robot's odometry as this robot reports it: the matched pose and its drift.
+  robot::Odometry Matched(robot::Odometry odometry) const;
 
   robot::Robot& robot_;
   ScanMatcherConfig config_;
