@@ -57,7 +57,42 @@ Vocabulary Vocabulary::FromParts(RowMatrixXf centers, std::vector<float> idf, st
   return v;
 }
 
+RowMatrixXf SampleRows(const std::vector<cv::Mat>& sets, int dims, size_t max_rows, Rng& rng) {
+  std::vector<std::pair<int, int>> refs;  // (set, row)
+  for (size_t s = 0; s < sets.size(); ++s) {
+    for (int r = 0; r < sets[s].rows; ++r) refs.push_back({static_cast<int>(s), r});
+  }
+  const size_t n = std::min(refs.size(), max_rows);
+  for (size_t i = 0; i < n; ++i) std::swap(refs[i], refs[i + static_cast<size_t>(rng.Bits() % (refs.size() - i))]);
+  RowMatrixXf X(static_cast<Eigen::Index>(n), dims);
+  for (size_t i = 0; i < n; ++i) {
+    const float* p = sets[static_cast<size_t>(refs[i].first)].ptr<float>(refs[i].second);
+    X.row(static_cast<Eigen::Index>(i)) = Eigen::Map<const Eigen::RowVectorXf>(p, dims);
+  }
+  return X;
+}
+
 Vocabulary Vocabulary::Train(const std::vector<cv::Mat>& sets, const VocabularyConfig& config) {
+  const RowMatrixXf C = TrainCenters(sets, config);
+  const int K = static_cast<int>(C.rows());
+  // Document frequencies for idf.
+  Vocabulary v = FromParts(C, std::vector<float>(static_cast<size_t>(K), 1.f), config.normalization, config.tf_idf);
+  std::vector<int> df(static_cast<size_t>(K), 0);
+  int docs = 0;
+  for (const cv::Mat& s : sets) {
+    if (s.empty()) continue;
+    ++docs;
+    std::vector<char> seen(static_cast<size_t>(K), 0);
+    for (const int w : v.Assign(s)) seen[static_cast<size_t>(w)] = 1;
+    for (int k = 0; k < K; ++k) df[static_cast<size_t>(k)] += seen[static_cast<size_t>(k)];
+  }
+  for (int k = 0; k < K; ++k) {
+    v.idf_[static_cast<size_t>(k)] = static_cast<float>(std::log((1.0 + docs) / (1.0 + df[static_cast<size_t>(k)])) + 1.0);
+  }
+  return v;
+}
+
+RowMatrixXf Vocabulary::TrainCenters(const std::vector<cv::Mat>& sets, const VocabularyConfig& config) {
   if (config.words < 2) throw std::invalid_argument("a vocabulary needs at least 2 words");
   int dims = -1;
   size_t total = 0;
@@ -73,20 +108,8 @@ Vocabulary Vocabulary::Train(const std::vector<cv::Mat>& sets, const VocabularyC
                                 std::to_string(config.words) + " words");
   }
   // Seeded subsample.
-  std::vector<std::pair<int, int>> refs;  // (set, row)
-  refs.reserve(total);
-  for (size_t s = 0; s < sets.size(); ++s) {
-    for (int r = 0; r < sets[s].rows; ++r) refs.push_back({static_cast<int>(s), r});
-  }
   Rng rng(MixSeed(config.seed, 0x7AB));
-  const size_t n = std::min(total, static_cast<size_t>(std::max(config.words, config.max_training_descriptors)));
-  for (size_t i = 0; i < n; ++i) std::swap(refs[i], refs[i + static_cast<size_t>(rng.Bits() % (refs.size() - i))]);
-  refs.resize(n);
-  RowMatrixXf X(static_cast<Eigen::Index>(n), dims);
-  for (size_t i = 0; i < n; ++i) {
-    const float* p = sets[static_cast<size_t>(refs[i].first)].ptr<float>(refs[i].second);
-    X.row(static_cast<Eigen::Index>(i)) = Eigen::Map<const Eigen::RowVectorXf>(p, dims);
-  }
+  const RowMatrixXf X = SampleRows(sets, dims, static_cast<size_t>(std::max(config.words, config.max_training_descriptors)), rng);
   const ConstMap Xm(X.data(), X.rows(), X.cols());
   const int K = config.words;
   // k-means++ seeding on a subsample (D^2 sampling).
@@ -133,21 +156,7 @@ Vocabulary Vocabulary::Train(const std::vector<cv::Mat>& sets, const VocabularyC
       }
     }
   }
-  // Document frequencies for idf.
-  Vocabulary v = FromParts(C, std::vector<float>(static_cast<size_t>(K), 1.f), config.normalization, config.tf_idf);
-  std::vector<int> df(static_cast<size_t>(K), 0);
-  int docs = 0;
-  for (const cv::Mat& s : sets) {
-    if (s.empty()) continue;
-    ++docs;
-    std::vector<char> seen(static_cast<size_t>(K), 0);
-    for (const int w : v.Assign(s)) seen[static_cast<size_t>(w)] = 1;
-    for (int k = 0; k < K; ++k) df[static_cast<size_t>(k)] += seen[static_cast<size_t>(k)];
-  }
-  for (int k = 0; k < K; ++k) {
-    v.idf_[static_cast<size_t>(k)] = static_cast<float>(std::log((1.0 + docs) / (1.0 + df[static_cast<size_t>(k)])) + 1.0);
-  }
-  return v;
+  return C;
 }
 
 std::vector<int> Vocabulary::Assign(const cv::Mat& descriptors) const {

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "semex/geometry/random.hpp"
 #include "semex/perception/features.hpp"
 
 namespace semex::perception {
@@ -34,12 +35,20 @@ void VisitConfig(VocabularyConfig& c, V&& v) {
 
 using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
+/// At most `max_rows` rows of `sets` (float, `dims` columns each), drawn without replacement by
+/// `rng` (a partial Fisher-Yates shuffle over all rows in order), in one matrix: the training
+/// sample of a vocabulary.
+RowMatrixXf SampleRows(const std::vector<cv::Mat>& sets, int dims, size_t max_rows, Rng& rng);
+
 class Vocabulary {
  public:
   Vocabulary() = default;
   /// k-means over the rows of all `descriptor_sets` (one float matrix per image); the idf
   /// weights count the images each word occurs in.
   static Vocabulary Train(const std::vector<cv::Mat>& descriptor_sets, const VocabularyConfig& config);
+  /// The k-means centres Train() finds (one row per word), without the idf weights: what a
+  /// vocabulary tree needs at each of its nodes.
+  static RowMatrixXf TrainCenters(const std::vector<cv::Mat>& descriptor_sets, const VocabularyConfig& config);
   /// From stored parts (model files); throws std::invalid_argument when they do not fit.
   static Vocabulary FromParts(RowMatrixXf centers, std::vector<float> idf, std::string normalization, bool tf_idf);
 

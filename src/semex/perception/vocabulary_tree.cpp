@@ -21,29 +21,14 @@ void CheckVocabularyTreeConfig(const VocabularyTreeConfig& c) {
 VocabularyTree VocabularyTree::Train(const std::vector<cv::Mat>& sets, const VocabularyTreeConfig& config) {
   CheckVocabularyTreeConfig(config);
   VocabularyTree t;
-  size_t total = 0;
   for (const cv::Mat& m : sets) {
     if (m.empty()) continue;
     if (m.type() != CV_32F) throw std::invalid_argument("vocabulary tree training needs float descriptors");
     if (t.dims_ > 0 && m.cols != t.dims_) throw std::invalid_argument("descriptor sets differ in dimension");
     t.dims_ = m.cols;
-    total += static_cast<size_t>(m.rows);
-  }
-  // Seeded subsample of (set, row) references.
-  std::vector<std::pair<int, int>> refs;
-  refs.reserve(total);
-  for (size_t s = 0; s < sets.size(); ++s) {
-    for (int r = 0; r < sets[s].rows; ++r) refs.push_back({static_cast<int>(s), r});
   }
   Rng rng(MixSeed(config.seed, 0x7EE));
-  const size_t n = std::min(total, static_cast<size_t>(config.max_training_descriptors));
-  for (size_t i = 0; i < n; ++i) std::swap(refs[i], refs[i + static_cast<size_t>(rng.Bits() % (refs.size() - i))]);
-  refs.resize(n);
-  RowMatrixXf X(static_cast<Eigen::Index>(n), std::max(1, t.dims_));
-  for (size_t i = 0; i < n; ++i) {
-    const float* p = sets[static_cast<size_t>(refs[i].first)].ptr<float>(refs[i].second);
-    X.row(static_cast<Eigen::Index>(i)) = Eigen::Map<const Eigen::RowVectorXf>(p, t.dims_);
-  }
+  const RowMatrixXf X = SampleRows(sets, std::max(1, t.dims_), static_cast<size_t>(config.max_training_descriptors), rng);
   t.Build(X, 0, config, config.seed);
   return t;
 }
@@ -60,10 +45,9 @@ int VocabularyTree::Build(const RowMatrixXf& X, int level, const VocabularyTreeC
   vc.iterations = config.iterations;
   vc.max_training_descriptors = static_cast<int>(X.rows());
   vc.seed = seed;
-  vc.tf_idf = false;
   cv::Mat rows(static_cast<int>(X.rows()), static_cast<int>(X.cols()), CV_32F, const_cast<float*>(X.data()));
-  const Vocabulary k = Vocabulary::Train({rows}, vc);
-  const std::vector<int> a = k.Assign(rows);
+  const RowMatrixXf centers = Vocabulary::TrainCenters({rows}, vc);
+  const std::vector<int> a = Vocabulary::FromParts(centers, std::vector<float>(static_cast<size_t>(centers.rows()), 1.f), "l1", false).Assign(rows);
   std::vector<int> count(static_cast<size_t>(config.branching), 0);
   for (const int w : a) ++count[static_cast<size_t>(w)];
   std::vector<int> children;
@@ -76,7 +60,7 @@ int VocabularyTree::Build(const RowMatrixXf& X, int level, const VocabularyTreeC
     children.push_back(Build(part, level + 1, config, MixSeed(seed, static_cast<std::uint64_t>(c) + 1)));
   }
   Node& node = nodes_[static_cast<size_t>(id)];  // nodes_ grew: look it up again
-  node.centers = k.centers();
+  node.centers = centers;
   node.center_norms = node.centers.rowwise().squaredNorm();
   node.children = std::move(children);
   return id;
