@@ -108,6 +108,13 @@ bool Logged(const ExploreResult& r, const std::string& what) {
   return std::any_of(r.log.begin(), r.log.end(), [&](const std::string& l) { return l.find(what) != std::string::npos; });
 }
 
+// The construct labelled a corridor (the last, when there are several); null when none is.
+const map::Construct* CorridorOf(const ExploreResult& r) {
+  const map::Construct* corridor = nullptr;
+  for (const map::Construct& c : r.map.constructs) if (c.label == "corridor") corridor = &c;
+  return corridor;
+}
+
 // The L-shaped corridor of the two tests below, explored from the far end of its first arm.
 struct LCorridorRun {
   world::World world;
@@ -206,8 +213,7 @@ furniture:
   EXPECT_TRUE(Logged(runs[0], "the nearer end first"));
   EXPECT_FALSE(Logged(runs[1], "the nearer end first"));
   // The corridor's first node after the one it was entered at lies west of the door.
-  const map::Construct* corridor = nullptr;
-  for (const map::Construct& c : runs[0].map.constructs) if (c.label == "corridor") corridor = &c;
+  const map::Construct* corridor = CorridorOf(runs[0]);
   ASSERT_NE(corridor, nullptr);
   ASSERT_GE(corridor->nodes.size(), 2u);
   EXPECT_LT(runs[0].map.FindNode(corridor->nodes[1])->T_map_node.x(), 3.0);
@@ -242,8 +248,7 @@ furniture:
     ExplorerConfig ec;
     ec.reported_drift = reported;
     const ExploreResult r = Explore(robot, model, ec, perception::GapConfig{}, false);
-    const map::Construct* corridor = nullptr;
-    for (const map::Construct& c : r.map.constructs) if (c.label == "corridor") corridor = &c;
+    const map::Construct* corridor = CorridorOf(r);
     ASSERT_NE(corridor, nullptr);
     const std::set<int> in_corridor(corridor->nodes.begin(), corridor->nodes.end());
     // Of every odometry edge between two corridor nodes, the variance along the corridor (the
