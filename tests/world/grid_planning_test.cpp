@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 namespace semex::world {
 namespace {
 
@@ -41,6 +43,39 @@ TEST(GridPlanner, UnreachableGoalIsNullopt) {
   const GridPlanner planner(g, PlannerConfig{});
   EXPECT_FALSE(planner.Plan({2, 1}, {8, 1}).has_value());
   EXPECT_FALSE(planner.Plan({2, 1}, {50, 50}).has_value());  // outside the map
+}
+
+// A goal in a walled-in pocket of a large free grid is unreachable, and finding that out
+// costs about the pocket, not the whole grid: the flood from the goal runs out of cells long
+// before A* from the start would have (A*'s closed cells in the workspace show its work).
+// A goal reached by a long detour is still found, on the path A* alone finds.
+TEST(GridPlanner, AGoalInAPocketFailsWithoutSearchingEverything) {
+  OccupancyGrid g(600, 600, 0.05, {0, 0}, Cell::kUnknown);  // 30 x 30 m, unknown is free
+  for (int i = 0; i < 40; ++i) {  // a 2 x 2 m pocket with walls all round at x, y in [20, 22]
+    g.set(400 + i, 400, Cell::kOccupied);
+    g.set(400 + i, 439, Cell::kOccupied);
+    g.set(400, 400 + i, Cell::kOccupied);
+    g.set(439, 400 + i, Cell::kOccupied);
+  }
+  PlannerConfig pc;
+  pc.unknown_is_free = true;
+  const GridPlanner planner(g, pc);
+  PlanWorkspace workspace;
+  EXPECT_FALSE(planner.Plan({2, 2}, {21, 21}, &workspace).has_value());
+  const auto closed = std::count(workspace.closed.begin(), workspace.closed.end(), workspace.plan);
+  // A* alone closes every admissible cell outside the pocket (about 350,000) before it
+  // gives up; with the flood, the 4096 cells of the small search it always does plus about
+  // as many as the pocket holds (under 1,600).
+  EXPECT_LT(closed, 4096 + 2 * 1600);
+  EXPECT_GT(closed, 1000);
+
+  // A door in the pocket's far (east) wall: the same goal is now reached, round the back.
+  for (int i = 8; i < 32; ++i) g.set(439, 400 + i, Cell::kFree);
+  const GridPlanner open_pocket(g, pc);
+  const auto path = open_pocket.Plan({2, 2}, {21, 21}, &workspace);
+  ASSERT_TRUE(path.has_value());
+  EXPECT_GT(GridPlanner::PathLength(*path), 27.0);  // the straight line is 26.9 m
+  EXPECT_TRUE(std::any_of(path->begin(), path->end(), [](const Eigen::Vector2d& p) { return p.x() > 22.0; }));
 }
 
 // An updated planner is the planner a new one would be: the same clearance in every cell

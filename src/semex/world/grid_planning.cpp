@@ -135,6 +135,7 @@ std::optional<std::vector<Eigen::Vector2d>> GridPlanner::Plan(const Eigen::Vecto
     ws.parent.assign(n, -1);
     ws.seen.assign(n, 0);
     ws.closed.assign(n, 0);
+    ws.flooded.assign(n, 0);
     ws.plan = 1;
   }
   const std::uint32_t plan = ws.plan;
@@ -155,8 +156,41 @@ std::optional<std::vector<Eigen::Vector2d>> GridPlanner::Plan(const Eigen::Vecto
   ws.seen[static_cast<size_t>(si)] = plan;
   open.push({h(si), si});
   const int dx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, dy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  // A goal in an enclosed pocket (a frontier behind a gap the robot does not fit through)
+  // would make A* expand everything reachable from the start before it gives up: through
+  // unknown space on a large floor plan, tens of millions of cells, which was most of the
+  // frontier baseline's time. So once A* has grown past a small search, a breadth-first
+  // flood from the goal over the same admissible 8-connected cells advances one cell per
+  // cell A* expands: if it runs out of cells without reaching the start, the goal is
+  // unreachable. It only ever ends a search that would have failed, so every path found is
+  // the one A* alone finds.
+  constexpr long kFloodAfter = 4096;
+  long expanded = 0;
+  bool flood_done = si == gi;
+  size_t flood_head = 0;
+  ws.flood.clear();
+  auto flood_step = [&]() {
+    if (ws.flood.empty()) {
+      ws.flood.push_back(gi);
+      ws.flooded[static_cast<size_t>(gi)] = plan;
+    }
+    if (flood_head == ws.flood.size()) return false;  // the goal's region is exhausted
+    const int cur = ws.flood[flood_head++];
+    const int cx = cur % w, cy = cur / w;
+    for (int k = 0; k < 8; ++k) {
+      const int x = cx + dx[k], y = cy + dy[k];
+      if (!grid_.InBounds(x, y)) continue;
+      const size_t ni = grid_.Index(x, y);
+      if (ws.flooded[ni] == plan || clearance_m_[ni] < config_.robot_radius_m) continue;
+      if (static_cast<int>(ni) == si) flood_done = true;  // connected: A* will get there
+      ws.flooded[ni] = plan;
+      ws.flood.push_back(static_cast<int>(ni));
+    }
+    return true;
+  };
   bool found = false;
   while (!open.empty()) {
+    if (!flood_done && ++expanded > kFloodAfter && !flood_step()) return std::nullopt;
     const int cur = open.top().second;
     open.pop();
     if (ws.closed[static_cast<size_t>(cur)] == plan) continue;

@@ -33,6 +33,8 @@ struct PlanWorkspace {
   std::vector<float> cost;
   std::vector<int> parent;
   std::vector<std::uint32_t> seen, closed;
+  std::vector<std::uint32_t> flooded;  ///< cells the flood from the goal has reached
+  std::vector<int> flood;              ///< the flood's queue
   std::uint32_t plan = 0;
 };
 
@@ -48,7 +50,8 @@ class GridPlanner {
 
   /// Waypoints from start to goal (both included), or nullopt when the goal is unreachable.
   /// A start or goal inside the clearance margin is moved to the nearest admissible cell
-  /// within 0.5 m.
+  /// within 0.5 m. An unreachable goal costs about what its own enclosed region holds, not
+  /// everything reachable from the start (see Plan's flood).
   /// `workspace`: scratch arrays to reuse (one per thread); nullptr allocates them.
   std::optional<std::vector<Eigen::Vector2d>> Plan(const Eigen::Vector2d& start,
                                                    const Eigen::Vector2d& goal,
