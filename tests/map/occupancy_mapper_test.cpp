@@ -58,5 +58,25 @@ TEST(OccupancyMapper, BeamsWithoutReturnClearAndTheGridGrows) {
   EXPECT_LT(mapper.LogOdds(Pose2(40, -30, 1.0) * Eigen::Vector2d(2.0, 0.0)), 0.0);
 }
 
+// The grid grows on the side the robot goes, by a share of its extent, not on every side:
+// a robot driving 100 m east keeps a grid a little longer than its path and the laser's
+// reach, and about as tall as one scan needs.
+TEST(OccupancyMapper, TheGridGrowsWhereTheRobotGoes) {
+  robot::LaserScan s;
+  s.range_max = 10.0;
+  s.ranges.assign(361, 5.0f);
+  OccupancyMapper mapper;
+  for (double x = 0; x <= 100.0; x += 1.0) mapper.Integrate(s, Pose2(x, 0, 0));
+  const world::OccupancyGrid g = mapper.Grid();
+  const double width_m = g.width() * g.resolution(), height_m = g.height() * g.resolution();
+  EXPECT_GT(width_m, 120.0);   // 100 m driven and 10 m of reach either end
+  EXPECT_LT(width_m, 1.5 * 120.0);
+  EXPECT_GT(height_m, 20.0);
+  EXPECT_LT(height_m, 1.5 * 20.0 + 4.5);
+  // What was seen on the way is kept through every growth.
+  for (double x = 0; x <= 100.0; x += 10.0) EXPECT_LT(mapper.LogOdds({x + 2.0, 0.0}), 0.0) << x;
+  EXPECT_GT(mapper.LogOdds({100.0 + 5.0, 0.0}), 0.0);
+}
+
 }  // namespace
 }  // namespace semex::map

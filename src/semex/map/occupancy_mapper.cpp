@@ -16,15 +16,23 @@ void OccupancyMapper::EnsureCovers(const Eigen::Vector2d& lo, const Eigen::Vecto
       hi.y() < origin_.y() + height_ * r) {
     return;
   }
-  // Grow with a margin (at least doubling) so that re-allocations stay rare.
+  // Grow only the sides that need it, by a quarter of the extent along that axis (and 2 m),
+  // so that re-allocations stay rare (each adds a fixed share) while the grid stays close to
+  // what was seen. Growing every side by half the extent, as before, made a 100 m floor plan's
+  // grid 4x the area it needed, and every pass over the grid (frontiers, planner updates)
+  // paid for it.
   Eigen::Vector2d new_lo = lo, new_hi = hi;
+  const Eigen::Vector2d old_hi = origin_ + Eigen::Vector2d(width_ * r, height_ * r);
   if (width_ > 0) {
     new_lo = new_lo.cwiseMin(origin_);
-    new_hi = new_hi.cwiseMax(origin_ + Eigen::Vector2d(width_ * r, height_ * r));
+    new_hi = new_hi.cwiseMax(old_hi);
   }
-  const Eigen::Vector2d size = new_hi - new_lo;
-  new_lo -= 0.5 * size + Eigen::Vector2d(2, 2);
-  new_hi += 0.5 * size + Eigen::Vector2d(2, 2);
+  const Eigen::Vector2d margin = 0.25 * (new_hi - new_lo) + Eigen::Vector2d(2, 2);
+  for (int k = 0; k < 2; ++k) {
+    if (width_ == 0 || lo[k] < origin_[k]) new_lo[k] -= margin[k];
+    if (width_ == 0 || hi[k] >= old_hi[k]) new_hi[k] += margin[k];
+  }
+  // The origin stays a multiple of the resolution, so growing moves no cell boundary.
   new_lo = (new_lo / r).array().floor().matrix() * r;
   const int w = static_cast<int>(std::ceil((new_hi.x() - new_lo.x()) / r));
   const int h = static_cast<int>(std::ceil((new_hi.y() - new_lo.y()) / r));
