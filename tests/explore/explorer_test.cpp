@@ -386,6 +386,47 @@ furniture:
   EXPECT_EQ(visited, 1);
 }
 
+// A start room whose only door is beside its corner (one jamb is the side wall): the paper's
+// gaps never find it, by either strategy, and the run would end in the start room. As the last
+// resort the explorer looks for openings at corners, in its nodes' scans and all round from
+// its nodes, and goes on through the door.
+TEST(Explorer, LooksForADoorAtACornerWhenTheStartHasNoTr) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = world::RasterizeWorld(world::ParseWorldSpec(R"(
+semex_world: 1
+name: corner-door
+regions:
+  - {id: 1, label: lab, name: A, rect: [0, 0, 6, 5]}
+  - {id: 2, label: corridor, name: C, rect: [0, 5, 12, 7]}
+doors:
+  - {name: D1, from: [0, 5], to: [1, 5]}
+furniture:
+  - {kind: desk, center: [5.0, 0.6], size: [1.4, 0.7], yaw: 0, height: 0.75}
+)", "c.yaml"), "c.yaml");
+  auto run = [&](bool last_resort) {
+    sim::SimConfig sc;
+    sc.seed = 1;
+    sim::SimRobot robot(w, Pose2(3.5, 2.0, 0.0), sc);
+    ExplorerConfig ec;
+    ec.corner_gaps_last_resort = last_resort;
+    const ExploreResult r = Explore(robot, model, ec, perception::GapConfig{}, false);
+    EXPECT_EQ(robot.Collisions(), 0);
+    return r;
+  };
+  const ExploreResult without = run(false);
+  EXPECT_TRUE(without.map.trs.empty());
+  EXPECT_EQ(without.map.constructs.size(), 1u);
+  EXPECT_FALSE(Logged(without, "openings at corners"));
+
+  const ExploreResult with = run(true);
+  EXPECT_TRUE(Logged(with, "openings at corners"));
+  EXPECT_EQ(with.terminated, "all_trs_visited");
+  EXPECT_GE(with.map.constructs.size(), 2u);
+  int visited = 0;
+  for (const map::TransitionRegion& t : with.map.trs) visited += t.visited && (t.midpoint - w.doors[0].segment.Midpoint()).norm() < 0.3;
+  EXPECT_EQ(visited, 1);
+}
+
 TEST(Explorer, DeterministicForASeed) {
   const perception::PlaceClassifier model = SmallModel();
   const world::World w = world::LoadWorld("two-rooms");

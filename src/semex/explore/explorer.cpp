@@ -54,9 +54,7 @@ class Explorer {
       VerifyGaps(construct);
       // Cross the nearest unvisited verified TR.
       map::TransitionRegion* next = NearestUnvisited();
-      if (next == nullptr && !retried_start_ &&
-          std::none_of(result_.map.trs.begin(), result_.map.trs.end(),
-                       [](const map::TransitionRegion& t) { return t.status == map::TrStatus::kVerified; })) {
+      if (next == nullptr && !retried_start_ && !AnyVerifiedTr()) {
         // Not one verified TR from the start construct: its label may be wrong (a lab taken for a
         // corridor explores one axis; a corridor taken for a lab saturates at its first nodes,
         // seeing only its far ends). Explore it once more the other way before giving up.
@@ -64,6 +62,32 @@ class Explorer {
         Log("no TR found: " + c.name + " explored again as a " + (IsCorridor(c.label) ? "room" : "corridor"));
         if (IsCorridor(c.label)) ExploreRoom(construct, &node);
         else ExploreCorridor(construct, &node);
+        continue;
+      }
+      if (next == nullptr && retried_start_ && !corner_pass_ && cfg_.corner_gaps_last_resort && !gap_cfg_.corner_gaps &&
+          !AnyVerifiedTr()) {
+        // Still not one: the way out may be a door beside a corner, whose one jamb is the side
+        // wall, which the paper's gaps (pairs of collinear walls) never find (docs/gaps.md,
+        // 5b). Openings at corners cost more false gaps to verify where every door is found
+        // anyway, so they are only the last resort: from here on, and in the scans already
+        // taken at this construct's nodes, and all round from each node (the laser sees its
+        // front half: a door beside a corner is seen square enough only from some of them).
+        corner_pass_ = true;
+        gap_cfg_.corner_gaps = true;
+        Log("no TR found again: openings at corners in " + c.name + "'s scans, and all round from its nodes");
+        const std::vector<int> nodes = c.nodes;
+        for (const int id : nodes) {
+          const map::ImageNode& n = *result_.map.FindNode(id);
+          if (!n.scan.empty()) TrackGaps(map::LaserScanOf(n.scan), n.T_odom_node, id, true);
+        }
+        for (const int id : nodes) {
+          if (Budget()) break;
+          if (!GoTo(OdomPose(id).translation())) continue;
+          for (int k = 0; k < 4; ++k) {
+            Rotate(M_PI / 2);
+            Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, id);
+          }
+        }
         continue;
       }
       if (next == nullptr) {
@@ -99,6 +123,11 @@ class Explorer {
     std::string l = label;
     std::transform(l.begin(), l.end(), l.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
     return l == "corridor";
+  }
+
+  bool AnyVerifiedTr() const {
+    return std::any_of(result_.map.trs.begin(), result_.map.trs.end(),
+                       [](const map::TransitionRegion& t) { return t.status == map::TrStatus::kVerified; });
   }
 
   bool Budget() const {
@@ -147,6 +176,11 @@ class Explorer {
   void Integrate(const robot::LaserScan& scan, const Pose2& T_odom_robot, int node, bool at_node = false) {
     const Pose2 T_laser = T_odom_robot * Pose2(robot_.Info().laser_x_m, 0, 0);
     mapper_.Integrate(scan, T_laser);
+    TrackGaps(scan, T_odom_robot, node, at_node);
+  }
+
+  // The scan's gaps into the tracker, as sightings from `node` when taken at its pose.
+  void TrackGaps(const robot::LaserScan& scan, const Pose2& T_odom_robot, int node, bool at_node) {
     const perception::GapDetection det = perception::DetectGaps(scan, T_odom_robot, NodeCovariance(node).topLeftCorner<3, 3>(), gap_cfg_);
     const std::vector<int> ids = tracker_.Update(det.gaps, node);
     for (size_t k = 0; k < ids.size() && k < det.gaps.size(); ++k) {
@@ -1335,6 +1369,7 @@ class Explorer {
   ExploreResult result_;
   map::OccupancyMapper mapper_;
   bool retried_start_ = false;  ///< the start construct was explored again the other way
+  bool corner_pass_ = false;    ///< ...and its scans searched for openings at corners
   perception::GapTracker tracker_;
   std::vector<int> track_construct_;
   std::set<int> rejected_tracks_;

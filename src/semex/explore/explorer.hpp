@@ -35,6 +35,7 @@ struct ExplorerConfig {
   double corridor_open_floor_fraction = 0.75;  ///< corridors: a gap across the way this wide (of the corridor) is open floor
   double corridor_branch_min_width_m = 1.25;  ///< corridors: the way into a branch is this wide throughout (a door is not) [m]
   double verify_distance_m = 1.1;    ///< gap verification: image taken this far before the gap [m]
+  bool corner_gaps_last_resort = true;  ///< no TR from the start construct, twice: look for openings at corners (gaps.corner_gaps) from then on
   bool verify_nearest_first = true;  ///< verify a construct's gaps nearest first, not in the order first seen
   double cross_distance_m = 1.0;     ///< crossing: drive this far beyond the TR [m]
   bool cross_nearest_by_path = true; ///< the next TR to cross: nearest by planned path, not straight line
@@ -82,6 +83,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("corridor_open_floor_fraction", c.corridor_open_floor_fraction, "corridors: a gap across the way at least this fraction of the corridor's width is open floor");
   v("corridor_branch_min_width_m", c.corridor_branch_min_width_m, "corridors: the way into a branch is this wide throughout (a door is not) [m]");
   v("verify_distance_m", c.verify_distance_m, "gap verification image taken this far before the gap [m]");
+  v("corner_gaps_last_resort", c.corner_gaps_last_resort, "when the start construct gives no TR with either strategy, look for openings at corners (gaps.corner_gaps) from then on");
   v("verify_nearest_first", c.verify_nearest_first, "verify a construct's gaps nearest first (from where the robot is), not in the order they were first seen");
   v("cross_distance_m", c.cross_distance_m, "crossing: drive this far beyond the TR [m]");
   v("cross_nearest_by_path", c.cross_nearest_by_path, "the next TR to cross is the nearest by planned path (false: by straight line)");

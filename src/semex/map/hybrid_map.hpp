@@ -43,6 +43,16 @@ struct NodeScan {
 inline NodeScan ScanAtNode(const robot::LaserScan& s, double laser_x_m) {
   return {s.angle_min, s.angle_increment, s.range_min, s.range_max, laser_x_m, s.ranges};
 }
+/// The scan a node keeps, as the laser gave it (its stamp is not kept).
+inline robot::LaserScan LaserScanOf(const NodeScan& s) {
+  robot::LaserScan scan;
+  scan.angle_min = s.angle_min;
+  scan.angle_increment = s.angle_increment;
+  scan.range_min = s.range_min;
+  scan.range_max = s.range_max;
+  scan.ranges = s.ranges;
+  return scan;
+}
 
 struct ImageNode {
   int id = 0;
