@@ -427,6 +427,34 @@ furniture:
   EXPECT_EQ(visited, 1);
 }
 
+// ipa lab_intel (real floor plan; skipped without ../shared/data): its first two TRs are not
+// seen again by the laser from their approach points (0.8 m before the door), so crossing by
+// the laser alone ends the run in the start room; crossed by their estimate, the robot gets
+// through and explores on.
+TEST(Explorer, CrossesADoorNotSeenAgainByItsEstimate) {
+  const std::string path = semex::testing::SharedData("ipa_room_segmentation/test_maps/lab_intel_gt_segmentation.png");
+  SKIP_IF_NO_SHARED(path);
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = world::LoadWorld(path);
+  auto run = [&](bool by_estimate) {
+    sim::SimConfig sc;
+    sc.seed = 1;
+    sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
+    slam::ScanMatchedRobot matched(robot, slam::ScanMatcherConfig{});
+    ExplorerConfig ec;
+    ec.cross_by_estimate = by_estimate;
+    ec.max_sim_time_s = 400;
+    const ExploreResult r = Explore(matched, model, ec, perception::GapConfig{}, false);
+    EXPECT_EQ(robot.Collisions(), 0);
+    return r;
+  };
+  const ExploreResult without = run(false), with = run(true);
+  EXPECT_TRUE(Logged(without, "not through the opening"));
+  EXPECT_EQ(without.map.constructs.size(), 1u);
+  EXPECT_TRUE(Logged(with, "through it by its estimate"));
+  EXPECT_GE(with.map.constructs.size(), 2u);
+}
+
 TEST(Explorer, DeterministicForASeed) {
   const perception::PlaceClassifier model = SmallModel();
   const world::World w = world::LoadWorld("two-rooms");

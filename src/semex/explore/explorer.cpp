@@ -1241,10 +1241,20 @@ class Explorer {
   // grid, whose inflated obstacles may close a narrow door.
   bool ThroughDoor(const Eigen::Vector2d& mid, const Eigen::Vector2d& n, perception::Gap* seen = nullptr) {
     Face(mid);
-    // Only through an opening the laser sees now: a stale estimate (drift) would drive the
-    // robot into the wall beside it.
-    const auto again = Remeasure(mid);
-    if (!again || again->normal.dot(n) < 0.5) return false;
+    // Through the opening the laser sees now, where it sees it: a stale estimate (drift) would
+    // drive the robot into the wall beside it.
+    std::optional<perception::Gap> again = Remeasure(mid);
+    if (!again || again->normal.dot(n) < 0.5) {
+      // Not seen again from here (clutter at a jamb, a door seen edge-on from the approach
+      // point): through it by its estimate all the same. The controller stops before anything
+      // in the way, and a robot that does not get beyond the door line backs out, as below.
+      if (!cfg_.cross_by_estimate) return false;
+      Log("the opening at (" + Fmt(mid) + ") not seen again: through it by its estimate");
+      perception::Gap estimate;
+      estimate.midpoint = mid;
+      estimate.normal = n;
+      again = estimate;
+    }
     if (seen) *seen = *again;
     Drive(ApproachPoint(again->midpoint, again->normal));
     Face(again->midpoint);

@@ -38,6 +38,7 @@ struct ExplorerConfig {
   bool corner_gaps_last_resort = true;  ///< no TR from the start construct, twice: look for openings at corners (gaps.corner_gaps) from then on
   bool verify_nearest_first = true;  ///< verify a construct's gaps nearest first, not in the order first seen
   double cross_distance_m = 1.0;     ///< crossing: drive this far beyond the TR [m]
+  bool cross_by_estimate = true;     ///< crossing: a door the laser does not see again from its approach point is crossed by its estimate
   bool cross_nearest_by_path = true; ///< the next TR to cross: nearest by planned path, not straight line
   double reenter_radius_m = 2.0;     ///< beyond a TR, a node of an explored construct this near: back in it [m]
   double tr_gate_m = 1.0;            ///< a gap within this of a mapped TR is that TR (plus NIS gating)
@@ -86,6 +87,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("corner_gaps_last_resort", c.corner_gaps_last_resort, "when the start construct gives no TR with either strategy, look for openings at corners (gaps.corner_gaps) from then on");
   v("verify_nearest_first", c.verify_nearest_first, "verify a construct's gaps nearest first (from where the robot is), not in the order they were first seen");
   v("cross_distance_m", c.cross_distance_m, "crossing: drive this far beyond the TR [m]");
+  v("cross_by_estimate", c.cross_by_estimate, "crossing: a door the laser does not see again from its approach point is crossed by its (odometry-frame) estimate");
   v("cross_nearest_by_path", c.cross_nearest_by_path, "the next TR to cross is the nearest by planned path (false: by straight line)");
   v("reenter_radius_m", c.reenter_radius_m, "beyond a TR, a node of an explored construct this near means back in it [m]");
   v("tr_gate_m", c.tr_gate_m, "a gap this close to a TR of the same construct is that TR [m]");
