@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(sim_bench sim_bench.cpp)
-target_link_libraries(sim_bench PRIVATE semex::sim semex::slam benchmark::benchmark semex_warnings)
+target_link_libraries(sim_bench PRIVATE semex::sim semex::slam semex::world benchmark::benchmark semex_warnings)
 add_executable(perception_bench perception_bench.cpp)
 target_link_libraries(perception_bench PRIVATE semex::perception semex::eval semex::sim benchmark::benchmark semex_warnings)
 add_executable(slam_bench slam_bench.cpp)

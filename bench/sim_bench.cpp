@@ -1,5 +1,6 @@
 // Simulator speed: laser scans (361 beams) and rendered 320x240 views, one core.
-// Targets (issue 2): >= 20,000 scans/s and >= 300 views/s.
+// Targets (issue 2): >= 20,000 scans/s and >= 300 views/s. Also the grid planner both
+// explorers use: a plan to a goal it cannot reach, on an exploration-sized grid.
 #include <benchmark/benchmark.h>
 
 #include "semex/geometry/random.hpp"
@@ -7,6 +8,7 @@
 #include "semex/sim/laser.hpp"
 #include "semex/sim/sim_robot.hpp"
 #include "semex/slam/scan_matcher.hpp"
+#include "semex/world/grid_planning.hpp"
 #include "semex/world/load.hpp"
 
 namespace {
@@ -97,6 +99,34 @@ void BM_LikelihoodFieldInsertScan(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_LikelihoodFieldInsertScan)->Unit(benchmark::kMicrosecond);
+
+// A 60 x 60 m grid of unknown (free for planning, as the frontier baseline plans) with a
+// walled-in 2 x 2 m pocket: the goal inside it is unreachable. A* alone expands every cell
+// reachable from the start (1.4 M) before it fails; the flood from the goal ends it after
+// the pocket's cells. The reachable plan beside it, around a 40 m wall, for scale.
+void BM_PlanToAPocket(benchmark::State& state) {
+  using semex::world::Cell;
+  semex::world::OccupancyGrid g(1200, 1200, 0.05, {0, 0}, Cell::kUnknown);
+  for (int i = 0; i < 40; ++i) {
+    g.set(800 + i, 800, Cell::kOccupied);
+    g.set(800 + i, 839, Cell::kOccupied);
+    g.set(800, 800 + i, Cell::kOccupied);
+    g.set(839, 800 + i, Cell::kOccupied);
+  }
+  for (int i = 100; i < 900; ++i) g.set(400, i, Cell::kOccupied);
+  semex::world::PlannerConfig pc;
+  pc.unknown_is_free = true;
+  const semex::world::GridPlanner planner(g, pc);
+  semex::world::PlanWorkspace workspace;
+  const bool reachable = state.range(0) != 0;
+  const Eigen::Vector2d start(2, 30), goal = reachable ? Eigen::Vector2d(30, 30) : Eigen::Vector2d(41, 41);
+  for (auto _ : state) {
+    const auto path = planner.Plan(start, goal, &workspace);
+    if (path.has_value() != reachable) state.SkipWithError("unexpected plan result");
+    benchmark::DoNotOptimize(path);
+  }
+}
+BENCHMARK(BM_PlanToAPocket)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -162,19 +162,21 @@ std::optional<std::vector<Eigen::Vector2d>> GridPlanner::Plan(const Eigen::Vecto
   // frontier baseline's time. So once A* has grown past a small search, a breadth-first
   // flood from the goal over the same admissible 8-connected cells advances one cell per
   // cell A* expands: if it runs out of cells without reaching the start, the goal is
-  // unreachable. It only ever ends a search that would have failed, so every path found is
-  // the one A* alone finds.
+  // unreachable. A pocket is small, so the flood stops at kFloodMaxCells (a goal region that
+  // large is most likely reachable, and a long plan then pays at most that much more). It only
+  // ever ends a search that would have failed, so every path found is the one A* alone finds.
   constexpr long kFloodAfter = 4096;
+  constexpr size_t kFloodMaxCells = 100000;
   long expanded = 0;
-  bool flood_done = si == gi;
+  bool flooding = si != gi;
   size_t flood_head = 0;
   ws.flood.clear();
-  auto flood_step = [&]() {
+  auto flood_step = [&]() {  // false: the goal's region is exhausted without the start
     if (ws.flood.empty()) {
       ws.flood.push_back(gi);
       ws.flooded[static_cast<size_t>(gi)] = plan;
     }
-    if (flood_head == ws.flood.size()) return false;  // the goal's region is exhausted
+    if (flood_head == ws.flood.size()) return false;
     const int cur = ws.flood[flood_head++];
     const int cx = cur % w, cy = cur / w;
     for (int k = 0; k < 8; ++k) {
@@ -182,15 +184,16 @@ std::optional<std::vector<Eigen::Vector2d>> GridPlanner::Plan(const Eigen::Vecto
       if (!grid_.InBounds(x, y)) continue;
       const size_t ni = grid_.Index(x, y);
       if (ws.flooded[ni] == plan || clearance_m_[ni] < config_.robot_radius_m) continue;
-      if (static_cast<int>(ni) == si) flood_done = true;  // connected: A* will get there
+      if (static_cast<int>(ni) == si) flooding = false;  // connected: A* will get there
       ws.flooded[ni] = plan;
       ws.flood.push_back(static_cast<int>(ni));
     }
+    if (ws.flood.size() > kFloodMaxCells) flooding = false;
     return true;
   };
   bool found = false;
   while (!open.empty()) {
-    if (!flood_done && ++expanded > kFloodAfter && !flood_step()) return std::nullopt;
+    if (flooding && ++expanded > kFloodAfter && !flood_step()) return std::nullopt;
     const int cur = open.top().second;
     open.pop();
     if (ws.closed[static_cast<size_t>(cur)] == plan) continue;
