@@ -63,6 +63,25 @@ HybridMap Example() {
   return m;
 }
 
+// A node keeps the laser's scan and gives it back as the laser gave it (the explorer runs gap
+// detection on its nodes' scans again; localization reads the walls from them).
+TEST(HybridMap, NodeScanGivesBackTheLaserScan) {
+  robot::LaserScan s;
+  s.angle_min = -1.5;
+  s.angle_increment = 0.01;
+  s.range_min = 0.1;
+  s.range_max = 8.0;
+  s.ranges = {1.0f, std::numeric_limits<float>::infinity(), 2.5f};
+  const NodeScan kept = ScanAtNode(s, 0.2);
+  EXPECT_EQ(kept.laser_x_m, 0.2);
+  const robot::LaserScan back = LaserScanOf(kept);
+  EXPECT_EQ(back.angle_min, s.angle_min);
+  EXPECT_EQ(back.angle_increment, s.angle_increment);
+  EXPECT_EQ(back.range_min, s.range_min);
+  EXPECT_EQ(back.range_max, s.range_max);
+  EXPECT_EQ(back.ranges, s.ranges);
+}
+
 TEST(HybridMap, ExampleIsValid) { EXPECT_EQ(Example().Validate(), std::vector<std::string>{}); }
 
 TEST(HybridMap, ValidateCatchesBrokenInvariants) {
