@@ -43,6 +43,10 @@ std::vector<int> Nearest(const ConstMap& X, const RowMatrixXf& C, const Eigen::V
 
 }  // namespace
 
+std::vector<int> NearestCenters(const RowMatrixXf& X, const RowMatrixXf& centers) {
+  return Nearest(ConstMap(X.data(), X.rows(), X.cols()), centers, centers.rowwise().squaredNorm(), nullptr);
+}
+
 Vocabulary Vocabulary::FromParts(RowMatrixXf centers, std::vector<float> idf, std::string normalization, bool tf_idf) {
   if (centers.rows() < 1 || centers.cols() < 1) throw std::invalid_argument("vocabulary is empty");
   if (static_cast<Eigen::Index>(idf.size()) != centers.rows()) throw std::invalid_argument("idf size differs from the vocabulary size");

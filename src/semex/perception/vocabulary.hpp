@@ -40,6 +40,9 @@ using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::
 /// sample of a vocabulary.
 RowMatrixXf SampleRows(const std::vector<cv::Mat>& sets, int dims, size_t max_rows, Rng& rng);
 
+/// The nearest of `centers` (one per row) to every row of `X`, exactly (Euclidean).
+std::vector<int> NearestCenters(const RowMatrixXf& X, const RowMatrixXf& centers);
+
 class Vocabulary {
  public:
   Vocabulary() = default;

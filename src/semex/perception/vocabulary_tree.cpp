@@ -47,7 +47,7 @@ int VocabularyTree::Build(const RowMatrixXf& X, int level, const VocabularyTreeC
   vc.seed = seed;
   cv::Mat rows(static_cast<int>(X.rows()), static_cast<int>(X.cols()), CV_32F, const_cast<float*>(X.data()));
   const RowMatrixXf centers = Vocabulary::TrainCenters({rows}, vc);
-  const std::vector<int> a = Vocabulary::FromParts(centers, std::vector<float>(static_cast<size_t>(centers.rows()), 1.f), "l1", false).Assign(rows);
+  const std::vector<int> a = NearestCenters(X, centers);
   std::vector<int> count(static_cast<size_t>(config.branching), 0);
   for (const int w : a) ++count[static_cast<size_t>(w)];
   std::vector<int> children;
