@@ -115,6 +115,18 @@ const map::Construct* CorridorOf(const ExploreResult& r) {
   return corridor;
 }
 
+// A world written in semex's YAML world format (docs/formats.md), rasterized.
+world::World WorldFromYaml(const std::string& yaml) {
+  return world::RasterizeWorld(world::ParseWorldSpec(yaml, "test.yaml"), "test.yaml");
+}
+
+// How many of the run's TRs were crossed within 0.3 m of `door`.
+int VisitedTrsAt(const ExploreResult& r, const Eigen::Vector2d& door) {
+  int visited = 0;
+  for (const map::TransitionRegion& t : r.map.trs) visited += t.visited && (t.midpoint - door).norm() < 0.3;
+  return visited;
+}
+
 // The L-shaped corridor of the two tests below, explored from the far end of its first arm.
 struct LCorridorRun {
   world::World world;
@@ -132,7 +144,7 @@ struct LCorridorRun {
 
 LCorridorRun ExploreLCorridor(const perception::PlaceClassifier& model) {
   LCorridorRun run;
-  run.world = world::RasterizeWorld(world::ParseWorldSpec(R"(
+  run.world = WorldFromYaml(R"(
 semex_world: 1
 name: l-corridor
 regions:
@@ -143,7 +155,7 @@ doors:
 furniture:
   - {kind: desk, center: [6.5, 11.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
   - {kind: shelf, center: [7.6, 8.5], size: [0.5, 1.6], yaw: 0, height: 1.8}
-)", "l.yaml"), "l.yaml");
+)");
   sim::SimConfig sc;
   sc.seed = 4;
   sim::SimRobot robot(run.world, Pose2(11.0, 1.1, 0.0), sc);
@@ -183,7 +195,7 @@ TEST(Explorer, ExploresAStartWithoutATrAgainTheOtherWay) {
 // leg goes west and the corridor is covered in about 2 x 4 + 20 m, not 2 x 16 + 4 m.
 TEST(Explorer, DrivesToTheNearerEndOfACorridorFirst) {
   const perception::PlaceClassifier model = SmallModel();
-  const world::World w = world::RasterizeWorld(world::ParseWorldSpec(R"(
+  const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: long-corridor
 regions:
@@ -196,7 +208,7 @@ doors:
 furniture:
   - {kind: desk, center: [1.5, -3.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
   - {kind: desk, center: [18.5, 7.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
-)", "c.yaml"), "c.yaml");
+)");
   std::vector<ExploreResult> runs;
   std::vector<double> paths;
   for (const bool nearer_first : {true, false}) {
@@ -228,7 +240,7 @@ furniture:
 // the same both ways.
 TEST(Explorer, CorridorLegsAreUncertainAlongTheCorridorOnly) {
   const perception::PlaceClassifier model = SmallModel();
-  const world::World w = world::RasterizeWorld(world::ParseWorldSpec(R"(
+  const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: long-corridor
 regions:
@@ -238,7 +250,7 @@ doors:
   - {name: D1, from: [3.5, 0], to: [4.5, 0]}
 furniture:
   - {kind: desk, center: [1.5, -3.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
-)", "c.yaml"), "c.yaml");
+)");
   std::vector<double> ratios;
   for (const bool reported : {true, false}) {
     sim::SimConfig sc;
@@ -274,7 +286,7 @@ furniture:
 // twice.
 TEST(Explorer, DoorsFacingEachOtherAcrossACorridorAreTwoTrs) {
   const perception::PlaceClassifier model = SmallModel();
-  const world::World w = world::RasterizeWorld(world::ParseWorldSpec(R"(
+  const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: facing-doors
 regions:
@@ -287,7 +299,7 @@ doors:
 furniture:
   - {kind: desk, center: [4.5, 6.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
   - {kind: shelf, center: [5.5, -3.5], size: [0.5, 1.6], yaw: 0, height: 1.8}
-)", "f.yaml"), "f.yaml");
+)");
   sim::SimConfig sc;
   sc.seed = 1;
   sim::SimRobot robot(w, Pose2(10.0, 0.95, M_PI), sc);
@@ -310,7 +322,7 @@ furniture:
 // every TR takes.
 TEST(Explorer, ChecksALoopFromTheFarSideOnDemand) {
   const perception::PlaceClassifier model = SmallModel();
-  const world::World w = world::RasterizeWorld(world::ParseWorldSpec(R"(
+  const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: two-labs-loop
 regions:
@@ -324,7 +336,7 @@ doors:
 furniture:
   - {kind: desk, center: [1.0, -4.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
   - {kind: desk, center: [11.0, -4.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
-)", "l.yaml"), "l.yaml");
+)");
   std::vector<ExploreResult> runs;
   std::vector<double> paths;
   for (const bool on_demand : {true, false}) {
@@ -361,7 +373,7 @@ furniture:
 // where the planner (the gap line drawn) found no path to anything.
 TEST(Explorer, CrossesADoorWithAScreenJustBehindIt) {
   const perception::PlaceClassifier model = SmallModel();
-  const world::World w = world::RasterizeWorld(world::ParseWorldSpec(R"(
+  const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: screen-behind-the-door
 regions:
@@ -372,7 +384,7 @@ doors:
 furniture:
   - {kind: shelf, center: [5.75, 2.5], size: [0.1, 1.2], yaw: 0, height: 1.8}
   - {kind: desk, center: [1.0, 4.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
-)", "s.yaml"), "s.yaml");
+)");
   sim::SimConfig sc;
   sc.seed = 1;
   sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
@@ -381,9 +393,7 @@ furniture:
   EXPECT_EQ(r.terminated, "all_trs_visited");
   EXPECT_TRUE(Logged(r, "m beyond it"));
   ASSERT_EQ(r.map.constructs.size(), 2u);
-  int visited = 0;
-  for (const map::TransitionRegion& t : r.map.trs) visited += t.visited && (t.midpoint - w.doors[0].segment.Midpoint()).norm() < 0.3;
-  EXPECT_EQ(visited, 1);
+  EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
 }
 
 // A start room whose only door is beside its corner (one jamb is the side wall): the paper's
@@ -392,7 +402,7 @@ furniture:
 // its nodes, and goes on through the door.
 TEST(Explorer, LooksForADoorAtACornerWhenTheStartHasNoTr) {
   const perception::PlaceClassifier model = SmallModel();
-  const world::World w = world::RasterizeWorld(world::ParseWorldSpec(R"(
+  const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: corner-door
 regions:
@@ -402,7 +412,7 @@ doors:
   - {name: D1, from: [0, 5], to: [1, 5]}
 furniture:
   - {kind: desk, center: [5.0, 0.6], size: [1.4, 0.7], yaw: 0, height: 0.75}
-)", "c.yaml"), "c.yaml");
+)");
   auto run = [&](bool last_resort) {
     sim::SimConfig sc;
     sc.seed = 1;
@@ -422,9 +432,7 @@ furniture:
   EXPECT_TRUE(Logged(with, "openings at corners"));
   EXPECT_EQ(with.terminated, "all_trs_visited");
   EXPECT_GE(with.map.constructs.size(), 2u);
-  int visited = 0;
-  for (const map::TransitionRegion& t : with.map.trs) visited += t.visited && (t.midpoint - w.doors[0].segment.Midpoint()).norm() < 0.3;
-  EXPECT_EQ(visited, 1);
+  EXPECT_EQ(VisitedTrsAt(with, w.doors[0].segment.Midpoint()), 1);
 }
 
 // ipa lab_intel (real floor plan; skipped without ../shared/data): its first two TRs are not
