@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numeric>
 #include <stdexcept>
 #include <string>
 #include <opencv2/calib3d.hpp>
@@ -325,17 +326,67 @@ TEST(SecondHypothesis, FindsTheRivalOfARepeatedScene) {
   cv::setRNGSeed(5);
   const std::vector<int> first = PlanarInliers(object, image, truth, cam, 4.0);
   ASSERT_EQ(first.size(), 40u);
-  const PoseHypothesis rival = SecondHypothesis(object, image, first, cam, 4.0, 300, 6, 0.3);
+  std::vector<int> keypoint(object.size());
+  std::iota(keypoint.begin(), keypoint.end(), 0);
+  const PoseHypothesis rival = SecondHypothesis(object, image, keypoint, first, cam, 4.0, 300, 6, 0.3);
   ASSERT_TRUE(rival.found);
   EXPECT_NEAR(rival.T_map_camera.x(), truth.x(), 1e-3);
   EXPECT_NEAR(rival.T_map_camera.y(), truth.y() + 3.0, 1e-3);
   EXPECT_NEAR(rival.T_map_camera.yaw(), truth.yaw(), 1e-4);
   EXPECT_EQ(rival.support, 40);
 
+  // The same query keypoints matched a second time, in another view, to the copy: the rival
+  // explains them too, but the first pose already does, so its support stays what only it
+  // explains.
+  std::vector<cv::Point3d> twice = object;
+  std::vector<cv::Point2d> twice_image = image;
+  std::vector<int> twice_keypoint = keypoint;
+  for (int i = 0; i < 80; i += 2) {
+    twice.push_back(object[static_cast<size_t>(i)] + cv::Point3d(0.0, 3.0, 0.0));
+    twice_image.push_back(image[static_cast<size_t>(i)]);
+    twice_keypoint.push_back(i);
+  }
+  const std::vector<int> first_twice = KeypointInliers(twice, twice_image, twice_keypoint, truth, cam, 4.0);
+  ASSERT_EQ(first_twice.size(), 40u);
+  cv::setRNGSeed(5);
+  const PoseHypothesis rival_twice = SecondHypothesis(twice, twice_image, twice_keypoint, first_twice, cam, 4.0, 300, 6, 0.3);
+  ASSERT_TRUE(rival_twice.found);
+  EXPECT_NEAR(rival_twice.T_map_camera.y(), truth.y() + 3.0, 1e-3);
+  EXPECT_EQ(rival_twice.support, 40);
+
   const std::vector<int> only = PlanarInliers(single, image, truth, cam, 4.0);
   EXPECT_EQ(only.size(), 60u);
-  const PoseHypothesis none = SecondHypothesis(single, image, only, cam, 4.0, 300, 6, 0.3);
+  const PoseHypothesis none = SecondHypothesis(single, image, keypoint, only, cam, 4.0, 300, 6, 0.3);
   EXPECT_LT(none.found ? none.support : 0, 0.9 * static_cast<double>(only.size()));
+}
+
+// A query keypoint matched in several views (the pool of all places' matches) supports a pose
+// once, whichever of its correspondences fits.
+TEST(KeypointInliers, CountsEachQueryKeypointOnce) {
+  const map::CameraModel cam = Camera();
+  const Pose2 truth(1.0, -0.5, -0.4);
+  const cv::Matx34d P = ProjectionMatrix(truth, cam.height_m, cam);
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> image;
+  std::vector<int> keypoint;
+  for (int i = 0; i < 20; ++i) {
+    const cv::Point3d X = PointAhead(truth, 2.5 + 0.1 * i, -1.0 + 0.1 * i, 0.3 + 0.05 * i);
+    object.push_back(X);
+    image.push_back(Pixel(P, X));
+    keypoint.push_back(i);
+  }
+  for (int i = 0; i < 10; ++i) {  // matched again in another view: the same point, or a wrong one
+    object.push_back(i % 2 == 0 ? object[static_cast<size_t>(i)] : object[static_cast<size_t>(i)] + cv::Point3d(0.0, 0.8, 0.0));
+    image.push_back(image[static_cast<size_t>(i)]);
+    keypoint.push_back(i);
+  }
+  object.push_back(PointAhead(truth, 3.0, 0.2, 0.6));  // a keypoint only a wrong match has
+  image.emplace_back(10.0, 10.0);
+  keypoint.push_back(20);
+  EXPECT_EQ(PlanarInliers(object, image, truth, cam, 4.0).size(), 25u);
+  const std::vector<int> once = KeypointInliers(object, image, keypoint, truth, cam, 4.0);
+  ASSERT_EQ(once.size(), 20u);
+  for (size_t k = 0; k < once.size(); ++k) EXPECT_EQ(once[k], static_cast<int>(k));  // the first of each keypoint
 }
 
 // End to end on a small map of exact node poses in the first lab of paper-floor (3 x 3 nodes,

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <set>
 #include <stdexcept>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/hal/hal.hpp>
@@ -635,7 +636,15 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
   // of, the right place's correspondences. The place whose pose the most verified
   // correspondences support wins; another place almost as well supported makes it ambiguous.
   std::vector<PlaceCorrespondences> places;
-  for (const std::vector<size_t>& place : GroupIntoPlaces(images_, verified, config_)) places.push_back(Correspondences(query, verified, place));
+  // Support is counted over the pool of every place's matches (pooled_support): views of one
+  // scene from nodes farther apart than a place fall into different places, each holding
+  // part of the evidence for the right pose.
+  std::vector<size_t> all_views;
+  for (const std::vector<size_t>& place : GroupIntoPlaces(images_, verified, config_)) {
+    places.push_back(Correspondences(query, verified, place, true));
+    all_views.insert(all_views.end(), place.begin(), place.end());
+  }
+  const PlaceCorrespondences pool = config_.pooled_support ? Correspondences(query, verified, all_views, false) : PlaceCorrespondences{};
   // Most correspondences first: a place with fewer than the ambiguity share of the best
   // pose's support can neither win nor make it ambiguous, and is not solved.
   std::stable_sort(places.begin(), places.end(), [](const auto& a, const auto& b) { return a.object.size() > b.object.size(); });
@@ -646,18 +655,34 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
         static_cast<double>(place.object.size()) < std::max(config_.ambiguity_ratio, 1e-9) * solved[best].verified_inliers) {
       break;
     }
-    solved.push_back(SolvePlace(query, verified, place));
+    solved.push_back(SolvePlace(query, verified, place, config_.pooled_support ? pool : place));
     const Localization& s = solved.back();
     if (s.localized && (!solved[best].localized || s.verified_inliers > solved[best].verified_inliers)) best = solved.size() - 1;
   }
   r = solved[best];
   if (!r.localized || config_.ambiguity_ratio <= 0.0) return r;
+  // With pooled support, a rival's support is what it explains that the winner does not: the
+  // keypoints both poses fit (distant ones, a pose a little along the view) are no evidence
+  // against the winner.
+  std::set<int> winner_keypoints;
+  if (config_.pooled_support) {
+    for (const int i : KeypointInliers(pool.object, pool.image, pool.keypoint, r.T_map_camera, camera_, config_.ransac_reprojection_px)) {
+      winner_keypoints.insert(pool.keypoint[static_cast<size_t>(i)]);
+    }
+  }
   for (size_t i = 0; i < solved.size(); ++i) {
     if (i == best || solved[i].verified_inliers < config_.min_ransac_inliers) continue;
     const double apart = (solved[i].T_map_camera.translation() - r.T_map_camera.translation()).norm();
-    if (apart > config_.ambiguity_distance_m && solved[i].verified_inliers >= config_.ambiguity_ratio * r.verified_inliers) {
+    int rival = solved[i].verified_inliers;
+    if (config_.pooled_support) {
+      rival = 0;
+      for (const int k : KeypointInliers(pool.object, pool.image, pool.keypoint, solved[i].T_map_camera, camera_, config_.ransac_reprojection_px)) {
+        rival += winner_keypoints.count(pool.keypoint[static_cast<size_t>(k)]) == 0;
+      }
+    }
+    if (apart > config_.ambiguity_distance_m && rival >= config_.min_ransac_inliers && rival >= config_.ambiguity_ratio * r.verified_inliers) {
       r.localized = false;
-      r.reason = AmbiguityReason(apart, solved[i].verified_inliers, r.verified_inliers);
+      r.reason = AmbiguityReason(apart, rival, r.verified_inliers);
       return r;
     }
   }
@@ -690,28 +715,32 @@ std::vector<std::vector<size_t>> GroupIntoPlaces(const std::vector<MapImage>& im
 }
 
 Localizer::PlaceCorrespondences Localizer::Correspondences(const perception::ImageFeatures& query, const std::vector<VerifiedView>& verified,
-                                                           const std::vector<size_t>& place) const {
+                                                           const std::vector<size_t>& views, bool distinct) const {
   PlaceCorrespondences c;
-  c.first_view = place.front();
+  c.first_view = views.front();
   std::vector<bool> used(query.size(), false), point_used(points_.size(), false);
-  for (const size_t v : place) {  // best-matching view first
+  for (const size_t v : views) {  // best-matching view first
     const std::vector<int>& point_of = point_of_keypoint_[static_cast<size_t>(verified[v].second)];
     for (const cv::DMatch& m : verified[v].first) {
       const int p = point_of[static_cast<size_t>(m.trainIdx)];
-      if (p < 0 || used[static_cast<size_t>(m.queryIdx)] || point_used[static_cast<size_t>(p)]) continue;
-      used[static_cast<size_t>(m.queryIdx)] = true;
-      point_used[static_cast<size_t>(p)] = true;
+      if (p < 0) continue;
+      if (distinct) {
+        if (used[static_cast<size_t>(m.queryIdx)] || point_used[static_cast<size_t>(p)]) continue;
+        used[static_cast<size_t>(m.queryIdx)] = true;
+        point_used[static_cast<size_t>(p)] = true;
+      }
       c.object.push_back(points_[static_cast<size_t>(p)]);
       const cv::Point2f& q = query.keypoints[static_cast<size_t>(m.queryIdx)].pt;
       c.image.emplace_back(q.x, q.y);
       c.source.push_back(v);
+      c.keypoint.push_back(m.queryIdx);
     }
   }
   return c;
 }
 
 Localization Localizer::SolvePlace(const perception::ImageFeatures& query, const std::vector<VerifiedView>& verified,
-                                   const PlaceCorrespondences& place) const {
+                                   const PlaceCorrespondences& place, const PlaceCorrespondences& pool) const {
   Localization r;
   // Until a pose says otherwise, the place's best-matching image is the nearest.
   r.node = images_[static_cast<size_t>(verified[place.first_view].second)].node;
@@ -719,7 +748,6 @@ Localization Localizer::SolvePlace(const perception::ImageFeatures& query, const
   r.matches = static_cast<int>(verified[place.first_view].first.size());
   const std::vector<cv::Point3d>& object = place.object;
   const std::vector<cv::Point2d>& image = place.image;
-  const std::vector<size_t>& source = place.source;
   r.points = static_cast<int>(object.size());
   if (static_cast<int>(object.size()) < std::max(6, config_.min_inliers)) {
     r.reason = "too few 3D points matched (" + std::to_string(object.size()) + ")";
@@ -749,6 +777,13 @@ Localization Localizer::SolvePlace(const perception::ImageFeatures& query, const
     img_in.insert(img_in.end(), ransac_img.begin(), ransac_img.end());
     T = RefinePlanarPose(obj_in, img_in, T, camera_, t, nullptr);
   }
+  if (config_.pooled_support) {
+    // The other places' matches that agree with the pose sharpen it too.
+    for (const int i : KeypointInliers(pool.object, pool.image, pool.keypoint, T, camera_, t)) {
+      obj_in.push_back(pool.object[static_cast<size_t>(i)]);
+      img_in.push_back(pool.image[static_cast<size_t>(i)]);
+    }
+  }
   std::vector<int> final_inliers;
   Eigen::Matrix3d JtJ = Eigen::Matrix3d::Zero();
   T = RefinePlanarPose(obj_in, img_in, T, camera_, config_.ransac_reprojection_px, &final_inliers, &JtJ, &r.reprojection_rmse_px);
@@ -762,7 +797,7 @@ Localization Localizer::SolvePlace(const perception::ImageFeatures& query, const
   // sharpen the pose, but at a wrong pose repeated floor and ceiling tiles also line up.
   size_t nearest = 0;
   {
-    const std::vector<int> verified_inliers = PlanarInliers(object, image, T, camera_, t);
+    const std::vector<int> verified_inliers = KeypointInliers(pool.object, pool.image, pool.keypoint, T, camera_, t);
     r.verified_inliers = static_cast<int>(verified_inliers.size());
     if (r.verified_inliers < config_.min_verified_inliers) {
       r.reason = "too few matched points agree with the pose (" + std::to_string(r.verified_inliers) + ")";
@@ -771,7 +806,7 @@ Localization Localizer::SolvePlace(const perception::ImageFeatures& query, const
     // The nearest image is the one whose matches support the pose most: the best-matching
     // image may be a look-alike elsewhere whose matches RANSAC rejected.
     std::vector<int> support(verified.size(), 0);
-    for (const int i : verified_inliers) ++support[source[static_cast<size_t>(i)]];
+    for (const int i : verified_inliers) ++support[pool.source[static_cast<size_t>(i)]];
     nearest = static_cast<size_t>(std::max_element(support.begin(), support.end()) - support.begin());
     r.node = images_[static_cast<size_t>(verified[nearest].second)].node;
     r.view = images_[static_cast<size_t>(verified[nearest].second)].view;
@@ -779,7 +814,7 @@ Localization Localizer::SolvePlace(const perception::ImageFeatures& query, const
     // Two places that explain the image about equally well (a corridor's repeated pilasters)
     // are a failure to report, not a coin to toss.
     if (config_.ambiguity_ratio > 0.0) {
-      const PoseHypothesis second = SecondHypothesis(object, image, verified_inliers, camera_, t, config_.ambiguity_iterations,
+      const PoseHypothesis second = SecondHypothesis(pool.object, pool.image, pool.keypoint, verified_inliers, camera_, t, config_.ambiguity_iterations,
                                                      config_.min_ransac_inliers, config_.max_height_error_m);
       const double apart = (second.T_map_camera.translation() - T.translation()).norm();
       if (second.found && apart > config_.ambiguity_distance_m && second.support >= config_.ambiguity_ratio * r.verified_inliers) {
@@ -885,15 +920,16 @@ void CheckLocalizerConfig(const LocalizerConfig& c) {
   perception::CheckMatchConfig(c.matching);
 }
 
-PoseHypothesis SecondHypothesis(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const std::vector<int>& first_inliers,
-                                const map::CameraModel& camera, double threshold_px, int iterations, int min_inliers, double max_height_error_m) {
+PoseHypothesis SecondHypothesis(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const std::vector<int>& keypoint,
+                                const std::vector<int>& first_inliers, const map::CameraModel& camera, double threshold_px, int iterations,
+                                int min_inliers, double max_height_error_m) {
   PoseHypothesis h;
-  std::vector<bool> taken(object.size(), false);
-  for (const int i : first_inliers) taken[static_cast<size_t>(i)] = true;
+  std::set<int> taken;
+  for (const int i : first_inliers) taken.insert(keypoint[static_cast<size_t>(i)]);
   std::vector<cv::Point3d> o;
   std::vector<cv::Point2d> q;
   for (size_t i = 0; i < object.size(); ++i) {
-    if (taken[i]) continue;
+    if (taken.count(keypoint[i])) continue;
     o.push_back(object[i]);
     q.push_back(image[i]);
   }
@@ -902,7 +938,8 @@ PoseHypothesis SecondHypothesis(const std::vector<cv::Point3d>& object, const st
   if (!p.found || static_cast<int>(p.object.size()) < min_inliers) return h;
   if (std::abs(p.height_m - camera.height_m) > max_height_error_m) return h;  // not a pose the robot can be in
   h.T_map_camera = p.T_map_camera;
-  h.support = static_cast<int>(PlanarInliers(object, image, h.T_map_camera, camera, threshold_px).size());
+  // What it explains that the first pose does not.
+  for (const int i : KeypointInliers(object, image, keypoint, h.T_map_camera, camera, threshold_px)) h.support += taken.count(keypoint[static_cast<size_t>(i)]) == 0;
   h.found = true;
   return h;
 }
@@ -999,6 +1036,16 @@ std::vector<int> PlanarInliers(const std::vector<cv::Point3d>& object, const std
   for (size_t i = 0; i < object.size(); ++i) {
     Eigen::Vector2d e;
     if (ReprojectionError(P, object[i], image[i], &e) && e.norm() <= inlier_px) in.push_back(static_cast<int>(i));
+  }
+  return in;
+}
+
+std::vector<int> KeypointInliers(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const std::vector<int>& keypoint,
+                                 const Pose2& T, const map::CameraModel& camera, double inlier_px) {
+  std::set<int> counted;
+  std::vector<int> in;
+  for (const int i : PlanarInliers(object, image, T, camera, inlier_px)) {
+    if (counted.insert(keypoint[static_cast<size_t>(i)]).second) in.push_back(i);
   }
   return in;
 }

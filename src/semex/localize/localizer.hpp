@@ -66,6 +66,10 @@ struct LocalizerConfig {
   double projection_ratio = 0.9;    ///< ratio test among the query keypoints near a projection
   int min_inliers = 12;             ///< inliers of the final pose needed to call it localized
   int min_verified_inliers = 10;    ///< ...and inliers among the correspondences from whole-image matching (measured: docs)
+  /// Count those over the whole-image matches of every place's views, once per query keypoint
+  /// (true), or over the solved place's own correspondences only (false): views of one scene
+  /// from nodes far apart fall into different places, each holding part of the support.
+  bool pooled_support = true;
   double ransac_reprojection_px = 4.0;  ///< inlier threshold (RANSAC and the final pose) [px]
   int ransac_iterations = 1000;
   double max_height_error_m = 0.3;  ///< the solved camera must be this close to the camera height [m]
@@ -129,6 +133,7 @@ void VisitConfig(LocalizerConfig& c, V&& v) {
   v("projection_ratio", c.projection_ratio, "ratio test among the query keypoints near a projection");
   v("min_inliers", c.min_inliers, "inliers of the final pose needed to call it localized");
   v("min_verified_inliers", c.min_verified_inliers, "...and inliers among the correspondences from whole-image matching");
+  v("pooled_support", c.pooled_support, "...counted over every place's whole-image matches, once per query keypoint (false: the place's own)");
   v("ransac_reprojection_px", c.ransac_reprojection_px, "PnP RANSAC inlier threshold [px]");
   v("ransac_iterations", c.ransac_iterations, "PnP RANSAC iterations");
   v("max_height_error_m", c.max_height_error_m, "solved camera height must be this close [m]");
@@ -217,6 +222,10 @@ Pose2 RefinePlanarPose(const std::vector<cv::Point3d>& object, const std::vector
 /// The correspondences that reproject within `inlier_px` of a level camera at `T`.
 std::vector<int> PlanarInliers(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const Pose2& T,
                                const map::CameraModel& camera, double inlier_px);
+/// The same, counted once per query keypoint (`keypoint[i]` is correspondence i's; a keypoint
+/// may have a correspondence in each of several views): the first inlier of each keypoint.
+std::vector<int> KeypointInliers(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const std::vector<int>& keypoint,
+                                 const Pose2& T, const map::CameraModel& camera, double inlier_px);
 
 /// PnP-RANSAC (AP3P minimal samples) on 2D-3D correspondences, made a planar pose of a level
 /// camera and refined on the RANSAC inliers with a narrowing threshold (3, 2, 1 x
@@ -240,10 +249,12 @@ struct PoseHypothesis {
   int support = 0;
   bool found = false;
 };
-/// The runner-up to a pose: PnP-RANSAC on the correspondences outside `first_inliers`, refined
-/// as a planar pose, its support counted over all of them. Not found when RANSAC keeps fewer
-/// than `min_inliers` or the camera is not at the camera height.
-PoseHypothesis SecondHypothesis(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const std::vector<int>& first_inliers,
+/// The runner-up to a pose: PnP-RANSAC on the correspondences whose query keypoint
+/// (`keypoint[i]`) is not one of `first_inliers`' keypoints, refined as a planar pose, its
+/// support counted over all of them (KeypointInliers). Not found when RANSAC keeps fewer than
+/// `min_inliers` or the camera is not at the camera height.
+PoseHypothesis SecondHypothesis(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const std::vector<int>& keypoint,
+                                const std::vector<int>& first_inliers,
                                 const map::CameraModel& camera, double threshold_px, int iterations, int min_inliers, double max_height_error_m);
 
 /// The fundamental matrix two projection matrices imply: x_b^T F x_a = 0.
@@ -295,21 +306,26 @@ class Localizer {
   /// adjacent view pairs of step 2, `P` every view's projection matrix, `median_distance` the
   /// median descriptor distance of their epipolar matches.
   void AddLaserDepthPoints(const std::vector<std::pair<int, int>>& pairs, const std::vector<cv::Matx34d>& P, double median_distance);
-  /// One place's 2D-3D correspondences: the query's verified matches to map keypoints that
-  /// have a 3D point, one per query keypoint and per map point, best-matching view first.
+  /// 2D-3D correspondences of some verified views (a place's, or all places' for the pool):
+  /// the query's matches to map keypoints that have a 3D point, best-matching view first;
+  /// `distinct`: one per query keypoint and per map point (a place's, solved by PnP), or every
+  /// match (the pool, where a keypoint may match a point in each of several views).
   struct PlaceCorrespondences {
     size_t first_view = 0;           ///< the place's best-matching view (index into verified)
     std::vector<cv::Point3d> object;
     std::vector<cv::Point2d> image;
     std::vector<size_t> source;      ///< the verified view each came from
+    std::vector<int> keypoint;       ///< the query keypoint each came from
   };
   PlaceCorrespondences Correspondences(const perception::ImageFeatures& query, const std::vector<VerifiedView>& verified,
-                                       const std::vector<size_t>& place) const;
-  /// Step 3 on one place's correspondences: PnP, guided matching and the checks. Not
-  /// localized (with the reason) when any check fails; T_map_camera and verified_inliers are
-  /// set once a pose is found.
+                                       const std::vector<size_t>& views, bool distinct) const;
+  /// Step 3 on one place's correspondences: PnP, guided matching and the checks, the support
+  /// (verified_inliers) and the rival pose counted over `pool` (the place itself when support
+  /// is not pooled). Not localized (with the reason) when any check fails; T_map_camera and
+  /// verified_inliers are set once a pose is found.
   Localization SolvePlace(const perception::ImageFeatures& query, const std::vector<VerifiedView>& verified,
-                          const PlaceCorrespondences& place) const;
+                          const PlaceCorrespondences& place, const PlaceCorrespondences& pool) const;
+
   /// Correspondences by projection: each map point near `T` that projects into the query is
   /// matched with the query keypoints within `radius_px` of its projection.
   void MatchByProjection(const perception::ImageFeatures& query, const Pose2& T, double radius_px, std::vector<cv::Point3d>* object,
