@@ -659,6 +659,11 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
     const Localization& s = solved.back();
     if (s.localized && (!solved[best].localized || s.verified_inliers > solved[best].verified_inliers)) best = solved.size() - 1;
   }
+  if (config_.pooled_support && !solved[best].localized && places.size() > 1) {
+    // No place holds enough of the evidence on its own: all of them together.
+    solved.push_back(SolvePlace(query, verified, Correspondences(query, verified, all_views, true), pool));
+    if (solved.back().localized) best = solved.size() - 1;
+  }
   r = solved[best];
   if (!r.localized || config_.ambiguity_ratio <= 0.0) return r;
   // With pooled support, a rival's support is what it explains that the winner does not: the
