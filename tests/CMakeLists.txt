@@ -1,16 +1,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# semex_add_test(NAME SOURCES... DEPS...): one executable per module folder.
+# semex_add_test(NAME SOURCES... DEPS... [PROPERTIES...]): one executable per module folder.
 function(semex_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main semex_warnings)
   target_compile_definitions(${name} PRIVATE
     SEMEX_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
     SEMEX_BINARY="$<TARGET_FILE:semex>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ${ARG_PROPERTIES})
 endfunction()
 
 semex_add_test(geometry_tests
@@ -34,10 +34,16 @@ semex_add_test(slam_tests SOURCES slam/pose_graph_test.cpp slam/scan_matcher_tes
 semex_add_test(io_tests
   SOURCES io/trajectory_io_test.cpp io/scan_io_test.cpp io/config_yaml_test.cpp io/files_test.cpp io/world_draw_test.cpp io/carmen_test.cpp
   DEPS semex::io semex::sim semex::perception ZLIB::ZLIB)
-semex_add_test(cli_tests SOURCES apps/cli_test.cpp DEPS semex::world nlohmann_json::nlohmann_json)
+# The CLI's commands use the default place model, trained into the user's cache on first use.
+# On a cold cache every test process would train it at once (and time out): one setup test
+# trains it first, the CLI tests wait for it.
+add_test(NAME DefaultModel.TrainedIntoTheCache COMMAND $<TARGET_FILE:semex> train --default)
+set_tests_properties(DefaultModel.TrainedIntoTheCache PROPERTIES FIXTURES_SETUP default_model TIMEOUT 1500)
+semex_add_test(cli_tests SOURCES apps/cli_test.cpp DEPS semex::world nlohmann_json::nlohmann_json
+  PROPERTIES FIXTURES_REQUIRED default_model)
 add_dependencies(cli_tests semex)
 semex_add_test(localize_tests SOURCES localize/localizer_test.cpp DEPS semex::localize semex::sim opencv_calib3d)
 
 # semex bench's report page in headless Chromium (skipped, exit 77, without Chromium/playwright).
 add_test(NAME cli.ReportInChromium COMMAND ${PROJECT_SOURCE_DIR}/tests/apps/report_in_chromium.sh $<TARGET_FILE:semex>)
-set_tests_properties(cli.ReportInChromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(cli.ReportInChromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 FIXTURES_REQUIRED default_model)

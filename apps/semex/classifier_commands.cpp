@@ -136,16 +136,28 @@ void AddClassifierCommands(CLI::App& app) {
     int views = 200;
     std::uint64_t seed = 1;
     double tr_fraction = eval::PlaceDatasetConfig{}.tr_fraction;
+    bool default_model = false;
   };
   auto t = std::make_shared<TrainArgs>();
   CLI::App* train = app.add_subcommand("train", "Train the place classifier (vocabulary + probabilistic SVM)");
-  train->add_option("inputs", t->inputs, "a dataset directory (from semex dataset) or worlds to render")->required();
+  train->add_option("inputs", t->inputs, "a dataset directory (from semex dataset) or worlds to render");
+  train->add_flag("--default", t->default_model,
+                  "train the default model into the cache, as the first `semex explore` would (loaded if cached already)");
   train->add_option("--out", t->out, "model file")->capture_default_str();
   train->add_option("--views", t->views, "views per world when rendering")->capture_default_str();
   train->add_option("--seed", t->seed, "dataset seed")->capture_default_str();
   train->add_option("--tr-fraction", t->tr_fraction, "share of rendered views placed before doors")->capture_default_str();
   train->add_option("--config", t->config, "YAML config (classifier section)");
   train->callback([t]() {
+    if (t->default_model) {
+      if (!t->inputs.empty()) throw Error("semex train: --default trains from the built-in recipe, give no inputs");
+      std::string path;
+      const perception::PlaceClassifier model = eval::LoadOrTrainDefaultModel(eval::DefaultCacheDir(), Progress, &path);
+      std::printf("default model: %s (%d words, cross-validated accuracy %.1f%%)\n", path.c_str(),
+                  model.summary().vocabulary_words, 100 * model.summary().cv_accuracy);
+      return;
+    }
+    if (t->inputs.empty()) throw Error("semex train: give a dataset directory or worlds to render (or --default)");
     const AppConfig config = LoadAppConfig(t->config);
     const bool is_dataset = t->inputs.size() == 1 && fs::is_directory(t->inputs[0]);
     const auto views = is_dataset ? ReadDataset(t->inputs[0]) : RenderViews(t->inputs, t->views, t->seed, t->tr_fraction);
