@@ -47,6 +47,20 @@ TEST(Cli, WorldShowDrawsBuiltinWorlds) {
   }
 }
 
+// `semex train --default` loads the cached default model (the fixture trained it) and names
+// its file; train without inputs, or with inputs and --default, says what is wrong.
+TEST(Cli, TrainDefaultNamesTheCachedModel) {
+  const CliResult r = Semex("train --default");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("place-classifier-default-"), std::string::npos) << r.out;
+  const CliResult none = Semex("train");
+  EXPECT_NE(none.code, 0);
+  EXPECT_NE(none.out.find("--default"), std::string::npos) << none.out;
+  const CliResult both = Semex("train --default two-rooms");
+  EXPECT_NE(both.code, 0);
+  EXPECT_NE(both.out.find("no inputs"), std::string::npos) << both.out;
+}
+
 TEST(Cli, BadWorldFileExitsNonZeroWithMessage) {
   semex::testing::TempDir dir;
   std::ofstream(dir / "bad.yaml") << "semex_world: 1\nregions:\n  - {id: 1, rect: [0, 0, 1, 1]}\n";
