@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <string_view>
 
 #include "semex/base/atomic_file.hpp"
 #include "semex/base/error.hpp"
@@ -113,18 +114,27 @@ void PutBlob(std::string* out, const T* data, size_t n) {
   out->append(reinterpret_cast<const char*>(data), bytes);
 }
 
+// A block written by PutBlob: its bytes in `in` at *pos, checked against the size the header
+// implies; *pos moves past it. No copy: the caller reads the block where it lies.
 template <typename T>
-std::vector<T> GetBlob(const std::string& in, size_t* pos, size_t expected, const std::string& path, const char* what) {
+const char* BlobAt(std::string_view in, size_t* pos, size_t expected, const std::string& path, const char* what) {
   std::uint64_t bytes = 0;
   if (*pos + sizeof(bytes) > in.size()) throw Error(path, what, "truncated model file");
   std::memcpy(&bytes, in.data() + *pos, sizeof(bytes));
   *pos += sizeof(bytes);
-  if (bytes != expected * sizeof(T) || *pos + bytes > in.size()) {
+  if (bytes != expected * sizeof(T) || bytes > in.size() - *pos) {
     throw Error(path, what, "block size " + std::to_string(bytes) + " does not match the header");
   }
-  std::vector<T> v(expected);
-  if (bytes > 0) std::memcpy(v.data(), in.data() + *pos, bytes);
+  const char* at = in.data() + *pos;
   *pos += bytes;
+  return at;
+}
+
+template <typename T>
+std::vector<T> GetBlob(std::string_view in, size_t* pos, size_t expected, const std::string& path, const char* what) {
+  const char* at = BlobAt<T>(in, pos, expected, path, what);
+  std::vector<T> v(expected);
+  if (expected > 0) std::memcpy(v.data(), at, expected * sizeof(T));
   return v;
 }
 
@@ -488,11 +498,19 @@ void PlaceClassifier::Save(const std::string& path) const {
 }
 
 PlaceClassifier PlaceClassifier::Load(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path, "", "cannot open model file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string data = ss.str();
+  // One read into one buffer, blocks copied once from it to where they live: the default
+  // model is 59 MB, and copying it five times (stream, string, payload, blob, rows) took a
+  // second and 340 MB at every semex start.
+  std::string data;
+  {
+    std::ifstream in(path, std::ios::binary | std::ios::ate);
+    if (!in) throw Error(path, "", "cannot open model file");
+    const std::streamoff end = in.tellg();
+    if (end < 0) throw Error(path, "", "cannot read model file");
+    data.resize(static_cast<size_t>(end));
+    in.seekg(0);
+    if (!in.read(data.data(), end)) throw Error(path, "", "cannot read model file");
+  }
   const size_t head = sizeof(kMagic) + 4 + 8 + 4;
   if (data.size() < head || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0) {
     throw Error(path, "", "not a semex model file (bad magic)");
@@ -506,7 +524,7 @@ PlaceClassifier PlaceClassifier::Load(const std::string& path) {
     throw Error(path, "version", "model format version " + std::to_string(version) + ", this semex reads " + std::to_string(kModelVersion) + ": retrain with `semex train`");
   }
   if (data.size() - head != size) throw Error(path, "", "truncated model file (" + std::to_string(data.size() - head) + " of " + std::to_string(size) + " bytes)");
-  const std::string payload = data.substr(head);
+  const std::string_view payload = std::string_view(data).substr(head);
   if (static_cast<std::uint32_t>(crc32(0L, reinterpret_cast<const Bytef*>(payload.data()), static_cast<uInt>(payload.size()))) != crc) {
     throw Error(path, "", "corrupt model file (checksum mismatch)");
   }
@@ -515,6 +533,7 @@ PlaceClassifier PlaceClassifier::Load(const std::string& path) {
   try {
     size_t pos = 0;
     std::uint64_t hl = 0;
+    if (payload.size() < sizeof(hl)) throw Error(path, "header", "truncated");
     std::memcpy(&hl, payload.data(), sizeof(hl));
     pos += sizeof(hl);
     if (hl > payload.size() - pos) throw Error(path, "header", "truncated");
@@ -582,13 +601,12 @@ PlaceClassifier PlaceClassifier::Load(const std::string& path) {
     CheckConfig(c);
     std::vector<float> centers = GetBlob<float>(payload, &pos, static_cast<size_t>(words) * dims, path, "vocabulary");
     std::vector<float> idf = GetBlob<float>(payload, &pos, static_cast<size_t>(words), path, "idf");
-    std::vector<float> hist = GetBlob<float>(payload, &pos, l * hist_dims, path, "support vectors");
+    const char* hist = BlobAt<float>(payload, &pos, l * hist_dims, path, "support vectors");
     std::vector<double> coef = GetBlob<double>(payload, &pos, static_cast<size_t>(m.nr_class - 1) * l, path, "coefficients");
     RowMatrixXf C = Eigen::Map<RowMatrixXf>(centers.data(), words, dims);
-    m.vocabulary = Vocabulary::FromParts(C, idf, c.vocabulary.normalization, c.vocabulary.tf_idf);
-    for (size_t i = 0; i < l; ++i) {
-      m.sv_hist.emplace_back(hist.begin() + static_cast<long>(i * hist_dims), hist.begin() + static_cast<long>((i + 1) * hist_dims));
-    }
+    m.vocabulary = Vocabulary::FromParts(std::move(C), std::move(idf), c.vocabulary.normalization, c.vocabulary.tf_idf);
+    m.sv_hist.assign(l, std::vector<float>(hist_dims));
+    for (size_t i = 0; i < l; ++i) std::memcpy(m.sv_hist[i].data(), hist + i * hist_dims * sizeof(float), hist_dims * sizeof(float));
     for (int k = 0; k < m.nr_class - 1; ++k) {
       m.sv_coef.emplace_back(coef.begin() + static_cast<long>(k * l), coef.begin() + static_cast<long>((k + 1) * l));
     }
