@@ -244,6 +244,25 @@ TEST_F(SmallModel, CorruptTruncatedAndWrongVersionFilesAreRejected) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("version"), std::string::npos) << e.what();
   }
+  // A well-formed file around a payload too short for its own header length: magic, version,
+  // size 4, the payload's CRC-32, then 4 bytes.
+  std::string tiny = bytes.substr(0, 12);
+  const std::uint64_t four = 4;
+  tiny.append(reinterpret_cast<const char*>(&four), sizeof(four));
+  std::uint32_t crc = 0xffffffffu;  // CRC-32 (zlib's), bit by bit
+  for (const unsigned char c : std::string("\x01\x02\x03\x04")) {
+    crc ^= c;
+    for (int k = 0; k < 8; ++k) crc = (crc >> 1) ^ (0xedb88320u & (0u - (crc & 1u)));
+  }
+  crc ^= 0xffffffffu;
+  tiny.append(reinterpret_cast<const char*>(&crc), sizeof(crc));
+  tiny += "\x01\x02\x03\x04";
+  try {
+    PlaceClassifier::Load(write("tiny.semex", tiny));
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(PlaceClassifier::Load(write("junk.semex", "hello")), Error);
   EXPECT_THROW(PlaceClassifier::Load(write("empty.semex", "")), Error);
   EXPECT_THROW(PlaceClassifier::Load(dir / "missing.semex"), Error);
