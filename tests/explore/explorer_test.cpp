@@ -491,6 +491,23 @@ TEST(LoopGate, NisAndGatesAsComputedByHand) {
   EXPECT_FALSE(InLoopGate(TrNis({0, 0}, half, {0, 0}, half), c));
 }
 
+// The far side of a door is seen on the wall's other face: along the door's normal, up to the
+// wall depth of the innovation is the wall's, none of it when the sighting lies behind the
+// mapped face, and nothing across the normal.
+TEST(LoopGate, WallDepthShiftTakesTheNormalPartUpToTheDepth) {
+  const Eigen::Vector2d n(0, 2);  // not unit: normalised inside
+  EXPECT_TRUE(WallDepthShift({0.1, 0.6}, n, 0.8).isApprox(Eigen::Vector2d(0, 0.6)));
+  EXPECT_TRUE(WallDepthShift({0.1, 1.5}, n, 0.8).isApprox(Eigen::Vector2d(0, 0.8)));
+  EXPECT_EQ(WallDepthShift({0.1, -0.3}, n, 0.8), Eigen::Vector2d(0, 0));
+  EXPECT_EQ(WallDepthShift({0.1, 0.6}, n, 0.0), Eigen::Vector2d(0, 0));
+  // A door like lab_ipa's, 0.61 m apart across the wall, with S 0.0113 m^2 per axis (made up to
+  // give the NIS 33 that run logged): the shifted NIS is well inside the gate.
+  const Eigen::Matrix2d S = 0.0113 * Eigen::Matrix2d::Identity();
+  const Eigen::Vector2d v(-0.02, 0.61), shifted = v - WallDepthShift(v, n, 0.8);
+  EXPECT_NEAR(v.dot(S.inverse() * v), 33.0, 0.1);
+  EXPECT_LT(shifted.dot(S.inverse() * shifted), 0.1);
+}
+
 // Paper Sec. IV-B's corridor: two doors on the left wall (y = 2, seen through towards +y), one
 // on the right (y = 0, towards -y). On the way back the same doors come in reverse order and
 // the other way round in the robot's frame, but each wall's doors keep their order along it.

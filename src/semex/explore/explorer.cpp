@@ -858,14 +858,15 @@ class Explorer {
 
   // NIS of a gap against a mapped TR, with S from the drift between the two nodes they were
   // seen from (TrInnovationCovariance); without both nodes, from their absolute covariances.
-  double SightingNis(const perception::Gap& g, const TrOdom& o) const {
-    if (g.node_id < 0 || o.node < 0) return TrNis(g.midpoint, g.covariance, o.midpoint, o.covariance);
+  // `shift`: what of the midpoint difference is expected (the wall's depth, LoopCandidate).
+  double SightingNis(const perception::Gap& g, const TrOdom& o, const Eigen::Vector2d& shift = Eigen::Vector2d::Zero()) const {
+    if (g.node_id < 0 || o.node < 0) return TrNis(g.midpoint - shift, g.covariance, o.midpoint, o.covariance);
     const bool gap_later = g.node_id >= o.node;
     const int earlier = gap_later ? o.node : g.node_id, later = gap_later ? g.node_id : o.node;
     const std::vector<ChainEdge> edges(chain_.begin() + earlier + 1, chain_.begin() + later + 1);
     const Eigen::Matrix2d S = TrInnovationCovariance(OdomPose(earlier), OdomPose(later), RelativeChainCovariance(edges, drift_.sigma_rad_max),
                                                      gap_later ? g.midpoint : o.midpoint, cfg_.tr_sigma_m);
-    return Nis(g.midpoint - o.midpoint, S);
+    return Nis(g.midpoint - o.midpoint - shift, S);
   }
 
   // Whether a gap seen through along `gap_normal` can be the TR whose mapped normal is
@@ -879,9 +880,13 @@ class Explorer {
   // still open on its far side and with a far-side image, that is closest to the gap by NIS,
   // if gate1 < NIS < gate2, with S from the drift between the two nodes (SightingNis).
   // Seen from the far side, its normal is reversed. `closest` gets that TR even when it is outside the gate (-1: none).
+  // The far side's gap lies on the wall's other face, up to max_wall_depth_m beyond the mapped
+  // midpoint along the door's normal: the upper gate and the choice of TR take the NIS with
+  // that shift removed (WallDepthShift; ipa lab_ipa's 0.6 m wall put a true re-observation
+  // at NIS 33), the lower gate the raw NIS -- a sighting no different from the mapped one.
   int LoopCandidate(const perception::Gap& g, int construct, double* nis_out, int* closest) const {
     int best = -1;
-    double best_nis = 0.0;
+    double best_nis = 0.0, best_raw = 0.0;
     for (const map::TransitionRegion& t : result_.map.trs) {
       if (t.construct_a == construct || t.construct_b >= 0 || t.status != map::TrStatus::kVerified) continue;
       // Something to compare with: the far-side image, or (on demand) the verification image
@@ -889,15 +894,16 @@ class Explorer {
       if (far_features_.count(t.id) == 0 && near_features_.count(t.id) == 0) continue;
       const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
       if (!SeenThroughAlike(o.normal, false, g.normal)) continue;  // from the far side: reversed
-      const double nis = SightingNis(g, o);
+      const double nis = SightingNis(g, o, WallDepthShift(g.midpoint - o.midpoint, o.normal, cfg_.max_wall_depth_m));
       if (best < 0 || nis < best_nis) {
         best = t.id;
         best_nis = nis;
+        best_raw = SightingNis(g, o);
       }
     }
     *nis_out = best_nis;
     *closest = best;
-    if (best < 0 || !InLoopGate(best_nis, cfg_)) return -1;
+    if (best < 0 || !(best_raw > cfg_.loop_gate_low && best_nis < cfg_.loop_gate_high)) return -1;
     return best;
   }
 
@@ -1104,7 +1110,7 @@ class Explorer {
   // observation of the TR moves to the middle of the wall, where both sides agree. Once.
   void SetDepth(int tr_id, double depth) {
     map::TransitionRegion& t = result_.map.trs[static_cast<size_t>(tr_id)];
-    if (t.depth_m > 0.0 || depth <= 0.0 || depth >= 0.6) return;
+    if (t.depth_m > 0.0 || depth <= 0.0 || depth >= cfg_.max_wall_depth_m) return;
     t.depth_m = depth;
     for (map::TrObservation& o : t.observations) o.T_node_tr = o.T_node_tr * Pose2(0.5 * depth, 0, 0);
   }
@@ -1429,6 +1435,11 @@ double TrNis(const Eigen::Vector2d& sighting, const Eigen::Matrix2d& sighting_co
 }
 
 bool InLoopGate(double nis, const ExplorerConfig& c) { return nis > c.loop_gate_low && nis < c.loop_gate_high; }
+
+Eigen::Vector2d WallDepthShift(const Eigen::Vector2d& v, const Eigen::Vector2d& normal, double max_depth_m) {
+  const Eigen::Vector2d n = normal.normalized();
+  return std::clamp(v.dot(n), 0.0, std::max(0.0, max_depth_m)) * n;
+}
 
 int NearestOnTheSameWall(const std::vector<CorridorTr>& mapped, const Eigen::Vector2d& midpoint,
                          const Eigen::Vector2d& normal, double max_normal_angle_rad, double max_wall_offset_m) {

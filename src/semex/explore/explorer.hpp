@@ -58,6 +58,9 @@ struct ExplorerConfig {
   double loop_gate_high = ChiSquare2Quantile(0.99);  ///< ...and stay below this (gate2)
   double loop_similarity = 0.12;     ///< S(I1, I2) at or above this confirms a loop (calibrated, see docs)
   double tr_sigma_m = 0.05;          ///< laser measurement of a door's midpoint, per axis [m]
+  /// A door seen from its two sides is seen on the wall's two faces, up to this far apart
+  /// along its normal: that much of the loop innovation along the normal is not drift [m]
+  double max_wall_depth_m = 0.8;
   double tr_sigma_rad = 0.03;        ///< laser measurement of a door's orientation (its wall line) [rad]
   bool tr_sightings_in_graph = true; ///< every laser sighting of a TR from a node joins the pose graph
   /// Odometry edges add the drift the robot reports (robot::Odometry::covariance) to the drift
@@ -106,6 +109,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("loop_gate_high", c.loop_gate_high, "gate2: NIS must stay below this for a loop check");
   v("loop_similarity", c.loop_similarity, "image similarity that confirms a loop");
   v("tr_sigma_m", c.tr_sigma_m, "door midpoint measurement noise [m]");
+  v("max_wall_depth_m", c.max_wall_depth_m, "a door's two sides are seen on the wall's two faces, up to this far apart along its normal [m]");
   v("tr_sigma_rad", c.tr_sigma_rad, "door orientation measurement noise [rad]");
   v("tr_sightings_in_graph", c.tr_sightings_in_graph, "every laser sighting of a TR from a node joins the pose graph");
   v("reported_drift", c.reported_drift, "odometry edges add the drift the robot reports (scan matcher: along corridors) to the drift model");
@@ -141,6 +145,10 @@ struct ExploreResult {
 double TrNis(const Eigen::Vector2d& sighting, const Eigen::Matrix2d& sighting_cov, const Eigen::Vector2d& mapped,
              const Eigen::Matrix2d& mapped_cov);
 bool InLoopGate(double nis, const ExplorerConfig& config);
+/// The part of the innovation `v` (far-side sighting minus mapped midpoint) that the wall's
+/// depth explains: its component along the mapped door's `normal` (which points through the
+/// door towards the far side), clamped to [0, max_depth_m], along that normal.
+Eigen::Vector2d WallDepthShift(const Eigen::Vector2d& v, const Eigen::Vector2d& normal, double max_depth_m);
 
 /// A TR of a corridor as the order association sees it: its midpoint and the direction it is
 /// seen through from the corridor (out of the corridor, through its wall).
