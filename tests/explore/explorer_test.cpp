@@ -491,6 +491,20 @@ TEST(LoopGate, NisAndGatesAsComputedByHand) {
   EXPECT_FALSE(InLoopGate(TrNis({0, 0}, half, {0, 0}, half), c));
 }
 
+// A gap re-measured before a door is that door only if it could be: near it and, along the
+// wall, within half its width plus the margin -- office_h's neighbouring door, 1.44 m along the
+// same wall, is not.
+TEST(Remeasure, ANeighbouringOpeningInTheSameWallIsAnotherGap) {
+  perception::Gap g;
+  g.midpoint = {10.38, 31.00};
+  g.normal = {-1, 0};
+  g.width_m = 0.94;
+  EXPECT_FALSE(CouldBeTheSameGap(g, {10.38, 32.44}, 1.5, 0.5));
+  EXPECT_TRUE(CouldBeTheSameGap(g, {10.38, 31.60}, 1.5, 0.5));   // 0.6 m along: drift or a partial view
+  EXPECT_TRUE(CouldBeTheSameGap(g, {11.30, 31.10}, 1.5, 0.5));   // 0.9 m along the normal
+  EXPECT_FALSE(CouldBeTheSameGap(g, {12.00, 31.00}, 1.5, 0.5));  // beyond the distance bound
+}
+
 // The far side of a door is seen on the wall's other face: along the door's normal, up to the
 // wall depth of the innovation is the wall's, none of it when the sighting lies behind the
 // mapped face, and nothing across the normal.

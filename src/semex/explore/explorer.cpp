@@ -463,10 +463,11 @@ class Explorer {
     const Pose2 T = robot_.GetOdometry().T_odom_robot;
     const perception::GapDetection det = perception::DetectGaps(robot_.Scan(), T, Eigen::Matrix3d::Zero(), gap_cfg_);
     std::optional<perception::Gap> best;
-    double best_d = 1.5;
+    double best_d = 0.0;
     for (const perception::Gap& g : det.gaps) {
+      if (!CouldBeTheSameGap(g, expected, cfg_.remeasure_max_m, cfg_.remeasure_along_margin_m)) continue;
       const double d = (g.midpoint - expected).norm();
-      if (d < best_d) {
+      if (!best || d < best_d) {
         best_d = d;
         best = g;
       }
@@ -1435,6 +1436,12 @@ double TrNis(const Eigen::Vector2d& sighting, const Eigen::Matrix2d& sighting_co
 }
 
 bool InLoopGate(double nis, const ExplorerConfig& c) { return nis > c.loop_gate_low && nis < c.loop_gate_high; }
+
+bool CouldBeTheSameGap(const perception::Gap& g, const Eigen::Vector2d& expected, double max_distance_m, double along_margin_m) {
+  const Eigen::Vector2d d = expected - g.midpoint;
+  const Eigen::Vector2d along(-g.normal.y(), g.normal.x());
+  return d.norm() < max_distance_m && std::abs(d.dot(along.normalized())) <= 0.5 * g.width_m + along_margin_m;
+}
 
 Eigen::Vector2d WallDepthShift(const Eigen::Vector2d& v, const Eigen::Vector2d& normal, double max_depth_m) {
   const Eigen::Vector2d n = normal.normalized();

@@ -42,6 +42,8 @@ struct ExplorerConfig {
   bool cross_nearest_by_path = true; ///< the next TR to cross: nearest by planned path, not straight line
   double reenter_radius_m = 2.0;     ///< beyond a TR, a node of an explored construct this near: back in it [m]
   double tr_gate_m = 1.0;            ///< a gap within this of a mapped TR is that TR (plus NIS gating)
+  double remeasure_max_m = 1.5;      ///< a gap re-measured before a door lies within this of the one expected [m]...
+  double remeasure_along_margin_m = 0.5;  ///< ...and along the wall within its half width plus this of it [m]
   double tr_max_normal_angle_rad = 1.05;  ///< ...and only if seen through from the same side, within this (60 deg) [rad]
   double corridor_wall_offset_m = 0.5;    ///< corridors: a gap this near a TR's wall line is on its wall (order association) [m]
   double far_reach_m = 5.0;          ///< far points are taken at most this far along their ray [m]
@@ -108,6 +110,8 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("loop_gate_low", c.loop_gate_low, "gate1: NIS must exceed this for a loop check");
   v("loop_gate_high", c.loop_gate_high, "gate2: NIS must stay below this for a loop check");
   v("loop_similarity", c.loop_similarity, "image similarity that confirms a loop");
+  v("remeasure_max_m", c.remeasure_max_m, "a gap re-measured before a door lies within this of the one expected [m]");
+  v("remeasure_along_margin_m", c.remeasure_along_margin_m, "...and along the wall within its half width plus this [m]");
   v("tr_sigma_m", c.tr_sigma_m, "door midpoint measurement noise [m]");
   v("max_wall_depth_m", c.max_wall_depth_m, "a door's two sides are seen on the wall's two faces, up to this far apart along its normal [m]");
   v("tr_sigma_rad", c.tr_sigma_rad, "door orientation measurement noise [rad]");
@@ -148,6 +152,11 @@ bool InLoopGate(double nis, const ExplorerConfig& config);
 /// The part of the innovation `v` (far-side sighting minus mapped midpoint) that the wall's
 /// depth explains: its component along the mapped door's `normal` (which points through the
 /// door towards the far side), clamped to [0, max_depth_m], along that normal.
+/// Whether gap `g`, measured now, can be the opening expected at `expected` (its midpoint as
+/// measured before): within `max_distance_m` of it and, along the wall, no farther than half
+/// its width plus `along_margin_m`. A neighbouring opening in the same wall is another gap:
+/// on ipa office_h two doors 1.44 m apart were taken one for the other.
+bool CouldBeTheSameGap(const perception::Gap& g, const Eigen::Vector2d& expected, double max_distance_m, double along_margin_m);
 Eigen::Vector2d WallDepthShift(const Eigen::Vector2d& v, const Eigen::Vector2d& normal, double max_depth_m);
 
 /// A TR of a corridor as the order association sees it: its midpoint and the direction it is
