@@ -857,18 +857,19 @@ class Explorer {
     return best;
   }
 
-  // NIS of a gap against a mapped TR, with S from the drift between the two nodes they were
-  // seen from (TrInnovationCovariance); without both nodes, from their absolute covariances.
-  // `shift`: what of the midpoint difference is expected (the wall's depth, LoopCandidate).
-  double SightingNis(const perception::Gap& g, const TrOdom& o, const Eigen::Vector2d& shift = Eigen::Vector2d::Zero()) const {
-    if (g.node_id < 0 || o.node < 0) return TrNis(g.midpoint - shift, g.covariance, o.midpoint, o.covariance);
+  // The innovation covariance S of a gap against a mapped TR: from the drift between the two
+  // nodes they were seen from (TrInnovationCovariance); without both nodes, the sum of their
+  // absolute covariances (as TrNis).
+  Eigen::Matrix2d SightingCovariance(const perception::Gap& g, const TrOdom& o) const {
+    if (g.node_id < 0 || o.node < 0) return g.covariance + o.covariance;
     const bool gap_later = g.node_id >= o.node;
     const int earlier = gap_later ? o.node : g.node_id, later = gap_later ? g.node_id : o.node;
     const std::vector<ChainEdge> edges(chain_.begin() + earlier + 1, chain_.begin() + later + 1);
-    const Eigen::Matrix2d S = TrInnovationCovariance(OdomPose(earlier), OdomPose(later), RelativeChainCovariance(edges, drift_.sigma_rad_max),
-                                                     gap_later ? g.midpoint : o.midpoint, cfg_.tr_sigma_m);
-    return Nis(g.midpoint - o.midpoint - shift, S);
+    return TrInnovationCovariance(OdomPose(earlier), OdomPose(later), RelativeChainCovariance(edges, drift_.sigma_rad_max),
+                                  gap_later ? g.midpoint : o.midpoint, cfg_.tr_sigma_m);
   }
+  // NIS of a gap against a mapped TR, with S from SightingCovariance.
+  double SightingNis(const perception::Gap& g, const TrOdom& o) const { return Nis(g.midpoint - o.midpoint, SightingCovariance(g, o)); }
 
   // Whether a gap seen through along `gap_normal` can be the TR whose mapped normal is
   // `tr_normal` (as measured from its construct_a): the same direction from that side
@@ -895,11 +896,13 @@ class Explorer {
       if (far_features_.count(t.id) == 0 && near_features_.count(t.id) == 0) continue;
       const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
       if (!SeenThroughAlike(o.normal, false, g.normal)) continue;  // from the far side: reversed
-      const double nis = SightingNis(g, o, WallDepthShift(g.midpoint - o.midpoint, o.normal, cfg_.max_wall_depth_m));
+      const Eigen::Vector2d v = g.midpoint - o.midpoint;
+      const Eigen::Matrix2d S = SightingCovariance(g, o);
+      const double nis = Nis(v - WallDepthShift(v, o.normal, cfg_.max_wall_depth_m), S);
       if (best < 0 || nis < best_nis) {
         best = t.id;
         best_nis = nis;
-        best_raw = SightingNis(g, o);
+        best_raw = Nis(v, S);
       }
     }
     *nis_out = best_nis;

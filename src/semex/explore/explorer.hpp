@@ -42,10 +42,10 @@ struct ExplorerConfig {
   bool cross_nearest_by_path = true; ///< the next TR to cross: nearest by planned path, not straight line
   double reenter_radius_m = 2.0;     ///< beyond a TR, a node of an explored construct this near: back in it [m]
   double tr_gate_m = 1.0;            ///< a gap within this of a mapped TR is that TR (plus NIS gating)
-  double remeasure_max_m = 1.5;      ///< a gap re-measured before a door lies within this of the one expected [m]...
-  double remeasure_along_margin_m = 0.5;  ///< ...and along the wall within its half width plus this of it [m]
   double tr_max_normal_angle_rad = 1.05;  ///< ...and only if seen through from the same side, within this (60 deg) [rad]
   double corridor_wall_offset_m = 0.5;    ///< corridors: a gap this near a TR's wall line is on its wall (order association) [m]
+  double remeasure_max_m = 1.5;      ///< a gap re-measured before a door lies within this of the one expected [m]...
+  double remeasure_along_margin_m = 0.5;  ///< ...and along the wall within its half width plus this of it [m]
   double far_reach_m = 5.0;          ///< far points are taken at most this far along their ray [m]
   int max_nodes_per_construct = 45;  ///< a construct counts as explored after this many nodes
   int max_nodes = 400;
@@ -60,10 +60,10 @@ struct ExplorerConfig {
   double loop_gate_high = ChiSquare2Quantile(0.99);  ///< ...and stay below this (gate2)
   double loop_similarity = 0.12;     ///< S(I1, I2) at or above this confirms a loop (calibrated, see docs)
   double tr_sigma_m = 0.05;          ///< laser measurement of a door's midpoint, per axis [m]
+  double tr_sigma_rad = 0.03;        ///< laser measurement of a door's orientation (its wall line) [rad]
   /// A door seen from its two sides is seen on the wall's two faces, up to this far apart
   /// along its normal: that much of the loop innovation along the normal is not drift [m]
   double max_wall_depth_m = 0.8;
-  double tr_sigma_rad = 0.03;        ///< laser measurement of a door's orientation (its wall line) [rad]
   bool tr_sightings_in_graph = true; ///< every laser sighting of a TR from a node joins the pose graph
   /// Odometry edges add the drift the robot reports (robot::Odometry::covariance) to the drift
   /// model: the scan matcher knows a corridor leaves its length open
@@ -98,6 +98,8 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("tr_gate_m", c.tr_gate_m, "a gap this close to a TR of the same construct is that TR [m]");
   v("tr_max_normal_angle_rad", c.tr_max_normal_angle_rad, "a gap is a mapped TR only if seen through in the same direction, within this [rad]");
   v("corridor_wall_offset_m", c.corridor_wall_offset_m, "corridors: a gap this near a TR's wall line is on its wall, for association by side and order [m]");
+  v("remeasure_max_m", c.remeasure_max_m, "a gap re-measured before a door lies within this of the one expected [m]");
+  v("remeasure_along_margin_m", c.remeasure_along_margin_m, "...and along the wall within its half width plus this [m]");
   v("far_reach_m", c.far_reach_m, "far points taken at most this far along their ray [m]");
   v("max_nodes_per_construct", c.max_nodes_per_construct, "a construct counts as explored after this many nodes");
   v("max_nodes", c.max_nodes, "node budget of the whole exploration");
@@ -110,11 +112,9 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("loop_gate_low", c.loop_gate_low, "gate1: NIS must exceed this for a loop check");
   v("loop_gate_high", c.loop_gate_high, "gate2: NIS must stay below this for a loop check");
   v("loop_similarity", c.loop_similarity, "image similarity that confirms a loop");
-  v("remeasure_max_m", c.remeasure_max_m, "a gap re-measured before a door lies within this of the one expected [m]");
-  v("remeasure_along_margin_m", c.remeasure_along_margin_m, "...and along the wall within its half width plus this [m]");
   v("tr_sigma_m", c.tr_sigma_m, "door midpoint measurement noise [m]");
-  v("max_wall_depth_m", c.max_wall_depth_m, "a door's two sides are seen on the wall's two faces, up to this far apart along its normal [m]");
   v("tr_sigma_rad", c.tr_sigma_rad, "door orientation measurement noise [rad]");
+  v("max_wall_depth_m", c.max_wall_depth_m, "a door's two sides are seen on the wall's two faces, up to this far apart along its normal [m]");
   v("tr_sightings_in_graph", c.tr_sightings_in_graph, "every laser sighting of a TR from a node joins the pose graph");
   v("reported_drift", c.reported_drift, "odometry edges add the drift the robot reports (scan matcher: along corridors) to the drift model");
   v("sighting_max_range_m", c.sighting_max_range_m, "sightings farther than this stay out of the graph [m]");
@@ -152,12 +152,12 @@ bool InLoopGate(double nis, const ExplorerConfig& config);
 /// The part of the innovation `v` (far-side sighting minus mapped midpoint) that the wall's
 /// depth explains: its component along the mapped door's `normal` (which points through the
 /// door towards the far side), clamped to [0, max_depth_m], along that normal.
+Eigen::Vector2d WallDepthShift(const Eigen::Vector2d& v, const Eigen::Vector2d& normal, double max_depth_m);
 /// Whether gap `g`, measured now, can be the opening expected at `expected` (its midpoint as
 /// measured before): within `max_distance_m` of it and, along the wall, no farther than half
 /// its width plus `along_margin_m`. A neighbouring opening in the same wall is another gap:
 /// on ipa office_h two doors 1.44 m apart were taken one for the other.
 bool CouldBeTheSameGap(const perception::Gap& g, const Eigen::Vector2d& expected, double max_distance_m, double along_margin_m);
-Eigen::Vector2d WallDepthShift(const Eigen::Vector2d& v, const Eigen::Vector2d& normal, double max_depth_m);
 
 /// A TR of a corridor as the order association sees it: its midpoint and the direction it is
 /// seen through from the corridor (out of the corridor, through its wall).

@@ -32,6 +32,22 @@ bool ReprojectionError(const cv::Matx34d& P, const cv::Point3d& X, const cv::Poi
   return true;
 }
 
+// The query keypoints (`keypoint[i]`) of the correspondences `inliers`.
+std::set<int> KeypointsOf(const std::vector<int>& inliers, const std::vector<int>& keypoint) {
+  std::set<int> k;
+  for (const int i : inliers) k.insert(keypoint[static_cast<size_t>(i)]);
+  return k;
+}
+
+// A rival pose's support: the query keypoints it explains (KeypointInliers) that are not in
+// `explained`, what another pose explains already.
+int SupportBeyond(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const std::vector<int>& keypoint,
+                  const Pose2& T, const map::CameraModel& camera, double inlier_px, const std::set<int>& explained) {
+  int n = 0;
+  for (const int i : KeypointInliers(object, image, keypoint, T, camera, inlier_px)) n += explained.count(keypoint[static_cast<size_t>(i)]) == 0;
+  return n;
+}
+
 }  // namespace
 
 cv::Matx33d CameraMatrix(const map::CameraModel& c) {
@@ -669,22 +685,16 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
   // With pooled support, a rival's support is what it explains that the winner does not: the
   // keypoints both poses fit (distant ones, a pose a little along the view) are no evidence
   // against the winner.
-  std::set<int> winner_keypoints;
-  if (config_.pooled_support) {
-    for (const int i : KeypointInliers(pool.object, pool.image, pool.keypoint, r.T_map_camera, camera_, config_.ransac_reprojection_px)) {
-      winner_keypoints.insert(pool.keypoint[static_cast<size_t>(i)]);
-    }
-  }
+  const std::set<int> winner_keypoints =
+      config_.pooled_support
+          ? KeypointsOf(KeypointInliers(pool.object, pool.image, pool.keypoint, r.T_map_camera, camera_, config_.ransac_reprojection_px), pool.keypoint)
+          : std::set<int>{};
   for (size_t i = 0; i < solved.size(); ++i) {
     if (i == best || solved[i].verified_inliers < config_.min_ransac_inliers) continue;
     const double apart = (solved[i].T_map_camera.translation() - r.T_map_camera.translation()).norm();
-    int rival = solved[i].verified_inliers;
-    if (config_.pooled_support) {
-      rival = 0;
-      for (const int k : KeypointInliers(pool.object, pool.image, pool.keypoint, solved[i].T_map_camera, camera_, config_.ransac_reprojection_px)) {
-        rival += winner_keypoints.count(pool.keypoint[static_cast<size_t>(k)]) == 0;
-      }
-    }
+    const int rival = config_.pooled_support ? SupportBeyond(pool.object, pool.image, pool.keypoint, solved[i].T_map_camera, camera_,
+                                                             config_.ransac_reprojection_px, winner_keypoints)
+                                             : solved[i].verified_inliers;
     if (apart > config_.ambiguity_distance_m && rival >= config_.min_ransac_inliers && rival >= config_.ambiguity_ratio * r.verified_inliers) {
       r.localized = false;
       r.reason = AmbiguityReason(apart, rival, r.verified_inliers);
@@ -929,8 +939,7 @@ PoseHypothesis SecondHypothesis(const std::vector<cv::Point3d>& object, const st
                                 const std::vector<int>& first_inliers, const map::CameraModel& camera, double threshold_px, int iterations,
                                 int min_inliers, double max_height_error_m) {
   PoseHypothesis h;
-  std::set<int> taken;
-  for (const int i : first_inliers) taken.insert(keypoint[static_cast<size_t>(i)]);
+  const std::set<int> taken = KeypointsOf(first_inliers, keypoint);
   std::vector<cv::Point3d> o;
   std::vector<cv::Point2d> q;
   for (size_t i = 0; i < object.size(); ++i) {
@@ -943,8 +952,7 @@ PoseHypothesis SecondHypothesis(const std::vector<cv::Point3d>& object, const st
   if (!p.found || static_cast<int>(p.object.size()) < min_inliers) return h;
   if (std::abs(p.height_m - camera.height_m) > max_height_error_m) return h;  // not a pose the robot can be in
   h.T_map_camera = p.T_map_camera;
-  // What it explains that the first pose does not.
-  for (const int i : KeypointInliers(object, image, keypoint, h.T_map_camera, camera, threshold_px)) h.support += taken.count(keypoint[static_cast<size_t>(i)]) == 0;
+  h.support = SupportBeyond(object, image, keypoint, h.T_map_camera, camera, threshold_px, taken);  // what the first pose does not explain
   h.found = true;
   return h;
 }
