@@ -142,7 +142,7 @@ struct LCorridorRun {
   bool Logged(const std::string& what) const { return semex::explore::Logged(result, what); }
 };
 
-LCorridorRun ExploreLCorridor(const perception::PlaceClassifier& model) {
+LCorridorRun ExploreLCorridor(const perception::PlaceClassifier& model, const ExplorerConfig& config = {}) {
   LCorridorRun run;
   run.world = WorldFromYaml(R"(
 semex_world: 1
@@ -159,7 +159,7 @@ furniture:
   sim::SimConfig sc;
   sc.seed = 4;
   sim::SimRobot robot(run.world, Pose2(11.0, 1.1, 0.0), sc);
-  run.result = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, false);
+  run.result = Explore(robot, model, config, perception::GapConfig{}, false);
   run.collisions = robot.Collisions();
   return run;
 }
@@ -179,10 +179,14 @@ TEST(Explorer, FollowsTheBranchOfAnLShapedCorridor) {
 }
 
 // A start construct without a single TR is explored once more the other way: with a model that
-// takes the L-shaped corridor for a lab, the room strategy saturates in the first arm and finds
-// no door; explored again as a corridor, its branch and the door are found.
+// takes the L-shaped corridor for a lab, the room strategy (held to 3 nodes here, and no
+// frontier resume) stays in the first arm and finds no door; explored again as a corridor,
+// its branch and the door are found.
 TEST(Explorer, ExploresAStartWithoutATrAgainTheOtherWay) {
-  const LCorridorRun run = ExploreLCorridor(SmallModel(true));
+  ExplorerConfig ec;
+  ec.max_nodes_per_construct = 3;
+  ec.resume_at_frontiers = false;
+  const LCorridorRun run = ExploreLCorridor(SmallModel(true), ec);
   ASSERT_GE(run.result.map.constructs.size(), 1u);
   EXPECT_EQ(run.result.map.constructs[0].label, "lab");  // the wrong label
   EXPECT_TRUE(run.Logged("explored again as a corridor"));
@@ -435,12 +439,89 @@ furniture:
   EXPECT_EQ(VisitedTrsAt(with, w.doors[0].segment.Midpoint()), 1);
 }
 
-// ipa lab_intel (real floor plan; skipped without ../shared/data): its first two TRs are not
-// seen again by the laser from their approach points (0.8 m before the door), so crossing by
-// the laser alone ends the run in the start room; crossed by their estimate, the robot gets
-// through and explores on.
+// A construct left unfinished (here: a long lab with a node cap of 2; on ipa floor plans, a
+// door beside a room's corner the gaps never describe, passed on the way to the next one):
+// every TR is visited, yet the robot's grid shows the lab's far end, reachable and never
+// seen. With resume_at_frontiers the robot drives there and explores on, as part of that
+// construct (no TR lies between them); without, it stops with the far end unseen.
+TEST(Explorer, ExploresOnFromAReachableFrontierWhenEveryTrIsVisited) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = WorldFromYaml(R"(
+semex_world: 1
+name: long-lab
+regions:
+  - {id: 1, label: lab, name: A, rect: [0, 0, 5, 5]}
+  - {id: 2, label: lab, name: B, rect: [5, 0, 22, 5]}
+doors:
+  - {name: D1, from: [5, 2], to: [5, 3]}
+furniture:
+  - {kind: desk, center: [1.0, 4.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
+  - {kind: shelf, center: [12.0, 4.6], size: [1.6, 0.5], yaw: 0, height: 1.8}
+)");
+  auto run = [&](bool resume) {
+    sim::SimConfig sc;
+    sc.seed = 1;
+    sim::SimRobot robot(w, Pose2(2.5, 2.5, 0.0), sc);
+    ExplorerConfig ec;
+    ec.max_nodes_per_construct = 2;
+    ec.resume_at_frontiers = resume;
+    const ExploreResult r = Explore(robot, model, ec, perception::GapConfig{}, false);
+    EXPECT_EQ(robot.Collisions(), 0);
+    EXPECT_EQ(r.terminated, "all_trs_visited");
+    EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
+    EXPECT_EQ(r.map.constructs.size(), 2u);
+    return r;
+  };
+  auto farthest = [](const ExploreResult& r) {
+    double x = 0.0;
+    for (const map::ImageNode& n : r.map.nodes) x = std::max(x, n.T_map_node.x());
+    return x;
+  };
+  const ExploreResult without = run(false);
+  EXPECT_FALSE(Logged(without, "but a frontier"));
+  EXPECT_LT(farthest(without), 10.0);
+  const ExploreResult with = run(true);
+  EXPECT_TRUE(Logged(with, "but a frontier"));
+  EXPECT_GT(farthest(with), 12.0);  // the far wall (x = 22) within the laser's 10 m
+}
+
+// Two doors side by side on a corridor, 0.6 m of wall between them, into two rooms: the second
+// room's first node is within reenter_radius_m of the first room's nodes, but through a wall,
+// so it is a construct of its own, not "back in" the first.
+TEST(Explorer, ARoomBesideAnotherThroughAWallIsAConstructOfItsOwn) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = WorldFromYaml(R"(
+semex_world: 1
+name: side-by-side
+regions:
+  - {id: 1, label: corridor, name: C, rect: [0, 0, 14, 2]}
+  - {id: 2, label: lab, name: A, rect: [0, 2, 4, 6]}
+  - {id: 3, label: lab, name: B, rect: [4, 2, 8, 6]}
+doors:
+  - {name: D1, from: [2.8, 2], to: [3.7, 2]}
+  - {name: D2, from: [4.3, 2], to: [5.2, 2]}
+furniture:
+  - {kind: desk, center: [1.0, 5.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
+  - {kind: shelf, center: [7.5, 4.0], size: [0.5, 1.6], yaw: 0, height: 1.8}
+)");
+  sim::SimConfig sc;
+  sc.seed = 1;
+  sim::SimRobot robot(w, Pose2(11.0, 1.0, M_PI), sc);
+  const ExploreResult r = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, false);
+  EXPECT_EQ(robot.Collisions(), 0);
+  EXPECT_EQ(r.terminated, "all_trs_visited");
+  EXPECT_FALSE(Logged(r, "back in"));
+  EXPECT_EQ(r.map.constructs.size(), 3u);
+  for (const world::Door& d : w.doors) EXPECT_EQ(VisitedTrsAt(r, d.segment.Midpoint()), 1) << d.name;
+}
+
+// ipa office_e (real floor plan; skipped without ../shared/data): a door the laser does not see
+// again from its approach point. Crossing by the laser alone gives up on it ("not through the
+// opening", the TR unreachable); crossed by its estimate, the robot gets through. (Until the
+// eighteenth session this was lab_intel's first two doors; the rotate recovery and footprint
+// clearing changed how the robot stands before them, and it now sees them again.)
 TEST(Explorer, CrossesADoorNotSeenAgainByItsEstimate) {
-  const std::string path = semex::testing::SharedData("ipa_room_segmentation/test_maps/lab_intel_gt_segmentation.png");
+  const std::string path = semex::testing::SharedData("ipa_room_segmentation/test_maps/office_e_gt_segmentation.png");
   SKIP_IF_NO_SHARED(path);
   const perception::PlaceClassifier model = SmallModel();
   const world::World w = world::LoadWorld(path);
@@ -451,6 +532,7 @@ TEST(Explorer, CrossesADoorNotSeenAgainByItsEstimate) {
     slam::ScanMatchedRobot matched(robot, slam::ScanMatcherConfig{});
     ExplorerConfig ec;
     ec.cross_by_estimate = by_estimate;
+    ec.resume_at_frontiers = false;
     ec.max_sim_time_s = 400;
     const ExploreResult r = Explore(matched, model, ec, perception::GapConfig{}, false);
     EXPECT_EQ(robot.Collisions(), 0);
@@ -458,9 +540,8 @@ TEST(Explorer, CrossesADoorNotSeenAgainByItsEstimate) {
   };
   const ExploreResult without = run(false), with = run(true);
   EXPECT_TRUE(Logged(without, "not through the opening"));
-  EXPECT_EQ(without.map.constructs.size(), 1u);
   EXPECT_TRUE(Logged(with, "through it by its estimate"));
-  EXPECT_GE(with.map.constructs.size(), 2u);
+  EXPECT_FALSE(Logged(with, "not through the opening"));
 }
 
 TEST(Explorer, DeterministicForASeed) {

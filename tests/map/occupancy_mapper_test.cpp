@@ -44,6 +44,33 @@ TEST(OccupancyMapper, ScansFromAFewPosesMapTheRoom) {
   EXPECT_LT(mapper.FreeArea(), 59.0);
 }
 
+// A laser 0.1 m ahead of the robot centre, turned round on the spot: the strip between its two
+// positions is seen by grazing beams only and stays unknown under the robot, until the
+// robot's footprint is cleared; nothing outside the disc changes.
+TEST(OccupancyMapper, TheRobotsFootprintIsFree) {
+  const world::World w = Box();
+  const sim::RayGrid grid(w);
+  OccupancyMapper mapper;
+  const Pose2 robot(2.5, 3.0, 0.0);
+  for (const double yaw : {0.0, M_PI}) {
+    const Pose2 laser = Pose2(robot.x(), robot.y(), yaw) * Pose2(0.1, 0.0, 0.0);
+    mapper.Integrate(sim::SimulateScan(grid, laser, sim::LaserConfig{}, nullptr), laser);
+  }
+  auto cell = [&](const world::OccupancyGrid& g, double x, double y) {
+    const Eigen::Vector2i c = g.WorldToCell({x, y});
+    return g.InBounds(c.x(), c.y()) ? g.at(c.x(), c.y()) : world::Cell::kUnknown;
+  };
+  const world::OccupancyGrid before = mapper.Grid();
+  int unknown_under = 0;
+  for (double y = 2.8; y <= 3.2; y += 0.05) unknown_under += cell(before, 2.5, y) == world::Cell::kUnknown;
+  EXPECT_GT(unknown_under, 3);
+  mapper.ClearFootprint(robot.translation(), 0.25);
+  const world::OccupancyGrid after = mapper.Grid();
+  for (double y = 2.8; y <= 3.2; y += 0.05) EXPECT_EQ(cell(after, 2.5, y), world::Cell::kFree) << y;
+  EXPECT_EQ(cell(after, 2.5, 3.6), cell(before, 2.5, 3.6));  // outside the disc: as it was
+  EXPECT_EQ(cell(after, 0.07, 3.0), world::Cell::kOccupied);  // west wall face
+}
+
 TEST(OccupancyMapper, BeamsWithoutReturnClearAndTheGridGrows) {
   robot::LaserScan s;
   s.range_max = 4.0;

@@ -16,6 +16,34 @@
 namespace semex::explore {
 namespace {
 
+// Whether the unknown cells 4-connected to `seed` (unknown itself) number at least `cells`.
+bool UnknownReaches(const world::OccupancyGrid& g, const Eigen::Vector2i& seed, size_t cells) {
+  if (!g.InBounds(seed.x(), seed.y()) || g.at(seed.x(), seed.y()) != world::Cell::kUnknown) return false;
+  std::set<std::pair<int, int>> seen{{seed.x(), seed.y()}};
+  std::vector<Eigen::Vector2i> todo{seed};
+  while (!todo.empty() && seen.size() < cells) {
+    const Eigen::Vector2i c = todo.back();
+    todo.pop_back();
+    for (const Eigen::Vector2i& d : {Eigen::Vector2i(1, 0), Eigen::Vector2i(-1, 0), Eigen::Vector2i(0, 1), Eigen::Vector2i(0, -1)}) {
+      const Eigen::Vector2i n = c + d;
+      // The grid's border is no wall: beyond it lies more never seen space.
+      if (!g.InBounds(n.x(), n.y())) return true;
+      if (g.at(n.x(), n.y()) == world::Cell::kUnknown && seen.insert({n.x(), n.y()}).second) todo.push_back(n);
+    }
+  }
+  return seen.size() >= cells;
+}
+
+// Whether the straight line a -> b crosses no occupied cell of `g` (unknown cells pass).
+bool NoWallBetween(const world::OccupancyGrid& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  const int n = static_cast<int>(std::ceil((b - a).norm() / (0.5 * g.resolution()))) + 1;
+  for (int i = 0; i <= n; ++i) {
+    const Eigen::Vector2i c = g.WorldToCell(a + (b - a) * (static_cast<double>(i) / n));
+    if (g.InBounds(c.x(), c.y()) && g.at(c.x(), c.y()) == world::Cell::kOccupied) return false;
+  }
+  return true;
+}
+
 struct FarPoint {
   Eigen::Vector2d p;
   double bearing;  // map frame [rad]
@@ -90,6 +118,7 @@ class Explorer {
         }
         continue;
       }
+      if (next == nullptr && ResumeAtFrontier(&construct, &node)) continue;
       if (next == nullptr) {
         result_.terminated = "all_trs_visited";
         break;
@@ -176,6 +205,7 @@ class Explorer {
   void Integrate(const robot::LaserScan& scan, const Pose2& T_odom_robot, int node, bool at_node = false) {
     const Pose2 T_laser = T_odom_robot * Pose2(robot_.Info().laser_x_m, 0, 0);
     mapper_.Integrate(scan, T_laser);
+    mapper_.ClearFootprint(T_odom_robot.translation(), robot_.Info().radius_m);
     TrackGaps(scan, T_odom_robot, node, at_node);
   }
 
@@ -449,7 +479,18 @@ class Explorer {
 
   bool GoTo(const Eigen::Vector2d& goal) {
     const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
-    const auto path = Planner().Plan(here, goal, &plan_workspace_);
+    auto path = Planner().Plan(here, goal, &plan_workspace_);
+    if (!path && !Planner().Admissible(here)) {
+      // Where the robot stands is not free enough to plan from: its laser, ahead of the
+      // centre, sees the front half only, and a robot that has only turned round on the spot
+      // leaves a strip across its position unseen. It looks round in quarter turns, as
+      // move_base's rotate recovery does, and plans again.
+      for (int k = 0; k < 4; ++k) {
+        Rotate(M_PI / 2);
+        Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
+      }
+      path = Planner().Plan(robot_.GetOdometry().T_odom_robot.translation(), goal, &plan_workspace_);
+    }
     if (!path) return false;
     const robot::MotionResult r = Follow(std::vector<Eigen::Vector2d>(path->begin() + 1, path->end()));
     // What the laser sees on arrival joins the map and the gap tracker.
@@ -482,7 +523,7 @@ class Explorer {
   }
 
   void ExploreRoom(int construct, int* node) {
-    while (!Budget() && static_cast<int>(result_.map.FindConstruct(construct)->nodes.size()) < cfg_.max_nodes_per_construct) {
+    while (!Budget() && static_cast<int>(result_.map.FindConstruct(construct)->nodes.size()) < NodeCap(construct)) {
       const std::vector<FarPoint> far = Unexplained(*node);
       if (static_cast<int>(far.size()) >= cfg_.saturation_columns) {
         // Local decision: towards the 45-degree sector with the most unexplained far points.
@@ -495,6 +536,12 @@ class Explorer {
         const Eigen::Vector2d o = OdomPose(*node).translation();
         const Eigen::Vector2d dir = (mean - o).normalized();
         const Eigen::Vector2d target = o + std::min(cfg_.step_m, 0.7 * (mean - o).norm()) * dir;
+        // Never out of the construct: a step across a gap line (the TR the robot came in by is
+        // open to the planner) would explore the space beyond as this construct's.
+        if (CrossesGap(o, target)) {
+          for (const FarPoint* f : best->second) blocked_[*node].push_back(f->p);
+          continue;
+        }
         GoTo(target);
         const Eigen::Vector2d now = robot_.GetOdometry().T_odom_robot.translation();
         // Either way this sector has been tried from this node: the new node (if any) sees
@@ -502,6 +549,13 @@ class Explorer {
         // repeated (a global decision would otherwise lead back here).
         for (const FarPoint* f : best->second) blocked_[*node].push_back(f->p);
         if ((now - o).norm() < cfg_.node_spacing_m) continue;
+        // Back where a node of this construct already stands (two nodes whose far points each
+        // lie behind the other would otherwise make nodes in turn, up to the node cap): that
+        // node goes on, with the sectors it has tried.
+        if (const int there = NodeNear(construct, now, cfg_.node_spacing_m); there >= 0) {
+          *node = last_node_ = there;
+          continue;
+        }
         *node = MakeNode(construct, robot_.Sense());
         continue;
       }
@@ -540,6 +594,19 @@ class Explorer {
     }
   }
 
+  // The node of `construct` nearest to `p` within `radius` (odometry frame), or -1.
+  int NodeNear(int construct, const Eigen::Vector2d& p, double radius) const {
+    int best = -1;
+    for (const int id : result_.map.FindConstruct(construct)->nodes) {
+      const double d = (OdomPose(id).translation() - p).norm();
+      if (d < radius) {
+        radius = d;
+        best = id;
+      }
+    }
+    return best;
+  }
+
   // The corridor axis from the current scan: the direction of the longest laser segment,
   // oriented like `prefer` (re-measured at every step, so drift does not steer into a wall).
   Eigen::Vector2d CorridorAxis(const Eigen::Vector2d& prefer, bool initial = false) {
@@ -576,6 +643,9 @@ class Explorer {
     }
     const Eigen::Vector2d last = DriveCorridorLeg(construct, node, axis);
     DriveCorridorLeg(construct, node, -last);  // the second pass goes the other way
+    FollowCorridorBranches(construct, node);
+  }
+  void FollowCorridorBranches(int construct, int* node) {
     std::vector<Eigen::Vector2d> tried;
     for (int b = 0; b < cfg_.corridor_max_branches && !Budget(); ++b) {
       const auto branch = CorridorBranch(tried);
@@ -746,15 +816,36 @@ class Explorer {
   // visited TRs too, is a wall (what lies behind a door is another construct's); the robot
   // must reach a point before it and fit into the unknown behind it. Returns the path to
   // where to start and the direction into the unknown. `tried`: starts tried before.
-  struct CorridorBranchStart {
-    std::vector<Eigen::Vector2d> path;
-    Eigen::Vector2d dir;
+  struct FrontierStart {
+    std::vector<Eigen::Vector2d> path;  ///< from the robot to where to start
+    Eigen::Vector2d dir;                ///< from there into the unknown
+    Eigen::Vector2d edge;               ///< the frontier cell it leads to
   };
-  std::optional<CorridorBranchStart> CorridorBranch(const std::vector<Eigen::Vector2d>& tried) {
+  std::optional<FrontierStart> CorridorBranch(const std::vector<Eigen::Vector2d>& tried) {
+    FrontierQuery q;
+    q.confined = true;
+    q.min_m = cfg_.corridor_branch_min_m;
+    q.min_width_m = cfg_.corridor_branch_min_width_m;
+    return ReachableFrontier(tried, q);
+  }
+  // A frontier of the robot's grid (free cells next to never seen ones, at least `min_m` of
+  // them) that the robot can reach without crossing a gap line (`confined`: nor a visited TR)
+  // and fit into, by a way at least `min_width_m` wide throughout (0: any way it fits), with
+  // at least `min_unknown_m2` of never seen cells behind it, 4-connected, and no node within
+  // `min_node_distance_m` of it.
+  struct FrontierQuery {
+    bool confined = false;
+    double min_m = 1.0;
+    double min_width_m = 0.0;
+    double min_unknown_m2 = 0.0;
+    double min_node_distance_m = 0.0;
+  };
+  std::optional<FrontierStart> ReachableFrontier(const std::vector<Eigen::Vector2d>& tried, const FrontierQuery& q) {
+    const double min_width_m = q.min_width_m, min_unknown_m2 = q.min_unknown_m2;
     // Seen cells are known (walls hit and missed in turn stay walls, not unknown).
-    const world::OccupancyGrid g = WithGapLines(mapper_.SeenGrid(), true);
+    const world::OccupancyGrid g = WithGapLines(mapper_.SeenGrid(), q.confined);
     const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
-    const int min_cells = static_cast<int>(std::ceil(cfg_.corridor_branch_min_m / g.resolution()));
+    const int min_cells = static_cast<int>(std::ceil(q.min_m / g.resolution()));
     std::vector<Frontier> frontiers = FindFrontiers(g, here, min_cells);
     std::sort(frontiers.begin(), frontiers.end(),
               [&](const Frontier& a, const Frontier& b) { return (a.nearest - here).norm() < (b.nearest - here).norm(); });
@@ -782,6 +873,11 @@ class Explorer {
       for (size_t i = 0; i < cells.size() && probed.size() < 12; ++i) {
         const Eigen::Vector2d& edge = cells[i].second;
         if (std::any_of(tried.begin(), tried.end(), [&](const Eigen::Vector2d& t) { return (t - edge).norm() < 1.5; })) continue;
+        if (q.min_node_distance_m > 0.0 && std::any_of(result_.map.nodes.begin(), result_.map.nodes.end(), [&](const map::ImageNode& n) {
+              return (n.T_odom_node.translation() - edge).norm() < q.min_node_distance_m;
+            })) {
+          continue;
+        }
         if (std::any_of(probed.begin(), probed.end(), [&](const Eigen::Vector2d& t) { return (t - edge).norm() < 1.0; })) continue;
         // Into the unknown here: the mean offset to the unknown neighbours of the frontier
         // cells within 0.3 m; the unknown must go on for most of a metre that way.
@@ -799,6 +895,14 @@ class Explorer {
         int unknown = 0;
         for (int k = 1; k <= 10; ++k) unknown += is_unknown(edge + 0.1 * k * dir);
         if (unknown < 6) continue;
+        // Space behind it, not a pocket (a desk's far side the laser never saw).
+        if (min_unknown_m2 > 0.0) {
+          std::optional<Eigen::Vector2d> seed;
+          for (int k = 1; k <= 10 && !seed; ++k) {
+            if (is_unknown(edge + 0.1 * k * dir)) seed = edge + 0.1 * k * dir;
+          }
+          if (!seed || !UnknownReaches(g, g.WorldToCell(*seed), static_cast<size_t>(min_unknown_m2 / (g.resolution() * g.resolution())))) continue;
+        }
         // Room for the robot up to 3 m before it: beams at the end of their range leave
         // never-seen specks in the free space, and the planner keeps clear of unknown cells.
         std::optional<Eigen::Vector2d> start;
@@ -817,12 +921,91 @@ class Explorer {
         // A branch of the corridor is about as wide as the corridor all the way in; a doorway
         // (0.8-1.2 m) whose gap no scan has picked up yet is not, and what lies behind it is a
         // room, not this corridor's.
-        const double half = 0.5 * cfg_.corridor_branch_min_width_m;
-        if (!WideAlong(open, *to_start, half) || !WideAlong(open, *into, half) || !WideAlong(open, {*start, edge}, half)) continue;
-        return CorridorBranchStart{*to_start, dir};
+        const double half = 0.5 * min_width_m;
+        if (half > 0.0 && (!WideAlong(open, *to_start, half) || !WideAlong(open, *into, half) || !WideAlong(open, {*start, edge}, half))) continue;
+        return FrontierStart{*to_start, dir, edge};
       }
     }
     return std::nullopt;
+  }
+
+  // Every verified TR is visited, yet the robot's own grid still shows a frontier it can reach
+  // without crossing a gap line (through visited TRs): some construct was not finished. Its
+  // way out was an opening no gap describes (a door beside a room's corner, whose one jamb is
+  // the side wall: docs/gaps.md, 5b), so the robot walked on into the next space as if it
+  // were the same construct, or the construct ran into max_nodes_per_construct. Either way
+  // the paper's rule (stop when every TR is visited) would end the run with part of the
+  // building never seen (ipa office_g: 7 % of it). The space behind the frontier is explored
+  // on, as part of the construct it is reached from without crossing a TR (the map has no
+  // TR between them), and its gaps are verified and crossed as usual. Our extension
+  // (docs/exploration.md), `resume_at_frontiers`.
+  bool ResumeAtFrontier(int* construct, int* node) {
+    if (!cfg_.resume_at_frontiers || resumes_ >= cfg_.max_frontier_resumes || Budget()) return false;
+    FrontierQuery q;
+    q.min_m = cfg_.resume_min_frontier_m;
+    q.min_unknown_m2 = cfg_.resume_min_unknown_m2;
+    q.min_node_distance_m = cfg_.resume_min_node_distance_m;
+    const std::optional<FrontierStart> f = ReachableFrontier(resume_tried_, q);
+    if (!f) return false;
+    ++resumes_;
+    resume_tried_.push_back(f->edge);
+    resume_tried_.push_back(f->path.back());
+    const int c = ConstructOfSpace(f->path.back());
+    const map::Construct& con = *result_.map.FindConstruct(c);
+    Log("every TR visited, but a frontier at (" + Fmt(f->edge) + ") is reachable: " + con.name + " explored on from there");
+    // On the way the robot is still where it was: what it sees there is that construct's.
+    const robot::MotionStatus arrived = FollowScanning(f->path).status;
+    current_construct_ = here_construct_ = *construct = c;
+    if (arrived != robot::MotionStatus::kReached) return true;
+    Face(robot_.GetOdometry().T_odom_robot.translation() + f->dir);
+    Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
+    // Seen from here, the never seen space may be gone: a wall the laser had grazed, or a
+    // corner it had not seen into. Nothing to explore then. Space that is still unseen, or
+    // now seen free beyond the frontier, is explored on.
+    {
+      const world::OccupancyGrid g = mapper_.SeenGrid();
+      std::optional<Eigen::Vector2i> seed;
+      int free_beyond = 0;
+      for (int k = 1; k <= 10; ++k) {
+        const Eigen::Vector2i cell = g.WorldToCell(f->edge + 0.1 * k * f->dir);
+        if (!g.InBounds(cell.x(), cell.y())) continue;
+        if (!seed && g.at(cell.x(), cell.y()) == world::Cell::kUnknown) seed = cell;
+        free_beyond += g.at(cell.x(), cell.y()) == world::Cell::kFree;
+      }
+      const bool unseen = seed && UnknownReaches(g, *seed, static_cast<size_t>(cfg_.resume_min_unknown_m2 / (g.resolution() * g.resolution())));
+      if (!unseen && free_beyond < 8) {
+        Log("the frontier at (" + Fmt(f->edge) + ") seen from close by: nothing behind it");
+        return true;
+      }
+    }
+    node_cap_[c] = static_cast<int>(con.nodes.size()) + cfg_.max_nodes_per_construct;
+    *node = MakeNode(c, robot_.Sense());
+    // The way to explore on is what the images there show, not the construct's label: the
+    // robot may have walked from a room into a corridor.
+    if (IsCorridor(PlaceLabel({result_.map.FindNode(*node)->probabilities}))) {
+      const Eigen::Vector2d last = DriveCorridorLeg(c, node, CorridorAxis(f->dir, true));
+      DriveCorridorLeg(c, node, -last);
+      FollowCorridorBranches(c, node);
+    } else {
+      ExploreRoom(c, node);
+    }
+    return true;
+  }
+  // The construct whose space `p` is in: that of the nearest node reachable from `p` without
+  // crossing a gap line or a visited TR (of the nearest few), else of the nearest node.
+  int ConstructOfSpace(const Eigen::Vector2d& p) {
+    std::vector<std::pair<double, const map::ImageNode*>> near;
+    for (const map::ImageNode& n : result_.map.nodes) near.push_back({(n.T_odom_node.translation() - p).norm(), &n});
+    std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    const world::GridPlanner confined(FillSpecks(WithGapLines(mapper_.SeenGrid(), true)), PlannerConfig());
+    for (size_t i = 0; i < near.size() && i < 8; ++i) {
+      if (confined.Plan(p, near[i].second->T_odom_node.translation(), &plan_workspace_)) return near[i].second->construct;
+    }
+    return near.empty() ? here_construct_ : near.front().second->construct;
+  }
+  int NodeCap(int construct) const {
+    const auto it = node_cap_.find(construct);
+    return it == node_cap_.end() ? cfg_.max_nodes_per_construct : it->second;
   }
 
   // A TR the current construct already knows (it was mapped here, or we came through it):
@@ -1368,13 +1551,17 @@ class Explorer {
   int KnownConstructAt(const Eigen::Vector2d& p, int except) const {
     int best = -1;
     double best_d = cfg_.reenter_radius_m;
+    std::optional<world::OccupancyGrid> seen;  // only when a node is near
     for (const map::ImageNode& n : result_.map.nodes) {
       if (n.construct == except || !explored_.count(n.construct)) continue;
       const double d = (n.T_odom_node.translation() - p).norm();
-      if (d < best_d && !CrossesGap(p, n.T_odom_node.translation())) {
-        best_d = d;
-        best = n.construct;
-      }
+      if (d >= best_d || CrossesGap(p, n.T_odom_node.translation())) continue;
+      // In plain view means through no wall either: two doors side by side lead into two rooms
+      // whose nodes may be 2 m apart, through the wall between them.
+      if (!seen) seen = mapper_.SeenGrid();
+      if (!NoWallBetween(*seen, p, n.T_odom_node.translation())) continue;
+      best_d = d;
+      best = n.construct;
     }
     return best;
   }
@@ -1406,6 +1593,9 @@ class Explorer {
   int here_construct_ = -1;  ///< the construct the robot is in (crossings and routes move it)
   std::set<int> looked_behind_;  ///< constructs whose first node also scanned behind
   std::set<int> explored_;       ///< constructs explored (a re-entry does not explore again)
+  std::map<int, int> node_cap_;  ///< constructs explored on from a frontier: their node cap
+  std::vector<Eigen::Vector2d> resume_tried_;  ///< frontiers explored on from (ResumeAtFrontier)
+  int resumes_ = 0;
   std::vector<Eigen::Vector2d> trail_;       ///< where the robot drove (odometry), in order
   std::set<size_t> crossing_steps_;          ///< trail steps that crossed an opening on purpose
   std::map<int, std::pair<bool, size_t>> driven_;  ///< track -> (driven across, trail length checked)

@@ -48,6 +48,13 @@ struct ExplorerConfig {
   double remeasure_along_margin_m = 0.5;  ///< ...and along the wall within its half width plus this of it [m]
   double far_reach_m = 5.0;          ///< far points are taken at most this far along their ray [m]
   int max_nodes_per_construct = 45;  ///< a construct counts as explored after this many nodes
+  /// Every TR visited but a frontier of the robot's grid reachable: explore on from there
+  /// (an opening no gap describes was passed; docs/exploration.md)
+  bool resume_at_frontiers = true;
+  double resume_min_frontier_m = 1.0;  ///< ...a frontier at least this long [m]
+  double resume_min_unknown_m2 = 6.0; ///< ...with at least this much never seen behind it [m^2]
+  double resume_min_node_distance_m = 3.0;  ///< ...and no node this near (what a node sees there is explored) [m]
+  int max_frontier_resumes = 12;       ///< ...at most this many times in a run
   int max_nodes = 400;
   double max_sim_time_s = 3000.0;
   int column_stride = 8;             ///< image columns sampled for far features
@@ -102,6 +109,11 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("remeasure_along_margin_m", c.remeasure_along_margin_m, "...and along the wall within its half width plus this [m]");
   v("far_reach_m", c.far_reach_m, "far points taken at most this far along their ray [m]");
   v("max_nodes_per_construct", c.max_nodes_per_construct, "a construct counts as explored after this many nodes");
+  v("resume_at_frontiers", c.resume_at_frontiers, "every TR visited but a frontier of the robot's grid reachable without crossing a gap: explore on from there");
+  v("resume_min_frontier_m", c.resume_min_frontier_m, "...a frontier at least this long [m]");
+  v("resume_min_unknown_m2", c.resume_min_unknown_m2, "...with at least this much never seen space behind it (not a pocket behind furniture) [m^2]");
+  v("resume_min_node_distance_m", c.resume_min_node_distance_m, "...and no node this near it (the topological exploration counts that as explored) [m]");
+  v("max_frontier_resumes", c.max_frontier_resumes, "...at most this many times in a run");
   v("max_nodes", c.max_nodes, "node budget of the whole exploration");
   v("max_sim_time_s", c.max_sim_time_s, "time budget of the whole exploration [s]");
   v("column_stride", c.column_stride, "image columns sampled for far features");

@@ -49,6 +49,23 @@ void OccupancyMapper::EnsureCovers(const Eigen::Vector2d& lo, const Eigen::Vecto
   height_ = h;
 }
 
+void OccupancyMapper::ClearFootprint(const Eigen::Vector2d& centre, double radius_m) {
+  EnsureCovers(centre - Eigen::Vector2d(radius_m, radius_m), centre + Eigen::Vector2d(radius_m, radius_m));
+  const double r = config_.resolution;
+  const auto free = static_cast<float>(config_.free_below + config_.log_odds_miss);
+  const int x0 = static_cast<int>(std::floor((centre.x() - radius_m - origin_.x()) / r));
+  const int y0 = static_cast<int>(std::floor((centre.y() - radius_m - origin_.y()) / r));
+  const int n = static_cast<int>(std::ceil(2.0 * radius_m / r)) + 1;
+  for (int iy = y0; iy <= y0 + n; ++iy) {
+    for (int ix = x0; ix <= x0 + n; ++ix) {
+      if (ix < 0 || iy < 0 || ix >= width_ || iy >= height_) continue;
+      if ((origin_ + r * Eigen::Vector2d(ix + 0.5, iy + 0.5) - centre).norm() > radius_m) continue;
+      float& c = At(ix, iy);
+      c = std::min(c, free);
+    }
+  }
+}
+
 void OccupancyMapper::Integrate(const robot::LaserScan& scan, const Pose2& T) {
   if (scan.ranges.empty() || !(scan.angle_increment > 0) || !std::isfinite(scan.angle_min)) return;
   const double clear_range = config_.no_return_range_m > 0 ? config_.no_return_range_m : scan.range_max;

@@ -40,6 +40,10 @@ class OccupancyMapper {
 
   /// Integrates one scan taken by a laser at `T_map_laser`. Invalid beams are skipped.
   void Integrate(const robot::LaserScan& scan, const Pose2& T_map_laser);
+  /// The cells within `radius_m` of `centre` are free: the robot stands there (costmap_2d's
+  /// footprint clearing). A laser ahead of the robot centre sees its front half only, so
+  /// without this the strip under the robot stays unknown and no plan can start from it.
+  void ClearFootprint(const Eigen::Vector2d& centre, double radius_m);
   /// Trinary snapshot (free / occupied / unknown) covering everything seen so far.
   world::OccupancyGrid Grid() const;
   /// Every cell the laser has seen is known: free when missed more than hit, occupied
