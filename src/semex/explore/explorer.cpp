@@ -1372,6 +1372,13 @@ class Explorer {
           const perception::Gap& g = s.gap;
           const Eigen::Vector2d ray = (g.midpoint - g.T_map_robot.translation()).normalized();
           if (have.count(s.node) || g.range_m > cfg_.sighting_max_range_m || std::abs(ray.dot(g.normal)) < std::cos(cfg_.sighting_max_angle_rad)) continue;
+          // A sighting whose wall line is turned from the TR's own (measured up close) by more
+          // than sighting_max_yaw_diff_rad is another line: a wall end or a jamb that made the
+          // gap, an opening at a corner whose side wall was short. Both poses are odometry
+          // estimates, so what differs is the measurement, not drift. In the graph, one such
+          // sighting turned everything after the TR (ipa lab_b: 0.29 rad off, ATE 0.04 -> 1.4 m).
+          const Eigen::Vector2d& tr_normal = tr_odom_[static_cast<size_t>(t.id)].normal;
+          if (std::acos(std::clamp(std::abs(g.normal.dot(tr_normal)), 0.0, 1.0)) > cfg_.sighting_max_yaw_diff_rad) continue;
           map::TrObservation o = Observe(s.node, g);
           const double sp = cfg_.tr_sigma_m + 0.02 * g.range_m, sr = cfg_.tr_sigma_rad + 0.03 * g.range_m;
           o.information = Eigen::Vector3d(1 / (sp * sp), 1 / (sp * sp), 1 / (sr * sr)).asDiagonal();

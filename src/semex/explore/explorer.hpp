@@ -77,6 +77,7 @@ struct ExplorerConfig {
   bool reported_drift = true;
   double sighting_max_range_m = 6.0; ///< sightings farther than this stay out of the graph [m]
   double sighting_max_angle_rad = 1.13;  ///< ...and those seen more obliquely than this (65 deg) [rad]
+  double sighting_max_yaw_diff_rad = 0.15;  ///< ...and those whose wall line is turned more than this from the TR's [rad]
   perception::MatchConfig matching;  ///< descriptor matching for the similarity
   slam::OptimizerConfig optimizer;   ///< run after every loop closure
 };
@@ -131,6 +132,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("reported_drift", c.reported_drift, "odometry edges add the drift the robot reports (scan matcher: along corridors) to the drift model");
   v("sighting_max_range_m", c.sighting_max_range_m, "sightings farther than this stay out of the graph [m]");
   v("sighting_max_angle_rad", c.sighting_max_angle_rad, "sightings more oblique than this stay out of the graph [rad]");
+  v("sighting_max_yaw_diff_rad", c.sighting_max_yaw_diff_rad, "sightings whose wall line is turned more than this from the TR's stay out of the graph [rad]");
   v.Section("matching", c.matching);
   v.Section("optimizer", c.optimizer);
 }
