@@ -127,6 +127,16 @@ int VisitedTrsAt(const ExploreResult& r, const Eigen::Vector2d& door) {
   return visited;
 }
 
+// One run of the explorer on `w` from `start` (noise seed 1), which must not touch anything.
+ExploreResult RunFrom(const world::World& w, const Pose2& start, const perception::PlaceClassifier& model, const ExplorerConfig& ec) {
+  sim::SimConfig sc;
+  sc.seed = 1;
+  sim::SimRobot robot(w, start, sc);
+  ExploreResult r = Explore(robot, model, ec, perception::GapConfig{}, false);
+  EXPECT_EQ(robot.Collisions(), 0);
+  return r;
+}
+
 // The L-shaped corridor of the two tests below, explored from the far end of its first arm.
 struct LCorridorRun {
   world::World world;
@@ -418,14 +428,9 @@ furniture:
   - {kind: desk, center: [5.0, 0.6], size: [1.4, 0.7], yaw: 0, height: 0.75}
 )");
   auto run = [&](bool last_resort) {
-    sim::SimConfig sc;
-    sc.seed = 1;
-    sim::SimRobot robot(w, Pose2(3.5, 2.0, 0.0), sc);
     ExplorerConfig ec;
     ec.corner_gaps_last_resort = last_resort;
-    const ExploreResult r = Explore(robot, model, ec, perception::GapConfig{}, false);
-    EXPECT_EQ(robot.Collisions(), 0);
-    return r;
+    return RunFrom(w, Pose2(3.5, 2.0, 0.0), model, ec);
   };
   const ExploreResult without = run(false);
   EXPECT_TRUE(without.map.trs.empty());
@@ -459,14 +464,10 @@ furniture:
   - {kind: shelf, center: [12.0, 4.6], size: [1.6, 0.5], yaw: 0, height: 1.8}
 )");
   auto run = [&](bool resume) {
-    sim::SimConfig sc;
-    sc.seed = 1;
-    sim::SimRobot robot(w, Pose2(2.5, 2.5, 0.0), sc);
     ExplorerConfig ec;
     ec.max_nodes_per_construct = 2;
     ec.resume_at_frontiers = resume;
-    const ExploreResult r = Explore(robot, model, ec, perception::GapConfig{}, false);
-    EXPECT_EQ(robot.Collisions(), 0);
+    const ExploreResult r = RunFrom(w, Pose2(2.5, 2.5, 0.0), model, ec);
     EXPECT_EQ(r.terminated, "all_trs_visited");
     EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
     EXPECT_EQ(r.map.constructs.size(), 2u);
@@ -504,11 +505,7 @@ furniture:
   - {kind: desk, center: [1.0, 5.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
   - {kind: shelf, center: [7.5, 4.0], size: [0.5, 1.6], yaw: 0, height: 1.8}
 )");
-  sim::SimConfig sc;
-  sc.seed = 1;
-  sim::SimRobot robot(w, Pose2(11.0, 1.0, M_PI), sc);
-  const ExploreResult r = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, false);
-  EXPECT_EQ(robot.Collisions(), 0);
+  const ExploreResult r = RunFrom(w, Pose2(11.0, 1.0, M_PI), model, ExplorerConfig{});
   EXPECT_EQ(r.terminated, "all_trs_visited");
   EXPECT_FALSE(Logged(r, "back in"));
   EXPECT_EQ(r.map.constructs.size(), 3u);
