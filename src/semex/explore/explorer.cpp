@@ -34,6 +34,18 @@ bool UnknownReaches(const world::OccupancyGrid& g, const Eigen::Vector2i& seed, 
   return seen.size() >= cells;
 }
 
+// Whether at least `min_m2` of never seen space lies behind the frontier cell `edge`, looking
+// along `dir`: the unknown cells 4-connected to the first unknown one within 1 m that way.
+bool UnseenBehind(const world::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, double min_m2) {
+  for (int k = 1; k <= 10; ++k) {
+    const Eigen::Vector2i c = g.WorldToCell(edge + 0.1 * k * dir);
+    if (g.InBounds(c.x(), c.y()) && g.at(c.x(), c.y()) == world::Cell::kUnknown) {
+      return UnknownReaches(g, c, static_cast<size_t>(min_m2 / (g.resolution() * g.resolution())));
+    }
+  }
+  return false;
+}
+
 // Whether the straight line a -> b crosses no occupied cell of `g` (unknown cells pass).
 bool NoWallBetween(const world::OccupancyGrid& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const int n = static_cast<int>(std::ceil((b - a).norm() / (0.5 * g.resolution()))) + 1;
@@ -391,13 +403,7 @@ class Explorer {
     if (it == far_.end()) return out;
     const Eigen::Vector2d o = OdomPose(node).translation();
     for (const FarPoint& fp : it->second) {
-      bool explained = false;
-      for (const map::ImageNode& n : result_.map.nodes) {
-        if ((n.T_odom_node.translation() - fp.p).norm() < cfg_.explained_radius_m) {
-          explained = true;
-          break;
-        }
-      }
+      bool explained = NodeWithin(fp.p, cfg_.explained_radius_m);
       const auto bl = blocked_.find(node);
       if (bl != blocked_.end()) {
         for (const Eigen::Vector2d& b : bl->second) explained = explained || (b - fp.p).norm() < cfg_.explained_radius_m;
@@ -594,6 +600,11 @@ class Explorer {
     }
   }
 
+  // Whether any node lies within `radius` of `p` (odometry frame).
+  bool NodeWithin(const Eigen::Vector2d& p, double radius) const {
+    return std::any_of(result_.map.nodes.begin(), result_.map.nodes.end(),
+                       [&](const map::ImageNode& n) { return (n.T_odom_node.translation() - p).norm() < radius; });
+  }
   // The node of `construct` nearest to `p` within `radius` (odometry frame), or -1.
   int NodeNear(int construct, const Eigen::Vector2d& p, double radius) const {
     int best = -1;
@@ -641,11 +652,12 @@ class Explorer {
         Log("corridor: the nearer end first (" + Fmt(behind.distance_m) + " m against " + (ahead.end_seen ? Fmt(ahead.distance_m) + " m" : "not seen") + ")");
       }
     }
+    ExploreCorridorFrom(construct, node, axis);
+  }
+  // Both ends of the corridor, `axis` first, then its branches.
+  void ExploreCorridorFrom(int construct, int* node, const Eigen::Vector2d& axis) {
     const Eigen::Vector2d last = DriveCorridorLeg(construct, node, axis);
     DriveCorridorLeg(construct, node, -last);  // the second pass goes the other way
-    FollowCorridorBranches(construct, node);
-  }
-  void FollowCorridorBranches(int construct, int* node) {
     std::vector<Eigen::Vector2d> tried;
     for (int b = 0; b < cfg_.corridor_max_branches && !Budget(); ++b) {
       const auto branch = CorridorBranch(tried);
@@ -841,7 +853,6 @@ class Explorer {
     double min_node_distance_m = 0.0;
   };
   std::optional<FrontierStart> ReachableFrontier(const std::vector<Eigen::Vector2d>& tried, const FrontierQuery& q) {
-    const double min_width_m = q.min_width_m, min_unknown_m2 = q.min_unknown_m2;
     // Seen cells are known (walls hit and missed in turn stay walls, not unknown).
     const world::OccupancyGrid g = WithGapLines(mapper_.SeenGrid(), q.confined);
     const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
@@ -873,11 +884,7 @@ class Explorer {
       for (size_t i = 0; i < cells.size() && probed.size() < 12; ++i) {
         const Eigen::Vector2d& edge = cells[i].second;
         if (std::any_of(tried.begin(), tried.end(), [&](const Eigen::Vector2d& t) { return (t - edge).norm() < 1.5; })) continue;
-        if (q.min_node_distance_m > 0.0 && std::any_of(result_.map.nodes.begin(), result_.map.nodes.end(), [&](const map::ImageNode& n) {
-              return (n.T_odom_node.translation() - edge).norm() < q.min_node_distance_m;
-            })) {
-          continue;
-        }
+        if (q.min_node_distance_m > 0.0 && NodeWithin(edge, q.min_node_distance_m)) continue;
         if (std::any_of(probed.begin(), probed.end(), [&](const Eigen::Vector2d& t) { return (t - edge).norm() < 1.0; })) continue;
         // Into the unknown here: the mean offset to the unknown neighbours of the frontier
         // cells within 0.3 m; the unknown must go on for most of a metre that way.
@@ -896,13 +903,7 @@ class Explorer {
         for (int k = 1; k <= 10; ++k) unknown += is_unknown(edge + 0.1 * k * dir);
         if (unknown < 6) continue;
         // Space behind it, not a pocket (a desk's far side the laser never saw).
-        if (min_unknown_m2 > 0.0) {
-          std::optional<Eigen::Vector2d> seed;
-          for (int k = 1; k <= 10 && !seed; ++k) {
-            if (is_unknown(edge + 0.1 * k * dir)) seed = edge + 0.1 * k * dir;
-          }
-          if (!seed || !UnknownReaches(g, g.WorldToCell(*seed), static_cast<size_t>(min_unknown_m2 / (g.resolution() * g.resolution())))) continue;
-        }
+        if (q.min_unknown_m2 > 0.0 && !UnseenBehind(g, edge, dir, q.min_unknown_m2)) continue;
         // Room for the robot up to 3 m before it: beams at the end of their range leave
         // never-seen specks in the free space, and the planner keeps clear of unknown cells.
         std::optional<Eigen::Vector2d> start;
@@ -921,7 +922,7 @@ class Explorer {
         // A branch of the corridor is about as wide as the corridor all the way in; a doorway
         // (0.8-1.2 m) whose gap no scan has picked up yet is not, and what lies behind it is a
         // room, not this corridor's.
-        const double half = 0.5 * min_width_m;
+        const double half = 0.5 * q.min_width_m;
         if (half > 0.0 && (!WideAlong(open, *to_start, half) || !WideAlong(open, *into, half) || !WideAlong(open, {*start, edge}, half))) continue;
         return FrontierStart{*to_start, dir, edge};
       }
@@ -964,16 +965,9 @@ class Explorer {
     // now seen free beyond the frontier, is explored on.
     {
       const world::OccupancyGrid g = mapper_.SeenGrid();
-      std::optional<Eigen::Vector2i> seed;
       int free_beyond = 0;
-      for (int k = 1; k <= 10; ++k) {
-        const Eigen::Vector2i cell = g.WorldToCell(f->edge + 0.1 * k * f->dir);
-        if (!g.InBounds(cell.x(), cell.y())) continue;
-        if (!seed && g.at(cell.x(), cell.y()) == world::Cell::kUnknown) seed = cell;
-        free_beyond += g.at(cell.x(), cell.y()) == world::Cell::kFree;
-      }
-      const bool unseen = seed && UnknownReaches(g, *seed, static_cast<size_t>(cfg_.resume_min_unknown_m2 / (g.resolution() * g.resolution())));
-      if (!unseen && free_beyond < 8) {
+      for (int k = 1; k <= 10; ++k) free_beyond += g.IsFree(f->edge + 0.1 * k * f->dir);
+      if (free_beyond < 8 && !UnseenBehind(g, f->edge, f->dir, cfg_.resume_min_unknown_m2)) {
         Log("the frontier at (" + Fmt(f->edge) + ") seen from close by: nothing behind it");
         return true;
       }
@@ -982,13 +976,8 @@ class Explorer {
     *node = MakeNode(c, robot_.Sense());
     // The way to explore on is what the images there show, not the construct's label: the
     // robot may have walked from a room into a corridor.
-    if (IsCorridor(PlaceLabel({result_.map.FindNode(*node)->probabilities}))) {
-      const Eigen::Vector2d last = DriveCorridorLeg(c, node, CorridorAxis(f->dir, true));
-      DriveCorridorLeg(c, node, -last);
-      FollowCorridorBranches(c, node);
-    } else {
-      ExploreRoom(c, node);
-    }
+    if (IsCorridor(PlaceLabel({result_.map.FindNode(*node)->probabilities}))) ExploreCorridorFrom(c, node, CorridorAxis(f->dir, true));
+    else ExploreRoom(c, node);
     return true;
   }
   // The construct whose space `p` is in: that of the nearest node reachable from `p` without
