@@ -58,6 +58,44 @@ TEST(ImageSimilarity, FeaturelessOrMismatchedInputsGiveZero) {
   EXPECT_TRUE(MatchFeatures(a, ExtractFeatures(im, orb), MatchConfig{}).empty());
 }
 
+// One pose's classified views (0, 120, 240 deg on the robot), as a node or a loop check's look.
+std::vector<ImageFeatures> Look(const sim::Renderer& r, const Pose2& pose, std::uint64_t seed) {
+  const sim::CameraConfig camera;
+  std::vector<ImageFeatures> out;
+  for (int k = 0; k < camera.views; ++k) {
+    out.push_back(View(r, Pose2(pose.x(), pose.y(), pose.yaw() + sim::ViewYawInRobot(camera, k)), seed * 10 + static_cast<uint64_t>(k)));
+  }
+  return out;
+}
+
+// The pooled similarity is the matches of every view pair over the sum of their min(count):
+// the paper's S for one view, and for a look whose door-facing view lost its features (the
+// poster at the image edge of paper-floor seed 9's loop check) still above the threshold at
+// the same place -- the views behind the robot match -- and below it at another door.
+TEST(PooledSimilarity, PoolsTheViewPairsOfTwoLooks) {
+  const world::World w = world::LoadWorld("paper-floor");
+  const sim::Renderer r(w);
+  const std::vector<ImageFeatures> a = Look(r, Pose2(12.1, 6.9, M_PI), 1);
+  std::vector<ImageFeatures> a2 = Look(r, Pose2(12.15, 6.85, M_PI - 0.03), 2);
+  const std::vector<ImageFeatures> b = Look(r, Pose2(16.9, 1.1, M_PI / 2), 3);
+  ASSERT_EQ(a.size(), 3u);
+  const MatchConfig c;
+  EXPECT_EQ(PooledSimilarity({a[0]}, {a2[0]}, c), ImageSimilarity(a[0], a2[0], c));
+  size_t matches = 0, n = 0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    matches += MatchFeatures(a2[k], a[k], c).size();
+    n += std::min(a[k].size(), a2[k].size());
+  }
+  EXPECT_DOUBLE_EQ(PooledSimilarity(a2, a, c), static_cast<double>(matches) / static_cast<double>(n));
+  EXPECT_GE(PooledSimilarity(a2, a, c), 0.12);
+  EXPECT_LT(PooledSimilarity(b, a, c), 0.12);
+  a2[0] = ImageFeatures{};  // nothing left facing the door
+  EXPECT_EQ(ImageSimilarity(a2[0], a[0], c), 0.0);
+  EXPECT_GE(PooledSimilarity(a2, a, c), 0.12);
+  EXPECT_EQ(PooledSimilarity({ImageFeatures{}}, {ImageFeatures{}}, c), 0.0);
+  EXPECT_THROW(PooledSimilarity(a, {a[0]}, c), std::invalid_argument);
+}
+
 // The ratio test alone keeps more matches than with the geometric check, which only removes.
 TEST(MatchFeatures, GeometricCheckOnlyRemovesMatches) {
   const world::World w = world::LoadWorld("paper-floor");

@@ -17,6 +17,10 @@ struct SimilarityCalibrationConfig {
   double distance_m = 1.1;       ///< from the door, on its normal
   double position_sigma_m = 0.07;///< perturbation of the second view, per axis
   double yaw_sigma_rad = 0.035;
+  /// 1: the view facing the door alone (perception::ImageSimilarity); more: the camera's
+  /// classified views from each pose, pooled (perception::PooledSimilarity,
+  /// explore.loop_pooled_views)
+  int views = 1;
   std::uint64_t seed = 5;
 };
 

@@ -319,6 +319,7 @@ class Explorer {
     map::ImageNode& n = *result_.map.FindNode(id);
     n.scan = map::ScanAtNode(f.scan, robot_.Info().laser_x_m);
     std::vector<double> mean(classifier_.classes().size(), 0.0);
+    node_features_.clear();
     const double classified = static_cast<double>(
         std::count_if(f.views.begin(), f.views.end(), [](const robot::CameraView& v) { return !v.localization_only; }));
     for (size_t k = 0; k < f.views.size(); ++k) {
@@ -336,7 +337,7 @@ class Explorer {
       // The all-images alternative to loop detection at TRs compares every new image with
       // every stored one (paper Sec. I): count what that would cost.
       result_.image_comparisons_all_pairs += stored_images_++;
-      if (k == 0) front_features_ = std::move(features);
+      node_features_.push_back(std::move(features));
       nv.keypoints = c.keypoints;
       nv.probabilities = c.probabilities;
       nv.label = c.label;
@@ -1186,9 +1187,8 @@ class Explorer {
         if (candidate >= 0) {
           // Loop detection, second step: the image facing the gap against the TR's far-side
           // image, or (none taken yet) the view from its far side against its verification image.
-          ++result_.image_comparisons;
           const auto far = far_features_.find(candidate);
-          const double sim = far != far_features_.end() ? perception::ImageSimilarity(front_features_, far->second, cfg_.matching)
+          const double sim = far != far_features_.end() ? LoopSimilarity(node_features_, far->second)
                                                         : SimilarityFromTheFarSide(candidate, *measured);
           Log("gap at (" + Fmt(g.midpoint) + ") NIS " + Fmt(nis) + " to TR" + std::to_string(candidate) + ", similarity " + Fmt(sim));
           if (sim >= cfg_.loop_similarity) {
@@ -1199,7 +1199,7 @@ class Explorer {
         if (corridor) {
           tr.status = map::TrStatus::kVerified;
         } else {
-          const perception::Classification c = classifier_.ClassifyFeatures(front_features_);
+          const perception::Classification c = classifier_.ClassifyFeatures(node_features_.front());
           tr.verification_image = result_.map.FindNode(node)->views.front().image;
           tr.verification_probabilities = c.probabilities;
           tr.status = c.label == "TR" ? map::TrStatus::kVerified : map::TrStatus::kRejected;
@@ -1217,7 +1217,7 @@ class Explorer {
       const int id = result_.map.AddTr(tr);
       tr_odom_.push_back({tr.midpoint, tr.normal, tr.covariance, measured ? node : g.node_id});
       tr_tracks_[id].push_back(static_cast<int>(k));
-      if (cfg_.far_side_on_demand && measured && tr.status == map::TrStatus::kVerified) near_features_[id] = front_features_;
+      if (cfg_.far_side_on_demand && measured && tr.status == map::TrStatus::kVerified) near_features_[id] = node_features_;
       Log("gap at (" + Fmt(g.midpoint) + ") -> TR" + std::to_string(id) + " " + map::ToString(tr.status));
       if (tr.status == map::TrStatus::kVerified && measured && cfg_.peek_far_side) Peek(id, *measured, static_cast<int>(k));
     }
@@ -1294,17 +1294,16 @@ class Explorer {
   // Loop detection's image check when the candidate TR has no far-side image
   // (far_side_on_demand, docs/exploration.md): the robot, standing before the gap `g` it sees,
   // goes through it, turns round, stands before it from the other side -- where the TR's
-  // verification image was taken, facing the same way -- compares the two views and comes
+  // verification image was taken, facing the same way -- compares the two looks and comes
   // back. The peek at every verified TR is thus made only for those that may close a loop.
   double SimilarityFromTheFarSide(int tr_id, const perception::Gap& g) {
     Report(result_.map.FindConstruct(current_construct_)->name, "loop check from the far side of TR" + std::to_string(tr_id));
     const FarSideLook look = LookFromTheFarSide(g);
     double sim = 0.0;
     if (look.status == robot::MotionStatus::kReached) {
-      const perception::ImageFeatures view = perception::ExtractFeatures(look.frame.views[0].image, classifier_.config().features);
       result_.image_comparisons_all_pairs += stored_images_++;
-      sim = perception::ImageSimilarity(view, near_features_.at(tr_id), cfg_.matching);
-      Log("TR" + std::to_string(tr_id) + " seen from its far side: similarity " + Fmt(sim) + " with its verification image");
+      sim = LoopSimilarity(ClassifiedFeatures(look.frame), near_features_.at(tr_id));
+      Log("TR" + std::to_string(tr_id) + " seen from its far side: similarity " + Fmt(sim) + " with its verification node");
       // Measured from this side and from the other (the wall between), seconds apart.
       if (sim >= cfg_.loop_similarity) SetDepth(tr_id, look.depth);
     } else {
@@ -1314,10 +1313,36 @@ class Explorer {
     return sim;
   }
 
+  // The features of a frame's classified views, view 0 (facing ahead) first.
+  std::vector<perception::ImageFeatures> ClassifiedFeatures(const robot::Frame& f) const {
+    std::vector<perception::ImageFeatures> out;
+    for (const robot::CameraView& v : f.views) {
+      if (!v.localization_only) out.push_back(perception::ExtractFeatures(v.image, classifier_.config().features));
+    }
+    return out;
+  }
+
+  // Loop detection's image check (paper Sec. III-D): a look before a TR against the look
+  // stored from the same pose, facing the same way. The paper's S compares the two images
+  // facing the TR; with `loop_pooled_views` every classified view of the two looks is compared
+  // with its counterpart and the matches pooled (perception::PooledSimilarity): a door-facing
+  // view whose few features were on one poster that fell out of view is made up by the room
+  // behind the robot, which the two looks share as well (docs/exploration.md, "Loop detection").
+  // Every view pair compared counts as an image comparison.
+  double LoopSimilarity(const std::vector<perception::ImageFeatures>& look, const std::vector<perception::ImageFeatures>& stored) {
+    if (look.empty() || stored.empty()) return 0.0;
+    if (!cfg_.loop_pooled_views || look.size() != stored.size()) {
+      ++result_.image_comparisons;
+      return perception::ImageSimilarity(look.front(), stored.front(), cfg_.matching);
+    }
+    result_.image_comparisons += static_cast<int>(look.size());
+    return perception::PooledSimilarity(look, stored, cfg_.matching);
+  }
+
   void TakeFarSideImage(int tr_id, const robot::Frame& f) {
     map::TransitionRegion& t = result_.map.trs[static_cast<size_t>(tr_id)];
     t.far_side_image = SaveImage(f.views[0].image, "tr_" + std::to_string(tr_id) + "_far_side.png");
-    far_features_[tr_id] = perception::ExtractFeatures(f.views[0].image, classifier_.config().features);
+    far_features_[tr_id] = ClassifiedFeatures(f);
     result_.image_comparisons_all_pairs += stored_images_++;
   }
 
@@ -1596,8 +1621,12 @@ class Explorer {
   std::set<size_t> crossing_steps_;          ///< trail steps that crossed an opening on purpose
   std::map<int, std::pair<bool, size_t>> driven_;  ///< track -> (driven across, trail length checked)
   std::vector<TrOdom> tr_odom_;                           ///< by TR id
-  std::map<int, perception::ImageFeatures> far_features_; ///< far-side image features by TR id
-  std::map<int, perception::ImageFeatures> near_features_;  ///< verification image features by TR id (far_side_on_demand)
+  /// By TR id: the features of the far-side look's classified views, view 0 (the far-side
+  /// image) first
+  std::map<int, std::vector<perception::ImageFeatures>> far_features_;
+  /// By TR id: the features of the verification node's classified views, view 0 (the
+  /// verification image) first (far_side_on_demand)
+  std::map<int, std::vector<perception::ImageFeatures>> near_features_;
   std::map<std::pair<int, int>, perception::Gap> seen_by_;  ///< (track, construct) -> latest direct sighting
   struct Sighting {
     int node;
@@ -1605,7 +1634,7 @@ class Explorer {
   };
   std::map<int, std::vector<Sighting>> sightings_;  ///< track -> sightings from node poses
   std::map<int, std::vector<int>> tr_tracks_;      ///< TR -> the tracks it was made from
-  perception::ImageFeatures front_features_;              ///< view 0 of the newest node
+  std::vector<perception::ImageFeatures> node_features_;  ///< the newest node's classified views, view 0 first
   long long stored_images_ = 0;
   int chain_node_ = -1;             ///< the node made last (odometry edges chain in time)
   /// By node id: the odometry edge from the node made before it (nodes are made in id order,

@@ -66,6 +66,9 @@ struct ExplorerConfig {
   double loop_gate_low = ChiSquare2Quantile(0.001);  ///< NIS must exceed this (gate1)...
   double loop_gate_high = ChiSquare2Quantile(0.99);  ///< ...and stay below this (gate2)
   double loop_similarity = 0.12;     ///< S(I1, I2) at or above this confirms a loop (calibrated, see docs)
+  /// A far-side look whose view 0 falls short of loop_similarity is compared view by view with
+  /// all the verification node's classified views (perception::PooledSimilarity; docs)
+  bool loop_pooled_views = true;
   double tr_sigma_m = 0.05;          ///< laser measurement of a door's midpoint, per axis [m]
   double tr_sigma_rad = 0.03;        ///< laser measurement of a door's orientation (its wall line) [rad]
   /// A door seen from its two sides is seen on the wall's two faces, up to this far apart
@@ -125,6 +128,8 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("loop_gate_low", c.loop_gate_low, "gate1: NIS must exceed this for a loop check");
   v("loop_gate_high", c.loop_gate_high, "gate2: NIS must stay below this for a loop check");
   v("loop_similarity", c.loop_similarity, "image similarity that confirms a loop");
+  v("loop_pooled_views", c.loop_pooled_views,
+    "a far-side look whose view 0 falls short: its classified views against the verification node's, pooled");
   v("tr_sigma_m", c.tr_sigma_m, "door midpoint measurement noise [m]");
   v("tr_sigma_rad", c.tr_sigma_rad, "door orientation measurement noise [rad]");
   v("max_wall_depth_m", c.max_wall_depth_m, "a door's two sides are seen on the wall's two faces, up to this far apart along its normal [m]");

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 
@@ -124,6 +125,18 @@ double ImageSimilarity(const ImageFeatures& a, const ImageFeatures& b, const Mat
   const size_t n = std::min(a.size(), b.size());
   if (n == 0) return 0.0;
   return static_cast<double>(MatchFeatures(a, b, c).size()) / static_cast<double>(n);
+}
+
+double PooledSimilarity(const std::vector<ImageFeatures>& a, const std::vector<ImageFeatures>& b, const MatchConfig& c) {
+  if (a.size() != b.size()) {
+    throw std::invalid_argument("PooledSimilarity: " + std::to_string(a.size()) + " views against " + std::to_string(b.size()));
+  }
+  size_t matches = 0, n = 0;
+  for (size_t k = 0; k < a.size(); ++k) {
+    n += std::min(a[k].size(), b[k].size());
+    matches += MatchFeatures(a[k], b[k], c).size();
+  }
+  return n == 0 ? 0.0 : static_cast<double>(matches) / static_cast<double>(n);
 }
 
 }  // namespace semex::perception

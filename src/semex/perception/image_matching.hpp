@@ -48,4 +48,11 @@ std::vector<cv::DMatch> MatchFeatures(const ImageFeatures& a, const ImageFeature
 /// The paper's similarity in [0, 1]; 0 when either image has no features.
 double ImageSimilarity(const ImageFeatures& a, const ImageFeatures& b, const MatchConfig& config);
 
+/// The same similarity over views taken from one pose by two visits, view k against view k:
+/// the matches of all pairs over the sum of each pair's min(count). Two looks from the same
+/// place share every view, so a view that lost its few features (a poster at the image edge)
+/// is made up by the others; a look from elsewhere matches none of them. In [0, 1]; 0 when no
+/// pair has features. Throws std::invalid_argument when the two lists differ in length.
+double PooledSimilarity(const std::vector<ImageFeatures>& a, const std::vector<ImageFeatures>& b, const MatchConfig& config);
+
 }  // namespace semex::perception
