@@ -21,6 +21,8 @@ void AddRelaxCommand(CLI::App& app) {
   cmd->add_option("--method", a->config.method, "relaxation | gn | lm")->capture_default_str()->check(CLI::IsMember({"relaxation", "gn", "lm"}));
   cmd->add_option("--iterations", a->config.max_iterations, "at most this many GN/LM iterations")->capture_default_str();
   cmd->add_option("--sweeps", a->config.relaxation_max_sweeps, "at most this many relaxation sweeps")->capture_default_str();
+  cmd->add_option("--robust", a->config.robust_kernel, "gn/lm robust kernel: none | huber | cauchy")->capture_default_str()->check(CLI::IsMember({"none", "huber", "cauchy"}));
+  cmd->add_option("--robust-delta", a->config.robust_delta, "robust kernel width [sqrt(chi2)]")->capture_default_str();
   cmd->add_option("--out", a->out, "optimised graph to write (g2o)");
   cmd->add_option("--json", a->json, "write the figures as JSON");
   cmd->callback([a]() {
@@ -33,7 +35,8 @@ void AddRelaxCommand(CLI::App& app) {
     if (!a->json.empty()) {
       const nlohmann::json j = {{"file", a->in}, {"method", a->config.method}, {"vertices", g.vertices().size()},
                                 {"edges", g.edges().size()}, {"chi2_initial", r.chi2_initial}, {"chi2_final", r.chi2_final},
-                                {"iterations", r.iterations}, {"seconds", r.seconds}, {"converged", r.converged}};
+                                {"iterations", r.iterations}, {"seconds", r.seconds}, {"converged", r.converged},
+                                {"robust_kernel", a->config.robust_kernel}};
       WriteJson(a->json, j.dump(2));
     }
   });

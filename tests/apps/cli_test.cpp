@@ -29,6 +29,46 @@ CliResult Semex(const std::string& args) {
   return {WEXITSTATUS(status), out};
 }
 
+// semex relax on a chain of 6 poses with exact odometry and one wrong loop edge (the ends 3 m
+// apart instead of 5): least squares bends the chain, a robust kernel keeps it; the JSON names
+// the kernel; an unknown kernel is refused.
+TEST(Cli, RelaxWithARobustKernel) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "semex_cli_relax";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream f(dir / "chain.g2o");
+    for (int i = 0; i < 6; ++i) f << "VERTEX_SE2 " << i << " " << i << " 0 0\n";
+    for (int i = 0; i < 5; ++i) f << "EDGE_SE2 " << i << " " << i + 1 << " 1 0 0 10000 0 0 10000 0 10000\n";
+    f << "EDGE_SE2 0 5 3 0 0 2500 0 0 2500 0 2500\n";
+  }
+  auto last_x = [&](const std::string& out) {
+    std::ifstream in(dir / out);
+    std::string tag;
+    int id = -1;
+    double x = 0, y, t;
+    while (in >> tag) {
+      if (tag == "VERTEX_SE2" && in >> id >> x >> y >> t && id == 5) return x;
+      std::getline(in, tag);
+    }
+    return -1.0;
+  };
+  const std::string g2o = (dir / "chain.g2o").string();
+  ASSERT_EQ(Semex("relax " + g2o + " --method gn --out " + (dir / "ls.g2o").string()).code, 0);
+  const CliResult r = Semex("relax " + g2o + " --method gn --robust cauchy --out " + (dir / "rob.g2o").string() + " --json " +
+                            (dir / "rob.json").string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NEAR(last_x("ls.g2o"), 5.0 - 2.0 * 2500 / 4500, 0.01);
+  EXPECT_NEAR(last_x("rob.g2o"), 5.0, 0.1);
+  std::ifstream j(dir / "rob.json");
+  const nlohmann::json rob = nlohmann::json::parse(j);
+  EXPECT_EQ(rob["robust_kernel"], "cauchy");
+  EXPECT_EQ(rob["edges"], 6);
+  const CliResult bad = Semex("relax " + g2o + " --method gn --robust tukey");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.out.find("robust"), std::string::npos) << bad.out;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(Cli, HelpOnEverySubcommand) {
   for (const char* sub : {"", "world", "world show", "world generate", "render", "simulate", "config", "gaps", "dataset",
                           "train", "classify", "eval-classifier", "relax", "map", "map show", "explore", "frontier", "bench"}) {

@@ -600,6 +600,26 @@ TEST(LoopGate, WallDepthShiftTakesTheNormalPartUpToTheDepth) {
   EXPECT_LT(shifted.dot(S.inverse() * shifted), 0.1);
 }
 
+// A door seen from its far side before the wall's thickness is known: its position along the
+// normal is held only to half the largest wall depth; along the wall and in heading as before,
+// and once the depth is measured the information is the measurement's own.
+TEST(LoopGate, FarSideObservationIsLooseAlongTheNormalUntilTheWallDepthIsKnown) {
+  Eigen::Matrix3d info = Eigen::Vector3d(400, 400, 1100).asDiagonal();
+  info(0, 1) = info(1, 0) = 50;
+  info(0, 2) = info(2, 0) = 20;
+  const Eigen::Matrix3d loose = FarSideInformation(info, 0.0, 0.8);
+  EXPECT_DOUBLE_EQ(loose(0, 0), 1.0 / (0.4 * 0.4));
+  EXPECT_EQ(loose(0, 1), 0.0);
+  EXPECT_EQ(loose(2, 0), 0.0);
+  EXPECT_TRUE((loose.bottomRightCorner<2, 2>() == info.bottomRightCorner<2, 2>()));
+  EXPECT_EQ(loose.llt().info(), Eigen::Success);  // still positive definite
+  EXPECT_EQ(FarSideInformation(info, 0.45, 0.8), info);
+  // Already looser than the bound (a long-range sighting): unchanged along the normal.
+  const Eigen::Matrix3d weak = Eigen::Vector3d(2, 2, 10).asDiagonal();
+  EXPECT_EQ(FarSideInformation(weak, 0.0, 0.8)(0, 0), 2.0);
+  EXPECT_EQ(FarSideInformation(info, 0.0, 0.0), info);  // no wall depth allowed: nothing to loosen
+}
+
 // Paper Sec. IV-B's corridor: two doors on the left wall (y = 2, seen through towards +y), one
 // on the right (y = 0, towards -y). On the way back the same doors come in reverse order and
 // the other way round in the robot's frame, but each wall's doors keep their order along it.

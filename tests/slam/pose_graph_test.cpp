@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <string>
+
 #include "semex/base/error.hpp"
 #include "semex/geometry/random.hpp"
 #include "support/eigen_testing.hpp"
@@ -66,6 +69,62 @@ TEST(PoseGraph, WeightedMeanOfConflictingMeasurements) {
   EXPECT_NEAR(g.Pose(1).x(), 1.75, 1e-9);
   EXPECT_NEAR(g.Pose(1).y(), 0.0, 1e-9);
   EXPECT_NEAR(g.Chi2(), 1 * 0.75 * 0.75 + 3 * 0.25 * 0.25, 1e-9);
+}
+
+// The kernels' cost and IRLS weight, at and beyond their width (delta 2: s = 4 is the knee).
+TEST(RobustKernel, CostAndWeight) {
+  OptimizerConfig c;
+  EXPECT_EQ(Robust(c, 9.0).rho, 9.0);
+  EXPECT_EQ(Robust(c, 9.0).weight, 1.0);
+  c.robust_delta = 2.0;
+  c.robust_kernel = "huber";
+  EXPECT_EQ(Robust(c, 3.0).rho, 3.0);
+  EXPECT_EQ(Robust(c, 3.0).weight, 1.0);
+  EXPECT_DOUBLE_EQ(Robust(c, 16.0).rho, 2 * 2 * 4 - 4);  // 2 delta sqrt(s) - delta^2
+  EXPECT_DOUBLE_EQ(Robust(c, 16.0).weight, 0.5);         // delta / sqrt(s)
+  c.robust_kernel = "cauchy";
+  EXPECT_DOUBLE_EQ(Robust(c, 4.0).rho, 4.0 * std::log(2.0));
+  EXPECT_DOUBLE_EQ(Robust(c, 4.0).weight, 0.5);
+  c.robust_kernel = "tukey";
+  EXPECT_THROW(Robust(c, 1.0), std::invalid_argument);
+  PoseGraph g = Square(0.0, 1);
+  EXPECT_THROW(g.Optimize(c), std::invalid_argument);
+  c.robust_kernel = "huber";
+  c.robust_delta = 0.0;
+  EXPECT_THROW(Robust(c, 1.0), std::invalid_argument);
+}
+
+// A chain of 6 poses 1 m apart along x, with exact odometry (sigma 1 cm), and one wrong
+// "loop" edge (sigma 2 cm) between the ends claiming they are 3 m apart instead of 5. Least
+// squares gives the chain 2500 / (2500 + 10000 / 5) of the 2 m (1.1 m); with a robust kernel
+// the wrong edge, 100 sigma off, pulls with a bounded force (Huber: 2 delta sqrt(Omega)) or
+// none (Cauchy) and the chain stays within a few cm. Without the outlier both are exact.
+TEST(RobustKernel, AnOutlierEdgeBendsTheChainLessThanInLeastSquares) {
+  auto chain = [](bool outlier) {
+    PoseGraph g;
+    for (int i = 0; i < 6; ++i) g.AddVertex(i, Pose2(i, 0, 0));
+    for (int i = 0; i < 5; ++i) g.AddEdge(i, i + 1, Pose2(1, 0, 0), Eigen::Vector3d(1e4, 1e4, 1e4).asDiagonal());
+    g.AddEdge(0, 5, Pose2(outlier ? 3.0 : 5.0, 0, 0), Eigen::Vector3d(2500, 2500, 2500).asDiagonal());
+    return g;
+  };
+  auto worst = [](const PoseGraph& g) {
+    double w = 0.0;
+    for (const PoseGraphVertex& v : g.vertices()) w = std::max(w, std::abs(v.pose.x() - v.id));
+    return w;
+  };
+  for (const char* kernel : {"huber", "cauchy"}) {
+    OptimizerConfig plain, robust;
+    robust.robust_kernel = kernel;
+    PoseGraph a = chain(true), b = chain(true);
+    a.Optimize(plain);
+    const OptimizationReport rb = b.Optimize(robust);
+    EXPECT_NEAR(worst(a), 2.0 * 2500 / 4500, 0.01) << kernel;
+    EXPECT_LT(worst(b), 0.1) << kernel;
+    EXPECT_NEAR(rb.chi2_final, b.Chi2(), 1e-9) << kernel;  // reported as plain chi2
+    PoseGraph c = chain(false);
+    c.Optimize(robust);
+    EXPECT_LT(worst(c), 1e-6) << kernel;
+  }
 }
 
 TEST(PoseGraph, RelaxationClosesASyntheticLoopInPosition) {

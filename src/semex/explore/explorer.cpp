@@ -6,6 +6,7 @@
 #include <map>
 #include <set>
 #include <optional>
+#include <stdexcept>
 
 #include "semex/explore/frontier_explorer.hpp"
 #include "semex/geometry/gaussian.hpp"
@@ -69,6 +70,11 @@ class Explorer {
       : robot_(robot), drift_(robot.Info().odometry_drift), classifier_(classifier), cfg_(config), gap_cfg_(gaps), keep_images_(keep_images), progress_(progress) {
     gap_cfg_.laser_x_m = robot.Info().laser_x_m;
     result_.map.classes = classifier.classes();
+    try {
+      slam::Robust(cfg_.optimizer, 0.0);  // an unknown robust kernel fails here, not at the first loop
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string("explore.optimizer: ") + e.what());
+    }
   }
 
   ExploreResult Run() {
@@ -1358,6 +1364,7 @@ class Explorer {
     t.seen_from.push_back(node);
     map::TrObservation o = Observe(node, measured);
     o.T_node_tr = o.T_node_tr * Pose2(0.5 * t.depth_m, 0, M_PI);
+    LoosenFarSide(t, &o);
     const map::TrObservation first = t.observations.front();
     t.observations.push_back(o);
     // The loop edge node -> node, for the map's topological layer (the optimiser uses the
@@ -1370,6 +1377,16 @@ class Explorer {
     ++result_.loops_closed;
     Log("loop closed at TR" + std::to_string(tr_id) + " (similarity " + Fmt(similarity) + ")");
     OptimizeMap();
+  }
+
+  // An observation of TR `t` from the side it was not first measured from: the laser sees an
+  // opening in the face of the wall it stands before, so until the wall's thickness is
+  // measured (SetDepth) the two sides' observations lie that thickness apart along the normal
+  // (FarSideInformation). Without this, ipa office_c's 0.45 m walls, never measured from both
+  // sides, pulled its whole corridor 0.3-0.5 m across in the final optimisation (ATE 0.23 ->
+  // 0.57 m; docs/exploration.md, "Graph").
+  void LoosenFarSide(const map::TransitionRegion& t, map::TrObservation* o) const {
+    if (cfg_.far_side_depth_unknown_loose) o->information = FarSideInformation(o->information, t.depth_m, cfg_.max_wall_depth_m);
   }
 
   // Adds every laser sighting of a TR made at a node (within range and not too oblique) as an
@@ -1399,6 +1416,7 @@ class Explorer {
           // To the middle of the wall, and into the TR's own orientation when seen from its far side.
           const bool far_side = g.normal.dot(t.normal) < 0.0;
           o.T_node_tr = o.T_node_tr * Pose2(0.5 * t.depth_m, 0, far_side ? M_PI : 0.0);
+          if (far_side) LoosenFarSide(t, &o);
           t.observations.push_back(o);
           have.insert(s.node);
         }
@@ -1659,6 +1677,15 @@ bool CouldBeTheSameGap(const perception::Gap& g, const Eigen::Vector2d& expected
   const Eigen::Vector2d d = expected - g.midpoint;
   const Eigen::Vector2d along(-g.normal.y(), g.normal.x());
   return d.norm() < max_distance_m && std::abs(d.dot(along.normalized())) <= 0.5 * g.width_m + along_margin_m;
+}
+
+Eigen::Matrix3d FarSideInformation(const Eigen::Matrix3d& information, double depth_m, double max_wall_depth_m) {
+  if (depth_m > 0.0 || max_wall_depth_m <= 0.0) return information;
+  const double s = 0.5 * max_wall_depth_m;
+  Eigen::Matrix3d out = information;
+  out(0, 0) = std::min(information(0, 0), 1.0 / (s * s));
+  out(0, 1) = out(1, 0) = out(0, 2) = out(2, 0) = 0.0;
+  return out;
 }
 
 Eigen::Vector2d WallDepthShift(const Eigen::Vector2d& v, const Eigen::Vector2d& normal, double max_depth_m) {

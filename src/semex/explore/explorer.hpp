@@ -74,6 +74,9 @@ struct ExplorerConfig {
   /// A door seen from its two sides is seen on the wall's two faces, up to this far apart
   /// along its normal: that much of the loop innovation along the normal is not drift [m]
   double max_wall_depth_m = 0.8;
+  /// A TR observation from its far side while the wall's thickness is unmeasured holds the
+  /// door's position along its normal only to within max_wall_depth_m (sigma: half of it; docs)
+  bool far_side_depth_unknown_loose = true;
   bool tr_sightings_in_graph = true; ///< every laser sighting of a TR from a node joins the pose graph
   /// Odometry edges add the drift the robot reports (robot::Odometry::covariance) to the drift
   /// model: the scan matcher knows a corridor leaves its length open
@@ -133,6 +136,8 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("tr_sigma_m", c.tr_sigma_m, "door midpoint measurement noise [m]");
   v("tr_sigma_rad", c.tr_sigma_rad, "door orientation measurement noise [rad]");
   v("max_wall_depth_m", c.max_wall_depth_m, "a door's two sides are seen on the wall's two faces, up to this far apart along its normal [m]");
+  v("far_side_depth_unknown_loose", c.far_side_depth_unknown_loose,
+    "a far-side TR observation before the wall's thickness is measured: position along the normal within max_wall_depth_m only");
   v("tr_sightings_in_graph", c.tr_sightings_in_graph, "every laser sighting of a TR from a node joins the pose graph");
   v("reported_drift", c.reported_drift, "odometry edges add the drift the robot reports (scan matcher: along corridors) to the drift model");
   v("sighting_max_range_m", c.sighting_max_range_m, "sightings farther than this stay out of the graph [m]");
@@ -172,6 +177,12 @@ bool InLoopGate(double nis, const ExplorerConfig& config);
 /// depth explains: its component along the mapped door's `normal` (which points through the
 /// door towards the far side), clamped to [0, max_depth_m], along that normal.
 Eigen::Vector2d WallDepthShift(const Eigen::Vector2d& v, const Eigen::Vector2d& normal, double max_depth_m);
+/// The information of a TR observation (door pose in the node frame, x along the door's
+/// normal) made from the TR's far side: as given once the wall's thickness `depth_m` is
+/// measured (> 0); until then the two sides' observations lie up to `max_wall_depth_m` apart
+/// along the normal, so along x it is at most that of sigma = max_wall_depth_m / 2, with x
+/// uncorrelated with the rest. Along the wall and in heading it is unchanged.
+Eigen::Matrix3d FarSideInformation(const Eigen::Matrix3d& information, double depth_m, double max_wall_depth_m);
 /// Whether gap `g`, measured now, can be the opening expected at `expected` (its midpoint as
 /// measured before): within `max_distance_m` of it and, along the wall, no farther than half
 /// its width plus `along_margin_m`. A neighbouring opening in the same wall is another gap:

@@ -93,8 +93,23 @@ OptimizationReport PoseGraph::Optimize(const OptimizerConfig& config) {
   throw std::invalid_argument("method '" + config.method + "' is not one of gn, lm, relaxation");
 }
 
+RobustCost Robust(const OptimizerConfig& c, double s) {
+  if (c.robust_kernel == "none") return {s, 1.0};
+  if (!(c.robust_delta > 0.0)) throw std::invalid_argument("robust_delta must be > 0");
+  const double d2 = c.robust_delta * c.robust_delta;
+  if (c.robust_kernel == "huber") {
+    if (s <= d2) return {s, 1.0};
+    const double r = std::sqrt(s);
+    return {2.0 * c.robust_delta * r - d2, c.robust_delta / r};
+  }
+  if (c.robust_kernel == "cauchy") return {d2 * std::log1p(s / d2), 1.0 / (1.0 + s / d2)};
+  throw std::invalid_argument("robust_kernel '" + c.robust_kernel + "' is not one of none, huber, cauchy");
+}
+
 OptimizationReport PoseGraph::OptimizeGaussNewton(const OptimizerConfig& config, bool levenberg) {
   const auto t0 = Clock::now();
+  Robust(config, 0.0);  // an unknown kernel is an error before any work
+  const bool robust = config.robust_kernel != "none";
   OptimizationReport rep;
   // Variables: the free vertices, 3 each.
   std::vector<int> var(vertices_.size(), -1);
@@ -210,19 +225,21 @@ OptimizationReport PoseGraph::OptimizeGaussNewton(const OptimizerConfig& config,
     return Eigen::Vector3d(czs[k] * lx + szs[k] * ly, -szs[k] * lx + czs[k] * ly,
                            NormalizeAngle(Xj.yaw() - Xi.yaw() - edges_[k].measurement.yaw()));
   };
+  // The cost minimised: chi2, or with a robust kernel the sum of rho(chi2) over edges.
   auto fast_chi2 = [&]() {
     update_trig();
     double total = 0.0;
     for (size_t k = 0; k < ne; ++k) {
       const Eigen::Vector3d r = edge_error(k);
-      total += r.dot(edges_[k].information * r);
+      const double s2 = r.dot(edges_[k].information * r);
+      total += robust ? Robust(config, s2).rho : s2;
     }
     return total;
   };
   Eigen::VectorXd b(dim), delta(dim);
   double lambda = -1.0, nu = 2.0;
   std::vector<Pose2> backup(vertices_.size());
-  double chi2 = rep.chi2_initial;
+  double chi2 = robust ? fast_chi2() : rep.chi2_initial;
   double* val = H.valuePtr();
   for (int it = 0; it < config.max_iterations; ++it) {
     std::fill(val, val + H.nonZeros(), 0.0);
@@ -245,7 +262,10 @@ OptimizationReport PoseGraph::OptimizeGaussNewton(const OptimizerConfig& config,
       A(2, 2) = -1.0;
       B.topLeftCorner<2, 2>() = RzT * RiT;
       B(2, 2) = 1.0;
-      const Eigen::Matrix3d& W = e.information;
+      // IRLS: the edge's information scaled by the kernel's weight at its current chi2.
+      Eigen::Matrix3d reweighted;
+      if (robust) reweighted = Robust(config, r.dot(e.information * r)).weight * e.information;
+      const Eigen::Matrix3d& W = robust ? reweighted : e.information;
       auto add_lower = [&](const int* sl, const Eigen::Matrix3d& M) {
         int q = 0;
         for (int rr = 0; rr < 3; ++rr) {
@@ -332,7 +352,7 @@ OptimizationReport PoseGraph::OptimizeGaussNewton(const OptimizerConfig& config,
     }
     if (rep.converged) break;
   }
-  rep.chi2_final = chi2;
+  rep.chi2_final = robust ? Chi2() : chi2;  // reported as plain chi2 either way
   rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return rep;
 }

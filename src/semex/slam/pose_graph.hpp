@@ -36,7 +36,19 @@ struct OptimizerConfig {
   double relaxation_tolerance_m = 1e-4;  ///< relaxation: stop when no position moves more [m]
   int relaxation_max_sweeps = 5000;
   double relaxation_omega = 1.6;   ///< successive over-relaxation factor, in (0, 2); 1 = Gauss-Seidel
+  /// GN / LM: "none" (least squares, g2o's default), "huber" or "cauchy": each edge's
+  /// chi2 s = e^T Omega e enters as rho(s) and the normal equations are reweighted by rho'(s)
+  /// every iteration (IRLS, as g2o's robust kernels do)
+  std::string robust_kernel = "none";
+  double robust_delta = 3.0;       ///< the kernel's width, in sqrt(chi2) (Mahalanobis) units
 };
+
+/// The robust kernel of `config` at an edge's chi2 `s`: rho(s) and its weight rho'(s).
+/// "none": s and 1. Throws std::invalid_argument for an unknown kernel or delta <= 0.
+struct RobustCost {
+  double rho = 0.0, weight = 1.0;
+};
+RobustCost Robust(const OptimizerConfig& config, double s);
 
 template <typename V>
 void VisitConfig(OptimizerConfig& c, V&& v) {
@@ -47,6 +59,8 @@ void VisitConfig(OptimizerConfig& c, V&& v) {
   v("relaxation_tolerance_m", c.relaxation_tolerance_m, "relaxation: stop when no position moves more [m]");
   v("relaxation_max_sweeps", c.relaxation_max_sweeps, "relaxation: sweeps at most");
   v("relaxation_omega", c.relaxation_omega, "relaxation: over-relaxation factor in (0, 2)");
+  v("robust_kernel", c.robust_kernel, "gn/lm: none, huber or cauchy (IRLS)");
+  v("robust_delta", c.robust_delta, "gn/lm: robust kernel width in sqrt(chi2) units");
 }
 
 struct OptimizationReport {
