@@ -444,6 +444,43 @@ furniture:
   EXPECT_EQ(VisitedTrsAt(with, w.doors[0].segment.Midpoint()), 1);
 }
 
+// A door in a 0.45 m wall (the ipa plans' walls): right after crossing, the robot stands 1 m
+// beyond the near face, the far face is 0.55 m away and its reveal hides the opening's edges,
+// so no gap is seen there and the wall's thickness is not measured on the spot. A node's scan
+// from the far side soon after measures it (depth_window_s; here the room beyond extends past
+// the door on both sides, so the robot looks back at it); without that window it stays
+// unknown, and the far side's observations stay loose along the normal.
+TEST(Explorer, MeasuresAThickWallFromANodeBeyondIt) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = WorldFromYaml(R"(
+semex_world: 1
+name: thick-walls
+wall_thickness: 0.45
+regions:
+  - {id: 1, label: lab, name: A, rect: [0, 0, 6, 5]}
+  - {id: 2, label: lab, name: B, rect: [6, -3, 12, 8]}
+doors:
+  - {name: D1, from: [6, 2], to: [6, 3]}
+furniture:
+  - {kind: desk, center: [1.0, 4.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
+  - {kind: shelf, center: [10.0, 7.6], size: [1.6, 0.5], yaw: 0, height: 1.8}
+)");
+  auto crossed_depth = [&](double window_s) {
+    ExplorerConfig ec;
+    ec.depth_window_s = window_s;
+    const ExploreResult r = RunFrom(w, Pose2(2.5, 2.5, 0.0), model, ec);
+    EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
+    for (const map::TransitionRegion& t : r.map.trs) {
+      if (t.visited && (t.midpoint - w.doors[0].segment.Midpoint()).norm() < 0.3) return t.depth_m;
+    }
+    return -1.0;
+  };
+  const double with = crossed_depth(60.0);
+  EXPECT_GT(with, 0.3);
+  EXPECT_LT(with, 0.6);
+  EXPECT_EQ(crossed_depth(0.0), 0.0);
+}
+
 // A construct left unfinished (here: a long lab with a node cap of 2; on ipa floor plans, a
 // door beside a room's corner the gaps never describe, passed on the way to the next one):
 // every TR is visited, yet the robot's grid shows the lab's far end, reachable and never

@@ -246,6 +246,7 @@ class Explorer {
       seen_by_[{id, current_construct_}] = det.gaps[k];
       seen_by_[{id, current_construct_}].node_id = node;
       if (at_node) sightings_[id].push_back({node, det.gaps[k]});
+      if (at_node) DepthFromTheFarSide(det.gaps[k]);
     }
     planner_dirty_ = true;
   }
@@ -1288,11 +1289,36 @@ class Explorer {
     Drive(StandPoint(g));
   }
 
-  // The wall's thickness at a TR, from its opening measured on both sides seconds apart: every
-  // observation of the TR moves to the middle of the wall, where both sides agree. Once.
+  // A TR crossed without its wall's thickness measured (pending_depth_): a gap seen from a node
+  // on the far side within `depth_window_s` of the crossing, turned round, at most
+  // max_wall_depth_m beyond the near face and across from it, is its far face. Less than a
+  // minute and a room apart, the scan-matched drift between the two is a centimetre or two.
+  void DepthFromTheFarSide(const perception::Gap& g) {
+    for (auto it = pending_depth_.begin(); it != pending_depth_.end();) {
+      const PendingDepth& p = it->second;
+      if (robot_.Now() - p.crossed_s > cfg_.depth_window_s) {
+        it = pending_depth_.erase(it);
+        continue;
+      }
+      const double depth = (g.midpoint - p.near_midpoint).dot(p.normal);
+      const int tr_id = it->first;
+      ++it;
+      if (g.normal.dot(p.normal) < -0.5 && depth > 0.0 && depth < cfg_.max_wall_depth_m &&
+          CouldBeTheSameGap(g, p.near_midpoint, cfg_.max_wall_depth_m + 0.1, cfg_.remeasure_along_margin_m)) {
+        Log("TR" + std::to_string(tr_id) + ": wall " + Fmt(depth) + " m thick, seen from a node on its far side");
+        SetDepth(tr_id, depth);  // erases it from pending_depth_
+      }
+    }
+  }
+
+  // The wall's thickness at a TR, from its opening measured on both sides shortly apart: every
+  // observation of the TR moves to the middle of the wall, where both sides agree. Once, and
+  // not once an observation from the far side is in (it lies on the other face, and the shift
+  // to mid-wall is the other way for it); that one stays loose along the normal instead.
   void SetDepth(int tr_id, double depth) {
     map::TransitionRegion& t = result_.map.trs[static_cast<size_t>(tr_id)];
-    if (t.depth_m > 0.0 || depth <= 0.0 || depth >= cfg_.max_wall_depth_m) return;
+    if (t.depth_m > 0.0 || depth <= 0.0 || depth >= cfg_.max_wall_depth_m || far_observed_.count(tr_id)) return;
+    pending_depth_.erase(tr_id);
     t.depth_m = depth;
     for (map::TrObservation& o : t.observations) o.T_node_tr = o.T_node_tr * Pose2(0.5 * depth, 0, 0);
   }
@@ -1365,6 +1391,7 @@ class Explorer {
     map::TrObservation o = Observe(node, measured);
     o.T_node_tr = o.T_node_tr * Pose2(0.5 * t.depth_m, 0, M_PI);
     LoosenFarSide(t, &o);
+    far_observed_.insert(tr_id);
     const map::TrObservation first = t.observations.front();
     t.observations.push_back(o);
     // The loop edge node -> node, for the map's topological layer (the optimiser uses the
@@ -1416,7 +1443,10 @@ class Explorer {
           // To the middle of the wall, and into the TR's own orientation when seen from its far side.
           const bool far_side = g.normal.dot(t.normal) < 0.0;
           o.T_node_tr = o.T_node_tr * Pose2(0.5 * t.depth_m, 0, far_side ? M_PI : 0.0);
-          if (far_side) LoosenFarSide(t, &o);
+          if (far_side) {
+            LoosenFarSide(t, &o);
+            far_observed_.insert(t.id);
+          }
           t.observations.push_back(o);
           have.insert(s.node);
         }
@@ -1558,6 +1588,10 @@ class Explorer {
     // A TR no peek measured from both sides (far_side_on_demand): its wall's thickness now.
     if (const auto other = Remeasure(near.midpoint); other && other->normal.dot(near.normal) < -0.5) {
       SetDepth(tr_id, (other->midpoint - near.midpoint).dot(near.normal));
+    } else if (tr->depth_m <= 0.0) {
+      // Too close to see it as a gap (a thick wall's far face is 1 m minus its thickness away,
+      // and its reveal hides the opening's edges): a node's scan from this side soon after will.
+      pending_depth_[tr_id] = {near.midpoint, near.normal, robot_.Now()};
     }
     // The peek's image, taken at the verification distance like the one a loop check takes,
     // stays the far-side image.
@@ -1646,6 +1680,12 @@ class Explorer {
   /// verification image) first (far_side_on_demand)
   std::map<int, std::vector<perception::ImageFeatures>> near_features_;
   std::map<std::pair<int, int>, perception::Gap> seen_by_;  ///< (track, construct) -> latest direct sighting
+  std::set<int> far_observed_;  ///< TRs with an observation from their far side in the graph
+  struct PendingDepth {
+    Eigen::Vector2d near_midpoint, normal;  ///< the opening as measured before crossing
+    double crossed_s = 0.0;
+  };
+  std::map<int, PendingDepth> pending_depth_;  ///< crossed TRs whose wall thickness is not yet measured
   struct Sighting {
     int node;
     perception::Gap gap;

@@ -77,6 +77,9 @@ struct ExplorerConfig {
   /// A TR observation from its far side while the wall's thickness is unmeasured holds the
   /// door's position along its normal only to within max_wall_depth_m (sigma: half of it; docs)
   bool far_side_depth_unknown_loose = true;
+  /// A TR crossed without its wall's thickness re-measured: a node's scan from the far side
+  /// within this long of the crossing measures it instead [s]
+  double depth_window_s = 60.0;
   bool tr_sightings_in_graph = true; ///< every laser sighting of a TR from a node joins the pose graph
   /// Odometry edges add the drift the robot reports (robot::Odometry::covariance) to the drift
   /// model: the scan matcher knows a corridor leaves its length open
@@ -136,6 +139,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("tr_sigma_m", c.tr_sigma_m, "door midpoint measurement noise [m]");
   v("tr_sigma_rad", c.tr_sigma_rad, "door orientation measurement noise [rad]");
   v("max_wall_depth_m", c.max_wall_depth_m, "a door's two sides are seen on the wall's two faces, up to this far apart along its normal [m]");
+  v("depth_window_s", c.depth_window_s, "a TR crossed without its wall's thickness re-measured: a node's scan from its far side this soon after measures it [s]");
   v("far_side_depth_unknown_loose", c.far_side_depth_unknown_loose,
     "a far-side TR observation before the wall's thickness is measured: position along the normal within max_wall_depth_m only");
   v("tr_sightings_in_graph", c.tr_sightings_in_graph, "every laser sighting of a TR from a node joins the pose graph");
