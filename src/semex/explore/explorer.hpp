@@ -66,8 +66,8 @@ struct ExplorerConfig {
   double loop_gate_low = ChiSquare2Quantile(0.001);  ///< NIS must exceed this (gate1)...
   double loop_gate_high = ChiSquare2Quantile(0.99);  ///< ...and stay below this (gate2)
   double loop_similarity = 0.12;     ///< S(I1, I2) at or above this confirms a loop (calibrated, see docs)
-  /// A far-side look whose view 0 falls short of loop_similarity is compared view by view with
-  /// all the verification node's classified views (perception::PooledSimilarity; docs)
+  /// The loop check compares every classified view of the two looks with its counterpart and
+  /// pools the matches (perception::PooledSimilarity; docs); off: the door-facing views only
   bool loop_pooled_views = true;
   double tr_sigma_m = 0.05;          ///< laser measurement of a door's midpoint, per axis [m]
   double tr_sigma_rad = 0.03;        ///< laser measurement of a door's orientation (its wall line) [rad]
@@ -135,7 +135,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("loop_gate_high", c.loop_gate_high, "gate2: NIS must stay below this for a loop check");
   v("loop_similarity", c.loop_similarity, "image similarity that confirms a loop");
   v("loop_pooled_views", c.loop_pooled_views,
-    "a far-side look whose view 0 falls short: its classified views against the verification node's, pooled");
+    "loop check: every classified view of the two looks against its counterpart, matches pooled (off: the door-facing views only)");
   v("tr_sigma_m", c.tr_sigma_m, "door midpoint measurement noise [m]");
   v("tr_sigma_rad", c.tr_sigma_rad, "door orientation measurement noise [rad]");
   v("max_wall_depth_m", c.max_wall_depth_m, "a door's two sides are seen on the wall's two faces, up to this far apart along its normal [m]");
