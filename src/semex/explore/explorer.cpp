@@ -35,14 +35,20 @@ bool UnknownReaches(const world::OccupancyGrid& g, const Eigen::Vector2i& seed, 
   return seen.size() >= cells;
 }
 
+// How many of the points 0.1, 0.2, ..., 1.0 m beyond the frontier cell `edge` along `dir` are
+// cells of kind `cell`.
+int CellsAlong(const world::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, world::Cell cell) {
+  int n = 0;
+  for (int k = 1; k <= 10; ++k) n += g.Is(edge + 0.1 * k * dir, cell);
+  return n;
+}
+
 // Whether at least `min_m2` of never seen space lies behind the frontier cell `edge`, looking
 // along `dir`: the unknown cells 4-connected to the first unknown one within 1 m that way.
 bool UnseenBehind(const world::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, double min_m2) {
   for (int k = 1; k <= 10; ++k) {
-    const Eigen::Vector2i c = g.WorldToCell(edge + 0.1 * k * dir);
-    if (g.InBounds(c.x(), c.y()) && g.at(c.x(), c.y()) == world::Cell::kUnknown) {
-      return UnknownReaches(g, c, static_cast<size_t>(min_m2 / (g.resolution() * g.resolution())));
-    }
+    const Eigen::Vector2d p = edge + 0.1 * k * dir;
+    if (g.Is(p, world::Cell::kUnknown)) return UnknownReaches(g, g.WorldToCell(p), static_cast<size_t>(min_m2 / (g.resolution() * g.resolution())));
   }
   return false;
 }
@@ -51,8 +57,7 @@ bool UnseenBehind(const world::OccupancyGrid& g, const Eigen::Vector2d& edge, co
 bool NoWallBetween(const world::OccupancyGrid& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const int n = static_cast<int>(std::ceil((b - a).norm() / (0.5 * g.resolution()))) + 1;
   for (int i = 0; i <= n; ++i) {
-    const Eigen::Vector2i c = g.WorldToCell(a + (b - a) * (static_cast<double>(i) / n));
-    if (g.InBounds(c.x(), c.y()) && g.at(c.x(), c.y()) == world::Cell::kOccupied) return false;
+    if (g.Is(a + (b - a) * (static_cast<double>(i) / n), world::Cell::kOccupied)) return false;
   }
   return true;
 }
@@ -326,9 +331,9 @@ class Explorer {
     map::ImageNode& n = *result_.map.FindNode(id);
     n.scan = map::ScanAtNode(f.scan, robot_.Info().laser_x_m);
     std::vector<double> mean(classifier_.classes().size(), 0.0);
-    node_features_.clear();
-    const double classified = static_cast<double>(
-        std::count_if(f.views.begin(), f.views.end(), [](const robot::CameraView& v) { return !v.localization_only; }));
+    node_features_ = ClassifiedFeatures(f);
+    const double classified = static_cast<double>(node_features_.size());
+    size_t next_classified = 0;
     for (size_t k = 0; k < f.views.size(); ++k) {
       const robot::CameraView& v = f.views[k];
       map::NodeView nv;
@@ -339,12 +344,10 @@ class Explorer {
         n.views.push_back(nv);
         continue;
       }
-      perception::ImageFeatures features = perception::ExtractFeatures(v.image, classifier_.config().features);
-      const perception::Classification c = classifier_.ClassifyFeatures(features);
+      const perception::Classification c = classifier_.ClassifyFeatures(node_features_[next_classified++]);
       // The all-images alternative to loop detection at TRs compares every new image with
       // every stored one (paper Sec. I): count what that would cost.
       result_.image_comparisons_all_pairs += stored_images_++;
-      node_features_.push_back(std::move(features));
       nv.keypoints = c.keypoints;
       nv.probabilities = c.probabilities;
       nv.label = c.label;
@@ -874,10 +877,6 @@ class Explorer {
     // here; the explorer's planner waits for more evidence): the way to the branch.
     // Never-seen specks in the free space (between beams at the end of their range) filled.
     const world::GridPlanner seen(FillSpecks(g), PlannerConfig());
-    auto is_unknown = [&](const Eigen::Vector2d& p) {
-      const Eigen::Vector2i c = g.WorldToCell(p);
-      return g.InBounds(c.x(), c.y()) && g.at(c.x(), c.y()) == world::Cell::kUnknown;
-    };
     const double fits = PlannerConfig().robot_radius_m;
     for (const Frontier& f : frontiers) {
       // The open end of a corridor is far from walls; a gap in a wall seen edge-on is not.
@@ -901,15 +900,13 @@ class Explorer {
           if ((p - edge).norm() > 0.3) continue;
           for (int dy = -1; dy <= 1; ++dy) {
             for (int dx = -1; dx <= 1; ++dx) {
-              if (is_unknown(p + g.resolution() * Eigen::Vector2d(dx, dy))) dir += Eigen::Vector2d(dx, dy);
+              if (g.Is(p + g.resolution() * Eigen::Vector2d(dx, dy), world::Cell::kUnknown)) dir += Eigen::Vector2d(dx, dy);
             }
           }
         }
         if (dir.norm() < 1e-9) continue;
         dir.normalize();
-        int unknown = 0;
-        for (int k = 1; k <= 10; ++k) unknown += is_unknown(edge + 0.1 * k * dir);
-        if (unknown < 6) continue;
+        if (CellsAlong(g, edge, dir, world::Cell::kUnknown) < 6) continue;
         // Space behind it, not a pocket (a desk's far side the laser never saw).
         if (q.min_unknown_m2 > 0.0 && !UnseenBehind(g, edge, dir, q.min_unknown_m2)) continue;
         // Room for the robot up to 3 m before it: beams at the end of their range leave
@@ -973,9 +970,7 @@ class Explorer {
     // now seen free beyond the frontier, is explored on.
     {
       const world::OccupancyGrid g = mapper_.SeenGrid();
-      int free_beyond = 0;
-      for (int k = 1; k <= 10; ++k) free_beyond += g.IsFree(f->edge + 0.1 * k * f->dir);
-      if (free_beyond < 8 && !UnseenBehind(g, f->edge, f->dir, cfg_.resume_min_unknown_m2)) {
+      if (CellsAlong(g, f->edge, f->dir, world::Cell::kFree) < 8 && !UnseenBehind(g, f->edge, f->dir, cfg_.resume_min_unknown_m2)) {
         Log("the frontier at (" + Fmt(f->edge) + ") seen from close by: nothing behind it");
         return true;
       }

@@ -44,11 +44,13 @@ class OccupancyGrid {
   Eigen::Vector2d CellCenter(int ix, int iy) const {
     return origin_ + resolution_ * Eigen::Vector2d(ix + 0.5, iy + 0.5);
   }
-  /// Free and inside the grid.
-  bool IsFree(const Eigen::Vector2d& p) const {
+  /// Inside the grid and of kind `cell` at the point `p`.
+  bool Is(const Eigen::Vector2d& p, Cell cell) const {
     const Eigen::Vector2i c = WorldToCell(p);
-    return InBounds(c.x(), c.y()) && at(c.x(), c.y()) == Cell::kFree;
+    return InBounds(c.x(), c.y()) && at(c.x(), c.y()) == cell;
   }
+  /// Free and inside the grid.
+  bool IsFree(const Eigen::Vector2d& p) const { return Is(p, Cell::kFree); }
 
   const std::vector<std::uint8_t>& cells() const { return cells_; }
   std::vector<std::uint8_t>& mutable_cells() { return cells_; }
