@@ -12,22 +12,25 @@
 namespace semex::slam {
 namespace {
 
-// Wall points of a 6 m x 4 m room with a 1 m notch, every 2 cm, and their walls' normals.
+// Wall points of a 6 m x 4 m room with a 1 m notch, every 2 cm, and their walls' normals as
+// a robot in the room's left half sees them (pointing into the room).
 std::vector<Eigen::Vector2d> RoomWalls(std::vector<Eigen::Vector2d>* normals = nullptr) {
   std::vector<Eigen::Vector2d> w, n;
   for (double t = 0; t <= 6.0; t += 0.02) {
     w.emplace_back(t, 0.0);
     w.emplace_back(t, 4.0);
-    n.insert(n.end(), 2, Eigen::Vector2d(0, 1));
+    n.emplace_back(0, 1);
+    n.emplace_back(0, -1);
   }
   for (double t = 0; t <= 4.0; t += 0.02) {
     w.emplace_back(0.0, t);
     w.emplace_back(6.0, t);
-    n.insert(n.end(), 2, Eigen::Vector2d(1, 0));
+    n.emplace_back(1, 0);
+    n.emplace_back(-1, 0);
   }
   for (double t = 0; t <= 1.0; t += 0.02) {
     w.emplace_back(3.0, t);  // the notch: fixes x
-    n.emplace_back(1, 0);
+    n.emplace_back(-1, 0);
   }
   if (normals) *normals = n;
   return w;
@@ -90,7 +93,7 @@ TEST(MatchScan, CovarianceKeepsThePriorAlongACorridor) {
   std::vector<Eigen::Vector2d> points;
   for (double x = -5; x <= 5; x += 0.02) {
     f.Add({x, -1.0}, {0, 1});
-    f.Add({x, 1.0}, {0, 1});
+    f.Add({x, 1.0}, {0, -1});
     points.emplace_back(x, -1.0);
     points.emplace_back(x, 1.0);
   }
@@ -103,6 +106,37 @@ TEST(MatchScan, CovarianceKeepsThePriorAlongACorridor) {
   EXPECT_NEAR(m.T_map_robot.x(), 0.05, 1e-3);  // the prior's: nothing along the walls says otherwise
   EXPECT_NEAR(std::sqrt(m.covariance(0, 0)), 0.1, 1e-3);
   EXPECT_LT(std::sqrt(m.covariance(1, 1)), 0.01);
+}
+
+// Just through a door in a 0.15 m wall, the robot sees the wall's far face for the first
+// time; the field holds its near face (mapped from the other room) and the side walls. Paired
+// with the near face, the far face's points pull the pose a wall's thickness back towards the
+// door; with oriented normals they are the other side of the wall and no match, and the pose
+// stays where the prior and the side walls put it.
+TEST(MatchScan, TheFarFaceOfAWallIsNotPulledOntoItsNearFace) {
+  LikelihoodField f(0.05, 0.6);
+  for (double y = -2.0; y <= 2.0; y += 0.02) f.Add({3.0, y}, {-1, 0});  // near face, seen from x < 3
+  for (double x = 0.0; x <= 6.0; x += 0.02) {
+    f.Add({x, -2.0}, {0, 1});
+    f.Add({x, 2.0}, {0, -1});
+  }
+  const Pose2 truth(3.8, 0.0, 0.0);
+  std::vector<Eigen::Vector2d> points;  // what the laser sees from `truth`, robot frame
+  for (double y = -1.98; y <= 1.98; y += 0.02) points.push_back(truth.Inverse() * Eigen::Vector2d(3.15, y));
+  for (double x = 3.16; x <= 6.0; x += 0.02) {
+    points.push_back(truth.Inverse() * Eigen::Vector2d(x, -2.0));
+    points.push_back(truth.Inverse() * Eigen::Vector2d(x, 2.0));
+  }
+  const Eigen::Matrix3d prior_info = Eigen::Vector3d(100, 100, 1000).asDiagonal();  // 0.1 m, 0.03 rad
+  ScanMatcherConfig c;
+  const ScanMatch oriented = MatchScan(points, f, truth, prior_info, c);
+  ASSERT_TRUE(oriented.accepted);
+  EXPECT_NEAR(oriented.T_map_robot.x(), truth.x(), 0.005);
+  EXPECT_NEAR(oriented.T_map_robot.y(), truth.y(), 0.005);
+  c.oriented_normals = false;
+  const ScanMatch either_side = MatchScan(points, f, truth, prior_info, c);
+  ASSERT_TRUE(either_side.accepted);
+  EXPECT_LT(either_side.T_map_robot.x(), truth.x() - 0.1) << "the unoriented match no longer slips: the comparison says nothing";
 }
 
 TEST(MatchScan, RefusesWhatDoesNotFit) {
@@ -263,13 +297,13 @@ TEST(ScanNormals, AlongWallsAndNotAtCorners) {
   for (int i = 1; i <= 50; ++i) pts.emplace_back(2.0 - 0.02 * i, 0.0);   // a wall turning back
   const std::vector<Eigen::Vector2d> n = ScanNormals(pts, 0.25);
   ASSERT_EQ(n.size(), pts.size());
-  EXPECT_NEAR(std::abs(n[10].x()), 1.0, 1e-9);  // on the first wall
-  EXPECT_NEAR(std::abs(n[80].y()), 1.0, 1e-9);  // on the second
+  EXPECT_NEAR(n[10].x(), -1.0, 1e-9);            // on the first wall, towards the robot
+  EXPECT_NEAR(std::abs(n[80].y()), 1.0, 1e-9);  // on the second (the robot on its line: either way)
   EXPECT_EQ(n[50].squaredNorm(), 0.0);          // at the corner: no line
   // Sparse far points (a wall at a grazing angle, 0.6 m apart) still get the line's normal.
   std::vector<Eigen::Vector2d> far;
   for (int i = 0; i < 5; ++i) far.emplace_back(6.0 + 0.6 * i, 1.0);
-  EXPECT_NEAR(std::abs(ScanNormals(far, 0.25)[2].y()), 1.0, 1e-9);
+  EXPECT_NEAR(ScanNormals(far, 0.25)[2].y(), -1.0, 1e-9);
 }
 
 struct DriveError {

@@ -147,6 +147,9 @@ std::vector<Eigen::Vector2d> ScanNormals(const std::vector<Eigen::Vector2d>& poi
     // A corner or clutter is no line: no normal.
     if (es.eigenvalues()(0) > count * 0.03 * 0.03) continue;
     normals[i] = es.eigenvectors().col(0);  // the smallest spread: across the line
+    // Towards the robot, which sees the wall from that side: the two faces of a wall then
+    // have opposite normals (MatchScan, oriented_normals).
+    if (normals[i].dot(points[i]) > 0.0) normals[i] = -normals[i];
   }
   return normals;
 }
@@ -197,8 +200,9 @@ ScanMatch MatchScan(const std::vector<Eigen::Vector2d>& points, const std::vecto
         // laser's range as the robot drives) is pulled back to the end point, and the
         // sparse points of walls seen at grazing angles pull along the wall.
         const Eigen::Vector2d& ns = normals[i];
-        if (ns.squaredNorm() > 0.5 && std::abs(n.dot(Eigen::Vector2d(c * ns.x() - s * ns.y(), s * ns.x() + c * ns.y()))) < min_cos) {
-          continue;  // another surface (a wall's corner, a door jamb)
+        const double cos_normals = n.dot(Eigen::Vector2d(c * ns.x() - s * ns.y(), s * ns.x() + c * ns.y()));
+        if (ns.squaredNorm() > 0.5 && (config.oriented_normals ? cos_normals : std::abs(cos_normals)) < min_cos) {
+          continue;  // another surface (a wall's corner, a door jamb), or the wall's other face
         }
         r = n.dot(q - wall);
         grad = n;

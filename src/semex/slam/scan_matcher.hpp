@@ -39,6 +39,10 @@ struct ScanMatcherConfig {
   double normal_radius_m = 0.25;    ///< scan neighbours within this give a point's surface normal [m]
   /// A point is paired with a wall only when their normals are within this angle [deg]
   double max_normal_angle_deg = 45.0;
+  /// Normals point towards the robot that saw the wall, and a point pairs only with a wall
+  /// seen from the same side: the first scans of a wall's far face, after a crossing, are not
+  /// pulled onto its near face a wall's thickness away (docs/exploration.md, "Scan matching")
+  bool oriented_normals = true;
   double match_every_m = 0.5;       ///< during a motion, a streamed scan is matched after this much travel [m]
   double match_every_rad = 0.5;     ///< ...or this much turning [rad]
   /// The matched pose's drift between two poses, as the explorer is told it (RobotInfo):
@@ -68,6 +72,7 @@ void VisitConfig(ScanMatcherConfig& c, V&& v) {
   v("point_to_line", c.point_to_line, "residuals along the mapped wall's normal (off: distance to the nearest wall point)");
   v("normal_radius_m", c.normal_radius_m, "scan neighbours within this give a point's surface normal [m]");
   v("max_normal_angle_deg", c.max_normal_angle_deg, "a point pairs with a wall only when their normals are within this angle [deg]");
+  v("oriented_normals", c.oriented_normals, "a point pairs only with a wall seen from the same side (normals towards the robot)");
   v("match_every_m", c.match_every_m, "during a motion, a streamed scan is matched after this much travel (0: none) [m]");
   v("match_every_rad", c.match_every_rad, "during a motion, a streamed scan is matched after this much turning (0: none) [rad]");
   v.Section("drift", c.drift);
@@ -123,10 +128,11 @@ struct ScanMatch {
 /// without a return and invalid readings are left out.
 std::vector<Eigen::Vector2d> ScanPoints(const robot::LaserScan& scan, double laser_x_m, int stride = 1);
 
-/// Unit surface normals of scan points in beam order, from a line fitted to each point and
-/// its contiguous beam neighbours within `radius_m` (where fewer than three are, the next beam
-/// either side within max(radius_m, 0.2 x the point's distance from the robot)); zero where still
-/// fewer than three, or they do not lie on a line (a corner, clutter).
+/// Unit surface normals of scan points in beam order, pointing towards the robot (the frame's
+/// origin), from a line fitted to each point and its contiguous beam neighbours within
+/// `radius_m` (where fewer than three are, the next beam either side within max(radius_m, 0.2 x
+/// the point's distance from the robot)); zero where still fewer than three, or they do not lie
+/// on a line (a corner, clutter).
 std::vector<Eigen::Vector2d> ScanNormals(const std::vector<Eigen::Vector2d>& points, double radius_m);
 
 /// Aligns `points` (robot frame) to `field`, starting from and pulled towards `prior`
