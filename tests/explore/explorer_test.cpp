@@ -481,6 +481,51 @@ furniture:
   EXPECT_EQ(crossed_depth(0.0), 0.0);
 }
 
+// After a crossing the robot turns back, re-measures the opening from the far side and makes
+// the new construct's first node there: that node observes the TR too (crossing_observation),
+// so in the pose graph the new construct hangs on the door's sighting as well as on the
+// crossing's odometry edge. Its observation puts the door where the near side's does.
+TEST(Explorer, TheFirstNodeBeyondACrossedTrObservesIt) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = WorldFromYaml(R"(
+semex_world: 1
+name: two-labs
+wall_thickness: 0.15
+regions:
+  - {id: 1, label: lab, name: A, rect: [0, 0, 6, 5]}
+  - {id: 2, label: lab, name: B, rect: [6, 0, 12, 5]}
+doors:
+  - {name: D1, from: [6, 2], to: [6, 3]}
+furniture:
+  - {kind: desk, center: [1.0, 4.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
+  - {kind: shelf, center: [10.0, 4.6], size: [1.6, 0.5], yaw: 0, height: 1.8}
+)");
+  const Eigen::Vector2d door = w.doors[0].segment.Midpoint();
+  // The observations of the crossed TR made from the first node of the construct it leads to.
+  auto from_the_first_node_beyond = [&](bool on) {
+    ExplorerConfig ec;
+    ec.crossing_observation = on;
+    const ExploreResult r = RunFrom(w, Pose2(2.5, 2.5, 0.0), model, ec);
+    EXPECT_EQ(VisitedTrsAt(r, door), 1);
+    std::vector<Eigen::Vector2d> seen;
+    for (const map::TransitionRegion& t : r.map.trs) {
+      if (!t.visited || (t.midpoint - door).norm() > 0.3) continue;
+      int first = -1;
+      for (const map::ImageNode& n : r.map.nodes) {
+        if (n.construct == t.construct_b && (first < 0 || n.id < first)) first = n.id;
+      }
+      for (const map::TrObservation& o : t.observations) {
+        if (o.node == first) seen.push_back((r.map.FindNode(first)->T_odom_node * o.T_node_tr).translation());
+      }
+    }
+    return seen;
+  };
+  const std::vector<Eigen::Vector2d> on = from_the_first_node_beyond(true);
+  ASSERT_EQ(on.size(), 1u);
+  EXPECT_LT((on[0] - door).norm(), 0.15) << on[0].transpose();
+  EXPECT_TRUE(from_the_first_node_beyond(false).empty());
+}
+
 // A construct left unfinished (here: a long lab with a node cap of 2; on ipa floor plans, a
 // door beside a room's corner the gaps never describe, passed on the way to the next one):
 // every TR is visited, yet the robot's grid shows the lab's far end, reachable and never
@@ -638,23 +683,32 @@ TEST(LoopGate, WallDepthShiftTakesTheNormalPartUpToTheDepth) {
 }
 
 // A door seen from its far side before the wall's thickness is known: its position along the
-// normal is held only to half the largest wall depth; along the wall and in heading as before,
-// and once the depth is measured the information is the measurement's own.
+// normal is held only to the given sigma (by default 10 m: practically not at all); along the
+// wall and in heading as before, and once the depth is measured the information is the
+// measurement's own.
 TEST(LoopGate, FarSideObservationIsLooseAlongTheNormalUntilTheWallDepthIsKnown) {
   Eigen::Matrix3d info = Eigen::Vector3d(400, 400, 1100).asDiagonal();
   info(0, 1) = info(1, 0) = 50;
   info(0, 2) = info(2, 0) = 20;
-  const Eigen::Matrix3d loose = FarSideInformation(info, 0.0, 0.8);
+  const Eigen::Matrix3d loose = FarSideInformation(info, 0.0, 0.4);
   EXPECT_DOUBLE_EQ(loose(0, 0), 1.0 / (0.4 * 0.4));
   EXPECT_EQ(loose(0, 1), 0.0);
   EXPECT_EQ(loose(2, 0), 0.0);
   EXPECT_TRUE((loose.bottomRightCorner<2, 2>() == info.bottomRightCorner<2, 2>()));
   EXPECT_EQ(loose.llt().info(), Eigen::Success);  // still positive definite
-  EXPECT_EQ(FarSideInformation(info, 0.45, 0.8), info);
+  EXPECT_EQ(FarSideInformation(info, 0.45, 0.4), info);
   // Already looser than the bound (a long-range sighting): unchanged along the normal.
   const Eigen::Matrix3d weak = Eigen::Vector3d(2, 2, 10).asDiagonal();
-  EXPECT_EQ(FarSideInformation(weak, 0.0, 0.8)(0, 0), 2.0);
-  EXPECT_EQ(FarSideInformation(info, 0.0, 0.0), info);  // no wall depth allowed: nothing to loosen
+  EXPECT_EQ(FarSideInformation(weak, 0.0, 0.4)(0, 0), 2.0);
+  EXPECT_EQ(FarSideInformation(info, 0.0, 0.0), info);  // no sigma: nothing to loosen
+  // The default: along the normal almost nothing, yet invertible -- the loop edge of the map's
+  // topological layer is the sum of two observations' covariances, inverted.
+  const ExplorerConfig c;
+  const Eigen::Matrix3d free = FarSideInformation(info, 0.0, c.far_side_unknown_depth_sigma_m);
+  EXPECT_LT(free(0, 0), 0.011);
+  const Eigen::Matrix3d loop_edge = (info.inverse() + free.inverse()).inverse();
+  EXPECT_TRUE(loop_edge.allFinite());
+  EXPECT_EQ(loop_edge.llt().info(), Eigen::Success);
 }
 
 // Paper Sec. IV-B's corridor: two doors on the left wall (y = 2, seen through towards +y), one

@@ -80,6 +80,10 @@ class Explorer {
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(std::string("explore.optimizer: ") + e.what());
     }
+    if (!(cfg_.far_side_unknown_depth_sigma_m > 0.0 && std::isfinite(cfg_.far_side_unknown_depth_sigma_m))) {
+      throw std::invalid_argument("explore.far_side_unknown_depth_sigma_m: must be a positive number of metres, not " +
+                                  std::to_string(cfg_.far_side_unknown_depth_sigma_m));
+    }
   }
 
   ExploreResult Run() {
@@ -1382,13 +1386,8 @@ class Explorer {
     t.loop_closed = true;
     t.loop_similarity = similarity;
     t.construct_b = construct;
-    t.seen_from.push_back(node);
-    map::TrObservation o = Observe(node, measured);
-    o.T_node_tr = o.T_node_tr * Pose2(0.5 * t.depth_m, 0, M_PI);
-    LoosenFarSide(t, &o);
-    far_observed_.insert(tr_id);
     const map::TrObservation first = t.observations.front();
-    t.observations.push_back(o);
+    const map::TrObservation o = AddFarSideObservation(&t, node, measured);
     // The loop edge node -> node, for the map's topological layer (the optimiser uses the
     // two observations through the TR vertex instead).
     const Pose2 T_a_b = first.T_node_tr * o.T_node_tr.Inverse();
@@ -1401,6 +1400,19 @@ class Explorer {
     OptimizeMap();
   }
 
+  // TR `t` as node `node` sees it from its far side (`measured`, normal pointing away from the
+  // robot), into the TR's own orientation and to the middle of the wall: a loop closed through
+  // it, or the first node beyond it after a crossing.
+  map::TrObservation AddFarSideObservation(map::TransitionRegion* t, int node, const perception::Gap& measured) {
+    map::TrObservation o = Observe(node, measured);
+    o.T_node_tr = o.T_node_tr * Pose2(0.5 * t->depth_m, 0, M_PI);
+    LoosenFarSide(*t, &o);
+    far_observed_.insert(t->id);
+    t->observations.push_back(o);
+    t->seen_from.push_back(node);
+    return o;
+  }
+
   // An observation of TR `t` from the side it was not first measured from: the laser sees an
   // opening in the face of the wall it stands before, so until the wall's thickness is
   // measured (SetDepth) the two sides' observations lie that thickness apart along the normal
@@ -1408,7 +1420,7 @@ class Explorer {
   // sides, pulled its whole corridor 0.3-0.5 m across in the final optimisation (ATE 0.23 ->
   // 0.57 m; docs/exploration.md, "Graph").
   void LoosenFarSide(const map::TransitionRegion& t, map::TrObservation* o) const {
-    if (cfg_.far_side_depth_unknown_loose) o->information = FarSideInformation(o->information, t.depth_m, cfg_.max_wall_depth_m);
+    if (cfg_.far_side_depth_unknown_loose) o->information = FarSideInformation(o->information, t.depth_m, cfg_.far_side_unknown_depth_sigma_m);
   }
 
   // Adds every laser sighting of a TR made at a node (within range and not too oblique) as an
@@ -1581,7 +1593,9 @@ class Explorer {
     }
     Rotate(M_PI);
     // A TR no peek measured from both sides (far_side_on_demand): its wall's thickness now.
-    if (const auto other = Remeasure(near.midpoint); other && other->normal.dot(near.normal) < -0.5) {
+    const std::optional<perception::Gap> other = Remeasure(near.midpoint);
+    const bool seen_back = other && other->normal.dot(near.normal) < -0.5;
+    if (seen_back) {
       SetDepth(tr_id, (other->midpoint - near.midpoint).dot(near.normal));
     } else if (tr->depth_m <= 0.0) {
       // Too close to see it as a gap (a thick wall's far face is 1 m minus its thickness away,
@@ -1611,6 +1625,10 @@ class Explorer {
     t.construct_b = *construct;
     here_construct_ = *construct;
     *node = MakeNode(*construct, f);
+    // The opening as just seen from this side, from where the node stands (the robot only
+    // turned in place since): the new construct's first node holds the TR too, so in the
+    // graph the crossing is not the odometry edge alone (docs/exploration.md, "Graph").
+    if (seen_back && cfg_.crossing_observation) AddFarSideObservation(&t, *node, *other);
     return true;
   }
 
@@ -1714,11 +1732,10 @@ bool CouldBeTheSameGap(const perception::Gap& g, const Eigen::Vector2d& expected
   return d.norm() < max_distance_m && std::abs(d.dot(along.normalized())) <= 0.5 * g.width_m + along_margin_m;
 }
 
-Eigen::Matrix3d FarSideInformation(const Eigen::Matrix3d& information, double depth_m, double max_wall_depth_m) {
-  if (depth_m > 0.0 || max_wall_depth_m <= 0.0) return information;
-  const double s = 0.5 * max_wall_depth_m;
+Eigen::Matrix3d FarSideInformation(const Eigen::Matrix3d& information, double depth_m, double sigma_m) {
+  if (depth_m > 0.0 || sigma_m <= 0.0) return information;
   Eigen::Matrix3d out = information;
-  out(0, 0) = std::min(information(0, 0), 1.0 / (s * s));
+  out(0, 0) = std::min(information(0, 0), 1.0 / (sigma_m * sigma_m));
   out(0, 1) = out(1, 0) = out(0, 2) = out(2, 0) = 0.0;
   return out;
 }

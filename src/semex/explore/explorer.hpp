@@ -75,12 +75,19 @@ struct ExplorerConfig {
   /// along its normal: that much of the loop innovation along the normal is not drift [m]
   double max_wall_depth_m = 0.8;
   /// A TR observation from its far side while the wall's thickness is unmeasured holds the
-  /// door's position along its normal only to within max_wall_depth_m (sigma: half of it; docs)
+  /// door's position along its normal only loosely: sigma far_side_unknown_depth_sigma_m (docs)
   bool far_side_depth_unknown_loose = true;
+  /// ...that sigma [m]. The far face lies 0 to max_wall_depth_m beyond the near one, on one side
+  /// only, which no Gaussian centred on either face describes: 10 m holds practically nothing
+  /// along the normal (max_wall_depth_m / 2 = 0.4 m, the first setting, pulled ipa office_c's
+  /// corridor 0.3 m across; docs/exploration.md, "The pose graph")
+  double far_side_unknown_depth_sigma_m = 10.0;
   /// A TR crossed without its wall's thickness re-measured: a node's scan from the far side
   /// within this long of the crossing measures it instead [s]
   double depth_window_s = 60.0;
   bool tr_sightings_in_graph = true; ///< every laser sighting of a TR from a node joins the pose graph
+  /// After a crossing, the first node beyond a TR observes it as the robot saw it turned back
+  bool crossing_observation = true;
   /// Odometry edges add the drift the robot reports (robot::Odometry::covariance) to the drift
   /// model: the scan matcher knows a corridor leaves its length open
   bool reported_drift = true;
@@ -141,8 +148,11 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("max_wall_depth_m", c.max_wall_depth_m, "a door's two sides are seen on the wall's two faces, up to this far apart along its normal [m]");
   v("depth_window_s", c.depth_window_s, "a TR crossed without its wall's thickness re-measured: a node's scan from its far side this soon after measures it [s]");
   v("far_side_depth_unknown_loose", c.far_side_depth_unknown_loose,
-    "a far-side TR observation before the wall's thickness is measured: position along the normal within max_wall_depth_m only");
+    "a far-side TR observation before the wall's thickness is measured: its position along the normal held only loosely");
+  v("far_side_unknown_depth_sigma_m", c.far_side_unknown_depth_sigma_m,
+    "...its sigma along the normal (the far face lies 0 to max_wall_depth_m beyond the near one) [m]");
   v("tr_sightings_in_graph", c.tr_sightings_in_graph, "every laser sighting of a TR from a node joins the pose graph");
+  v("crossing_observation", c.crossing_observation, "after a crossing, the first node beyond the TR observes it as the robot saw it turned back");
   v("reported_drift", c.reported_drift, "odometry edges add the drift the robot reports (scan matcher: along corridors) to the drift model");
   v("sighting_max_range_m", c.sighting_max_range_m, "sightings farther than this stay out of the graph [m]");
   v("sighting_max_angle_rad", c.sighting_max_angle_rad, "sightings more oblique than this stay out of the graph [rad]");
@@ -183,10 +193,10 @@ bool InLoopGate(double nis, const ExplorerConfig& config);
 Eigen::Vector2d WallDepthShift(const Eigen::Vector2d& v, const Eigen::Vector2d& normal, double max_depth_m);
 /// The information of a TR observation (door pose in the node frame, x along the door's
 /// normal) made from the TR's far side: as given once the wall's thickness `depth_m` is
-/// measured (> 0); until then the two sides' observations lie up to `max_wall_depth_m` apart
-/// along the normal, so along x it is at most that of sigma = max_wall_depth_m / 2, with x
-/// uncorrelated with the rest. Along the wall and in heading it is unchanged.
-Eigen::Matrix3d FarSideInformation(const Eigen::Matrix3d& information, double depth_m, double max_wall_depth_m);
+/// measured (> 0); until then the two sides' observations lie on the wall's two faces, an
+/// unknown thickness apart along the normal, so along x it is at most that of `sigma_m`, with
+/// x uncorrelated with the rest. Along the wall and in heading it is unchanged.
+Eigen::Matrix3d FarSideInformation(const Eigen::Matrix3d& information, double depth_m, double sigma_m);
 /// Whether gap `g`, measured now, can be the opening expected at `expected` (its midpoint as
 /// measured before): within `max_distance_m` of it and, along the wall, no farther than half
 /// its width plus `along_margin_m`. A neighbouring opening in the same wall is another gap:
