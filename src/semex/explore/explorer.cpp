@@ -1405,22 +1405,25 @@ class Explorer {
   // it, or the first node beyond it after a crossing.
   map::TrObservation AddFarSideObservation(map::TransitionRegion* t, int node, const perception::Gap& measured) {
     map::TrObservation o = Observe(node, measured);
-    o.T_node_tr = o.T_node_tr * Pose2(0.5 * t->depth_m, 0, M_PI);
-    LoosenFarSide(*t, &o);
-    far_observed_.insert(t->id);
+    ToTheFarSide(*t, &o);
     t->observations.push_back(o);
     t->seen_from.push_back(node);
     return o;
   }
 
-  // An observation of TR `t` from the side it was not first measured from: the laser sees an
-  // opening in the face of the wall it stands before, so until the wall's thickness is
-  // measured (SetDepth) the two sides' observations lie that thickness apart along the normal
-  // (FarSideInformation). Without this, ipa office_c's 0.45 m walls, never measured from both
-  // sides, pulled its whole corridor 0.3-0.5 m across in the final optimisation (ATE 0.23 ->
-  // 0.57 m; docs/exploration.md, "Graph").
-  void LoosenFarSide(const map::TransitionRegion& t, map::TrObservation* o) const {
+  // An observation `o` of TR `t` made from the side it was not first measured from (as
+  // Observe gives it, x along the normal pointing away from the robot): to the middle of the
+  // wall and turned into the TR's own orientation. The laser sees an opening in the face of
+  // the wall it stands before, so until the wall's thickness is measured (SetDepth) the two
+  // sides' observations lie that thickness apart along the normal, and this one is loosened
+  // there (FarSideInformation). Without that, ipa office_c's 0.45 m walls, never measured
+  // from both sides, pulled its whole corridor 0.3-0.5 m across in the final optimisation
+  // (ATE 0.23 -> 0.57 m; docs/exploration.md, "The pose graph"). The TR then counts as
+  // observed from its far side (far_observed_: SetDepth no longer moves its observations).
+  void ToTheFarSide(const map::TransitionRegion& t, map::TrObservation* o) {
+    o->T_node_tr = o->T_node_tr * Pose2(0.5 * t.depth_m, 0, M_PI);
     if (cfg_.far_side_depth_unknown_loose) o->information = FarSideInformation(o->information, t.depth_m, cfg_.far_side_unknown_depth_sigma_m);
+    far_observed_.insert(t.id);
   }
 
   // Adds every laser sighting of a TR made at a node (within range and not too oblique) as an
@@ -1448,11 +1451,10 @@ class Explorer {
           const double sp = cfg_.tr_sigma_m + 0.02 * g.range_m, sr = cfg_.tr_sigma_rad + 0.03 * g.range_m;
           o.information = Eigen::Vector3d(1 / (sp * sp), 1 / (sp * sp), 1 / (sr * sr)).asDiagonal();
           // To the middle of the wall, and into the TR's own orientation when seen from its far side.
-          const bool far_side = g.normal.dot(t.normal) < 0.0;
-          o.T_node_tr = o.T_node_tr * Pose2(0.5 * t.depth_m, 0, far_side ? M_PI : 0.0);
-          if (far_side) {
-            LoosenFarSide(t, &o);
-            far_observed_.insert(t.id);
+          if (g.normal.dot(t.normal) < 0.0) {
+            ToTheFarSide(t, &o);
+          } else {
+            o.T_node_tr = o.T_node_tr * Pose2(0.5 * t.depth_m, 0, 0);
           }
           t.observations.push_back(o);
           have.insert(s.node);
