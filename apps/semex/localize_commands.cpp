@@ -149,8 +149,9 @@ void AddLocalizeCommands(CLI::App& app) {
                     q.truth.y(), q.truth.yaw(), q.result.node, q.result.view, q.result.matches, q.result.points, q.result.inliers,
                     q.result.verified_inliers);
         if (q.result.localized) {
-          std::printf("error %.3f m %.2f deg (node frame %.3f m %.2f deg)\n", q.position_error_m, q.yaw_error_rad * 180.0 / M_PI,
-                      q.node_position_error_m, q.node_yaw_error_rad * 180.0 / M_PI);
+          const Pose2& p = q.result.T_map_camera;
+          std::printf("pose %.2f %.2f %.2f | error %.3f m %.2f deg (node frame %.3f m %.2f deg)\n", p.x(), p.y(), p.yaw(),
+                      q.position_error_m, q.yaw_error_rad * 180.0 / M_PI, q.node_position_error_m, q.node_yaw_error_rad * 180.0 / M_PI);
         } else {
           std::printf("%s\n", q.result.reason.c_str());
         }

@@ -408,8 +408,21 @@ TEST(Cli, LocalizeAndEvalLocalizeOnASavedMap) {
   const nlohmann::json l = nlohmann::json::parse(lj);
   EXPECT_FALSE(l["localized"].get<bool>());
   EXPECT_FALSE(l["reason"].get<std::string>().empty());
-  const CliResult e = Semex("eval-localize " + (dir / "m") + " --queries 5 --seed 2 --json " + (dir / "e.json"));
+  const CliResult e = Semex("eval-localize " + (dir / "m") + " --queries 5 --seed 2 --per-query --json " + (dir / "e.json"));
   ASSERT_EQ(e.code, 0) << e.out;
+  {
+    // --per-query: a line per query with its truth, and the solved pose when localized.
+    std::istringstream lines(e.out);
+    int queries = 0, with_pose = 0;
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind("truth ", 0) != 0) continue;
+      ++queries;
+      with_pose += line.find("| pose ") != std::string::npos && line.find("| error ") != std::string::npos;
+    }
+    EXPECT_EQ(queries, 5) << e.out;
+    std::ifstream ej(dir / "e.json");
+    EXPECT_EQ(with_pose, nlohmann::json::parse(ej)["localized"].get<int>()) << e.out;
+  }
   std::ifstream ej(dir / "e.json");
   const nlohmann::json j = nlohmann::json::parse(ej);
   for (const char* k : {"queries", "localized", "within_0.25m_5deg", "median_pos_err_m", "p95_pos_err_m", "median_yaw_err_deg", "ms_per_query",
