@@ -184,7 +184,13 @@ TEST(PoseGraph, MalformedG2oNamesTheLine) {
       {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 0 1 0 0\n", "defined twice"},
       {"VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 7 1 0 0 1 0 0 1 0 1\n", "undefined vertex"},
       {"VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n", "unsupported"},
-      {"VERTEX_SE2 0 nan 0 0\n", "line 1"},
+      {"VERTEX_SE2 0 nan 0 0\n", "line 1: VERTEX_SE2 x is not finite"},
+      {"VERTEX_SE2 0 1 0 0\nVERTEX_SE2 1 0 y 0\n", "line 2: VERTEX_SE2 y is not a number: 'y'"},
+      {"VERTEX_SE2 0.5 0 0 0\n", "id is not a vertex id"},
+      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 inf\n", "line 3: EDGE_SE2 I33 is not finite"},
+      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 0 0 0 0 0 0\n", "line 3: EDGE_SE2 information matrix is zero"},
+      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 -1 0 0 1 0 1\n", "not positive semi-definite"},
+      {"VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 0 1 0 0 1 0 0 1 0 1\n", "to itself"},
       {"EDGE_SE2 0 2 1 0 0 1 0 0 1 0 1\n", "no odometry edge"},
   };
   for (const auto& [text, needle] : bad) {

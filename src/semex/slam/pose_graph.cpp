@@ -1,11 +1,14 @@
 #include "semex/slam/pose_graph.hpp"
 
 #include <Eigen/OrderingMethods>
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <initializer_list>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -431,6 +434,39 @@ OptimizationReport PoseGraph::Relax(const OptimizerConfig& config) {
   return rep;
 }
 
+namespace {
+
+// The next whitespace-separated fields of a g2o line as numbers, named for the error: a
+// missing field, a field that is not a number, and a number that is not finite (std::strtod
+// reads "nan" and "inf", which operator>> refuses as "missing") each say which field it is.
+std::vector<double> ReadNumbers(std::istringstream& is, std::initializer_list<const char*> fields, const std::string& element,
+                                const std::string& file, const std::string& where) {
+  std::vector<double> v;
+  for (const char* field : fields) {
+    std::string token;
+    if (!(is >> token)) {
+      std::string all;
+      for (const char* f : fields) all += std::string(" ") + f;
+      throw Error(file, where, element + " needs:" + all + " (no " + field + ")");
+    }
+    char* end = nullptr;
+    const double x = std::strtod(token.c_str(), &end);
+    if (end == token.c_str() || *end != '\0') throw Error(file, where, element + " " + field + " is not a number: '" + token + "'");
+    if (!std::isfinite(x)) throw Error(file, where, element + " " + field + " is not finite: '" + token + "'");
+    v.push_back(x);
+  }
+  return v;
+}
+
+// An id field: a whole number in [0, 50,000,000].
+int ReadId(std::istringstream& is, const char* field, const std::string& element, const std::string& file, const std::string& where) {
+  const double x = ReadNumbers(is, {field}, element, file, where)[0];
+  if (x != std::floor(x) || x < 0 || x > 50000000) throw Error(file, where, element + " " + field + " is not a vertex id in [0, 50000000]");
+  return static_cast<int>(x);
+}
+
+}  // namespace
+
 PoseGraph PoseGraph::ParseG2o(const std::string& text, const std::string& name) {
   PoseGraph g;
   std::istringstream in(text);
@@ -451,26 +487,27 @@ PoseGraph PoseGraph::ParseG2o(const std::string& text, const std::string& name) 
     if (!(is >> tag) || tag[0] == '#') continue;
     const std::string where = "line " + std::to_string(n);
     if (tag == "VERTEX_SE2") {
-      int id;
-      double x, y, t;
-      if (!(is >> id >> x >> y >> t)) throw Error(name, where, "VERTEX_SE2 needs: id x y theta");
-      if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(t)) throw Error(name, where, "non-finite pose");
-      if (id < 0 || id > 50000000) throw Error(name, where, "vertex id out of range");
+      const int id = ReadId(is, "id", tag, name, where);
+      const std::vector<double> p = ReadNumbers(is, {"x", "y", "theta"}, tag, name, where);
       if (g.IndexOf(id) >= 0) throw Error(name, where, "vertex " + std::to_string(id) + " defined twice");
-      g.AddVertex(id, Pose2(x, y, t));
+      g.AddVertex(id, Pose2(p[0], p[1], p[2]));
     } else if (tag == "EDGE_SE2") {
       RawEdge e;
-      double x, y, t, i11, i12, i13, i22, i23, i33;
-      if (!(is >> e.from >> e.to >> x >> y >> t >> i11 >> i12 >> i13 >> i22 >> i23 >> i33)) {
-        throw Error(name, where, "EDGE_SE2 needs: from to dx dy dtheta I11 I12 I13 I22 I23 I33");
-      }
-      e.z = Pose2(x, y, t);
-      e.info << i11, i12, i13, i12, i22, i23, i13, i23, i33;
-      if (!e.info.allFinite() || !std::isfinite(x) || !std::isfinite(y) || !std::isfinite(t)) {
-        throw Error(name, where, "non-finite measurement or information");
-      }
-      if (e.from < 0 || e.to < 0 || e.from == e.to || e.from > 50000000 || e.to > 50000000) {
-        throw Error(name, where, "bad vertex ids " + std::to_string(e.from) + " -> " + std::to_string(e.to));
+      e.from = ReadId(is, "from", tag, name, where);
+      e.to = ReadId(is, "to", tag, name, where);
+      const std::vector<double> v =
+          ReadNumbers(is, {"dx", "dy", "dtheta", "I11", "I12", "I13", "I22", "I23", "I33"}, tag, name, where);
+      e.z = Pose2(v[0], v[1], v[2]);
+      e.info << v[3], v[4], v[5], v[4], v[6], v[7], v[5], v[7], v[8];
+      if (e.from == e.to) throw Error(name, where, "EDGE_SE2 from vertex " + std::to_string(e.from) + " to itself");
+      {
+        // An information matrix is an inverse covariance: positive semi-definite, and an edge
+        // with none constrains nothing (a zero matrix is a mistake in the file, not data).
+        const Eigen::Vector3d eig = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(e.info, Eigen::EigenvaluesOnly).eigenvalues();
+        if (!(eig.maxCoeff() > 0.0)) throw Error(name, where, "EDGE_SE2 information matrix is zero or negative");
+        if (eig.minCoeff() < -1e-9 * eig.maxCoeff()) {
+          throw Error(name, where, "EDGE_SE2 information matrix is not positive semi-definite (eigenvalue " + std::to_string(eig.minCoeff()) + ")");
+        }
       }
       e.line = n;
       raw.push_back(e);
