@@ -112,6 +112,10 @@ TEST(RosMap, BadInputGivesClearErrors) {
   WriteText(dir / "g.yaml", "image: m.pgm\nresolution: 0.1\norigin: [0, 0, 0]\nsemantics:\n  regions_image: r.png\n  regions:\n    - {id: 7, label: lab}\n  doors:\n    - [[100, 100], [101, 100]]\n");
   ExpectLoadError(dir / "g.yaml", "outside the map");
   ExpectLoadError(dir / "nope.yaml", "no such file");
+  // Neither a map_server YAML (no image) nor a semex world (no semex_world key): both named.
+  WriteText(dir / "w.yaml", "name: lost-its-version\nresolution: 0.05\n");
+  ExpectLoadError(dir / "w.yaml", "name: unknown key");
+  ExpectLoadError(dir / "w.yaml", "semex_world: 1");
   WriteText(dir / "h.txt", "hello");
   ExpectLoadError(dir / "h.txt", "unsupported");
 }

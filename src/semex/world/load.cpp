@@ -63,7 +63,14 @@ World LoadWorld(const std::string& name_or_path, const LoadOptions& options) {
     // A semex world says so in its first key; anything else is read as a map_server YAML.
     const std::string text = ReadText(path);
     if (text.find("semex_world") != std::string::npos) return LoadSemexWorldFile(path);
-    return LoadRosMapYaml(path);
+    if (text.find("image") != std::string::npos) return LoadRosMapYaml(path);
+    try {
+      return LoadRosMapYaml(path);
+    } catch (const Error& e) {
+      // Neither kind says what it is: a world file that lost its 'semex_world' key would
+      // otherwise be told about map_server's keys only.
+      throw Error(std::string(e.what()) + " (read as a map_server YAML; a semex world starts with 'semex_world: 1')");
+    }
   }
   if (ext == ".png" || ext == ".pgm" || ext == ".ppm" || ext == ".bmp" || ext == ".tif" ||
       ext == ".tiff" || ext == ".jpg" || ext == ".jpeg") {
