@@ -63,6 +63,15 @@ TEST(Cli, RelaxWithARobustKernel) {
   const nlohmann::json rob = nlohmann::json::parse(j);
   EXPECT_EQ(rob["robust_kernel"], "cauchy");
   EXPECT_EQ(rob["edges"], 6);
+  // --iterations caps relaxation's sweeps too (unless --sweeps says otherwise).
+  auto iterations_of = [&](const std::string& args) {
+    EXPECT_EQ(Semex("relax " + g2o + " " + args + " --json " + (dir / "it.json").string()).code, 0) << args;
+    std::ifstream in(dir / "it.json");
+    return nlohmann::json::parse(in)["iterations"].get<int>();
+  };
+  EXPECT_EQ(iterations_of("--method relaxation --iterations 3"), 3);
+  EXPECT_EQ(iterations_of("--method relaxation --iterations 3 --sweeps 5"), 5);
+  EXPECT_GT(iterations_of("--method relaxation"), 5);
   const CliResult bad = Semex("relax " + g2o + " --method gn --robust tukey");
   EXPECT_NE(bad.code, 0);
   EXPECT_NE(bad.out.find("robust"), std::string::npos) << bad.out;
