@@ -410,6 +410,26 @@ furniture:
   EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
 }
 
+// small-house's rooms are furnished where the room strategy's steps lead (a bed, a table): a
+// step whose end the robot does not fit at ends short of the furniture, or beside it, instead
+// of failing and leaving the room after its first node. Every door is then found and crossed
+// (the living room's two inner doors are seen only from inside it); without, the kitchen and
+// the living room were left after one node each and two doors never seen.
+TEST(Explorer, ARoomStepEndingInFurnitureEndsWhereTheRobotFits) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = world::LoadWorld("small-house");
+  auto doors_visited = [&](bool step_to_admissible) {
+    ExplorerConfig ec;
+    ec.step_to_admissible = step_to_admissible;
+    const ExploreResult r = RunFrom(w, sim::DefaultStartPose(w), model, ec);
+    int visited = 0;
+    for (const world::Door& d : w.doors) visited += VisitedTrsAt(r, d.segment.Midpoint()) > 0;
+    return visited;
+  };
+  EXPECT_EQ(doors_visited(true), static_cast<int>(w.doors.size()));
+  EXPECT_LT(doors_visited(false), static_cast<int>(w.doors.size()));
+}
+
 // A start room whose only door is beside its corner (one jamb is the side wall): the paper's
 // gaps never find it, by either strategy, and the run would end in the start room. As the last
 // resort the explorer looks for openings at corners, in its nodes' scans and all round from
@@ -598,7 +618,10 @@ furniture:
 // again from its approach point. Crossing by the laser alone gives up on it ("not through the
 // opening", the TR unreachable); crossed by its estimate, the robot gets through. (Until the
 // eighteenth session this was lab_intel's first two doors; the rotate recovery and footprint
-// clearing changed how the robot stands before them, and it now sees them again.)
+// clearing changed how the robot stands before them, and it now sees them again. Since the
+// twenty-first session the room strategy's steps end where the robot fits, which takes it to
+// office_e's doors along other ways too: the test keeps the older steps, whose way there makes
+// the situation it is about.)
 TEST(Explorer, CrossesADoorNotSeenAgainByItsEstimate) {
   const std::string path = semex::testing::SharedData("ipa_room_segmentation/test_maps/office_e_gt_segmentation.png");
   SKIP_IF_NO_SHARED(path);
@@ -611,6 +634,7 @@ TEST(Explorer, CrossesADoorNotSeenAgainByItsEstimate) {
     slam::ScanMatchedRobot matched(robot, slam::ScanMatcherConfig{});
     ExplorerConfig ec;
     ec.cross_by_estimate = by_estimate;
+    ec.step_to_admissible = false;
     ec.resume_at_frontiers = false;
     ec.max_sim_time_s = 400;
     const ExploreResult r = Explore(matched, model, ec, perception::GapConfig{}, false);

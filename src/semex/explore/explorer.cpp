@@ -543,6 +543,31 @@ class Explorer {
     Rotate(NormalizeAngle(std::atan2(d.y(), d.x()) - T.yaw()));
   }
 
+  // Where a local step towards `target` ends: `target` itself when the robot fits there,
+  // otherwise the farthest point the planner reaches on the way there, or on a way turned by
+  // up to 45 degrees (still towards the sector's far points), no nearer than a node spacing.
+  // The far points' mean often lies beyond furniture: the step's end fell into a bed or a
+  // table, no path led there, and the whole sector counted as tried, so the furnished rooms
+  // of small-house were left after one node.
+  Eigen::Vector2d AdmissibleStepEnd(const Eigen::Vector2d& from, const Eigen::Vector2d& target) {
+    if (!cfg_.step_to_admissible) return target;
+    world::GridPlanner& planner = Planner();
+    if (planner.Admissible(target)) return target;
+    const Eigen::Vector2d d = target - from;
+    const double len = d.norm(), heading = std::atan2(d.y(), d.x());
+    constexpr double kBackOffM = 0.1;
+    for (const double turn : {0.0, 0.26, -0.26, 0.52, -0.52, 0.79, -0.79}) {
+      const Eigen::Vector2d dir(std::cos(heading + turn), std::sin(heading + turn));
+      for (double t = len; t >= cfg_.node_spacing_m; t -= kBackOffM) {
+        const Eigen::Vector2d p = from + t * dir;
+        if (!planner.Admissible(p)) continue;
+        if (planner.Plan(robot_.GetOdometry().T_odom_robot.translation(), p, &plan_workspace_)) return p;
+        break;  // nearer on this way is the same pocket: try the next way
+      }
+    }
+    return target;
+  }
+
   void ExploreRoom(int construct, int* node) {
     while (!Budget() && static_cast<int>(result_.map.FindConstruct(construct)->nodes.size()) < NodeCap(construct)) {
       const std::vector<FarPoint> far = Unexplained(*node);
@@ -556,7 +581,7 @@ class Explorer {
         mean /= static_cast<double>(best->second.size());
         const Eigen::Vector2d o = OdomPose(*node).translation();
         const Eigen::Vector2d dir = (mean - o).normalized();
-        const Eigen::Vector2d target = o + std::min(cfg_.step_m, 0.7 * (mean - o).norm()) * dir;
+        const Eigen::Vector2d target = AdmissibleStepEnd(o, o + std::min(cfg_.step_m, 0.7 * (mean - o).norm()) * dir);
         // Never out of the construct: a step across a gap line (the TR the robot came in by is
         // open to the planner) would explore the space beyond as this construct's.
         if (CrossesGap(o, target)) {

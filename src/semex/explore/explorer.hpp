@@ -26,6 +26,9 @@ struct ExplorerConfig {
   double explained_radius_m = 3.0;   ///< a far point within this of a node is explained
   int saturation_columns = 6;        ///< a node with fewer unexplained far columns is saturated
   double step_m = 1.8;               ///< length of a local step [m]
+  /// A step whose end the robot does not fit at (furniture) ends at the farthest point on its
+  /// way where it does (false: the step is tried as planned, and fails).
+  bool step_to_admissible = true;
   double node_spacing_m = 1.0;       ///< a step shorter than this makes no new node [m]
   double corridor_node_spacing_m = 2.5;
   double corridor_scan_spacing_m = 0.6;  ///< corridors: a scan for gap identification this often [m]
@@ -104,6 +107,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("explained_radius_m", c.explained_radius_m, "a far point within this of a node is explained [m]");
   v("saturation_columns", c.saturation_columns, "a node with fewer unexplained far columns is saturated");
   v("step_m", c.step_m, "length of a local step [m]");
+  v("step_to_admissible", c.step_to_admissible, "a step ending in furniture ends at the farthest point on its way where the robot fits");
   v("node_spacing_m", c.node_spacing_m, "a step shorter than this makes no new node [m]");
   v("corridor_node_spacing_m", c.corridor_node_spacing_m, "node spacing along a corridor [m]");
   v("corridor_scan_spacing_m", c.corridor_scan_spacing_m, "corridors: a scan for gap identification this often [m]");
