@@ -1,16 +1,16 @@
 #include "semex/slam/pose_graph.hpp"
 
-#include <Eigen/OrderingMethods>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <Eigen/OrderingMethods>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <chrono>
-#include <cstdlib>
-#include <initializer_list>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
+#include <initializer_list>
 #include <limits>
 #include <map>
 #include <sstream>
