@@ -4,6 +4,8 @@
 
 #include "semex/eval/place_eval.hpp"
 #include "semex/geometry/random.hpp"
+#include "semex/perception/descriptor_distances.hpp"
+#include "semex/perception/features.hpp"
 #include "semex/perception/gaps.hpp"
 #include "semex/sim/laser.hpp"
 #include "semex/world/load.hpp"
@@ -54,6 +56,35 @@ void BM_ClassifyView320x240(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_ClassifyView320x240)->Unit(benchmark::kMillisecond);
+
+// All squared distances between two views' SIFT descriptors (localization's features: up to
+// 2000 keypoints, contrast 0.005), the inner loop of every image match: the path this CPU
+// takes (AVX2 + FMA where it has them) against the portable Eigen one.
+void BM_SquaredDistances(benchmark::State& state, bool portable) {
+  const semex::world::World w = semex::world::LoadWorld("paper-floor");
+  semex::eval::PlaceDatasetConfig dc;
+  dc.views_per_world = 2;
+  dc.seed = 5;
+  const auto views = semex::eval::GeneratePlaceDataset({&w}, dc);
+  semex::perception::FeatureConfig fc;
+  fc.max_features = 2000;
+  fc.sift_contrast = 0.005;
+  const auto a = semex::perception::ExtractFeatures(views[0].image, fc), b = semex::perception::ExtractFeatures(views[1].image, fc);
+  const int dim = a.descriptors.cols;
+  std::vector<float> d;
+  for (auto _ : state) {
+    if (portable) {
+      semex::perception::SquaredDistancesPortable(a.descriptors.ptr<float>(), a.descriptors.rows, b.descriptors.ptr<float>(), b.descriptors.rows, dim, &d);
+    } else {
+      semex::perception::SquaredDistances(a.descriptors.ptr<float>(), a.descriptors.rows, b.descriptors.ptr<float>(), b.descriptors.rows, dim, &d);
+    }
+    benchmark::DoNotOptimize(d.data());
+  }
+  state.counters["pairs"] = static_cast<double>(a.descriptors.rows) * b.descriptors.rows;
+  state.counters["avx2"] = !portable && semex::perception::SquaredDistancesUseAvx2(dim);
+}
+BENCHMARK_CAPTURE(BM_SquaredDistances, dispatched, false)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_SquaredDistances, portable, true)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -1,6 +1,5 @@
 #include "semex/perception/image_matching.hpp"
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -8,14 +7,17 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 
+#include "semex/perception/descriptor_distances.hpp"
+
 namespace semex::perception {
 namespace {
 
 // The two nearest train rows of every query row, both ways. Float (SIFT) descriptors: one
-// matrix product gives all squared distances, |q|^2 + |t|^2 - 2 q.t, in both directions at
-// once. OpenCV's SIFT descriptors hold whole numbers, so every sum here is an integer below
-// 2^24 and exact in float: the distances, and so the matches (ties go to the lower index, as
-// in OpenCV's brute-force matcher), are those of cv::BFMatcher, at a fraction of the cost.
+// pass over all pairs gives all squared distances, |q|^2 + |t|^2 - 2 q.t, in both directions
+// at once (SquaredDistances). OpenCV's SIFT descriptors hold whole numbers, so every sum
+// there is an integer below 2^24 and exact in float: the distances, and so the matches (ties
+// go to the lower index, as in OpenCV's brute-force matcher), are those of cv::BFMatcher, at
+// a fraction of the cost.
 // Binary descriptors go through the brute-force Hamming matcher.
 struct Knn2Both {
   std::vector<std::vector<cv::DMatch>> ab, ba;
@@ -29,14 +31,10 @@ Knn2Both Knn2(const ImageFeatures& q, const ImageFeatures& t, bool both_ways) {
     if (both_ways) matcher.knnMatch(t.descriptors, q.descriptors, out.ba, 2);
     return out;
   }
-  using Rows = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  const Eigen::Map<const Rows> Q(q.descriptors.ptr<float>(), q.descriptors.rows, q.descriptors.cols);
-  const Eigen::Map<const Rows> T(t.descriptors.ptr<float>(), t.descriptors.rows, t.descriptors.cols);
-  const Eigen::VectorXf qn = Q.rowwise().squaredNorm(), tn = T.rowwise().squaredNorm();
-  Rows D = -2.0f * (Q * T.transpose());
-  D.colwise() += qn;
-  D.rowwise() += tn.transpose();
-  const int nq = static_cast<int>(D.rows()), nt = static_cast<int>(D.cols());
+  const int nq = q.descriptors.rows, nt = t.descriptors.rows;
+  std::vector<float> distances;
+  SquaredDistances(q.descriptors.ptr<float>(), nq, t.descriptors.ptr<float>(), nt, q.descriptors.cols, &distances);
+  auto D = [&](int i, int j) { return distances[static_cast<size_t>(i) * static_cast<size_t>(nt) + static_cast<size_t>(j)]; };
   auto top2 = [](auto&& get, int n, int self, std::vector<cv::DMatch>* row) {
     int i1 = -1, i2 = -1;
     float d1 = 0.f, d2 = 0.f;

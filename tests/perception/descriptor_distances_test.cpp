@@ -1,0 +1,73 @@
+#include "semex/perception/descriptor_distances.hpp"
+
+#include <gtest/gtest.h>
+#include <random>
+#include <vector>
+
+namespace semex::perception {
+namespace {
+
+// Whole-number descriptors in [0, 255], as OpenCV's SIFT gives.
+std::vector<float> SiftLike(int rows, int dim, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> value(0, 255);
+  std::vector<float> d(static_cast<size_t>(rows) * static_cast<size_t>(dim));
+  for (float& x : d) x = static_cast<float>(value(rng) * value(rng) / 255);  // skewed to small values
+  return d;
+}
+
+std::vector<float> Naive(const std::vector<float>& a, int na, const std::vector<float>& b, int nb, int dim) {
+  std::vector<float> d(static_cast<size_t>(na) * static_cast<size_t>(nb));
+  for (int i = 0; i < na; ++i) {
+    for (int j = 0; j < nb; ++j) {
+      double s = 0.0;
+      for (int k = 0; k < dim; ++k) {
+        const double e = a[static_cast<size_t>(i * dim + k)] - b[static_cast<size_t>(j * dim + k)];
+        s += e * e;
+      }
+      d[static_cast<size_t>(i * nb + j)] = static_cast<float>(s);
+    }
+  }
+  return d;
+}
+
+// Every size of the 3 x 4 blocks and their remainders, SIFT's 128 floats and a dimension the
+// vector path does not take: both paths give the exact distances.
+TEST(SquaredDistances, AreExactForWholeNumberDescriptorsOnEveryPath) {
+  for (const int dim : {128, 64, 12}) {
+    for (const auto& [na, nb] : {std::pair<int, int>{1, 1}, {2, 3}, {3, 4}, {7, 5}, {13, 22}, {61, 40}}) {
+      const std::vector<float> a = SiftLike(na, dim, 1u + static_cast<std::uint32_t>(na)), b = SiftLike(nb, dim, 99u + static_cast<std::uint32_t>(nb));
+      const std::vector<float> truth = Naive(a, na, b, nb, dim);
+      std::vector<float> fast, portable;
+      SquaredDistances(a.data(), na, b.data(), nb, dim, &fast);
+      SquaredDistancesPortable(a.data(), na, b.data(), nb, dim, &portable);
+      ASSERT_EQ(fast.size(), truth.size());
+      ASSERT_EQ(portable.size(), truth.size());
+      for (size_t k = 0; k < truth.size(); ++k) {
+        ASSERT_EQ(fast[k], truth[k]) << "dim " << dim << ", " << na << " x " << nb << ", entry " << k;
+        ASSERT_EQ(portable[k], truth[k]) << "dim " << dim << ", " << na << " x " << nb << ", entry " << k;
+      }
+    }
+  }
+}
+
+TEST(SquaredDistances, EmptySetsGiveNoDistances) {
+  const std::vector<float> a = SiftLike(3, 128, 5);
+  std::vector<float> d{1.f, 2.f};
+  SquaredDistances(a.data(), 3, nullptr, 0, 128, &d);
+  EXPECT_TRUE(d.empty());
+  SquaredDistances(nullptr, 0, a.data(), 3, 128, &d);
+  EXPECT_TRUE(d.empty());
+}
+
+TEST(SquaredDistances, TheVectorPathIsTakenOnlyForRowsOfWholeVectors) {
+  EXPECT_FALSE(SquaredDistancesUseAvx2(12));
+  EXPECT_FALSE(SquaredDistancesUseAvx2(0));
+  // Whether 128 takes it depends on the CPU; on one with AVX2 and FMA it must.
+#if defined(__x86_64__) && defined(__GNUC__)
+  EXPECT_EQ(SquaredDistancesUseAvx2(128), __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma"));
+#endif
+}
+
+}  // namespace
+}  // namespace semex::perception
