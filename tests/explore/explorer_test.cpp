@@ -85,10 +85,10 @@ TEST(Explorer, TwoRoomsEndToEnd) {
   EXPECT_TRUE(door);
   EXPECT_GT(r.map.nodes.size(), 5u);
   // Every image the map names is in the result, and the map round-trips through its files.
-  // Each node holds 3 classified views and 3 for localization only, which carry no class.
+  // Each node holds 3 classified views and 9 for localization only, which carry no class.
   for (const map::ImageNode& n : r.map.nodes) {
     for (const map::NodeView& v : n.views) EXPECT_TRUE(r.images.count(v.image)) << v.image;
-    ASSERT_EQ(n.views.size(), 6u);
+    ASSERT_EQ(n.views.size(), 12u);
     for (size_t k = 0; k < n.views.size(); ++k) {
       EXPECT_EQ(n.views[k].localization_only, k >= 3);
       EXPECT_EQ(n.views[k].probabilities.size(), k >= 3 ? 0u : r.map.classes.size());

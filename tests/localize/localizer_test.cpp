@@ -274,6 +274,53 @@ TEST(RefinePlanarPose, RecoversThePoseAndTheInliers) {
   EXPECT_GT(JtJ.determinant(), 0.0);
 }
 
+// The two-point solver of a level camera: exact on exact pixels; refuses a point on the
+// horizon row (no distance) and two points whose distances contradict their spacing.
+TEST(PlanarPoseFromTwoPoints, RecoversALevelCameraFromTwoPoints) {
+  const map::CameraModel cam = Camera();
+  const Pose2 truth(2.0, 1.0, 0.5);
+  const cv::Matx34d P = ProjectionMatrix(truth, cam.height_m, cam);
+  const cv::Point3d X1 = PointAhead(truth, 3.0, -0.8, 0.1), X2 = PointAhead(truth, 4.5, 1.2, 2.2);
+  Pose2 T;
+  ASSERT_TRUE(PlanarPoseFromTwoPoints(X1, Pixel(P, X1), X2, Pixel(P, X2), cam, 4.0, &T));
+  EXPECT_NEAR(T.x(), truth.x(), 1e-9);
+  EXPECT_NEAR(T.y(), truth.y(), 1e-9);
+  EXPECT_NEAR(T.yaw(), truth.yaw(), 1e-9);
+  const cv::Point3d level = PointAhead(truth, 3.0, 0.4, cam.height_m);  // on the horizon row
+  EXPECT_FALSE(PlanarPoseFromTwoPoints(level, Pixel(P, level), X2, Pixel(P, X2), cam, 4.0, &T));
+  // X2's pixel taken for a point 2 m farther along its ray's floor plane: the spacing disagrees.
+  const cv::Point3d far = PointAhead(truth, 6.5, 1.2 * 6.5 / 4.5, 2.2);
+  EXPECT_FALSE(PlanarPoseFromTwoPoints(X1, Pixel(P, X1), far, Pixel(P, X2), cam, 4.0, &T));
+}
+
+// Both minimal solvers find the pose through a third of wrong correspondences; the two-point
+// one is the default.
+TEST(PlanarPoseByRansac, BothSolversFindThePoseAmongOutliers) {
+  EXPECT_EQ(LocalizerConfig{}.ransac_solver, "planar2");
+  const map::CameraModel cam = Camera();
+  const Pose2 truth(-1.0, 3.0, 2.0);
+  const cv::Matx34d P = ProjectionMatrix(truth, cam.height_m, cam);
+  std::vector<cv::Point3d> object;
+  std::vector<cv::Point2d> image;
+  for (int i = 0; i < 90; ++i) {
+    const cv::Point3d X = PointAhead(truth, 1.5 + 0.11 * (i % 29), -1.4 + 0.031 * i, 0.05 + 0.027 * (i % 80));
+    object.push_back(X);
+    image.push_back(Pixel(P, X) + cv::Point2d(i % 3 == 0 ? 30.0 + i % 50 : 0.3 * ((i % 5) - 2), i % 3 == 0 ? -20.0 : 0.0));
+  }
+  for (const std::string solver : {"planar2", "ap3p"}) {
+    cv::setRNGSeed(3);
+    const RansacPlanarPose p = PlanarPoseByRansac(object, image, cam, 4.0, 1000, solver);
+    ASSERT_TRUE(p.found) << solver;
+    EXPECT_NEAR(p.T_map_camera.x(), truth.x(), 0.01) << solver;
+    EXPECT_NEAR(p.T_map_camera.y(), truth.y(), 0.01) << solver;
+    EXPECT_NEAR(p.T_map_camera.yaw(), truth.yaw(), 0.005) << solver;  // the inliers' 0.6 px noise
+    EXPECT_EQ(p.object.size(), 60u) << solver;
+  }
+  // Too few correspondences for a sample: nothing found, no crash.
+  cv::setRNGSeed(3);
+  EXPECT_FALSE(PlanarPoseByRansac({object[0]}, {image[0]}, cam, 4.0, 1000, "planar2").found);
+}
+
 TEST(CheckLocalizerConfig, NamesTheFieldThatCannotWork) {
   EXPECT_NO_THROW(CheckLocalizerConfig(LocalizerConfig{}));
   LocalizerConfig c;
@@ -306,6 +353,9 @@ TEST(CheckLocalizerConfig, NamesTheFieldThatCannotWork) {
   c = LocalizerConfig{};
   c.max_places = 0;
   expect_named(c, "localize.max_places");
+  c = LocalizerConfig{};
+  c.ransac_solver = "p3p";
+  expect_named(c, "localize.ransac_solver");
 }
 
 // A scene repeated 3 m to the side (a corridor's pilasters): half the query's correspondences go

@@ -47,6 +47,11 @@ TEST(SquaredDistances, AreExactForWholeNumberDescriptorsOnEveryPath) {
         ASSERT_EQ(fast[k], truth[k]) << "dim " << dim << ", " << na << " x " << nb << ", entry " << k;
         ASSERT_EQ(portable[k], truth[k]) << "dim " << dim << ", " << na << " x " << nb << ", entry " << k;
       }
+      for (int i = 0; i < na; ++i) {
+        for (int j = 0; j < nb; ++j) {
+          ASSERT_EQ(SquaredDistance(a.data() + i * dim, b.data() + j * dim, dim), truth[static_cast<size_t>(i * nb + j)]) << "dim " << dim;
+        }
+      }
     }
   }
 }

@@ -97,10 +97,11 @@ TEST(SimRobot, SenseCoversTheFullCircle) {
   const world::World w = world::LoadWorld("two-rooms");
   SimRobot robot(w, Pose2(1.5, 2.5, 0.0), SimConfig{});
   const robot::Frame f = robot.Sense();
-  // 3 classified views from straight ahead, then 3 for localization only between them.
-  ASSERT_EQ(f.views.size(), 6u);
-  const double yaw[] = {0.0, 2 * M_PI / 3, -2 * M_PI / 3, M_PI / 3, M_PI, -M_PI / 3};
-  for (size_t k = 0; k < 6; ++k) {
+  // 3 classified views from straight ahead, then 9 for localization only, every 40 deg from 20.
+  ASSERT_EQ(f.views.size(), 12u);
+  const double d = M_PI / 180.0;
+  const double yaw[] = {0.0, 120 * d, -120 * d, 20 * d, 60 * d, 100 * d, 140 * d, 180 * d, -140 * d, -100 * d, -60 * d, -20 * d};
+  for (size_t k = 0; k < 12; ++k) {
     EXPECT_NEAR(std::abs(NormalizeAngle(f.views[k].yaw_in_robot - yaw[k])), 0.0, 1e-9) << k;
     EXPECT_EQ(f.views[k].localization_only, k >= 3) << k;
   }
@@ -118,7 +119,7 @@ TEST(SimRobot, LocalizationViewsLeaveTheClassifiedViewsAsTheyWere) {
   SimRobot b(w, Pose2(1.5, 2.5, 0.3), none);
   for (int frame = 0; frame < 2; ++frame) {
     const robot::Frame fa = a.Sense(), fb = b.Sense();
-    ASSERT_EQ(fa.views.size(), 6u);
+    ASSERT_EQ(fa.views.size(), 12u);
     ASSERT_EQ(fb.views.size(), 3u);
     for (size_t k = 0; k < 3; ++k) {
       EXPECT_EQ(fa.views[k].image.rgb, fb.views[k].image.rgb) << frame << " " << k;

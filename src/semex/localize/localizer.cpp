@@ -1,6 +1,7 @@
 #include "semex/localize/localizer.hpp"
 
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
@@ -13,6 +14,8 @@
 #include <opencv2/core/hal/hal.hpp>
 #include <opencv2/features2d.hpp>
 #include <tbb/parallel_for.h>
+
+#include "semex/perception/descriptor_distances.hpp"
 
 namespace semex::localize {
 namespace {
@@ -139,14 +142,14 @@ cv::Matx33d FundamentalFromProjections(const cv::Matx34d& Pa, const cv::Matx34d&
 
 namespace {
 
+// Descriptors each keypoint's epipolar match is chosen among.
+constexpr int kEpipolarCandidates = 8;
+
 // For each keypoint of `a`, the best and second-best keypoint of `b` near its epipolar line
-// (among its `k` nearest descriptors); -1 where the ratio test fails.
-std::vector<int> EpipolarBest(const perception::ImageFeatures& a, const perception::ImageFeatures& b, const cv::Matx33d& F,
-                              double tolerance_px, double ratio, std::vector<float>* distance) {
-  constexpr int kCandidates = 8;
-  cv::BFMatcher matcher(a.binary ? cv::NORM_HAMMING : cv::NORM_L2);
-  std::vector<std::vector<cv::DMatch>> knn;
-  matcher.knnMatch(a.descriptors, b.descriptors, knn, kCandidates);
+// (among its kEpipolarCandidates nearest descriptors, `knn`); -1 where the ratio test fails.
+std::vector<int> EpipolarBest(const perception::ImageFeatures& a, const perception::ImageFeatures& b,
+                              const std::vector<std::vector<cv::DMatch>>& knn, const cv::Matx33d& F, double tolerance_px, double ratio,
+                              std::vector<float>* distance) {
   std::vector<int> best(a.size(), -1);
   distance->assign(a.size(), 0.f);
   for (const std::vector<cv::DMatch>& row : knn) {
@@ -185,8 +188,10 @@ std::vector<cv::DMatch> EpipolarMatches(const perception::ImageFeatures& a, cons
   std::vector<cv::DMatch> out;
   if (a.size() < 2 || b.size() < 2 || a.binary != b.binary || a.descriptors.type() != b.descriptors.type()) return out;
   std::vector<float> dab, dba;
-  const std::vector<int> ab = EpipolarBest(a, b, F, tolerance_px, ratio, &dab);
-  const std::vector<int> ba = EpipolarBest(b, a, F.t(), tolerance_px, ratio, &dba);
+  std::vector<std::vector<cv::DMatch>> knn_ba;
+  const std::vector<std::vector<cv::DMatch>> knn_ab = perception::NearestDescriptors(a, b, kEpipolarCandidates, &knn_ba);
+  const std::vector<int> ab = EpipolarBest(a, b, knn_ab, F, tolerance_px, ratio, &dab);
+  const std::vector<int> ba = EpipolarBest(b, a, knn_ba, F.t(), tolerance_px, ratio, &dba);
   for (size_t i = 0; i < ab.size(); ++i) {
     const int j = ab[i];
     if (j >= 0 && ba[static_cast<size_t>(j)] == static_cast<int>(i)) out.emplace_back(static_cast<int>(i), j, dab[i]);
@@ -608,10 +613,15 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
   // same place below look-alikes elsewhere, and those neighbours hold the 3D points the
   // query sees.
   const std::vector<int> words = Words(perception::DescriptorsAsFloat(query));
+  // A view with fewer ratio-test matches than a verified view needs is never used, whatever
+  // the geometric check would leave of them: it is not checked (the check is most of the
+  // cost of a look-alike).
+  perception::MatchConfig verify = config_.matching;
+  verify.min_matches_for_geometry = std::max(verify.min_matches_for_geometry, std::min(config_.min_view_matches, config_.min_matches));
   std::vector<VerifiedView> verified;
   std::vector<bool> tried(images_.size(), false);
   for (const auto& [id, score] : index_.Query(words, config_.candidates)) {
-    verified.push_back({perception::MatchFeatures(query, images_[static_cast<size_t>(id)].features, config_.matching), id});
+    verified.push_back({perception::MatchFeatures(query, images_[static_cast<size_t>(id)].features, verify), id});
     tried[static_cast<size_t>(id)] = true;
   }
   auto by_matches = [](const auto& a, const auto& b) { return a.first.size() > b.first.size(); };
@@ -641,7 +651,7 @@ Localization Localizer::Localize(const perception::ImageFeatures& query) const {
       }
     }
     for (const auto& [d, i] : near) {
-      verified.push_back({perception::MatchFeatures(query, images_[static_cast<size_t>(i)].features, config_.matching), i});
+      verified.push_back({perception::MatchFeatures(query, images_[static_cast<size_t>(i)].features, verify), i});
     }
     std::stable_sort(verified.begin(), verified.end(), by_matches);
     r.matches = static_cast<int>(verified.front().first.size());
@@ -775,7 +785,7 @@ Localization Localizer::SolvePlace(const perception::ImageFeatures& query, const
   // projects), refined again on all of them.
   const double t = config_.ransac_reprojection_px;
   cv::setRNGSeed(static_cast<int>(config_.seed & 0x7fffffff));
-  const RansacPlanarPose first = PlanarPoseByRansac(object, image, camera_, t, config_.ransac_iterations);
+  const RansacPlanarPose first = PlanarPoseByRansac(object, image, camera_, t, config_.ransac_iterations, config_.ransac_solver);
   r.inliers = static_cast<int>(first.object.size());
   if (!first.found || r.inliers < config_.min_ransac_inliers) {
     r.reason = "PnP found too few inliers (" + std::to_string(r.inliers) + ")";
@@ -830,7 +840,7 @@ Localization Localizer::SolvePlace(const perception::ImageFeatures& query, const
     // are a failure to report, not a coin to toss.
     if (config_.ambiguity_ratio > 0.0) {
       const PoseHypothesis second = SecondHypothesis(pool.object, pool.image, pool.keypoint, verified_inliers, camera_, t, config_.ambiguity_iterations,
-                                                     config_.min_ransac_inliers, config_.max_height_error_m);
+                                                     config_.min_ransac_inliers, config_.max_height_error_m, config_.ransac_solver);
       const double apart = (second.T_map_camera.translation() - T.translation()).norm();
       if (second.found && apart > config_.ambiguity_distance_m && second.support >= config_.ambiguity_ratio * r.verified_inliers) {
         r.reason = AmbiguityReason(apart, second.support, r.verified_inliers);
@@ -883,22 +893,119 @@ Localization Localizer::SolvePlace(const perception::ImageFeatures& query, const
   return r;
 }
 
+bool PlanarPoseFromTwoPoints(const cv::Point3d& X1, const cv::Point2d& x1, const cv::Point3d& X2, const cv::Point2d& x2,
+                             const map::CameraModel& camera, double threshold_px, Pose2* T, double min_row_offset_px) {
+  // Each point in the camera's horizontal frame (forward, left), and how far a pixel of error
+  // in its row and column moves it.
+  Eigen::Vector2d q[2];
+  double slack = 0.0;
+  const cv::Point3d* X[2] = {&X1, &X2};
+  const cv::Point2d* x[2] = {&x1, &x2};
+  const cv::Matx33d K = CameraMatrix(camera);  // OpenCV's principal point, as in every projection here
+  for (int k = 0; k < 2; ++k) {
+    const double dv = x[k]->y - K(1, 2), dz = camera.height_m - X[k]->z;
+    if (std::abs(dv) < min_row_offset_px || dv * dz <= 0.0) return false;  // at the horizon, or on the wrong side of it
+    const double forward = K(1, 1) * dz / dv, left = forward * (K(0, 2) - x[k]->x) / K(0, 0);
+    q[k] = Eigen::Vector2d(forward, left);
+    slack += threshold_px * (q[k].norm() / std::abs(dv) + forward / K(0, 0));
+  }
+  const Eigen::Vector2d w(X2.x - X1.x, X2.y - X1.y), c = q[1] - q[0];
+  if (w.norm() < 1e-3 || std::abs(w.norm() - c.norm()) > slack) return false;
+  const double yaw = std::atan2(w.y(), w.x()) - std::atan2(c.y(), c.x());
+  const Eigen::Matrix2d R = Eigen::Rotation2Dd(yaw).toRotationMatrix();
+  const Eigen::Vector2d centre = 0.5 * (Eigen::Vector2d(X1.x, X1.y) - R * q[0] + Eigen::Vector2d(X2.x, X2.y) - R * q[1]);
+  *T = Pose2(centre.x(), centre.y(), NormalizeAngle(yaw));
+  return true;
+}
+
+namespace {
+
+// RANSAC over two-point samples (PlanarPoseFromTwoPoints), scored by the planar reprojection
+// error; the iterations adapt to the best inlier share (99 % confidence), at most `iterations`.
+bool TwoPointPlanarRansac(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const map::CameraModel& camera,
+                          double threshold_px, int iterations, Pose2* best_pose, std::vector<int>* best_inliers) {
+  const int n = static_cast<int>(object.size());
+  if (n < 2) return false;
+  const double t2 = threshold_px * threshold_px;
+  // The planar projection of every correspondence, written out: it runs n times per hypothesis.
+  const cv::Matx33d K = CameraMatrix(camera);
+  const double fx = K(0, 0), fy = K(1, 1), cx = K(0, 2), cy = K(1, 2);
+  auto count = [&](const Pose2& T, std::vector<int>* in) {
+    const double c = std::cos(T.yaw()), s = std::sin(T.yaw());
+    int k = 0;
+    for (int i = 0; i < n; ++i) {
+      const cv::Point3d& X = object[static_cast<size_t>(i)];
+      const double dx = X.x - T.x(), dy = X.y - T.y();
+      const double forward = c * dx + s * dy;
+      if (forward < 0.1) continue;
+      const double u = cx + fx * (s * dx - c * dy) / forward, v = cy + fy * (camera.height_m - X.z) / forward;
+      const double eu = u - image[static_cast<size_t>(i)].x, ev = v - image[static_cast<size_t>(i)].y;
+      if (eu * eu + ev * ev > t2) continue;
+      ++k;
+      if (in) in->push_back(i);
+    }
+    return k;
+  };
+  // At least this many samples: the adaptive count trusts the inlier share of the best pose
+  // so far, which a noisy two-point pose underestimates.
+  constexpr int kMinIterations = 100;
+  cv::RNG& rng = cv::theRNG();
+  int best = 0, needed = iterations;
+  for (int it = 0; it < needed && it < iterations; ++it) {
+    const int i = rng.uniform(0, n);
+    int j = rng.uniform(0, n - 1);
+    if (j >= i) ++j;
+    Pose2 T;
+    if (!PlanarPoseFromTwoPoints(object[static_cast<size_t>(i)], image[static_cast<size_t>(i)], object[static_cast<size_t>(j)],
+                                 image[static_cast<size_t>(j)], camera, threshold_px, &T)) {
+      continue;
+    }
+    int k = count(T, nullptr);
+    if (k <= best) continue;
+    // Local optimisation (LO-RANSAC): a two-point pose is only as good as its two image rows,
+    // so a new best is refined on the correspondences near it and kept when that explains more.
+    const Pose2 refined = RefinePlanarPose(object, image, T, camera, 2.0 * threshold_px, nullptr);
+    if (const int kr = count(refined, nullptr); kr > k) {
+      k = kr;
+      T = refined;
+    }
+    best = k;
+    *best_pose = T;
+    const double w = static_cast<double>(k) / n;
+    if (w >= 1.0) break;
+    needed = std::max(kMinIterations, static_cast<int>(std::ceil(std::log(0.01) / std::log(1.0 - w * w))));
+  }
+  if (best < 2) return false;
+  best_inliers->clear();
+  count(*best_pose, best_inliers);
+  return true;
+}
+
+}  // namespace
+
 RansacPlanarPose PlanarPoseByRansac(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const map::CameraModel& camera,
-                                    double threshold_px, int iterations) {
+                                    double threshold_px, int iterations, const std::string& solver) {
   RansacPlanarPose p;
-  cv::Vec3d rvec, tvec;
   std::vector<int> inliers;
-  // AP3P minimal samples (4 points) need far fewer iterations than EPnP's 5 at the inlier
-  // ratios here (often below a half).
-  p.found = cv::solvePnPRansac(object, image, CameraMatrix(camera), cv::noArray(), rvec, tvec, false, iterations, static_cast<float>(threshold_px),
-                               0.99, inliers, cv::SOLVEPNP_AP3P);
+  if (solver == "planar2") {
+    p.found = TwoPointPlanarRansac(object, image, camera, threshold_px, iterations, &p.T_map_camera, &inliers);
+    p.height_m = camera.height_m;
+  } else {
+    // AP3P minimal samples (4 points) need far fewer iterations than EPnP's 5 at the inlier
+    // ratios here (often below a half).
+    cv::Vec3d rvec, tvec;
+    p.found = cv::solvePnPRansac(object, image, CameraMatrix(camera), cv::noArray(), rvec, tvec, false, iterations, static_cast<float>(threshold_px),
+                                 0.99, inliers, cv::SOLVEPNP_AP3P);
+    if (p.found) {
+      double tilt = 0.0;
+      CameraFromPnp(rvec, tvec, &p.T_map_camera, &p.height_m, &tilt);
+    }
+  }
   for (const int i : inliers) {
     p.object.push_back(object[static_cast<size_t>(i)]);
     p.image.push_back(image[static_cast<size_t>(i)]);
   }
   if (!p.found) return p;
-  double tilt = 0.0;
-  CameraFromPnp(rvec, tvec, &p.T_map_camera, &p.height_m, &tilt);
   // The 6-DoF solution is not quite level: the planar refinement starts with a wide inlier
   // threshold and narrows it.
   for (const double f : {3.0, 2.0, 1.0}) p.T_map_camera = RefinePlanarPose(p.object, p.image, p.T_map_camera, camera, f * threshold_px, nullptr);
@@ -911,6 +1018,9 @@ void CheckLocalizerConfig(const LocalizerConfig& c) {
                                                 {"min_ransac_inliers", c.min_ransac_inliers}, {"min_inliers", c.min_inliers}};
   for (const auto& [name, v] : counts) {
     if (v < 1) throw std::invalid_argument(std::string("localize.") + name + " must be at least 1, not " + std::to_string(v));
+  }
+  if (c.ransac_solver != "planar2" && c.ransac_solver != "ap3p") {
+    throw std::invalid_argument("localize.ransac_solver must be planar2 or ap3p, not '" + c.ransac_solver + "'");
   }
   if (c.retrieval != "tree" && c.retrieval != "classifier") {
     throw std::invalid_argument("localize.retrieval must be tree or classifier, not '" + c.retrieval + "'");
@@ -937,7 +1047,7 @@ void CheckLocalizerConfig(const LocalizerConfig& c) {
 
 PoseHypothesis SecondHypothesis(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const std::vector<int>& keypoint,
                                 const std::vector<int>& first_inliers, const map::CameraModel& camera, double threshold_px, int iterations,
-                                int min_inliers, double max_height_error_m) {
+                                int min_inliers, double max_height_error_m, const std::string& solver) {
   PoseHypothesis h;
   const std::set<int> taken = KeypointsOf(first_inliers, keypoint);
   std::vector<cv::Point3d> o;
@@ -948,7 +1058,7 @@ PoseHypothesis SecondHypothesis(const std::vector<cv::Point3d>& object, const st
     q.push_back(image[i]);
   }
   if (static_cast<int>(o.size()) < std::max(4, min_inliers)) return h;
-  const RansacPlanarPose p = PlanarPoseByRansac(o, q, camera, threshold_px, iterations);
+  const RansacPlanarPose p = PlanarPoseByRansac(o, q, camera, threshold_px, iterations, solver);
   if (!p.found || static_cast<int>(p.object.size()) < min_inliers) return h;
   if (std::abs(p.height_m - camera.height_m) > max_height_error_m) return h;  // not a pose the robot can be in
   h.T_map_camera = p.T_map_camera;
@@ -989,11 +1099,7 @@ void Localizer::MatchByProjection(const perception::ImageFeatures& query, const 
       const float d = static_cast<float>(cv::hal::normHamming(query.descriptors.ptr<uchar>(k), other.ptr<uchar>(keypoint), query.descriptors.cols));
       return d * d;
     }
-    const float* a = query.descriptors.ptr<float>(k);
-    const float* b = other.ptr<float>(keypoint);
-    float sum = 0.0f;
-    for (int i = 0; i < query.descriptors.cols; ++i) sum += (a[i] - b[i]) * (a[i] - b[i]);
-    return sum;
+    return perception::SquaredDistance(query.descriptors.ptr<float>(k), other.ptr<float>(keypoint), query.descriptors.cols);
   };
   const float ratio2 = static_cast<float>(config_.projection_ratio * config_.projection_ratio);
   for (size_t v = 0; v < images_.size(); ++v) {

@@ -72,6 +72,10 @@ struct LocalizerConfig {
   bool pooled_support = true;
   double ransac_reprojection_px = 4.0;  ///< inlier threshold (RANSAC and the final pose) [px]
   int ransac_iterations = 1000;
+  /// Minimal solver of the first hypothesis: "planar2" (two points of a level camera at the
+  /// known height, each placed in the camera's floor plane by its image row; docs) or "ap3p"
+  /// (OpenCV's 6-DoF AP3P, four points, then made level).
+  std::string ransac_solver = "planar2";
   double max_height_error_m = 0.3;  ///< the solved camera must be this close to the camera height [m]
   double max_tilt_rad = 0.12;       ///< ...and this close to level (cameras are mounted level) [rad]
   double max_offset_from_nearest_m = 6.0;   ///< ...and this close to the nearest image's camera [m]
@@ -83,13 +87,14 @@ struct LocalizerConfig {
   std::uint64_t seed = 11;          ///< RANSAC seed
   /// Features for localization: SIFT like the classifier's (the vocabulary is shared), but
   /// with a lower contrast threshold: rendered walls are low in texture, and geometry needs
-  /// every keypoint it can get.
+  /// every keypoint it can get (0.003 against 0.005: +1 to +5 in 100 within the bar on the
+  /// paper-floor maps, measured in docs/localization.md).
   perception::FeatureConfig features = LocalizationFeatures();
   perception::MatchConfig matching = LocalizationMatching();
 
   static perception::FeatureConfig LocalizationFeatures() {
     perception::FeatureConfig f;
-    f.sift_contrast = 0.005;
+    f.sift_contrast = 0.003;
     f.max_features = 2000;
     return f;
   }
@@ -136,6 +141,7 @@ void VisitConfig(LocalizerConfig& c, V&& v) {
   v("pooled_support", c.pooled_support, "...counted over every place's whole-image matches, once per query keypoint (false: the place's own)");
   v("ransac_reprojection_px", c.ransac_reprojection_px, "PnP RANSAC inlier threshold [px]");
   v("ransac_iterations", c.ransac_iterations, "PnP RANSAC iterations");
+  v("ransac_solver", c.ransac_solver, "PnP RANSAC minimal solver: planar2 (two points, level camera) or ap3p (OpenCV, 6-DoF)");
   v("max_height_error_m", c.max_height_error_m, "solved camera height must be this close [m]");
   v("max_tilt_rad", c.max_tilt_rad, "solved camera must be this close to level [rad]");
   v("max_offset_from_nearest_m", c.max_offset_from_nearest_m, "solved camera must be this close to the nearest image's [m]");
@@ -227,9 +233,12 @@ std::vector<int> PlanarInliers(const std::vector<cv::Point3d>& object, const std
 std::vector<int> KeypointInliers(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const std::vector<int>& keypoint,
                                  const Pose2& T, const map::CameraModel& camera, double inlier_px);
 
-/// PnP-RANSAC (AP3P minimal samples) on 2D-3D correspondences, made a planar pose of a level
-/// camera and refined on the RANSAC inliers with a narrowing threshold (3, 2, 1 x
-/// `threshold_px`). `found` is false when RANSAC finds no solution.
+/// PnP-RANSAC on 2D-3D correspondences, giving a planar pose of a level camera refined on the
+/// RANSAC inliers with a narrowing threshold (3, 2, 1 x `threshold_px`). `solver` "planar2":
+/// two-point samples of a level camera at the camera height (PlanarPoseFromTwoPoints), scored
+/// by the planar reprojection error; "ap3p": OpenCV's solvePnPRansac with AP3P, its 6-DoF
+/// solution made level. `found` is false when RANSAC finds no solution. RANSAC's random draws
+/// come from OpenCV's RNG (cv::setRNGSeed).
 struct RansacPlanarPose {
   bool found = false;
   Pose2 T_map_camera;
@@ -238,7 +247,17 @@ struct RansacPlanarPose {
   std::vector<cv::Point2d> image;
 };
 RansacPlanarPose PlanarPoseByRansac(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const map::CameraModel& camera,
-                                    double threshold_px, int iterations);
+                                    double threshold_px, int iterations, const std::string& solver = "planar2");
+
+/// The minimal solver of "planar2": a level camera at the known height sees a point of known
+/// height at image row v at the distance fy (h - Z) / (v - cy) along its optical axis, and
+/// its column then gives the point's offset to the side: one correspondence places the point
+/// in the camera's horizontal frame, and two fix (x, y, yaw) as a 2D rigid motion. False when
+/// either point is too near the horizon row (`min_row_offset_px`) to give a distance, or the
+/// two distances disagree with the points' spacing by more than the error `threshold_px`
+/// pixels would make.
+bool PlanarPoseFromTwoPoints(const cv::Point3d& X1, const cv::Point2d& x1, const cv::Point3d& X2, const cv::Point2d& x2,
+                             const map::CameraModel& camera, double threshold_px, Pose2* T_map_camera, double min_row_offset_px = 4.0);
 
 /// Throws std::invalid_argument naming the first field of `config` that cannot work.
 void CheckLocalizerConfig(const LocalizerConfig& config);
@@ -252,10 +271,10 @@ struct PoseHypothesis {
 /// The runner-up to a pose: PnP-RANSAC on the correspondences whose query keypoint
 /// (`keypoint[i]`) is not one of `first_inliers`' keypoints, refined as a planar pose, its
 /// support counted over all of them (KeypointInliers). Not found when RANSAC keeps fewer than
-/// `min_inliers` or the camera is not at the camera height.
+/// `min_inliers` or the camera is not at the camera height (`solver` as PlanarPoseByRansac's).
 PoseHypothesis SecondHypothesis(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const std::vector<int>& keypoint,
-                                const std::vector<int>& first_inliers,
-                                const map::CameraModel& camera, double threshold_px, int iterations, int min_inliers, double max_height_error_m);
+                                const std::vector<int>& first_inliers, const map::CameraModel& camera, double threshold_px, int iterations,
+                                int min_inliers, double max_height_error_m, const std::string& solver = "planar2");
 
 /// The fundamental matrix two projection matrices imply: x_b^T F x_a = 0.
 cv::Matx33d FundamentalFromProjections(const cv::Matx34d& Pa, const cv::Matx34d& Pb);

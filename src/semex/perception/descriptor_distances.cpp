@@ -59,6 +59,15 @@ __attribute__((target("avx2,fma"))) float Dot(const float* x, const float* y, in
   return Sum1(acc);
 }
 
+__attribute__((target("avx2,fma"))) float SquaredDistanceAvx2(const float* x, const float* y, int dim) {
+  __m256 acc = _mm256_setzero_ps();
+  for (int k = 0; k < dim; k += 8) {
+    const __m256 d = _mm256_sub_ps(_mm256_loadu_ps(x + k), _mm256_loadu_ps(y + k));
+    acc = _mm256_fmadd_ps(d, d, acc);
+  }
+  return Sum1(acc);
+}
+
 __attribute__((target("avx2,fma"))) void DotsAvx2(const float* a, int na, const float* b, int nb, int dim, float* out) {
   const size_t stride = static_cast<size_t>(nb);
   int i = 0;
@@ -131,6 +140,15 @@ bool SquaredDistancesUseAvx2(int dim) {
   (void)dim;
   return false;
 #endif
+}
+
+float SquaredDistance(const float* a, const float* b, int dim) {
+#if SEMEX_HAVE_AVX2_KERNEL
+  if (SquaredDistancesUseAvx2(dim)) return SquaredDistanceAvx2(a, b, dim);
+#endif
+  float s = 0.f;
+  for (int k = 0; k < dim; ++k) s += (a[k] - b[k]) * (a[k] - b[k]);
+  return s;
 }
 
 void SquaredDistancesPortable(const float* a, int na, const float* b, int nb, int dim, std::vector<float>* out) {

@@ -16,6 +16,9 @@ namespace semex::perception {
 /// the library itself is built for the baseline x86-64 that Debian targets), else Eigen.
 void SquaredDistances(const float* a, int na, const float* b, int nb, int dim, std::vector<float>* out);
 
+/// One squared distance, on the same paths (for matching a few descriptors at a time).
+float SquaredDistance(const float* a, const float* b, int dim);
+
 /// The same on the portable path only (for tests and for comparison).
 void SquaredDistancesPortable(const float* a, int na, const float* b, int nb, int dim, std::vector<float>* out);
 

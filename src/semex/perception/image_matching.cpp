@@ -12,54 +12,51 @@
 namespace semex::perception {
 namespace {
 
-// The two nearest train rows of every query row, both ways. Float (SIFT) descriptors: one
+// The k nearest train rows of every query row, both ways. Float (SIFT) descriptors: one
 // pass over all pairs gives all squared distances, |q|^2 + |t|^2 - 2 q.t, in both directions
 // at once (SquaredDistances). OpenCV's SIFT descriptors hold whole numbers, so every sum
 // there is an integer below 2^24 and exact in float: the distances, and so the matches (ties
 // go to the lower index, as in OpenCV's brute-force matcher), are those of cv::BFMatcher, at
 // a fraction of the cost.
 // Binary descriptors go through the brute-force Hamming matcher.
-struct Knn2Both {
+struct KnnBoth {
   std::vector<std::vector<cv::DMatch>> ab, ba;
 };
 
-Knn2Both Knn2(const ImageFeatures& q, const ImageFeatures& t, bool both_ways) {
-  Knn2Both out;
-  if (q.binary || q.descriptors.type() != CV_32F || !q.descriptors.isContinuous() || !t.descriptors.isContinuous()) {
+KnnBoth Knn(const ImageFeatures& q, const ImageFeatures& t, int k, bool both_ways) {
+  KnnBoth out;
+  if (q.binary || q.descriptors.type() != CV_32F || t.descriptors.type() != CV_32F || !q.descriptors.isContinuous() ||
+      !t.descriptors.isContinuous()) {
     cv::BFMatcher matcher(q.binary ? cv::NORM_HAMMING : cv::NORM_L2);
-    matcher.knnMatch(q.descriptors, t.descriptors, out.ab, 2);
-    if (both_ways) matcher.knnMatch(t.descriptors, q.descriptors, out.ba, 2);
+    matcher.knnMatch(q.descriptors, t.descriptors, out.ab, k);
+    if (both_ways) matcher.knnMatch(t.descriptors, q.descriptors, out.ba, k);
     return out;
   }
   const int nq = q.descriptors.rows, nt = t.descriptors.rows;
   std::vector<float> distances;
   SquaredDistances(q.descriptors.ptr<float>(), nq, t.descriptors.ptr<float>(), nt, q.descriptors.cols, &distances);
   auto D = [&](int i, int j) { return distances[static_cast<size_t>(i) * static_cast<size_t>(nt) + static_cast<size_t>(j)]; };
-  auto top2 = [](auto&& get, int n, int self, std::vector<cv::DMatch>* row) {
-    int i1 = -1, i2 = -1;
-    float d1 = 0.f, d2 = 0.f;
+  // The k nearest in order; an equal distance goes after those already kept, so ties go to
+  // the lower index, as in OpenCV's brute-force matcher.
+  std::vector<std::pair<float, int>> kept;
+  auto nearest = [&](auto&& get, int n, int self, std::vector<cv::DMatch>* row) {
+    kept.clear();
     for (int j = 0; j < n; ++j) {
       const float d = std::max(0.f, get(j));
-      if (i1 < 0 || d < d1) {
-        i2 = i1;
-        d2 = d1;
-        i1 = j;
-        d1 = d;
-      } else if (i2 < 0 || d < d2) {
-        i2 = j;
-        d2 = d;
-      }
+      if (static_cast<int>(kept.size()) == k && !(d < kept.back().first)) continue;
+      if (static_cast<int>(kept.size()) < k) kept.emplace_back(d, j);
+      size_t p = kept.size() - 1;
+      for (; p > 0 && kept[p - 1].first > d; --p) kept[p] = kept[p - 1];
+      kept[p] = {d, j};
     }
-    for (const auto& [i, d] : {std::pair<int, float>{i1, d1}, std::pair<int, float>{i2, d2}}) {
-      if (i < 0) continue;
-      row->emplace_back(self, i, std::sqrt(d));
-    }
+    row->reserve(kept.size());
+    for (const auto& [d, j] : kept) row->emplace_back(self, j, std::sqrt(d));
   };
   out.ab.resize(static_cast<size_t>(nq));
-  for (int i = 0; i < nq; ++i) top2([&](int j) { return D(i, j); }, nt, i, &out.ab[static_cast<size_t>(i)]);
+  for (int i = 0; i < nq; ++i) nearest([&](int j) { return D(i, j); }, nt, i, &out.ab[static_cast<size_t>(i)]);
   if (both_ways) {
     out.ba.resize(static_cast<size_t>(nt));
-    for (int j = 0; j < nt; ++j) top2([&](int i) { return D(i, j); }, nq, j, &out.ba[static_cast<size_t>(j)]);
+    for (int j = 0; j < nt; ++j) nearest([&](int i) { return D(i, j); }, nq, j, &out.ba[static_cast<size_t>(j)]);
   }
   return out;
 }
@@ -75,6 +72,13 @@ std::vector<int> RatioBest(const std::vector<std::vector<cv::DMatch>>& knn, doub
 
 }  // namespace
 
+std::vector<std::vector<cv::DMatch>> NearestDescriptors(const ImageFeatures& a, const ImageFeatures& b, int k,
+                                                        std::vector<std::vector<cv::DMatch>>* reverse) {
+  KnnBoth knn = Knn(a, b, k, reverse != nullptr);
+  if (reverse) *reverse = std::move(knn.ba);
+  return std::move(knn.ab);
+}
+
 void CheckMatchConfig(const MatchConfig& c) {
   if (c.geometric_method != "ransac" && c.geometric_method != "usac_fast") {
     throw std::invalid_argument("geometric_method must be ransac or usac_fast, not '" + c.geometric_method + "'");
@@ -88,7 +92,7 @@ std::vector<cv::DMatch> MatchFeatures(const ImageFeatures& a, const ImageFeature
       a.descriptors.type() != b.descriptors.type()) {
     return out;
   }
-  const Knn2Both knn = Knn2(a, b, c.mutual);
+  const KnnBoth knn = Knn(a, b, 2, c.mutual);
   const auto& ab = knn.ab;
   const std::vector<int> best_ab = RatioBest(ab, c.ratio, static_cast<int>(a.size()));
   std::vector<int> best_ba;

@@ -45,6 +45,13 @@ void CheckMatchConfig(const MatchConfig& config);
 /// Features of different types, or empty ones, give no matches.
 std::vector<cv::DMatch> MatchFeatures(const ImageFeatures& a, const ImageFeatures& b, const MatchConfig& config);
 
+/// The `k` nearest descriptors of `b` for every keypoint of `a`, nearest first (ties to the
+/// lower index): what cv::BFMatcher::knnMatch gives, from one pass over all pairs for float
+/// descriptors (descriptor_distances.hpp). `reverse`, when given, receives the same for `b`
+/// against `a`, from the same distances.
+std::vector<std::vector<cv::DMatch>> NearestDescriptors(const ImageFeatures& a, const ImageFeatures& b, int k,
+                                                        std::vector<std::vector<cv::DMatch>>* reverse = nullptr);
+
 /// The paper's similarity in [0, 1]; 0 when either image has no features.
 double ImageSimilarity(const ImageFeatures& a, const ImageFeatures& b, const MatchConfig& config);
 

@@ -48,8 +48,9 @@ struct CameraConfig {
   double hfov_rad = 2.0943951;      ///< horizontal field of view (120 deg: 3 views cover 360) [rad]
   int views = 3;                    ///< views per node, evenly spread over the full circle
   /// Views per node for the map's localization images only (not classified), evenly spread
-  /// and turned half a spacing from the classified ones: with 3 and 3, a view every 60 deg.
-  int localization_views = 3;
+  /// and turned half their spacing: with 3 and 9, twelve views per node, one every 40 deg
+  /// from 20 deg besides the classified 0, 120 and 240 (docs/localization.md measures 3 and 9).
+  int localization_views = 9;
   double height_m = 1.0;            ///< optical centre above the floor [m]
   double max_depth_m = 30.0;        ///< depth beyond this reads 0 (no stereo match) [m]
   double noise_stddev = 2.0;        ///< per-pixel sensor noise [grey levels]
