@@ -926,26 +926,7 @@ bool TwoPointPlanarRansac(const std::vector<cv::Point3d>& object, const std::vec
                           double threshold_px, int iterations, Pose2* best_pose, std::vector<int>* best_inliers) {
   const int n = static_cast<int>(object.size());
   if (n < 2) return false;
-  const double t2 = threshold_px * threshold_px;
-  // The planar projection of every correspondence, written out: it runs n times per hypothesis.
-  const cv::Matx33d K = CameraMatrix(camera);
-  const double fx = K(0, 0), fy = K(1, 1), cx = K(0, 2), cy = K(1, 2);
-  auto count = [&](const Pose2& T, std::vector<int>* in) {
-    const double c = std::cos(T.yaw()), s = std::sin(T.yaw());
-    int k = 0;
-    for (int i = 0; i < n; ++i) {
-      const cv::Point3d& X = object[static_cast<size_t>(i)];
-      const double dx = X.x - T.x(), dy = X.y - T.y();
-      const double forward = c * dx + s * dy;
-      if (forward < 0.1) continue;
-      const double u = cx + fx * (s * dx - c * dy) / forward, v = cy + fy * (camera.height_m - X.z) / forward;
-      const double eu = u - image[static_cast<size_t>(i)].x, ev = v - image[static_cast<size_t>(i)].y;
-      if (eu * eu + ev * ev > t2) continue;
-      ++k;
-      if (in) in->push_back(i);
-    }
-    return k;
-  };
+  auto count = [&](const Pose2& T) { return static_cast<int>(PlanarInliers(object, image, T, camera, threshold_px).size()); };
   // At least this many samples: the adaptive count trusts the inlier share of the best pose
   // so far, which a noisy two-point pose underestimates.
   constexpr int kMinIterations = 100;
@@ -960,12 +941,12 @@ bool TwoPointPlanarRansac(const std::vector<cv::Point3d>& object, const std::vec
                                  image[static_cast<size_t>(j)], camera, threshold_px, &T)) {
       continue;
     }
-    int k = count(T, nullptr);
+    int k = count(T);
     if (k <= best) continue;
     // Local optimisation (LO-RANSAC): a two-point pose is only as good as its two image rows,
     // so a new best is refined on the correspondences near it and kept when that explains more.
     const Pose2 refined = RefinePlanarPose(object, image, T, camera, 2.0 * threshold_px, nullptr);
-    if (const int kr = count(refined, nullptr); kr > k) {
+    if (const int kr = count(refined); kr > k) {
       k = kr;
       T = refined;
     }
@@ -976,8 +957,7 @@ bool TwoPointPlanarRansac(const std::vector<cv::Point3d>& object, const std::vec
     needed = std::max(kMinIterations, static_cast<int>(std::ceil(std::log(0.01) / std::log(1.0 - w * w))));
   }
   if (best < 2) return false;
-  best_inliers->clear();
-  count(*best_pose, best_inliers);
+  *best_inliers = PlanarInliers(object, image, *best_pose, camera, threshold_px);
   return true;
 }
 
@@ -1006,8 +986,8 @@ RansacPlanarPose PlanarPoseByRansac(const std::vector<cv::Point3d>& object, cons
     p.image.push_back(image[static_cast<size_t>(i)]);
   }
   if (!p.found) return p;
-  // The 6-DoF solution is not quite level: the planar refinement starts with a wide inlier
-  // threshold and narrows it.
+  // AP3P's 6-DoF solution is not quite level, and a two-point pose is only as good as its two
+  // rows: the planar refinement starts with a wide inlier threshold and narrows it.
   for (const double f : {3.0, 2.0, 1.0}) p.T_map_camera = RefinePlanarPose(p.object, p.image, p.T_map_camera, camera, f * threshold_px, nullptr);
   return p;
 }
