@@ -69,52 +69,34 @@ __attribute__((target("avx2,fma"))) float SquaredDistanceAvx2(const float* x, co
 }
 
 __attribute__((target("avx2,fma"))) void DotsAvx2(const float* a, int na, const float* b, int nb, int dim, float* out) {
+  constexpr int kRows = 3, kCols = 4;
   const size_t stride = static_cast<size_t>(nb);
   int i = 0;
-  for (; i + 3 <= na; i += 3) {
-    const float* a0 = a + static_cast<size_t>(i) * dim;
-    const float* a1 = a0 + dim;
-    const float* a2 = a1 + dim;
-    float* o0 = out + static_cast<size_t>(i) * stride;
-    float* o1 = o0 + stride;
-    float* o2 = o1 + stride;
+  for (; i + kRows <= na; i += kRows) {
+    const float* ar[kRows];
+    float* o[kRows];
+    for (int r = 0; r < kRows; ++r) {
+      ar[r] = a + static_cast<size_t>(i + r) * dim;
+      o[r] = out + static_cast<size_t>(i + r) * stride;
+    }
     int j = 0;
-    for (; j + 4 <= nb; j += 4) {
-      const float* b0 = b + static_cast<size_t>(j) * dim;
-      const float* b1 = b0 + dim;
-      const float* b2 = b1 + dim;
-      const float* b3 = b2 + dim;
-      __m256 c00 = _mm256_setzero_ps(), c01 = c00, c02 = c00, c03 = c00;
-      __m256 c10 = c00, c11 = c00, c12 = c00, c13 = c00;
-      __m256 c20 = c00, c21 = c00, c22 = c00, c23 = c00;
-      for (int k = 0; k < dim; k += 8) {
-        const __m256 x0 = _mm256_loadu_ps(a0 + k), x1 = _mm256_loadu_ps(a1 + k), x2 = _mm256_loadu_ps(a2 + k);
-        __m256 y = _mm256_loadu_ps(b0 + k);
-        c00 = _mm256_fmadd_ps(x0, y, c00);
-        c10 = _mm256_fmadd_ps(x1, y, c10);
-        c20 = _mm256_fmadd_ps(x2, y, c20);
-        y = _mm256_loadu_ps(b1 + k);
-        c01 = _mm256_fmadd_ps(x0, y, c01);
-        c11 = _mm256_fmadd_ps(x1, y, c11);
-        c21 = _mm256_fmadd_ps(x2, y, c21);
-        y = _mm256_loadu_ps(b2 + k);
-        c02 = _mm256_fmadd_ps(x0, y, c02);
-        c12 = _mm256_fmadd_ps(x1, y, c12);
-        c22 = _mm256_fmadd_ps(x2, y, c22);
-        y = _mm256_loadu_ps(b3 + k);
-        c03 = _mm256_fmadd_ps(x0, y, c03);
-        c13 = _mm256_fmadd_ps(x1, y, c13);
-        c23 = _mm256_fmadd_ps(x2, y, c23);
+    for (; j + kCols <= nb; j += kCols) {
+      __m256 c[kRows][kCols];
+      for (auto& row : c) {
+        for (__m256& x : row) x = _mm256_setzero_ps();
       }
-      _mm_storeu_ps(o0 + j, Sum4(c00, c01, c02, c03));
-      _mm_storeu_ps(o1 + j, Sum4(c10, c11, c12, c13));
-      _mm_storeu_ps(o2 + j, Sum4(c20, c21, c22, c23));
+      for (int k = 0; k < dim; k += 8) {
+        __m256 x[kRows];
+        for (int r = 0; r < kRows; ++r) x[r] = _mm256_loadu_ps(ar[r] + k);
+        for (int q = 0; q < kCols; ++q) {
+          const __m256 y = _mm256_loadu_ps(b + static_cast<size_t>(j + q) * dim + k);
+          for (int r = 0; r < kRows; ++r) c[r][q] = _mm256_fmadd_ps(x[r], y, c[r][q]);
+        }
+      }
+      for (int r = 0; r < kRows; ++r) _mm_storeu_ps(o[r] + j, Sum4(c[r][0], c[r][1], c[r][2], c[r][3]));
     }
     for (; j < nb; ++j) {
-      const float* bj = b + static_cast<size_t>(j) * dim;
-      o0[j] = Dot(a0, bj, dim);
-      o1[j] = Dot(a1, bj, dim);
-      o2[j] = Dot(a2, bj, dim);
+      for (int r = 0; r < kRows; ++r) o[r][j] = Dot(ar[r], b + static_cast<size_t>(j) * dim, dim);
     }
   }
   for (; i < na; ++i) {
