@@ -182,5 +182,16 @@ TEST(NearestDescriptors, EqualTheBruteForceMatchersKnn) {
   }
 }
 
+// Descriptors of different lengths are an error OpenCV's matcher reports, not a read past
+// the shorter rows.
+TEST(NearestDescriptors, RefusesDescriptorsOfDifferentLengths) {
+  ImageFeatures a, b;
+  a.descriptors = cv::Mat::ones(3, 128, CV_32F);
+  b.descriptors = cv::Mat::ones(3, 64, CV_32F);
+  a.keypoints.resize(3);
+  b.keypoints.resize(3);
+  EXPECT_THROW(NearestDescriptors(a, b, 2), cv::Exception);
+}
+
 }  // namespace
 }  // namespace semex::perception

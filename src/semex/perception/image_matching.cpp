@@ -25,8 +25,10 @@ struct KnnBoth {
 
 KnnBoth Knn(const ImageFeatures& q, const ImageFeatures& t, int k, bool both_ways) {
   KnnBoth out;
-  if (q.binary || q.descriptors.type() != CV_32F || t.descriptors.type() != CV_32F || !q.descriptors.isContinuous() ||
-      !t.descriptors.isContinuous()) {
+  // Anything but two continuous float sets of one length: OpenCV's matcher (which also reports
+  // mismatched descriptors).
+  if (q.binary || q.descriptors.type() != CV_32F || t.descriptors.type() != CV_32F || q.descriptors.cols != t.descriptors.cols ||
+      !q.descriptors.isContinuous() || !t.descriptors.isContinuous()) {
     cv::BFMatcher matcher(q.binary ? cv::NORM_HAMMING : cv::NORM_L2);
     matcher.knnMatch(q.descriptors, t.descriptors, out.ab, k);
     if (both_ways) matcher.knnMatch(t.descriptors, q.descriptors, out.ba, k);
