@@ -16,6 +16,7 @@
 
 #include "semex/base/atomic_file.hpp"
 #include "semex/base/error.hpp"
+#include "semex/perception/histogram_kernels.hpp"
 
 namespace semex::perception {
 namespace {
@@ -23,65 +24,6 @@ namespace {
 constexpr char kMagic[8] = {'S', 'E', 'M', 'E', 'X', 'M', 'D', 'L'};
 
 void Quiet(const char*) {}
-
-// A histogram's non-zero entries, with the totals the kernels need for the rest.
-struct SparseHistogram {
-  std::vector<int> index;
-  std::vector<float> value;
-};
-
-SparseHistogram Sparse(const std::vector<float>& h) {
-  SparseHistogram s;
-  for (size_t k = 0; k < h.size(); ++k) {
-    if (h[k] != 0.f) {
-      s.index.push_back(static_cast<int>(k));
-      s.value.push_back(h[k]);
-    }
-  }
-  return s;
-}
-
-struct DenseTotals {
-  double sum = 0.0, squares = 0.0;
-};
-
-DenseTotals Totals(const std::vector<float>& h) {
-  DenseTotals t;
-  for (const float x : h) {
-    t.sum += x;
-    t.squares += static_cast<double>(x) * x;
-  }
-  return t;
-}
-
-// Distance under the kernel's metric (rbf: squared Euclidean; chi2: chi-square), or the
-// kernel value itself for histogram intersection, between a sparse histogram `a` and a dense
-// non-negative one `b`. Exact, and linear in a's non-zeros: where a is zero the chi2 term is
-// b and the rbf term b^2, which the dense side's totals give all at once; the intersection
-// term is zero.
-double KernelBase(const std::string& kernel, const SparseHistogram& a, const float* b, const DenseTotals& bt) {
-  double s = 0.0;
-  if (kernel == "rbf") {
-    double b_sq_seen = 0.0;
-    for (size_t i = 0; i < a.index.size(); ++i) {
-      const double y = b[a.index[i]], d = a.value[i] - y;
-      s += d * d;
-      b_sq_seen += y * y;
-    }
-    s += std::max(0.0, bt.squares - b_sq_seen);
-  } else if (kernel == "chi2") {
-    double b_seen = 0.0;
-    for (size_t i = 0; i < a.index.size(); ++i) {
-      const double x = a.value[i], y = b[a.index[i]], d = x - y;
-      s += d * d / (x + y);  // x > 0, y >= 0
-      b_seen += y;
-    }
-    s += std::max(0.0, bt.sum - b_seen);
-  } else {
-    for (size_t i = 0; i < a.index.size(); ++i) s += std::min(static_cast<double>(a.value[i]), static_cast<double>(b[a.index[i]]));
-  }
-  return s;
-}
 
 double KernelValue(const std::string& kernel, double base, double gamma) {
   return kernel == "intersection" ? base : std::exp(-gamma * base);
@@ -205,6 +147,7 @@ struct PlaceClassifier::Impl {
   std::vector<std::vector<double>> sv_coef;      // [nr_class - 1][l]
   std::vector<std::vector<float>> sv_hist;       // [l][K]
   std::vector<DenseTotals> sv_totals;            // [l], for the sparse kernel
+  std::vector<float> sv_bin_major;               // [K][l]: sv_hist bin by bin, for KernelBases
   // The libsvm view of it (points into the vectors above).
   std::vector<svm_node> sv_nodes;                // 2 per SV: {0, i+1}, {-1, 0}
   std::vector<svm_node*> sv_ptrs;
@@ -215,6 +158,7 @@ struct PlaceClassifier::Impl {
     const int l = static_cast<int>(sv_hist.size());
     sv_totals.clear();
     for (const std::vector<float>& h : sv_hist) sv_totals.push_back(Totals(h));
+    sv_bin_major = BinMajor(sv_hist);
     sv_nodes.assign(static_cast<size_t>(2 * l), svm_node{-1, 0.0});
     sv_ptrs.resize(static_cast<size_t>(l));
     for (int i = 0; i < l; ++i) {
@@ -402,11 +346,9 @@ std::vector<double> PlaceClassifier::Probabilities(const std::vector<float>& h) 
   if (static_cast<int>(h.size()) != K) throw std::invalid_argument("histogram size differs from the model's");
   std::vector<svm_node> x(static_cast<size_t>(l) + 2);
   x[0] = {0, 0.0};
-  const SparseHistogram q = Sparse(h);
-  for (int i = 0; i < l; ++i) {
-    const double base = KernelBase(m.config.kernel, q, m.sv_hist[static_cast<size_t>(i)].data(), m.sv_totals[static_cast<size_t>(i)]);
-    x[static_cast<size_t>(i) + 1] = {i + 1, KernelValue(m.config.kernel, base, m.gamma)};
-  }
+  std::vector<double> bases;
+  KernelBases(m.config.kernel, Sparse(h), m.sv_bin_major, m.sv_totals, &bases);
+  for (int i = 0; i < l; ++i) x[static_cast<size_t>(i) + 1] = {i + 1, KernelValue(m.config.kernel, bases[static_cast<size_t>(i)], m.gamma)};
   x[static_cast<size_t>(l) + 1] = {-1, 0.0};
   std::vector<double> p(static_cast<size_t>(m.nr_class));
   svm_predict_probability(&m.model, x.data(), p.data());
