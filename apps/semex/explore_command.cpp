@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "apps/semex/cli_util.hpp"
@@ -45,11 +46,17 @@ CoverageFigures Coverage(const world::World& w, const sim::SimRobot& robot, doub
   std::vector<std::uint8_t> seen(reach.size(), 0);
   const world::OccupancyGrid& g = w.grid;
   double path = 0.0;
+  std::optional<Eigen::Vector2d> last_cast;
   for (size_t k = 0; k < traj.size(); ++k) {
     if (k > 0) path += (traj[k].T_world_robot.translation() - traj[k - 1].T_world_robot.translation()).norm();
     if (k % 5 != 0 && k + 1 != traj.size()) continue;
     const Eigen::Vector2d o = traj[k].T_world_robot.translation();
-    for (int b = 0; b < 180; ++b) {
+    // The rays go all round, so a robot that has only turned (or stood) since the last cast
+    // sees exactly the cells it saw then: nothing to cast. Robots stand a lot (images at
+    // every node, looks round at doors).
+    const bool moved = !last_cast || *last_cast != o;
+    last_cast = o;
+    for (int b = 0; moved && b < 180; ++b) {
       const double a = b * M_PI / 90;
       const Eigen::Vector2d d(std::cos(a), std::sin(a));
       const sim::RayHit h = robot.Grid().Cast(o, d, range);
