@@ -182,6 +182,36 @@ TEST(NearestDescriptors, EqualTheBruteForceMatchersKnn) {
   }
 }
 
+// Equal distances (repeated descriptors, as a repeated texture gives) go to the lower index
+// both ways, as in the brute-force matcher; k < 1 is an error.
+TEST(NearestDescriptors, TiesGoToTheLowerIndexBothWays) {
+  ImageFeatures a, b;
+  a.descriptors = cv::Mat::zeros(4, 128, CV_32F);
+  b.descriptors = cv::Mat::zeros(6, 128, CV_32F);
+  for (int i = 0; i < 4; ++i) a.descriptors.at<float>(i, i % 2) = static_cast<float>(10 + i);
+  for (int j = 0; j < 6; ++j) b.descriptors.at<float>(j, (j / 2) % 2) = 11.f;  // rows 0,1 / 2,3 / 4,5 alike
+  a.keypoints.resize(4);
+  b.keypoints.resize(6);
+  cv::BFMatcher bf(cv::NORM_L2);
+  for (const int k : {1, 2, 3}) {
+    std::vector<std::vector<cv::DMatch>> ab, ba, got_ba;
+    bf.knnMatch(a.descriptors, b.descriptors, ab, k);
+    bf.knnMatch(b.descriptors, a.descriptors, ba, k);
+    std::vector<std::vector<cv::DMatch>> got_ab = NearestDescriptors(a, b, k, &got_ba);
+    for (const auto& [got, expected] : {std::pair{&got_ab, &ab}, std::pair{&got_ba, &ba}}) {
+      ASSERT_EQ(got->size(), expected->size());
+      for (size_t i = 0; i < got->size(); ++i) {
+        ASSERT_EQ((*got)[i].size(), (*expected)[i].size());
+        for (size_t j = 0; j < (*got)[i].size(); ++j) {
+          EXPECT_EQ((*got)[i][j].trainIdx, (*expected)[i][j].trainIdx) << "k " << k << ", row " << i << ", rank " << j;
+          EXPECT_FLOAT_EQ((*got)[i][j].distance, (*expected)[i][j].distance);
+        }
+      }
+    }
+  }
+  EXPECT_THROW(NearestDescriptors(a, b, 0), std::invalid_argument);
+}
+
 // Descriptors of different lengths are an error OpenCV's matcher reports, not a read past
 // the shorter rows.
 TEST(NearestDescriptors, RefusesDescriptorsOfDifferentLengths) {

@@ -25,9 +25,9 @@ std::vector<float> RowSquaredNorms(const float* x, int n, int dim) {
   return norms;
 }
 
-// D = |a|^2 + |b|^2 - 2 a.b from the dot products already in `out`.
-void DotsToDistances(const float* a, int na, const float* b, int nb, int dim, std::vector<float>* out) {
-  const std::vector<float> an = RowSquaredNorms(a, na, dim), bn = RowSquaredNorms(b, nb, dim);
+// D = |a|^2 + |b|^2 - 2 a.b from the squared norms and the dot products already in `out`.
+void DotsToDistances(const std::vector<float>& an, const std::vector<float>& bn, std::vector<float>* out) {
+  const int na = static_cast<int>(an.size()), nb = static_cast<int>(bn.size());
   for (int i = 0; i < na; ++i) {
     float* row = out->data() + static_cast<size_t>(i) * static_cast<size_t>(nb);
     for (int j = 0; j < nb; ++j) row[j] = an[static_cast<size_t>(i)] + bn[static_cast<size_t>(j)] - 2.0f * row[j];
@@ -106,6 +106,12 @@ __attribute__((target("avx2,fma"))) void DotsAvx2(const float* a, int na, const 
   }
 }
 
+std::vector<float> RowSquaredNormsAvx2(const float* x, int n, int dim) {
+  std::vector<float> norms(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) norms[static_cast<size_t>(i)] = Dot(x + static_cast<size_t>(i) * dim, x + static_cast<size_t>(i) * dim, dim);
+  return norms;
+}
+
 bool CpuHasAvx2Fma() {
   // GCC's check includes the operating system's support for the YMM registers (XCR0).
   static const bool has = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
@@ -139,7 +145,7 @@ void SquaredDistancesPortable(const float* a, int na, const float* b, int nb, in
   const Eigen::Map<const Rows> A(a, na, dim), B(b, nb, dim);
   Eigen::Map<Rows> D(out->data(), na, nb);
   D.noalias() = A * B.transpose();
-  DotsToDistances(a, na, b, nb, dim, out);
+  DotsToDistances(RowSquaredNorms(a, na, dim), RowSquaredNorms(b, nb, dim), out);
 }
 
 void SquaredDistances(const float* a, int na, const float* b, int nb, int dim, std::vector<float>* out) {
@@ -148,7 +154,7 @@ void SquaredDistances(const float* a, int na, const float* b, int nb, int dim, s
     out->assign(static_cast<size_t>(na) * static_cast<size_t>(nb), 0.f);
     if (na == 0 || nb == 0) return;
     DotsAvx2(a, na, b, nb, dim, out->data());
-    DotsToDistances(a, na, b, nb, dim, out);
+    DotsToDistances(RowSquaredNormsAvx2(a, na, dim), RowSquaredNormsAvx2(b, nb, dim), out);
     return;
   }
 #endif

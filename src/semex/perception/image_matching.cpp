@@ -24,6 +24,7 @@ struct KnnBoth {
 };
 
 KnnBoth Knn(const ImageFeatures& q, const ImageFeatures& t, int k, bool both_ways) {
+  if (k < 1) throw std::invalid_argument("nearest descriptors: k must be at least 1, not " + std::to_string(k));
   KnnBoth out;
   // Anything but two continuous float sets of one length: OpenCV's matcher (which also reports
   // mismatched descriptors).
@@ -37,28 +38,40 @@ KnnBoth Knn(const ImageFeatures& q, const ImageFeatures& t, int k, bool both_way
   const int nq = q.descriptors.rows, nt = t.descriptors.rows;
   std::vector<float> distances;
   SquaredDistances(q.descriptors.ptr<float>(), nq, t.descriptors.ptr<float>(), nt, q.descriptors.cols, &distances);
-  auto D = [&](int i, int j) { return distances[static_cast<size_t>(i) * static_cast<size_t>(nt) + static_cast<size_t>(j)]; };
-  // The k nearest in order; an equal distance goes after those already kept, so ties go to
-  // the lower index, as in OpenCV's brute-force matcher.
-  std::vector<std::pair<float, int>> kept;
-  auto nearest = [&](auto&& get, int n, int self, std::vector<cv::DMatch>* row) {
-    kept.clear();
-    for (int j = 0; j < n; ++j) {
-      const float d = std::max(0.f, get(j));
-      if (static_cast<int>(kept.size()) == k && !(d < kept.back().first)) continue;
-      if (static_cast<int>(kept.size()) < k) kept.emplace_back(d, j);
-      size_t p = kept.size() - 1;
-      for (; p > 0 && kept[p - 1].first > d; --p) kept[p] = kept[p - 1];
-      kept[p] = {d, j};
-    }
-    row->reserve(kept.size());
-    for (const auto& [d, j] : kept) row->emplace_back(self, j, std::sqrt(d));
+  // The k nearest in order, both ways in one row-major pass over the distances (the columns'
+  // lists are updated in increasing row order, as a pass down each column would). An equal
+  // distance goes after those already kept, so ties go to the lower index, as in OpenCV's
+  // brute-force matcher.
+  using Kept = std::pair<float, int>;
+  auto keep = [k](Kept* kept, int* count, float d, int j) {
+    if (*count == k && !(d < kept[k - 1].first)) return;
+    int p = *count < k ? (*count)++ : k - 1;
+    for (; p > 0 && kept[p - 1].first > d; --p) kept[p] = kept[p - 1];
+    kept[p] = {d, j};
   };
+  std::vector<Kept> row_kept(static_cast<size_t>(k)), col_kept(both_ways ? static_cast<size_t>(nt) * k : 0);
+  std::vector<int> col_count(both_ways ? static_cast<size_t>(nt) : 0, 0);
   out.ab.resize(static_cast<size_t>(nq));
-  for (int i = 0; i < nq; ++i) nearest([&](int j) { return D(i, j); }, nt, i, &out.ab[static_cast<size_t>(i)]);
+  for (int i = 0; i < nq; ++i) {
+    const float* row = &distances[static_cast<size_t>(i) * static_cast<size_t>(nt)];
+    int count = 0;
+    for (int j = 0; j < nt; ++j) {
+      const float d = std::max(0.f, row[j]);
+      keep(row_kept.data(), &count, d, j);
+      if (both_ways) keep(&col_kept[static_cast<size_t>(j) * k], &col_count[static_cast<size_t>(j)], d, i);
+    }
+    std::vector<cv::DMatch>& matches = out.ab[static_cast<size_t>(i)];
+    matches.reserve(static_cast<size_t>(count));
+    for (int m = 0; m < count; ++m) matches.emplace_back(i, row_kept[static_cast<size_t>(m)].second, std::sqrt(row_kept[static_cast<size_t>(m)].first));
+  }
   if (both_ways) {
     out.ba.resize(static_cast<size_t>(nt));
-    for (int j = 0; j < nt; ++j) nearest([&](int i) { return D(i, j); }, nq, j, &out.ba[static_cast<size_t>(j)]);
+    for (int j = 0; j < nt; ++j) {
+      const Kept* kept = &col_kept[static_cast<size_t>(j) * k];
+      std::vector<cv::DMatch>& matches = out.ba[static_cast<size_t>(j)];
+      matches.reserve(static_cast<size_t>(col_count[static_cast<size_t>(j)]));
+      for (int m = 0; m < col_count[static_cast<size_t>(j)]; ++m) matches.emplace_back(j, kept[m].second, std::sqrt(kept[m].first));
+    }
   }
   return out;
 }

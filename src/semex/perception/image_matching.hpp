@@ -48,7 +48,7 @@ std::vector<cv::DMatch> MatchFeatures(const ImageFeatures& a, const ImageFeature
 /// The `k` nearest descriptors of `b` for every keypoint of `a`, nearest first (ties to the
 /// lower index): what cv::BFMatcher::knnMatch gives, from one pass over all pairs for float
 /// descriptors (descriptor_distances.hpp). `reverse`, when given, receives the same for `b`
-/// against `a`, from the same distances.
+/// against `a`, from the same distances. Throws std::invalid_argument when k < 1.
 std::vector<std::vector<cv::DMatch>> NearestDescriptors(const ImageFeatures& a, const ImageFeatures& b, int k,
                                                         std::vector<std::vector<cv::DMatch>>* reverse = nullptr);
 
