@@ -87,7 +87,12 @@ std::vector<eval::LoopImage> LoadLoopImages(const std::string& dir, const map::H
       paths.push_back(dir + "/" + v.image);
     }
   }
-  std::vector<perception::ImageFeatures> f = ExtractNodeImageFeatures(dir, paths, features);
+  // The baselines match keypoints and look up their words; the classifier's dense grid
+  // (FeatureConfig::dense_step) is never used here, and describing it costs as much as the
+  // keypoints themselves: leave it out (the keypoints do not depend on it).
+  perception::FeatureConfig keypoints_only = features;
+  keypoints_only.dense_step = 0;
+  std::vector<perception::ImageFeatures> f = ExtractNodeImageFeatures(dir, paths, keypoints_only);
   tbb::parallel_for(size_t{0}, images.size(), [&](size_t i) {
     images[i].features = std::move(f[i]);
     if (images[i].features.size()) images[i].words = vocabulary.Assign(perception::DescriptorsAsFloat(images[i].features));

@@ -94,8 +94,15 @@ TEST(Features, DenseGridCoversTheImageAndStaysOutOfMatching) {
   EXPECT_TRUE(plain.grid_points.empty());
   c.dense_step = 16;
   const ImageFeatures f = ExtractFeatures(img, c);
-  // The detected keypoints are the same with or without a grid; the grid is 19 x 14 points.
-  EXPECT_EQ(f.size(), plain.size());
+  // The detected keypoints and their descriptors are the same with or without a grid (what
+  // lets eval-loops leave the grid out); the grid is 19 x 14 points.
+  ASSERT_EQ(f.size(), plain.size());
+  ASSERT_GT(f.size(), 0u);
+  for (size_t i = 0; i < f.size(); ++i) {
+    EXPECT_EQ(f.keypoints[i].pt, plain.keypoints[i].pt);
+    EXPECT_EQ(f.keypoints[i].octave, plain.keypoints[i].octave);
+  }
+  EXPECT_EQ(cv::norm(f.descriptors, plain.descriptors, cv::NORM_INF), 0.0);
   ASSERT_EQ(f.grid_points.size(), 19u * 14u);
   EXPECT_EQ(f.grid_descriptors.rows, 19 * 14);
   EXPECT_EQ(f.grid_descriptors.cols, 128);
