@@ -151,19 +151,32 @@ const Renderer::RegionLook& Renderer::LookAt(int region_id) const {
   return looks_[static_cast<size_t>(region_id)];
 }
 
-void Renderer::WallColour(const RegionLook& look, double u_w, int face_id, double h, float out[3]) const {
-  const float n = 0.92f + 0.16f * SurfaceNoise(noise_, kNoiseSize, u_w * 90.0, h * 90.0 + face_id * 37) / 255.f;
+Renderer::WallSpot Renderer::WallSpotAt(const RegionLook& look, double u_w, int face_id) const {
+  WallSpot s;
+  s.look = &look;
+  s.u_w = u_w;
+  s.face_id = face_id;
+  s.slot = FloorDiv(u_w / kWallSlot);
+  s.hash = Hash(look.seed, Hash(static_cast<std::uint64_t>(face_id), static_cast<std::uint64_t>(s.slot)));
+  s.su = u_w - s.slot * kWallSlot;
+  s.pu = u_w - std::floor(u_w / kPilasterPitch) * kPilasterPitch;
+  return s;
+}
+
+void Renderer::WallColour(const WallSpot& spot, double h, float out[3]) const {
+  const RegionLook& look = *spot.look;
+  const int face_id = spot.face_id, slot = spot.slot;
+  const std::uint64_t hs = spot.hash;
+  const double su = spot.su;
+  const float n = 0.92f + 0.16f * SurfaceNoise(noise_, kNoiseSize, spot.u_w * 90.0, h * 90.0 + face_id * 37) / 255.f;
   for (int k = 0; k < 3; ++k) out[k] = look.wall[k] * n;
   if (h < 0.1) {  // skirting board
     for (int k = 0; k < 3; ++k) out[k] *= 0.55f;
     return;
   }
-  const int slot = FloorDiv(u_w / kWallSlot);
-  const std::uint64_t hs = Hash(look.seed, Hash(static_cast<std::uint64_t>(face_id), static_cast<std::uint64_t>(slot)));
-  const double su = u_w - slot * kWallSlot;  // position inside the slot [0, kWallSlot)
   if (look.corridor_style) {
     // Pilasters at a fixed pitch: the same shallow relief every few metres, little else.
-    const double pu = u_w - std::floor(u_w / kPilasterPitch) * kPilasterPitch;
+    const double pu = spot.pu;
     if (pu < 0.3) {
       const float s = (pu < 0.025 || pu > 0.275) ? 0.72f : 0.93f;
       for (int k = 0; k < 3; ++k) out[k] *= s;
@@ -405,6 +418,7 @@ void Renderer::Render(const Pose2& T, const CameraConfig& cfg, std::uint64_t see
     const double u_w = wall_x_face ? hp.y() : hp.x();
     const int face_id = wall_x_face ? (2 * FloorDiv((hp.x() - grid_.origin().x()) / res + 0.5) + 1)
                                     : (2 * FloorDiv((hp.y() - grid_.origin().y()) / res + 0.5));
+    const WallSpot wall_spot = WallSpotAt(look, u_w, face_id);
     // Door jambs: wall faces next to a door end get the frame colour.
     bool jamb = false;
     if (wall_hit) {
@@ -430,7 +444,7 @@ void Renderer::Render(const Pose2& T, const CameraConfig& cfg, std::uint64_t see
         } else if (jamb && h < door_h + 0.08) {
           c[0] = world::kDoorFrameColour.r; c[1] = world::kDoorFrameColour.g; c[2] = world::kDoorFrameColour.b;
         } else {
-          WallColour(look, u_w, face_id, h, c);
+          WallColour(wall_spot, h, c);
         }
         colz[static_cast<size_t>(v)] = static_cast<float>(z_wall);
       }
@@ -448,14 +462,14 @@ void Renderer::Render(const Pose2& T, const CameraConfig& cfg, std::uint64_t see
       const int v1 = std::min(H, static_cast<int>(std::ceil(K.cy - (door_h - cam_h) * K.fy / z - 0.5)));
       const RegionLook& near_look = LookAt(world_.RegionAt(o + std::max(0.0, td - 0.3) * dir));
       const Eigen::Vector2d p = o + td * dir;
-      const double ud = (p - door->segment.a).norm();
+      const WallSpot lintel = WallSpotAt(near_look, (p - door->segment.a).norm(), 7);
       for (int v = v0; v < v1; ++v) {
         float* c = &col[static_cast<size_t>(v * 3)];
         const double h = cam_h + (K.cy - (v + 0.5)) * z / K.fy;
         if (h < door_h + 0.08) {
           c[0] = world::kDoorFrameColour.r; c[1] = world::kDoorFrameColour.g; c[2] = world::kDoorFrameColour.b;
         } else {
-          WallColour(near_look, ud, 7, h, c);
+          WallColour(lintel, h, c);
         }
         colz[static_cast<size_t>(v)] = static_cast<float>(z);
       }

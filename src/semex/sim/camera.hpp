@@ -99,8 +99,20 @@ class Renderer {
     int w = 0, h = 0;
     std::vector<std::uint8_t> rgb;
   };
+  /// What a wall pixel's colour depends on besides its height: the same all down one image
+  /// column, so it is worked out once per column (WallSpotAt), not once per pixel.
+  struct WallSpot {
+    const RegionLook* look = nullptr;
+    double u_w = 0.0;  ///< position along the wall [m]
+    int face_id = 0;
+    int slot = 0;            ///< decoration slot along the wall
+    std::uint64_t hash = 0;  ///< the slot's decoration
+    double su = 0.0;         ///< position inside the slot [0, kWallSlot)
+    double pu = 0.0;         ///< position inside the corridor's pilaster pitch
+  };
   const RegionLook& LookAt(int region_id) const;
-  void WallColour(const RegionLook& look, double u_w, int face_id, double h, float out[3]) const;
+  WallSpot WallSpotAt(const RegionLook& look, double u_w, int face_id) const;
+  void WallColour(const WallSpot& spot, double h, float out[3]) const;
   void FurnitureColour(int furniture_index, double u_f, double h, bool top, float out[3]) const;
   void FloorColour(const Eigen::Vector2d& p, float out[3]) const;
   void CeilingColour(const Eigen::Vector2d& p, float out[3]) const;
