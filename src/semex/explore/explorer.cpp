@@ -93,9 +93,10 @@ class Explorer {
       result_.map.camera = {K.width, K.height, K.fx, K.fy, K.cx, K.cy, robot_.Info().camera_height_m};
     }
     last_yaw_ = first.odometry.T_odom_robot.yaw();
-    int construct = OpenConstruct(first, -1);
+    std::vector<perception::ImageFeatures> first_features = ClassifiedFeatures(first);
+    int construct = OpenConstruct(first_features, -1);
     here_construct_ = construct;
-    int node = MakeNode(construct, first);
+    int node = MakeNode(construct, first, std::move(first_features));
     while (true) {
       if (Budget()) break;
       const map::Construct& c = *result_.map.FindConstruct(construct);
@@ -214,11 +215,11 @@ class Explorer {
     return l;
   }
 
-  int OpenConstruct(const robot::Frame& f, int via_tr) {
+  // `features`: those of the frame's classified views (ClassifiedFeatures), which the
+  // construct's first node, made from the same frame, takes over.
+  int OpenConstruct(const std::vector<perception::ImageFeatures>& features, int via_tr) {
     std::vector<std::vector<double>> probs;
-    for (const robot::CameraView& v : f.views) {
-      if (!v.localization_only) probs.push_back(classifier_.Classify(v.image).probabilities);
-    }
+    for (const perception::ImageFeatures& f : features) probs.push_back(classifier_.ClassifyFeatures(f).probabilities);
     const std::string label = PlaceLabel(probs);
     std::string name = label;
     name[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(name[0])));
@@ -300,7 +301,10 @@ class Explorer {
     return path;
   }
 
-  int MakeNode(int construct, const robot::Frame& f) {
+  int MakeNode(int construct, const robot::Frame& f) { return MakeNode(construct, f, ClassifiedFeatures(f)); }
+
+  // `features`: ClassifiedFeatures(f), when the caller has them already.
+  int MakeNode(int construct, const robot::Frame& f, std::vector<perception::ImageFeatures> features) {
     current_construct_ = construct;
     const Pose2 T = f.odometry.T_odom_robot;
     // Odometry edges follow the robot's own path: from the node made before this one (not
@@ -335,7 +339,7 @@ class Explorer {
     map::ImageNode& n = *result_.map.FindNode(id);
     n.scan = map::ScanAtNode(f.scan, robot_.Info().laser_x_m);
     std::vector<double> mean(classifier_.classes().size(), 0.0);
-    node_features_ = ClassifiedFeatures(f);
+    node_features_ = std::move(features);
     const double classified = static_cast<double>(node_features_.size());
     size_t next_classified = 0;
     for (size_t k = 0; k < f.views.size(); ++k) {
@@ -1643,15 +1647,16 @@ class Explorer {
     // Through a door not mapped from this side into a construct already explored (a loop
     // through rooms back into the corridor): that construct, not a new one to explore again.
     const int known = KnownConstructAt(f.odometry.T_odom_robot.translation(), t.construct_a);
+    std::vector<perception::ImageFeatures> features = ClassifiedFeatures(f);
     if (known >= 0) {
       *construct = known;
       Log("back in " + result_.map.FindConstruct(known)->name + " through TR" + std::to_string(tr_id));
     } else {
-      *construct = OpenConstruct(f, tr_id);
+      *construct = OpenConstruct(features, tr_id);
     }
     t.construct_b = *construct;
     here_construct_ = *construct;
-    *node = MakeNode(*construct, f);
+    *node = MakeNode(*construct, f, std::move(features));
     // The opening as just seen from this side, from where the node stands (the robot only
     // turned in place since): the new construct's first node holds the TR too, so in the
     // graph the crossing is not the odometry edge alone (docs/exploration.md, "Graph").
