@@ -49,7 +49,7 @@ TEST(FrontierExplorer, ExploresTwoRoomsWithoutCollisions) {
   EXPECT_LT(robot.Now(), 400.0);
   EXPECT_EQ(robot.Collisions(), 0);
   EXPECT_GT(r.goals, 2);
-  EXPECT_GT(r.path_length_m, 5.0);
+  EXPECT_GT(r.path_length_m, 3.0);  // towards the door at least: the start sees 41 % of the world
   EXPECT_LE(robot.Now(), c.max_sim_time_s + 60.0);
   // The robot's map holds most of the world's free area.
   size_t free_world = 0, free_map = 0;

@@ -21,7 +21,10 @@ namespace semex::explore {
 struct FrontierConfig {
   double potential_scale = 3.0;     ///< cost per metre to the frontier (explore_lite's default)
   double gain_scale = 1.0;          ///< cost bonus per metre of frontier size (explore_lite's default)
-  double min_frontier_size_m = 0.5; ///< smaller frontiers are ignored (cells x resolution) [m]
+  /// Smaller frontiers are ignored (cells x resolution) [m]. explore_lite's default is 0.5;
+  /// 1.0 is the fair tuning on the default bench: 41 of 44 worlds reach 95 % coverage against
+  /// 38, with 9 % less path in all (docs/baselines.md, "Tuning").
+  double min_frontier_size_m = 1.0;
   double blacklist_radius_m = 0.5;  ///< a frontier this close to a blacklisted goal is skipped [m]
   double progress_timeout_s = 30.0; ///< no progress towards the goal for this long: blacklist it [s]
   double replan_distance_m = 1.0;   ///< drive at most this far before re-reading the map [m]
