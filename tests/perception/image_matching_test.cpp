@@ -155,6 +155,27 @@ TEST(MatchFeatures, EqualsTheBruteForceMatcher) {
   }
 }
 
+// NearestDescriptors(a, b, k), both ways, against the brute-force matcher's knnMatch: the
+// same neighbours in the same order, with the same distances.
+void ExpectTheBruteForceMatchersKnn(const ImageFeatures& a, const ImageFeatures& b, int k) {
+  cv::BFMatcher bf(cv::NORM_L2);
+  std::vector<std::vector<cv::DMatch>> ab, ba, got_ba;
+  bf.knnMatch(a.descriptors, b.descriptors, ab, k);
+  bf.knnMatch(b.descriptors, a.descriptors, ba, k);
+  std::vector<std::vector<cv::DMatch>> got_ab = NearestDescriptors(a, b, k, &got_ba);
+  for (const auto& [got, expected] : {std::pair{&got_ab, &ab}, std::pair{&got_ba, &ba}}) {
+    ASSERT_EQ(got->size(), expected->size()) << "k " << k;
+    for (size_t i = 0; i < got->size(); ++i) {
+      ASSERT_EQ((*got)[i].size(), (*expected)[i].size()) << "k " << k << ", row " << i;
+      for (size_t j = 0; j < (*got)[i].size(); ++j) {
+        EXPECT_EQ((*got)[i][j].queryIdx, (*expected)[i][j].queryIdx);
+        EXPECT_EQ((*got)[i][j].trainIdx, (*expected)[i][j].trainIdx) << "k " << k << ", row " << i << ", rank " << j;
+        EXPECT_FLOAT_EQ((*got)[i][j].distance, (*expected)[i][j].distance);
+      }
+    }
+  }
+}
+
 // The k nearest descriptors, both ways, are the brute-force matcher's, in its order.
 TEST(NearestDescriptors, EqualTheBruteForceMatchersKnn) {
   const world::World w = world::LoadWorld("paper-floor");
@@ -162,24 +183,7 @@ TEST(NearestDescriptors, EqualTheBruteForceMatchersKnn) {
   const ImageFeatures a = View(r, Pose2(7.0, 5.0, 0.3), 4), b = View(r, Pose2(7.6, 5.3, 0.1), 5);
   ASSERT_GT(a.size(), 50u);
   ASSERT_GT(b.size(), 50u);
-  cv::BFMatcher bf(cv::NORM_L2);
-  for (const int k : {1, 2, 8}) {
-    std::vector<std::vector<cv::DMatch>> ab, ba, got_ba;
-    bf.knnMatch(a.descriptors, b.descriptors, ab, k);
-    bf.knnMatch(b.descriptors, a.descriptors, ba, k);
-    std::vector<std::vector<cv::DMatch>> got_ab = NearestDescriptors(a, b, k, &got_ba);
-    for (const auto& [got, expected] : {std::pair{&got_ab, &ab}, std::pair{&got_ba, &ba}}) {
-      ASSERT_EQ(got->size(), expected->size()) << "k " << k;
-      for (size_t i = 0; i < got->size(); ++i) {
-        ASSERT_EQ((*got)[i].size(), (*expected)[i].size()) << "k " << k << ", row " << i;
-        for (size_t j = 0; j < (*got)[i].size(); ++j) {
-          EXPECT_EQ((*got)[i][j].queryIdx, (*expected)[i][j].queryIdx);
-          EXPECT_EQ((*got)[i][j].trainIdx, (*expected)[i][j].trainIdx) << "k " << k << ", row " << i << ", rank " << j;
-          EXPECT_FLOAT_EQ((*got)[i][j].distance, (*expected)[i][j].distance);
-        }
-      }
-    }
-  }
+  for (const int k : {1, 2, 8}) ExpectTheBruteForceMatchersKnn(a, b, k);
 }
 
 // Equal distances (repeated descriptors, as a repeated texture gives) go to the lower index
@@ -192,23 +196,7 @@ TEST(NearestDescriptors, TiesGoToTheLowerIndexBothWays) {
   for (int j = 0; j < 6; ++j) b.descriptors.at<float>(j, (j / 2) % 2) = 11.f;  // rows 0,1 / 2,3 / 4,5 alike
   a.keypoints.resize(4);
   b.keypoints.resize(6);
-  cv::BFMatcher bf(cv::NORM_L2);
-  for (const int k : {1, 2, 3}) {
-    std::vector<std::vector<cv::DMatch>> ab, ba, got_ba;
-    bf.knnMatch(a.descriptors, b.descriptors, ab, k);
-    bf.knnMatch(b.descriptors, a.descriptors, ba, k);
-    std::vector<std::vector<cv::DMatch>> got_ab = NearestDescriptors(a, b, k, &got_ba);
-    for (const auto& [got, expected] : {std::pair{&got_ab, &ab}, std::pair{&got_ba, &ba}}) {
-      ASSERT_EQ(got->size(), expected->size());
-      for (size_t i = 0; i < got->size(); ++i) {
-        ASSERT_EQ((*got)[i].size(), (*expected)[i].size());
-        for (size_t j = 0; j < (*got)[i].size(); ++j) {
-          EXPECT_EQ((*got)[i][j].trainIdx, (*expected)[i][j].trainIdx) << "k " << k << ", row " << i << ", rank " << j;
-          EXPECT_FLOAT_EQ((*got)[i][j].distance, (*expected)[i][j].distance);
-        }
-      }
-    }
-  }
+  for (const int k : {1, 2, 3}) ExpectTheBruteForceMatchersKnn(a, b, k);
   EXPECT_THROW(NearestDescriptors(a, b, 0), std::invalid_argument);
 }
 
