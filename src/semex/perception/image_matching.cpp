@@ -49,6 +49,10 @@ KnnBoth Knn(const ImageFeatures& q, const ImageFeatures& t, int k, bool both_way
     for (; p > 0 && kept[p - 1].first > d; --p) kept[p] = kept[p - 1];
     kept[p] = {d, j};
   };
+  auto matches_of = [](const Kept* kept, int count, int self, std::vector<cv::DMatch>* row) {
+    row->reserve(static_cast<size_t>(count));
+    for (int m = 0; m < count; ++m) row->emplace_back(self, kept[m].second, std::sqrt(kept[m].first));
+  };
   std::vector<Kept> row_kept(static_cast<size_t>(k)), col_kept(both_ways ? static_cast<size_t>(nt) * k : 0);
   std::vector<int> col_count(both_ways ? static_cast<size_t>(nt) : 0, 0);
   out.ab.resize(static_cast<size_t>(nq));
@@ -60,17 +64,12 @@ KnnBoth Knn(const ImageFeatures& q, const ImageFeatures& t, int k, bool both_way
       keep(row_kept.data(), &count, d, j);
       if (both_ways) keep(&col_kept[static_cast<size_t>(j) * k], &col_count[static_cast<size_t>(j)], d, i);
     }
-    std::vector<cv::DMatch>& matches = out.ab[static_cast<size_t>(i)];
-    matches.reserve(static_cast<size_t>(count));
-    for (int m = 0; m < count; ++m) matches.emplace_back(i, row_kept[static_cast<size_t>(m)].second, std::sqrt(row_kept[static_cast<size_t>(m)].first));
+    matches_of(row_kept.data(), count, i, &out.ab[static_cast<size_t>(i)]);
   }
   if (both_ways) {
     out.ba.resize(static_cast<size_t>(nt));
     for (int j = 0; j < nt; ++j) {
-      const Kept* kept = &col_kept[static_cast<size_t>(j) * k];
-      std::vector<cv::DMatch>& matches = out.ba[static_cast<size_t>(j)];
-      matches.reserve(static_cast<size_t>(col_count[static_cast<size_t>(j)]));
-      for (int m = 0; m < col_count[static_cast<size_t>(j)]; ++m) matches.emplace_back(j, kept[m].second, std::sqrt(kept[m].first));
+      matches_of(&col_kept[static_cast<size_t>(j) * k], col_count[static_cast<size_t>(j)], j, &out.ba[static_cast<size_t>(j)]);
     }
   }
   return out;
