@@ -35,6 +35,19 @@ cv::Point2d Pixel(const cv::Matx34d& P, const cv::Point3d& X) {
   return {q[0] / q[2], q[1] / q[2]};
 }
 
+// `n` correspondences seen by a level camera at `truth`: map point `point(i)`, its exact
+// pixel moved by `pixel_error(i)` (outliers and noise).
+template <typename PointOf, typename PixelErrorOf>
+void Correspondences(const Pose2& truth, const map::CameraModel& cam, int n, PointOf point, PixelErrorOf pixel_error,
+                     std::vector<cv::Point3d>* object, std::vector<cv::Point2d>* image) {
+  const cv::Matx34d P = ProjectionMatrix(truth, cam.height_m, cam);
+  for (int i = 0; i < n; ++i) {
+    const cv::Point3d X = point(i);
+    object->push_back(X);
+    image->push_back(Pixel(P, X) + pixel_error(i));
+  }
+}
+
 // Two views 0.7 m apart in the first lab of paper-floor, with the first one's depth image.
 struct ViewPair {
   Pose2 A{6.0, 5.0, 0.3}, B{6.4, 5.6, 0.2};
@@ -253,14 +266,11 @@ TEST(EpipolarMatches, FollowTheKnownGeometry) {
 TEST(RefinePlanarPose, RecoversThePoseAndTheInliers) {
   const map::CameraModel cam = Camera();
   const Pose2 truth(2.0, 1.0, 0.5);
-  const cv::Matx34d P = ProjectionMatrix(truth, cam.height_m, cam);
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> image;
-  for (int i = 0; i < 60; ++i) {
-    const cv::Point3d X = PointAhead(truth, 2.0 + 0.1 * (i % 13), -1.5 + 0.05 * i, 0.2 + 0.03 * (i % 40));
-    object.push_back(X);
-    image.push_back(Pixel(P, X) + cv::Point2d(i % 3 == 0 ? 25.0 + i : 0.0, 0.0));
-  }
+  Correspondences(
+      truth, cam, 60, [&](int i) { return PointAhead(truth, 2.0 + 0.1 * (i % 13), -1.5 + 0.05 * i, 0.2 + 0.03 * (i % 40)); },
+      [](int i) { return cv::Point2d(i % 3 == 0 ? 25.0 + i : 0.0, 0.0); }, &object, &image);
   std::vector<int> inliers;
   Eigen::Matrix3d JtJ;
   double rmse = 1.0;
@@ -299,14 +309,11 @@ TEST(PlanarPoseByRansac, BothSolversFindThePoseAmongOutliers) {
   EXPECT_EQ(LocalizerConfig{}.ransac_solver, "planar2");
   const map::CameraModel cam = Camera();
   const Pose2 truth(-1.0, 3.0, 2.0);
-  const cv::Matx34d P = ProjectionMatrix(truth, cam.height_m, cam);
   std::vector<cv::Point3d> object;
   std::vector<cv::Point2d> image;
-  for (int i = 0; i < 90; ++i) {
-    const cv::Point3d X = PointAhead(truth, 1.5 + 0.11 * (i % 29), -1.4 + 0.031 * i, 0.05 + 0.027 * (i % 80));
-    object.push_back(X);
-    image.push_back(Pixel(P, X) + cv::Point2d(i % 3 == 0 ? 30.0 + i % 50 : 0.3 * ((i % 5) - 2), i % 3 == 0 ? -20.0 : 0.0));
-  }
+  Correspondences(
+      truth, cam, 90, [&](int i) { return PointAhead(truth, 1.5 + 0.11 * (i % 29), -1.4 + 0.031 * i, 0.05 + 0.027 * (i % 80)); },
+      [](int i) { return cv::Point2d(i % 3 == 0 ? 30.0 + i % 50 : 0.3 * ((i % 5) - 2), i % 3 == 0 ? -20.0 : 0.0); }, &object, &image);
   for (const std::string solver : {"planar2", "ap3p"}) {
     cv::setRNGSeed(3);
     const RansacPlanarPose p = PlanarPoseByRansac(object, image, cam, 4.0, 1000, solver);
