@@ -2,6 +2,9 @@
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <string>
 
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
@@ -119,7 +122,110 @@ bool CpuHasAvx2Fma() {
 }
 #endif
 
+// Offers distance `x` of index `j` to a list of at most k in increasing order: an equal
+// distance goes after those already kept, so ties go to the lower index as the indices come
+// in increasing order.
+inline void Keep(float* kd, int* ki, int* count, int k, float x, int j) {
+  if (*count == k && !(x < kd[k - 1])) return;
+  int p = *count < k ? (*count)++ : k - 1;
+  for (; p > 0 && kd[p - 1] > x; --p) {
+    kd[p] = kd[p - 1];
+    ki[p] = ki[p - 1];
+  }
+  kd[p] = x;
+  ki[p] = j;
+}
+
+void Reset(NearestLists* l, int n, int k) {
+  l->k = k;
+  l->distance.assign(static_cast<size_t>(n) * static_cast<size_t>(k), 0.f);
+  l->index.assign(static_cast<size_t>(n) * static_cast<size_t>(k), -1);
+  l->count.assign(static_cast<size_t>(n), 0);
+}
+
+// Entry (i, j) offered to row i's list and, with `cols`, to column j's.
+inline void Offer(const float* row, int i, int j, int k, float* rd, int* ri, int* rc, NearestLists* cols) {
+  const float x = std::max(0.f, row[j]);
+  Keep(rd, ri, rc, k, x, j);
+  if (cols) {
+    const size_t c = static_cast<size_t>(j) * static_cast<size_t>(k);
+    Keep(&cols->distance[c], &cols->index[c], &cols->count[static_cast<size_t>(j)], k, x, i);
+  }
+}
+
+// Rows from `i0` on, one entry at a time.
+void KNearestRows(const float* d, int i0, int na, int nb, int k, NearestLists* rows, NearestLists* cols) {
+  for (int i = i0; i < na; ++i) {
+    const size_t r = static_cast<size_t>(i) * static_cast<size_t>(k);
+    const float* row = d + static_cast<size_t>(i) * static_cast<size_t>(nb);
+    for (int j = 0; j < nb; ++j) Offer(row, i, j, k, &rows->distance[r], &rows->index[r], &rows->count[static_cast<size_t>(i)], cols);
+  }
+}
+
+#if SEMEX_HAVE_AVX2_KERNEL
+// From row k on every column's list is full, and its k-th distance (`col_kth`) only falls:
+// an entry that beats neither that nor its row's k-th at the start of a block of 8 beats
+// neither when its turn comes, so only the block's candidates are offered, in order.
+__attribute__((target("avx2,fma"))) void KNearestRowsAvx2(const float* d, int i0, int na, int nb, int k, NearestLists* rows,
+                                                           NearestLists* cols) {
+  std::vector<float> col_kth(cols ? static_cast<size_t>(nb) : 0);
+  for (int j = 0; cols && j < nb; ++j) col_kth[static_cast<size_t>(j)] = cols->distance[static_cast<size_t>(j) * k + (k - 1)];
+  const __m256 zero = _mm256_setzero_ps();
+  for (int i = i0; i < na; ++i) {
+    const size_t r = static_cast<size_t>(i) * static_cast<size_t>(k);
+    float* rd = &rows->distance[r];
+    int* ri = &rows->index[r];
+    int* rc = &rows->count[static_cast<size_t>(i)];
+    const float* row = d + static_cast<size_t>(i) * static_cast<size_t>(nb);
+    auto offer = [&](int j) {
+      Offer(row, i, j, k, rd, ri, rc, cols);
+      if (cols) col_kth[static_cast<size_t>(j)] = cols->distance[static_cast<size_t>(j) * k + (k - 1)];
+    };
+    int j = 0;
+    for (; j < nb && *rc < k; ++j) offer(j);
+    for (; j + 8 <= nb; j += 8) {
+      // max(x, 0) gives 0 for -0 and NaN, as std::max(0.f, x) does.
+      const __m256 x = _mm256_max_ps(_mm256_loadu_ps(row + j), zero);
+      __m256 hit = _mm256_cmp_ps(x, _mm256_set1_ps(rd[k - 1]), _CMP_LT_OQ);
+      if (cols) hit = _mm256_or_ps(hit, _mm256_cmp_ps(x, _mm256_loadu_ps(&col_kth[static_cast<size_t>(j)]), _CMP_LT_OQ));
+      for (unsigned m = static_cast<unsigned>(_mm256_movemask_ps(hit)); m != 0; m &= m - 1) offer(j + __builtin_ctz(m));
+    }
+    for (; j < nb; ++j) offer(j);
+  }
+}
+#endif
+
+void CheckKNearest(const std::vector<float>& d, int na, int nb, int k) {
+  if (k < 1) throw std::invalid_argument("nearest descriptors: k must be at least 1, not " + std::to_string(k));
+  if (na < 0 || nb < 0 || d.size() < static_cast<size_t>(na) * static_cast<size_t>(nb)) {
+    throw std::invalid_argument("nearest descriptors: " + std::to_string(d.size()) + " distances for a " + std::to_string(na) + " x " +
+                                std::to_string(nb) + " matrix");
+  }
+}
+
 }  // namespace
+
+void KNearestPortable(const std::vector<float>& d, int na, int nb, int k, NearestLists* rows, NearestLists* cols) {
+  CheckKNearest(d, na, nb, k);
+  Reset(rows, na, k);
+  if (cols) Reset(cols, nb, k);
+  KNearestRows(d.data(), 0, na, nb, k, rows, cols);
+}
+
+void KNearest(const std::vector<float>& d, int na, int nb, int k, NearestLists* rows, NearestLists* cols) {
+#if SEMEX_HAVE_AVX2_KERNEL
+  if (CpuHasAvx2Fma() && na > k) {
+    CheckKNearest(d, na, nb, k);
+    Reset(rows, na, k);
+    if (cols) Reset(cols, nb, k);
+    // The first k rows fill every column's list.
+    KNearestRows(d.data(), 0, k, nb, k, rows, cols);
+    KNearestRowsAvx2(d.data(), k, na, nb, k, rows, cols);
+    return;
+  }
+#endif
+  KNearestPortable(d, na, nb, k, rows, cols);
+}
 
 bool SquaredDistancesUseAvx2(int dim) {
 #if SEMEX_HAVE_AVX2_KERNEL

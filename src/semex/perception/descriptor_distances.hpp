@@ -25,4 +25,26 @@ void SquaredDistancesPortable(const float* a, int na, const float* b, int nb, in
 /// Whether SquaredDistances takes the AVX2 + FMA path on this CPU for rows of `dim` floats.
 bool SquaredDistancesUseAvx2(int dim);
 
+/// The k smallest distances of each row (or column) of a distance matrix, in increasing
+/// order: list `i` is `distance[i * k ...]` and `index[i * k ...]`, `count[i]` long
+/// (min(k, the other side's size)). Equal distances go to the lower index, as in OpenCV's
+/// brute-force matcher.
+struct NearestLists {
+  int k = 0;
+  std::vector<float> distance;
+  std::vector<int> index;
+  std::vector<int> count;
+};
+
+/// The k nearest columns of every row of the row-major `na` x `nb` matrix `d` into `rows`
+/// and, when `cols` is given, the k nearest rows of every column into `cols`, in one pass over
+/// `d`. Negative entries (rounding in |a|^2 + |b|^2 - 2 a.b) count as 0. Most entries beat
+/// neither their row's nor their column's k-th distance so far, and the vector path (AVX2
+/// when the CPU has it) tests 8 at a time against both; the lists are the same on every path.
+/// Throws std::invalid_argument for k < 1 or a matrix smaller than na x nb.
+void KNearest(const std::vector<float>& d, int na, int nb, int k, NearestLists* rows, NearestLists* cols);
+
+/// The same on the one-at-a-time path only (for tests and for comparison).
+void KNearestPortable(const std::vector<float>& d, int na, int nb, int k, NearestLists* rows, NearestLists* cols);
+
 }  // namespace semex::perception

@@ -14,14 +14,30 @@ namespace {
 
 // The k nearest train rows of every query row, both ways. Float (SIFT) descriptors: one
 // pass over all pairs gives all squared distances, |q|^2 + |t|^2 - 2 q.t, in both directions
-// at once (SquaredDistances). OpenCV's SIFT descriptors hold whole numbers, so every sum
-// there is an integer below 2^24 and exact in float: the distances, and so the matches (ties
-// go to the lower index, as in OpenCV's brute-force matcher), are those of cv::BFMatcher, at
-// a fraction of the cost.
-// Binary descriptors go through the brute-force Hamming matcher.
+// at once (SquaredDistances, then KNearest). OpenCV's SIFT descriptors hold whole numbers, so
+// every sum there is an integer below 2^24 and exact in float: the distances, and so the
+// matches (ties go to the lower index, as in OpenCV's brute-force matcher), are those of
+// cv::BFMatcher, at a fraction of the cost.
+// Binary descriptors go through the brute-force Hamming matcher, whose lists are copied in.
 struct KnnBoth {
-  std::vector<std::vector<cv::DMatch>> ab, ba;
+  NearestLists ab, ba;
+  bool squared = true;  // KNearest's squared distances; the matcher's are not
 };
+
+void FromDMatches(const std::vector<std::vector<cv::DMatch>>& m, int k, NearestLists* l) {
+  l->k = k;
+  l->distance.assign(m.size() * static_cast<size_t>(k), 0.f);
+  l->index.assign(m.size() * static_cast<size_t>(k), -1);
+  l->count.assign(m.size(), 0);
+  for (size_t i = 0; i < m.size(); ++i) {
+    const size_t n = std::min(m[i].size(), static_cast<size_t>(k));
+    l->count[i] = static_cast<int>(n);
+    for (size_t r = 0; r < n; ++r) {
+      l->distance[i * static_cast<size_t>(k) + r] = m[i][r].distance;
+      l->index[i * static_cast<size_t>(k) + r] = m[i][r].trainIdx;
+    }
+  }
+}
 
 KnnBoth Knn(const ImageFeatures& q, const ImageFeatures& t, int k, bool both_ways) {
   if (k < 1) throw std::invalid_argument("nearest descriptors: k must be at least 1, not " + std::to_string(k));
@@ -31,55 +47,48 @@ KnnBoth Knn(const ImageFeatures& q, const ImageFeatures& t, int k, bool both_way
   if (q.binary || q.descriptors.type() != CV_32F || t.descriptors.type() != CV_32F || q.descriptors.cols != t.descriptors.cols ||
       !q.descriptors.isContinuous() || !t.descriptors.isContinuous()) {
     cv::BFMatcher matcher(q.binary ? cv::NORM_HAMMING : cv::NORM_L2);
-    matcher.knnMatch(q.descriptors, t.descriptors, out.ab, k);
-    if (both_ways) matcher.knnMatch(t.descriptors, q.descriptors, out.ba, k);
+    std::vector<std::vector<cv::DMatch>> m;
+    matcher.knnMatch(q.descriptors, t.descriptors, m, k);
+    out.squared = false;
+    FromDMatches(m, k, &out.ab);
+    if (both_ways) {
+      matcher.knnMatch(t.descriptors, q.descriptors, m, k);
+      FromDMatches(m, k, &out.ba);
+    }
     return out;
   }
   const int nq = q.descriptors.rows, nt = t.descriptors.rows;
   std::vector<float> distances;
   SquaredDistances(q.descriptors.ptr<float>(), nq, t.descriptors.ptr<float>(), nt, q.descriptors.cols, &distances);
-  // The k nearest in order, both ways in one row-major pass over the distances (the columns'
-  // lists are updated in increasing row order, as a pass down each column would). An equal
-  // distance goes after those already kept, so ties go to the lower index, as in OpenCV's
-  // brute-force matcher.
-  using Kept = std::pair<float, int>;
-  auto keep = [k](Kept* kept, int* count, float d, int j) {
-    if (*count == k && !(d < kept[k - 1].first)) return;
-    int p = *count < k ? (*count)++ : k - 1;
-    for (; p > 0 && kept[p - 1].first > d; --p) kept[p] = kept[p - 1];
-    kept[p] = {d, j};
-  };
-  auto matches_of = [](const Kept* kept, int count, int self, std::vector<cv::DMatch>* row) {
-    row->reserve(static_cast<size_t>(count));
-    for (int m = 0; m < count; ++m) row->emplace_back(self, kept[m].second, std::sqrt(kept[m].first));
-  };
-  std::vector<Kept> row_kept(static_cast<size_t>(k)), col_kept(both_ways ? static_cast<size_t>(nt) * k : 0);
-  std::vector<int> col_count(both_ways ? static_cast<size_t>(nt) : 0, 0);
-  out.ab.resize(static_cast<size_t>(nq));
-  for (int i = 0; i < nq; ++i) {
-    const float* row = &distances[static_cast<size_t>(i) * static_cast<size_t>(nt)];
-    int count = 0;
-    for (int j = 0; j < nt; ++j) {
-      const float d = std::max(0.f, row[j]);
-      keep(row_kept.data(), &count, d, j);
-      if (both_ways) keep(&col_kept[static_cast<size_t>(j) * k], &col_count[static_cast<size_t>(j)], d, i);
-    }
-    matches_of(row_kept.data(), count, i, &out.ab[static_cast<size_t>(i)]);
-  }
-  if (both_ways) {
-    out.ba.resize(static_cast<size_t>(nt));
-    for (int j = 0; j < nt; ++j) {
-      matches_of(&col_kept[static_cast<size_t>(j) * k], col_count[static_cast<size_t>(j)], j, &out.ba[static_cast<size_t>(j)]);
+  KNearest(distances, nq, nt, k, &out.ab, both_ways ? &out.ba : nullptr);
+  return out;
+}
+
+// The distance of entry r of list i, as a DMatch holds it.
+float MatchDistance(const KnnBoth& knn, const NearestLists& l, int i, int r) {
+  const float d = l.distance[static_cast<size_t>(i) * static_cast<size_t>(l.k) + static_cast<size_t>(r)];
+  return knn.squared ? std::sqrt(d) : d;
+}
+
+std::vector<std::vector<cv::DMatch>> DMatches(const KnnBoth& knn, const NearestLists& l) {
+  std::vector<std::vector<cv::DMatch>> out(l.count.size());
+  for (size_t i = 0; i < out.size(); ++i) {
+    const int self = static_cast<int>(i);
+    out[i].reserve(static_cast<size_t>(l.count[i]));
+    for (int r = 0; r < l.count[i]; ++r) {
+      out[i].emplace_back(self, l.index[i * static_cast<size_t>(l.k) + static_cast<size_t>(r)], MatchDistance(knn, l, self, r));
     }
   }
   return out;
 }
 
-std::vector<int> RatioBest(const std::vector<std::vector<cv::DMatch>>& knn, double ratio, int n) {
-  std::vector<int> best(static_cast<size_t>(n), -1);
-  for (const auto& m : knn) {
-    if (m.empty()) continue;
-    if (m.size() == 1 || m[0].distance < ratio * m[1].distance) best[static_cast<size_t>(m[0].queryIdx)] = m[0].trainIdx;
+// Each list's nearest index where it passes Lowe's ratio test against the second, else -1.
+std::vector<int> RatioBest(const KnnBoth& knn, const NearestLists& l, double ratio) {
+  std::vector<int> best(l.count.size(), -1);
+  for (size_t i = 0; i < best.size(); ++i) {
+    const int self = static_cast<int>(i);
+    if (l.count[i] == 0) continue;
+    if (l.count[i] == 1 || MatchDistance(knn, l, self, 0) < ratio * MatchDistance(knn, l, self, 1)) best[i] = l.index[i * static_cast<size_t>(l.k)];
   }
   return best;
 }
@@ -88,9 +97,9 @@ std::vector<int> RatioBest(const std::vector<std::vector<cv::DMatch>>& knn, doub
 
 std::vector<std::vector<cv::DMatch>> NearestDescriptors(const ImageFeatures& a, const ImageFeatures& b, int k,
                                                         std::vector<std::vector<cv::DMatch>>* reverse) {
-  KnnBoth knn = Knn(a, b, k, reverse != nullptr);
-  if (reverse) *reverse = std::move(knn.ba);
-  return std::move(knn.ab);
+  const KnnBoth knn = Knn(a, b, k, reverse != nullptr);
+  if (reverse) *reverse = DMatches(knn, knn.ba);
+  return DMatches(knn, knn.ab);
 }
 
 void CheckMatchConfig(const MatchConfig& c) {
@@ -107,16 +116,14 @@ std::vector<cv::DMatch> MatchFeatures(const ImageFeatures& a, const ImageFeature
     return out;
   }
   const KnnBoth knn = Knn(a, b, 2, c.mutual);
-  const auto& ab = knn.ab;
-  const std::vector<int> best_ab = RatioBest(ab, c.ratio, static_cast<int>(a.size()));
+  const std::vector<int> best_ab = RatioBest(knn, knn.ab, c.ratio);
   std::vector<int> best_ba;
-  if (c.mutual) best_ba = RatioBest(knn.ba, c.ratio, static_cast<int>(b.size()));
-  for (const auto& m : ab) {
-    if (m.empty()) continue;
-    const int i = m[0].queryIdx, j = best_ab[static_cast<size_t>(i)];
+  if (c.mutual) best_ba = RatioBest(knn, knn.ba, c.ratio);
+  for (size_t i = 0; i < best_ab.size(); ++i) {
+    const int j = best_ab[i];
     if (j < 0) continue;
-    if (c.mutual && best_ba[static_cast<size_t>(j)] != i) continue;
-    out.push_back(m[0]);
+    if (c.mutual && best_ba[static_cast<size_t>(j)] != static_cast<int>(i)) continue;
+    out.emplace_back(static_cast<int>(i), j, MatchDistance(knn, knn.ab, static_cast<int>(i), 0));
   }
   if (!c.geometric_check) return out;
   if (static_cast<int>(out.size()) < std::max(8, c.min_matches_for_geometry)) return {};
