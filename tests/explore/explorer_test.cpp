@@ -108,6 +108,14 @@ bool Logged(const ExploreResult& r, const std::string& what) {
   return std::any_of(r.log.begin(), r.log.end(), [&](const std::string& l) { return l.find(what) != std::string::npos; });
 }
 
+// The simulated time [s] of the first line of the log containing `what`; -1 when none does.
+double LoggedAt(const ExploreResult& r, const std::string& what) {
+  for (const std::string& l : r.log) {
+    if (l.find(what) != std::string::npos) return std::stod(l.substr(0, l.find(' ')));
+  }
+  return -1.0;
+}
+
 // The construct labelled a corridor (the last, when there are several); null when none is.
 const map::Construct* CorridorOf(const ExploreResult& r) {
   const map::Construct* corridor = nullptr;
@@ -120,10 +128,10 @@ world::World WorldFromYaml(const std::string& yaml) {
   return world::RasterizeWorld(world::ParseWorldSpec(yaml, "test.yaml"), "test.yaml");
 }
 
-// How many of the run's TRs were crossed within 0.3 m of `door`.
-int VisitedTrsAt(const ExploreResult& r, const Eigen::Vector2d& door) {
+// How many of the run's TRs were crossed within `within` of `door`.
+int VisitedTrsAt(const ExploreResult& r, const Eigen::Vector2d& door, double within = 0.3) {
   int visited = 0;
-  for (const map::TransitionRegion& t : r.map.trs) visited += t.visited && (t.midpoint - door).norm() < 0.3;
+  for (const map::TransitionRegion& t : r.map.trs) visited += t.visited && (t.midpoint - door).norm() < within;
   return visited;
 }
 
@@ -246,6 +254,59 @@ furniture:
   // Without the rule this robot goes east first (the way the axis happens to point): 79 m
   // against 52 m for the seed.
   EXPECT_LT(paths[0], paths[1] - 15.0);
+}
+
+// A corridor with doors in both walls, explored from its west end: with
+// corridor_verify_in_passing the robot measures each door up close as it drives past it, and
+// does not drive the corridor a third time to stand before each one. Both ways every door is
+// a verified, visited TR; in passing, the last of them is measured long before.
+TEST(Explorer, MeasuresACorridorsDoorsAsItDrivesPast) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = WorldFromYaml(R"(
+semex_world: 1
+name: corridor-with-rooms
+regions:
+  - {id: 1, label: corridor, name: C, rect: [0, 0, 20, 2.2]}
+  - {id: 2, label: lab, name: A, rect: [3, 2.2, 8, 6.2]}
+  - {id: 3, label: lab, name: B, rect: [9, -4, 14, 0]}
+  - {id: 4, label: lab, name: D, rect: [15, 2.2, 20, 6.2]}
+doors:
+  - {name: D1, from: [5, 2.2], to: [6, 2.2]}
+  - {name: D2, from: [11, 0], to: [12, 0]}
+  - {name: D3, from: [17, 2.2], to: [18, 2.2]}
+furniture:
+  - {kind: desk, center: [4.5, 5.6], size: [1.4, 0.7], yaw: 0, height: 0.75}
+  - {kind: shelf, center: [13.5, -2.5], size: [0.5, 1.6], yaw: 0, height: 1.8}
+  - {kind: desk, center: [18.5, 5.6], size: [1.4, 0.7], yaw: 0, height: 0.75}
+)");
+  std::vector<ExploreResult> runs;
+  std::vector<double> done;
+  for (const bool in_passing : {true, false}) {
+    sim::SimConfig sc;
+    sc.seed = 1;
+    sim::SimRobot robot(w, Pose2(1.5, 1.1, 0.0), sc);
+    ExplorerConfig ec;
+    ec.corridor_verify_in_passing = in_passing;
+    runs.push_back(Explore(robot, model, ec, perception::GapConfig{}, false));
+    EXPECT_EQ(robot.Collisions(), 0);
+    EXPECT_EQ(runs.back().terminated, "all_trs_visited");
+    // Every door a TR crossed once (within the drift along the corridor: 0.6 m).
+    for (const world::Door& d : w.doors) EXPECT_EQ(VisitedTrsAt(runs.back(), d.segment.Midpoint(), 0.6), 1) << d.name << (in_passing ? ", in passing" : "");
+    // When the corridor's last door was verified: the last "verified" before the first crossing.
+    const double crossed = LoggedAt(runs.back(), " through TR");
+    double last = -1.0;
+    for (const std::string& l : runs.back().log) {
+      const double t = std::stod(l.substr(0, l.find(' ')));
+      if (l.find(" verified") != std::string::npos && t < crossed) last = t;
+    }
+    done.push_back(last);
+  }
+  EXPECT_TRUE(Logged(runs[0], "measured in passing"));
+  EXPECT_FALSE(Logged(runs[1], "measured in passing"));
+  ASSERT_GT(done[0], 0.0);
+  // In passing, the last door is measured as the robot reaches the far end (117 s for the
+  // seed); otherwise after both ends and the drive back (322 s).
+  EXPECT_LT(done[0], done[1] - 100.0) << "the corridor's last door verified at " << done[0] << " s in passing, " << done[1] << " s after both ends";
 }
 
 // The odometry edges of a scan-matched robot carry the drift it reports: along a corridor

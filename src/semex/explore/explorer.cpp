@@ -786,6 +786,25 @@ class Explorer {
     for (int guard = 0; guard < 40 && !Budget(); ++guard) {
       Face(robot_.GetOdometry().T_odom_robot.translation() + dir);
       dir = CorridorAxis(dir);
+      if (cfg_.corridor_verify_in_passing) {
+        // Doors along the next leg (or just behind the robot, seen late): measured now, on
+        // the way, then the leg goes on along the axis measured before, from where the robot
+        // stands.
+        // Each time back to the line the robot drives along, level with where it stood: the
+        // stand point is near the far wall, and doors beside it were seen there only edge-on.
+        const std::vector<size_t> passing = GapsInPassing(construct, dir, cfg_.corridor_node_spacing_m, cfg_.corridor_passing_lateral_m);
+        const Eigen::Vector2d origin = robot_.GetOdometry().T_odom_robot.translation();
+        for (const size_t k : passing) {
+          if (Budget()) break;
+          passed_tracks_.insert(static_cast<int>(k));
+          Log("corridor: the gap at (" + Fmt(GapSeenHere(k, construct).midpoint) + ") measured in passing");
+          VerifyGap(construct, k);
+          const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
+          Drive(origin + std::max(0.0, (here - origin).dot(dir)) * dir);
+          Face(robot_.GetOdometry().T_odom_robot.translation() + dir);
+          Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
+        }
+      }
       const Pose2 P = robot_.GetOdometry().T_odom_robot;
       Face(P.translation() + dir);
       const robot::LaserScan s = robot_.Scan();
@@ -1158,21 +1177,28 @@ class Explorer {
     return o;
   }
 
-  void VerifyGaps(int construct) {
-    const bool corridor = IsCorridor(result_.map.FindConstruct(construct)->label);
-    // The gap of track k as this construct sees it: the track's best sighting, or this
-    // construct's own for a gap first seen from elsewhere. The best sighting may be from the
-    // far side: seen through from here, it is the other way round.
-    const auto gap_seen_here = [&](size_t k) {
-      const perception::Gap& here = seen_by_.at({static_cast<int>(k), construct});
-      perception::Gap g = track_construct_[k] == construct ? tracker_.tracks()[k].best : here;
-      if (g.normal.dot(here.normal) < 0.0) g.normal = -g.normal;
-      return g;
-    };
+  // The gap of track k as `construct` sees it: the track's best sighting, or this construct's
+  // own for a gap first seen from elsewhere. The best sighting may be from the far side: seen
+  // through from here, it is the other way round.
+  perception::Gap GapSeenHere(size_t k, int construct) const {
+    const perception::Gap& here = seen_by_.at({static_cast<int>(k), construct});
+    perception::Gap g = track_construct_[k] == construct ? tracker_.tracks()[k].best : here;
+    if (g.normal.dot(here.normal) < 0.0) g.normal = -g.normal;
+    return g;
+  }
+
+  // The tracks `construct` has seen directly, less those struck off as open floor.
+  std::vector<size_t> PendingGaps(int construct) const {
     std::vector<size_t> pending;
     for (size_t k = 0; k < tracker_.tracks().size(); ++k) {
-      if (seen_by_.count({static_cast<int>(k), construct}) && !open_floor_tracks_.count(static_cast<int>(k))) pending.push_back(k);
+      const int t = static_cast<int>(k);
+      if (seen_by_.count({t, construct}) && !open_floor_tracks_.count(t)) pending.push_back(k);
     }
+    return pending;
+  }
+
+  void VerifyGaps(int construct) {
+    std::vector<size_t> pending = PendingGaps(construct);
     while (!pending.empty() && !Budget()) {
       // Nearest first (verify_nearest_first): the gap whose stand point is nearest to where the
       // robot is now; otherwise in the order the gaps were first seen.
@@ -1180,15 +1206,49 @@ class Explorer {
       if (cfg_.verify_nearest_first) {
         const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
         next = std::min_element(pending.begin(), pending.end(), [&](size_t a, size_t b) {
-          return (StandPoint(gap_seen_here(a)) - here).norm() < (StandPoint(gap_seen_here(b)) - here).norm();
+          return (StandPoint(GapSeenHere(a, construct)) - here).norm() < (StandPoint(GapSeenHere(b, construct)) - here).norm();
         });
       }
       const size_t k = *next;
       pending.erase(next);
+      VerifyGap(construct, k);
+    }
+  }
+
+  // A corridor's doors in its side walls, verified as the robot drives past them
+  // (corridor_verify_in_passing; our deviation, docs/exploration.md step 4): the gaps this
+  // construct found itself and has not made TRs of, whose stand point lies along the way from
+  // the robot (up to 0.5 m behind it) to `ahead_m` in direction `dir`, within `lateral_m` of it, and whose normal is
+  // across the way (an opening in a side wall, not one across the corridor), nearest along the
+  // way first. Gaps first seen from elsewhere (loop candidates) wait for VerifyGaps.
+  std::vector<size_t> GapsInPassing(int construct, const Eigen::Vector2d& dir, double ahead_m, double lateral_m) const {
+    const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
+    std::vector<std::pair<double, size_t>> along;
+    for (const size_t k : PendingGaps(construct)) {
+      if (track_construct_[k] != construct || passed_tracks_.count(static_cast<int>(k))) continue;
+      const perception::Gap g = GapSeenHere(k, construct);
+      if (KnownHere(g, construct) >= 0) continue;
+      const Eigen::Vector2d v = StandPoint(g) - here;
+      const double a = v.dot(dir), l = std::abs(v.x() * dir.y() - v.y() * dir.x());
+      if (a < -0.5 || a > ahead_m || l > lateral_m || std::abs(g.normal.dot(dir)) > std::cos(M_PI / 4)) continue;
+      along.emplace_back(a, k);
+    }
+    std::sort(along.begin(), along.end());
+    std::vector<size_t> out;
+    for (const auto& [a, k] : along) out.push_back(k);
+    return out;
+  }
+
+  // Gap verification of track k from `construct` (paper Sec. III-B): stand before it,
+  // re-measure it, classify the view facing it (corridors: no classification, Sec. IV-A), and
+  // first of all check whether it is a TR mapped from elsewhere (a loop, Sec. III-D).
+  void VerifyGap(int construct, size_t k) {
+    const bool corridor = IsCorridor(result_.map.FindConstruct(construct)->label);
+    {
       const auto seen = seen_by_.find({static_cast<int>(k), construct});
       const bool own = track_construct_[k] == construct;
-      const perception::Gap g = gap_seen_here(k);
-      if (KnownHere(g, construct) >= 0) continue;  // e.g. the TR we came through
+      const perception::Gap g = GapSeenHere(k, construct);
+      if (KnownHere(g, construct) >= 0) return;  // e.g. the TR we came through
       double nis = 0.0;
       int closest = -1;
       const int candidate = LoopCandidate(seen->second, construct, &nis, &closest);
@@ -1196,7 +1256,7 @@ class Explorer {
         Log("gap at (" + Fmt(g.midpoint) + ") NIS " + Fmt(nis) + " to TR" + std::to_string(closest) + ": outside the loop gate");
       }
       // A gap first seen from another construct is that construct's, unless it may close a loop.
-      if (!own && candidate < 0) continue;
+      if (!own && candidate < 0) return;
       map::TransitionRegion tr;
       tr.midpoint = g.midpoint;
       tr.covariance = g.covariance;
@@ -1228,7 +1288,7 @@ class Explorer {
           Log("gap at (" + Fmt(g.midpoint) + ") NIS " + Fmt(nis) + " to TR" + std::to_string(candidate) + ", similarity " + Fmt(sim));
           if (sim >= cfg_.loop_similarity) {
             CloseLoop(candidate, construct, node, *measured, sim, static_cast<int>(k));
-            continue;
+            return;
           }
         }
         if (corridor) {
@@ -1700,6 +1760,7 @@ class Explorer {
   std::set<int> rejected_tracks_;
   std::set<int> passable_tracks_;  ///< gaps of visited TRs: known passages
   std::set<int> open_floor_tracks_;  ///< "gaps" spanning a corridor: open floor (StopsCorridorLeg)
+  std::set<int> passed_tracks_;      ///< gaps verified in passing (corridor_verify_in_passing), each once
   std::map<int, std::vector<FarPoint>> far_;
   std::map<int, std::vector<Eigen::Vector2d>> blocked_;
   std::map<std::string, int> label_count_;

@@ -37,6 +37,10 @@ struct ExplorerConfig {
   double corridor_branch_min_m = 1.0;///< corridors: a frontier shorter than this is no branch [m]
   double corridor_open_floor_fraction = 0.75;  ///< corridors: a gap across the way this wide (of the corridor) is open floor
   double corridor_branch_min_width_m = 1.25;  ///< corridors: the way into a branch is this wide throughout (a door is not) [m]
+  /// Corridors: a door in a side wall is measured up close as the robot drives past it, not
+  /// after both ends (docs/exploration.md, step 4).
+  bool corridor_verify_in_passing = true;
+  double corridor_passing_lateral_m = 1.0;  ///< in passing: a stand point at most this far beside the way [m]
   double verify_distance_m = 1.1;    ///< gap verification: image taken this far before the gap [m]
   bool corner_gaps_last_resort = true;  ///< no TR from the start construct, twice: look for openings at corners (gaps.corner_gaps) from then on
   bool verify_nearest_first = true;  ///< verify a construct's gaps nearest first, not in the order first seen
@@ -112,6 +116,8 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("corridor_node_spacing_m", c.corridor_node_spacing_m, "node spacing along a corridor [m]");
   v("corridor_scan_spacing_m", c.corridor_scan_spacing_m, "corridors: a scan for gap identification this often [m]");
   v("corridor_nearer_end_first", c.corridor_nearer_end_first, "corridors: the first leg goes to the end the grid shows nearer (false: the way the robot faces)");
+  v("corridor_verify_in_passing", c.corridor_verify_in_passing, "corridors: measure a door in a side wall up close while driving past it, not after both ends");
+  v("corridor_passing_lateral_m", c.corridor_passing_lateral_m, "corridors, in passing: a door whose stand point is at most this far beside the way [m]");
   v("corridor_max_branches", c.corridor_max_branches, "corridors: branches followed after both ends (0: both ends only)");
   v("corridor_branch_min_m", c.corridor_branch_min_m, "corridors: a frontier shorter than this is no branch [m]");
   v("corridor_open_floor_fraction", c.corridor_open_floor_fraction, "corridors: a gap across the way at least this fraction of the corridor's width is open floor");
