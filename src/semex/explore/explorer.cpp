@@ -787,11 +787,10 @@ class Explorer {
       Face(robot_.GetOdometry().T_odom_robot.translation() + dir);
       dir = CorridorAxis(dir);
       if (cfg_.corridor_verify_in_passing) {
-        // Doors along the next leg (or just behind the robot, seen late): measured now, on
-        // the way, then the leg goes on along the axis measured before, from where the robot
-        // stands.
-        // Each time back to the line the robot drives along, level with where it stood: the
-        // stand point is near the far wall, and doors beside it were seen there only edge-on.
+        // Doors along the next leg (or just behind the robot, seen late) are measured now, on
+        // the way. After each the robot goes back to the line it drives along, level with
+        // where it stood (the stand point is near the far wall, and a door beside it is seen
+        // there only edge-on), and the leg goes on along the axis measured before.
         const std::vector<size_t> passing = GapsInPassing(construct, dir, cfg_.corridor_node_spacing_m, cfg_.corridor_passing_lateral_m);
         const Eigen::Vector2d origin = robot_.GetOdometry().T_odom_robot.translation();
         for (const size_t k : passing) {
@@ -1218,9 +1217,10 @@ class Explorer {
   // A corridor's doors in its side walls, verified as the robot drives past them
   // (corridor_verify_in_passing; our deviation, docs/exploration.md step 4): the gaps this
   // construct found itself and has not made TRs of, whose stand point lies along the way from
-  // the robot (up to 0.5 m behind it) to `ahead_m` in direction `dir`, within `lateral_m` of it, and whose normal is
-  // across the way (an opening in a side wall, not one across the corridor), nearest along the
-  // way first. Gaps first seen from elsewhere (loop candidates) wait for VerifyGaps.
+  // 0.5 m behind the robot to `ahead_m` ahead in direction `dir`, within `lateral_m` of it,
+  // and whose normal is across the way (an opening in a side wall, not one across the
+  // corridor), nearest along the way first. Gaps first seen from elsewhere (loop candidates)
+  // wait for VerifyGaps.
   std::vector<size_t> GapsInPassing(int construct, const Eigen::Vector2d& dir, double ahead_m, double lateral_m) const {
     const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
     std::vector<std::pair<double, size_t>> along;
@@ -1244,78 +1244,76 @@ class Explorer {
   // first of all check whether it is a TR mapped from elsewhere (a loop, Sec. III-D).
   void VerifyGap(int construct, size_t k) {
     const bool corridor = IsCorridor(result_.map.FindConstruct(construct)->label);
-    {
-      const auto seen = seen_by_.find({static_cast<int>(k), construct});
-      const bool own = track_construct_[k] == construct;
-      const perception::Gap g = GapSeenHere(k, construct);
-      if (KnownHere(g, construct) >= 0) return;  // e.g. the TR we came through
-      double nis = 0.0;
-      int closest = -1;
-      const int candidate = LoopCandidate(seen->second, construct, &nis, &closest);
-      if (candidate < 0 && closest >= 0 && (tr_odom_[static_cast<size_t>(closest)].midpoint - g.midpoint).norm() < 2 * cfg_.tr_gate_m) {
-        Log("gap at (" + Fmt(g.midpoint) + ") NIS " + Fmt(nis) + " to TR" + std::to_string(closest) + ": outside the loop gate");
-      }
-      // A gap first seen from another construct is that construct's, unless it may close a loop.
-      if (!own && candidate < 0) return;
-      map::TransitionRegion tr;
-      tr.midpoint = g.midpoint;
-      tr.covariance = g.covariance;
-      tr.endpoints = g.endpoints;
-      tr.width_m = g.width_m;
-      tr.normal = g.normal;
-      tr.construct_a = construct;
-      tr.seen_from = tracker_.tracks()[k].nodes;
-      tr.closest_node = g.node_id;
-      // Corridors skip verification (paper Sec. IV-A), but the robot still measures the TR up
-      // close when loop detection needs its far-side image or the gap may close a loop.
-      const bool approach = !corridor || cfg_.peek_far_side || cfg_.far_side_on_demand || candidate >= 0;
-      std::optional<perception::Gap> measured;
-      int node = -1;
-      if (approach) {
-        Report(result_.map.FindConstruct(construct)->name, candidate >= 0 ? "loop check" : "verifying a gap");
-        measured = Approach(g);
-        if (measured) node = MakeNode(construct, robot_.Sense());  // view 0 faces the gap
-      }
-      if (approach && !measured) {
-        tr.status = map::TrStatus::kUnreachable;
-      } else {
-        if (candidate >= 0) {
-          // Loop detection, second step: the image facing the gap against the TR's far-side
-          // image, or (none taken yet) the view from its far side against its verification image.
-          const auto far = far_features_.find(candidate);
-          const double sim = far != far_features_.end() ? LoopSimilarity(node_features_, far->second)
-                                                        : SimilarityFromTheFarSide(candidate, *measured);
-          Log("gap at (" + Fmt(g.midpoint) + ") NIS " + Fmt(nis) + " to TR" + std::to_string(candidate) + ", similarity " + Fmt(sim));
-          if (sim >= cfg_.loop_similarity) {
-            CloseLoop(candidate, construct, node, *measured, sim, static_cast<int>(k));
-            return;
-          }
-        }
-        if (corridor) {
-          tr.status = map::TrStatus::kVerified;
-        } else {
-          const perception::Classification c = classifier_.ClassifyFeatures(node_features_.front());
-          tr.verification_image = result_.map.FindNode(node)->views.front().image;
-          tr.verification_probabilities = c.probabilities;
-          tr.status = c.label == "TR" ? map::TrStatus::kVerified : map::TrStatus::kRejected;
-          if (tr.status == map::TrStatus::kRejected) RejectTrack(static_cast<int>(k));
-        }
-      }
-      if (measured) {
-        tr.midpoint = measured->midpoint;
-        tr.endpoints = measured->endpoints;
-        tr.normal = measured->normal;
-        tr.width_m = measured->width_m;
-        tr.observations.push_back(Observe(node, *measured));
-        tr.seen_from.push_back(node);
-      }
-      const int id = result_.map.AddTr(tr);
-      tr_odom_.push_back({tr.midpoint, tr.normal, tr.covariance, measured ? node : g.node_id});
-      tr_tracks_[id].push_back(static_cast<int>(k));
-      if (cfg_.far_side_on_demand && measured && tr.status == map::TrStatus::kVerified) near_features_[id] = node_features_;
-      Log("gap at (" + Fmt(g.midpoint) + ") -> TR" + std::to_string(id) + " " + map::ToString(tr.status));
-      if (tr.status == map::TrStatus::kVerified && measured && cfg_.peek_far_side) Peek(id, *measured, static_cast<int>(k));
+    const auto seen = seen_by_.find({static_cast<int>(k), construct});
+    const bool own = track_construct_[k] == construct;
+    const perception::Gap g = GapSeenHere(k, construct);
+    if (KnownHere(g, construct) >= 0) return;  // e.g. the TR we came through
+    double nis = 0.0;
+    int closest = -1;
+    const int candidate = LoopCandidate(seen->second, construct, &nis, &closest);
+    if (candidate < 0 && closest >= 0 && (tr_odom_[static_cast<size_t>(closest)].midpoint - g.midpoint).norm() < 2 * cfg_.tr_gate_m) {
+      Log("gap at (" + Fmt(g.midpoint) + ") NIS " + Fmt(nis) + " to TR" + std::to_string(closest) + ": outside the loop gate");
     }
+    // A gap first seen from another construct is that construct's, unless it may close a loop.
+    if (!own && candidate < 0) return;
+    map::TransitionRegion tr;
+    tr.midpoint = g.midpoint;
+    tr.covariance = g.covariance;
+    tr.endpoints = g.endpoints;
+    tr.width_m = g.width_m;
+    tr.normal = g.normal;
+    tr.construct_a = construct;
+    tr.seen_from = tracker_.tracks()[k].nodes;
+    tr.closest_node = g.node_id;
+    // Corridors skip verification (paper Sec. IV-A), but the robot still measures the TR up
+    // close when loop detection needs its far-side image or the gap may close a loop.
+    const bool approach = !corridor || cfg_.peek_far_side || cfg_.far_side_on_demand || candidate >= 0;
+    std::optional<perception::Gap> measured;
+    int node = -1;
+    if (approach) {
+      Report(result_.map.FindConstruct(construct)->name, candidate >= 0 ? "loop check" : "verifying a gap");
+      measured = Approach(g);
+      if (measured) node = MakeNode(construct, robot_.Sense());  // view 0 faces the gap
+    }
+    if (approach && !measured) {
+      tr.status = map::TrStatus::kUnreachable;
+    } else {
+      if (candidate >= 0) {
+        // Loop detection, second step: the image facing the gap against the TR's far-side
+        // image, or (none taken yet) the view from its far side against its verification image.
+        const auto far = far_features_.find(candidate);
+        const double sim = far != far_features_.end() ? LoopSimilarity(node_features_, far->second)
+                                                      : SimilarityFromTheFarSide(candidate, *measured);
+        Log("gap at (" + Fmt(g.midpoint) + ") NIS " + Fmt(nis) + " to TR" + std::to_string(candidate) + ", similarity " + Fmt(sim));
+        if (sim >= cfg_.loop_similarity) {
+          CloseLoop(candidate, construct, node, *measured, sim, static_cast<int>(k));
+          return;
+        }
+      }
+      if (corridor) {
+        tr.status = map::TrStatus::kVerified;
+      } else {
+        const perception::Classification c = classifier_.ClassifyFeatures(node_features_.front());
+        tr.verification_image = result_.map.FindNode(node)->views.front().image;
+        tr.verification_probabilities = c.probabilities;
+        tr.status = c.label == "TR" ? map::TrStatus::kVerified : map::TrStatus::kRejected;
+        if (tr.status == map::TrStatus::kRejected) RejectTrack(static_cast<int>(k));
+      }
+    }
+    if (measured) {
+      tr.midpoint = measured->midpoint;
+      tr.endpoints = measured->endpoints;
+      tr.normal = measured->normal;
+      tr.width_m = measured->width_m;
+      tr.observations.push_back(Observe(node, *measured));
+      tr.seen_from.push_back(node);
+    }
+    const int id = result_.map.AddTr(tr);
+    tr_odom_.push_back({tr.midpoint, tr.normal, tr.covariance, measured ? node : g.node_id});
+    tr_tracks_[id].push_back(static_cast<int>(k));
+    if (cfg_.far_side_on_demand && measured && tr.status == map::TrStatus::kVerified) near_features_[id] = node_features_;
+    Log("gap at (" + Fmt(g.midpoint) + ") -> TR" + std::to_string(id) + " " + map::ToString(tr.status));
+    if (tr.status == map::TrStatus::kVerified && measured && cfg_.peek_far_side) Peek(id, *measured, static_cast<int>(k));
   }
 
   // A false gap: counted, and no longer a wall for the planner.
