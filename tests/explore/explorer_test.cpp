@@ -304,7 +304,7 @@ furniture:
   EXPECT_TRUE(Logged(runs[0], "measured in passing"));
   EXPECT_FALSE(Logged(runs[1], "measured in passing"));
   ASSERT_GT(done[0], 0.0);
-  // In passing, the last door is measured as the robot reaches the far end (117 s for the
+  // In passing, the last door is measured as the robot reaches the far end (116 s for the
   // seed); otherwise after both ends and the drive back (322 s).
   EXPECT_LT(done[0], done[1] - 100.0) << "the corridor's last door verified at " << done[0] << " s in passing, " << done[1] << " s after both ends";
 }

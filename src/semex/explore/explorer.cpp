@@ -786,26 +786,29 @@ class Explorer {
     for (int guard = 0; guard < 40 && !Budget(); ++guard) {
       Face(robot_.GetOdometry().T_odom_robot.translation() + dir);
       dir = CorridorAxis(dir);
+      const Pose2 P = robot_.GetOdometry().T_odom_robot;  // where the leg starts
+      double done = 0.0;  // how far along the leg the robot already is
       if (cfg_.corridor_verify_in_passing) {
         // Doors along the next leg (or just behind the robot, seen late) are measured now, on
         // the way. After each the robot goes back to the line it drives along, level with
         // where it stood (the stand point is near the far wall, and a door beside it is seen
-        // there only edge-on), and the leg goes on along the axis measured before.
+        // there only edge-on), and the leg goes on to where it would have ended without the
+        // stop, along the axis measured before: the nodes stay where they would have been.
         const std::vector<size_t> passing = GapsInPassing(construct, dir, cfg_.corridor_node_spacing_m, cfg_.corridor_passing_lateral_m);
-        const Eigen::Vector2d origin = robot_.GetOdometry().T_odom_robot.translation();
         for (const size_t k : passing) {
           if (Budget()) break;
           passed_tracks_.insert(static_cast<int>(k));
           Log("corridor: the gap at (" + Fmt(GapSeenHere(k, construct).midpoint) + ") measured in passing");
           VerifyGap(construct, k);
           const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
-          Drive(origin + std::max(0.0, (here - origin).dot(dir)) * dir);
+          Drive(P.translation() + std::max(0.0, (here - P.translation()).dot(dir)) * dir);
           Face(robot_.GetOdometry().T_odom_robot.translation() + dir);
           Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
         }
+        if (!passing.empty()) done = std::max(0.0, (robot_.GetOdometry().T_odom_robot.translation() - P.translation()).dot(dir));
       }
-      const Pose2 P = robot_.GetOdometry().T_odom_robot;
-      Face(P.translation() + dir);
+      const Eigen::Vector2d at = robot_.GetOdometry().T_odom_robot.translation();
+      Face(at + dir);
       const robot::LaserScan s = robot_.Scan();
       const size_t mid = s.ranges.size() / 2;
       double ahead = 1e9;
@@ -823,15 +826,16 @@ class Explorer {
       }
       // In short legs, with a scan into gap identification after each: doors in the side
       // walls are seen from several angles, not only at the nodes' grazing ones.
-      const double leg = std::min(cfg_.corridor_node_spacing_m, ahead - 0.8);
+      const double leg = std::min(cfg_.corridor_node_spacing_m, done + ahead - 0.8);
       // Never through an opening: the corridor's TRs are crossed only as TRs.
-      if (StopsCorridorLeg(P.translation(), P.translation() + (leg + 0.5) * dir)) break;
+      if (StopsCorridorLeg(at, P.translation() + (leg + 0.5) * dir)) break;
       // Towards the centre line: doors in both side walls are then seen at the same angles.
       const Eigen::Vector2d side = CentreOffset(dir);
       const int pieces = std::max(1, static_cast<int>(std::ceil(leg / cfg_.corridor_scan_spacing_m)));
-      double moved = 0.0;
+      double moved = done;
       bool stopped = false;
       for (int k = 1; k <= pieces && !stopped; ++k) {
+        if (leg * k / pieces <= done) continue;  // passed already, stopping for a door
         const robot::MotionResult r = Drive(P.translation() + (leg * k / pieces) * dir + side * std::min(1.0, 2.0 * k / pieces));
         moved += r.distance_m;
         stopped = r.status != robot::MotionStatus::kReached;
