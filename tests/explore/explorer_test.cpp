@@ -108,10 +108,13 @@ bool Logged(const ExploreResult& r, const std::string& what) {
   return std::any_of(r.log.begin(), r.log.end(), [&](const std::string& l) { return l.find(what) != std::string::npos; });
 }
 
+// The simulated time [s] a line of the explorer's log begins with ("123 s: ...").
+double LogTime(const std::string& line) { return std::stod(line.substr(0, line.find(' '))); }
+
 // The simulated time [s] of the first line of the log containing `what`; -1 when none does.
 double LoggedAt(const ExploreResult& r, const std::string& what) {
   for (const std::string& l : r.log) {
-    if (l.find(what) != std::string::npos) return std::stod(l.substr(0, l.find(' ')));
+    if (l.find(what) != std::string::npos) return LogTime(l);
   }
   return -1.0;
 }
@@ -296,8 +299,7 @@ furniture:
     const double crossed = LoggedAt(runs.back(), " through TR");
     double last = -1.0;
     for (const std::string& l : runs.back().log) {
-      const double t = std::stod(l.substr(0, l.find(' ')));
-      if (l.find(" verified") != std::string::npos && t < crossed) last = t;
+      if (l.find(" verified") != std::string::npos && LogTime(l) < crossed) last = LogTime(l);
     }
     done.push_back(last);
   }

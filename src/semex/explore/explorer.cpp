@@ -1243,6 +1243,14 @@ class Explorer {
     return out;
   }
 
+  // A TR's opening as gap `g` measures it.
+  static void TakeGeometry(const perception::Gap& g, map::TransitionRegion* tr) {
+    tr->midpoint = g.midpoint;
+    tr->endpoints = g.endpoints;
+    tr->normal = g.normal;
+    tr->width_m = g.width_m;
+  }
+
   // Gap verification of track k from `construct` (paper Sec. III-B): stand before it,
   // re-measure it, classify the view facing it (corridors: no classification, Sec. IV-A), and
   // first of all check whether it is a TR mapped from elsewhere (a loop, Sec. III-D).
@@ -1261,11 +1269,8 @@ class Explorer {
     // A gap first seen from another construct is that construct's, unless it may close a loop.
     if (!own && candidate < 0) return;
     map::TransitionRegion tr;
-    tr.midpoint = g.midpoint;
+    TakeGeometry(g, &tr);
     tr.covariance = g.covariance;
-    tr.endpoints = g.endpoints;
-    tr.width_m = g.width_m;
-    tr.normal = g.normal;
     tr.construct_a = construct;
     tr.seen_from = tracker_.tracks()[k].nodes;
     tr.closest_node = g.node_id;
@@ -1305,10 +1310,7 @@ class Explorer {
       }
     }
     if (measured) {
-      tr.midpoint = measured->midpoint;
-      tr.endpoints = measured->endpoints;
-      tr.normal = measured->normal;
-      tr.width_m = measured->width_m;
+      TakeGeometry(*measured, &tr);
       tr.observations.push_back(Observe(node, *measured));
       tr.seen_from.push_back(node);
     }

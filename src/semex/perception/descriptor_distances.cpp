@@ -2,7 +2,6 @@
 
 #include <Eigen/Core>
 #include <algorithm>
-#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -195,36 +194,36 @@ __attribute__((target("avx2,fma"))) void KNearestRowsAvx2(const float* d, int i0
 }
 #endif
 
-void CheckKNearest(const std::vector<float>& d, int na, int nb, int k) {
+// Checks the arguments and empties the lists for `na` rows and `nb` columns.
+void StartKNearest(const std::vector<float>& d, int na, int nb, int k, NearestLists* rows, NearestLists* cols) {
   if (k < 1) throw std::invalid_argument("nearest descriptors: k must be at least 1, not " + std::to_string(k));
   if (na < 0 || nb < 0 || d.size() < static_cast<size_t>(na) * static_cast<size_t>(nb)) {
     throw std::invalid_argument("nearest descriptors: " + std::to_string(d.size()) + " distances for a " + std::to_string(na) + " x " +
                                 std::to_string(nb) + " matrix");
   }
+  Reset(rows, na, k);
+  if (cols) Reset(cols, nb, k);
 }
 
 }  // namespace
 
 void KNearestPortable(const std::vector<float>& d, int na, int nb, int k, NearestLists* rows, NearestLists* cols) {
-  CheckKNearest(d, na, nb, k);
-  Reset(rows, na, k);
-  if (cols) Reset(cols, nb, k);
+  StartKNearest(d, na, nb, k, rows, cols);
   KNearestRows(d.data(), 0, na, nb, k, rows, cols);
 }
 
 void KNearest(const std::vector<float>& d, int na, int nb, int k, NearestLists* rows, NearestLists* cols) {
+  StartKNearest(d, na, nb, k, rows, cols);
+  int scanned = 0;  // rows done on the vector path
 #if SEMEX_HAVE_AVX2_KERNEL
   if (CpuHasAvx2Fma() && na > k) {
-    CheckKNearest(d, na, nb, k);
-    Reset(rows, na, k);
-    if (cols) Reset(cols, nb, k);
     // The first k rows fill every column's list.
     KNearestRows(d.data(), 0, k, nb, k, rows, cols);
     KNearestRowsAvx2(d.data(), k, na, nb, k, rows, cols);
-    return;
+    scanned = na;
   }
 #endif
-  KNearestPortable(d, na, nb, k, rows, cols);
+  KNearestRows(d.data(), scanned, na, nb, k, rows, cols);
 }
 
 bool SquaredDistancesUseAvx2(int dim) {
