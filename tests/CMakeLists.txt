@@ -14,7 +14,7 @@ function(semex_add_test name)
 endfunction()
 
 semex_add_test(geometry_tests
-  SOURCES geometry/pose2_test.cpp geometry/segment2_test.cpp geometry/gaussian_test.cpp geometry/random_test.cpp
+  SOURCES geometry/pose2_test.cpp geometry/segment2_test.cpp geometry/gaussian_test.cpp geometry/random_test.cpp geometry/tour_test.cpp
   DEPS semex::geometry)
 semex_add_test(world_tests
   SOURCES world/world_spec_test.cpp world/ros_map_test.cpp world/houseexpo_test.cpp world/generator_test.cpp

@@ -36,10 +36,4 @@ struct ExplorationBound {
 ExplorationBound ComputeExplorationBound(const world::World& world, const Eigen::Vector2d& start,
                                          const ExplorationBoundConfig& config = {});
 
-/// Length of the open tour start -> order[0] -> order[1] -> ..., given the distance matrix
-/// (index 0 is the start, i + 1 is stop i).
-double TourLength(const std::vector<std::vector<double>>& d, const std::vector<int>& order);
-/// Nearest-neighbour open tour over stops 0..n-1 from the start, improved by 2-opt.
-std::vector<int> ShortTour(const std::vector<std::vector<double>>& d);
-
 }  // namespace semex::eval

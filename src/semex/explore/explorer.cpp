@@ -11,6 +11,7 @@
 #include "semex/explore/frontier_explorer.hpp"
 #include "semex/geometry/gaussian.hpp"
 #include "semex/geometry/segment2.hpp"
+#include "semex/geometry/tour.hpp"
 #include "semex/map/map_pose_graph.hpp"
 #include "semex/world/grid_planning.hpp"
 
@@ -108,8 +109,8 @@ class Explorer {
       }
       if (Budget()) break;
       VerifyGaps(construct);
-      // Cross the nearest unvisited verified TR.
-      map::TransitionRegion* next = NearestUnvisited();
+      // Cross the next unvisited verified TR (ChooseNextToCross: the first of a short tour over them).
+      map::TransitionRegion* next = ChooseNextToCross();
       if (next == nullptr && !retried_start_ && !AnyVerifiedTr()) {
         // Not one verified TR from the start construct: its label may be wrong (a lab taken for a
         // corridor explores one axis; a corridor taken for a lab saturates at its first nodes,
@@ -805,7 +806,10 @@ class Explorer {
           Face(robot_.GetOdometry().T_odom_robot.translation() + dir);
           Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
         }
-        if (!passing.empty()) done = std::max(0.0, (robot_.GetOdometry().T_odom_robot.translation() - P.translation()).dot(dir));
+        if (!passing.empty()) {
+          done = std::max(0.0, (robot_.GetOdometry().T_odom_robot.translation() - P.translation()).dot(dir));
+          Report(result_.map.FindConstruct(construct)->name, "exploring");  // back to the corridor, not verifying
+        }
       }
       const Eigen::Vector2d at = robot_.GetOdometry().T_odom_robot.translation();
       Face(at + dir);
@@ -1577,27 +1581,60 @@ class Explorer {
     return b;
   }
 
-  // The unvisited verified TR to cross next: the nearest, as the crow flies or (with
-  // cross_nearest_by_path) by the planned path to its approach point; one the grid has no
-  // path to (reached through the semantic graph instead) counts twice its straight distance.
-  map::TransitionRegion* NearestUnvisited() {
-    map::TransitionRegion* best = nullptr;
-    double best_d = 1e18;
+  // Planned path length between two points, or twice their straight distance where the
+  // grid has no path (reached through the semantic graph instead).
+  double PathDistance(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const auto path = Planner().Plan(a, b, &plan_workspace_);
+    return path ? world::GridPlanner::PathLength(*path) : 2.0 * (b - a).norm();
+  }
+
+  // Path between two TRs' approach points, planned once and kept while neither approach
+  // point moves by more than 0.25 m: the space between two known doors rarely changes, and a
+  // run crosses its TRs one at a time, each choice re-planning every pair would cost O(n^2)
+  // plans.
+  double ApproachDistance(int a, int b) {
+    const std::pair<int, int> key(std::min(a, b), std::max(a, b));
+    const TrOdom& oa = tr_odom_[static_cast<size_t>(key.first)];
+    const TrOdom& ob = tr_odom_[static_cast<size_t>(key.second)];
+    const Eigen::Vector2d pa = ApproachPoint(oa.midpoint, oa.normal), pb = ApproachPoint(ob.midpoint, ob.normal);
+    auto it = approach_distances_.find(key);
+    if (it == approach_distances_.end() || (it->second.a - pa).norm() > 0.25 || (it->second.b - pb).norm() > 0.25) {
+      it = approach_distances_.insert_or_assign(key, ApproachDistanceCache{pa, pb, PathDistance(pa, pb)}).first;
+    }
+    return it->second.d;
+  }
+
+  // The unvisited verified TR to cross next. The paper only says the robot "picks up one of
+  // these TRs" (Sec. III-A). Nearest first (by the planned path to its approach point with
+  // cross_nearest_by_path, otherwise as the crow flies) strands doors: a corridor swept from
+  // its middle leaves the doors behind the robot for a drive back the length of the building
+  // at the end. With cross_by_tour, the first TR of a short open tour from here over every
+  // unvisited verified TR (planned paths between their approach points; geometry::ShortTour)
+  // is taken instead: each room behind a door is left through that door again, so the tour
+  // over the doors is the order of the rooms. The tour is planned again at every choice, with
+  // whatever TRs have been found since.
+  map::TransitionRegion* ChooseNextToCross() {
+    std::vector<map::TransitionRegion*> candidates;
+    std::vector<double> from_here;
     const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
     for (map::TransitionRegion& t : result_.map.trs) {
       if (t.visited || t.status != map::TrStatus::kVerified) continue;
       const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
-      double d = (o.midpoint - here).norm();
-      if (cfg_.cross_nearest_by_path) {
-        const auto path = Planner().Plan(here, ApproachPoint(o.midpoint, o.normal), &plan_workspace_);
-        d = path ? world::GridPlanner::PathLength(*path) : 2.0 * d;
-      }
-      if (d < best_d) {
-        best_d = d;
-        best = &t;
+      candidates.push_back(&t);
+      from_here.push_back(cfg_.cross_nearest_by_path ? PathDistance(here, ApproachPoint(o.midpoint, o.normal)) : (o.midpoint - here).norm());
+    }
+    if (candidates.empty()) return nullptr;
+    const size_t n = candidates.size();
+    std::vector<std::vector<double>> between(n, std::vector<double>(n, 0.0));
+    for (size_t i = 0; cfg_.cross_by_tour && n > 1 && i < n; ++i) {
+      for (size_t j = 0; j < i; ++j) {
+        const TrOdom& oi = tr_odom_[static_cast<size_t>(candidates[i]->id)];
+        const TrOdom& oj = tr_odom_[static_cast<size_t>(candidates[j]->id)];
+        between[i][j] = between[j][i] = cfg_.cross_nearest_by_path ? ApproachDistance(candidates[i]->id, candidates[j]->id)
+                                                                   : (oi.midpoint - oj.midpoint).norm();
       }
     }
-    return best;
+    return candidates[static_cast<size_t>(explore::NextToCross(from_here, between, cfg_.cross_by_tour))];
   }
 
   // From 0.8 m before the doorway at `mid` (normal `n` pointing through it), re-measured
@@ -1770,6 +1807,11 @@ class Explorer {
   std::map<std::string, int> label_count_;
   std::unique_ptr<world::GridPlanner> planner_;
   world::PlanWorkspace plan_workspace_;  ///< A*'s scratch arrays, shared by every plan here
+  struct ApproachDistanceCache {
+    Eigen::Vector2d a, b;  ///< the approach points the path was planned between
+    double d = 0.0;
+  };
+  std::map<std::pair<int, int>, ApproachDistanceCache> approach_distances_;  ///< by TR ids (lower first)
   bool planner_dirty_ = true;
   int last_node_ = -1;
   int current_construct_ = -1;
@@ -1924,6 +1966,22 @@ Eigen::Matrix2d TrInnovationCovariance(const Pose2& T_odom_earlier, const Pose2&
   J << 1, 0, -lever.y(), 0, 1, lever.x();
   const Eigen::Matrix2d R = T_odom_earlier.Rotation();
   return R * J * relative_covariance * J.transpose() * R.transpose() + 2 * sigma_m * sigma_m * Eigen::Matrix2d::Identity();
+}
+
+int NextToCross(const std::vector<double>& from_robot, const std::vector<std::vector<double>>& between, bool by_tour) {
+  const size_t n = from_robot.size();
+  if (n == 0) return -1;
+  if (between.size() != n || std::any_of(between.begin(), between.end(), [n](const std::vector<double>& row) { return row.size() != n; })) {
+    throw std::invalid_argument("NextToCross: " + std::to_string(n) + " distances from the robot need an " + std::to_string(n) + " x " +
+                                std::to_string(n) + " matrix between the TRs");
+  }
+  if (!by_tour || n == 1) return static_cast<int>(std::min_element(from_robot.begin(), from_robot.end()) - from_robot.begin());
+  std::vector<std::vector<double>> d(n + 1, std::vector<double>(n + 1, 0.0));
+  for (size_t i = 0; i < n; ++i) {
+    d[0][i + 1] = d[i + 1][0] = from_robot[i];
+    for (size_t j = 0; j < n; ++j) d[i + 1][j + 1] = between[i][j];
+  }
+  return geometry::ShortTour(d).front();
 }
 
 ExploreResult Explore(robot::Robot& robot, const perception::PlaceClassifier& classifier, const ExplorerConfig& config,

@@ -47,6 +47,9 @@ struct ExplorerConfig {
   double cross_distance_m = 1.0;     ///< crossing: drive this far beyond the TR [m]
   bool cross_by_estimate = true;     ///< crossing: a door the laser does not see again from its approach point is crossed by its estimate
   bool cross_nearest_by_path = true; ///< the next TR to cross: nearest by planned path, not straight line
+  /// The next TR to cross: the first of a short open tour over every unvisited verified TR,
+  /// not simply the nearest (docs/exploration.md, step 7).
+  bool cross_by_tour = true;
   double reenter_radius_m = 2.0;     ///< beyond a TR, a node of an explored construct this near: back in it [m]
   double tr_gate_m = 1.0;            ///< a gap within this of a mapped TR is that TR (plus NIS gating)
   double tr_max_normal_angle_rad = 1.05;  ///< ...and only if seen through from the same side, within this (60 deg) [rad]
@@ -128,6 +131,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("cross_distance_m", c.cross_distance_m, "crossing: drive this far beyond the TR [m]");
   v("cross_by_estimate", c.cross_by_estimate, "crossing: a door the laser does not see again from its approach point is crossed by its (odometry-frame) estimate");
   v("cross_nearest_by_path", c.cross_nearest_by_path, "the next TR to cross is the nearest by planned path (false: by straight line)");
+  v("cross_by_tour", c.cross_by_tour, "the next TR to cross is the first of a short tour over every unvisited verified TR (false: the nearest)");
   v("reenter_radius_m", c.reenter_radius_m, "beyond a TR, a node of an explored construct this near means back in it [m]");
   v("tr_gate_m", c.tr_gate_m, "a gap this close to a TR of the same construct is that TR [m]");
   v("tr_max_normal_angle_rad", c.tr_max_normal_angle_rad, "a gap is a mapped TR only if seen through in the same direction, within this [rad]");
@@ -272,6 +276,12 @@ void BoundHeading(Eigen::Matrix3d* covariance, double max_sigma_rad);
 Eigen::Matrix2d TrInnovationCovariance(const Pose2& T_odom_earlier, const Pose2& T_odom_later,
                                        const Eigen::Matrix3d& relative_covariance, const Eigen::Vector2d& later_point,
                                        double sigma_m);
+
+/// Which of n unvisited TRs to cross next (docs/exploration.md, step 7), given the robot's
+/// path distance to each (`from_robot`, n) and theirs to each other (`between`, n x n,
+/// symmetric): the nearest, or with `by_tour` the first of a short open tour from the robot
+/// over all of them (geometry::ShortTour). Ties go to the lower index; -1 when n is 0.
+int NextToCross(const std::vector<double>& from_robot, const std::vector<std::vector<double>>& between, bool by_tour);
 
 /// Runs the exploration; with `keep_images` the result holds every image the map refers to.
 /// `progress` may be empty.
