@@ -628,10 +628,13 @@ furniture:
   - {kind: desk, center: [1.0, 4.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
   - {kind: shelf, center: [12.0, 4.6], size: [1.6, 0.5], yaw: 0, height: 1.8}
 )");
-  auto run = [&](bool resume) {
+  auto run = [&](bool resume, double node_distance_m = ExplorerConfig{}.resume_min_node_distance_m,
+                 double near_node_unknown_m2 = ExplorerConfig{}.resume_near_node_unknown_m2) {
     ExplorerConfig ec;
     ec.max_nodes_per_construct = 2;
     ec.resume_at_frontiers = resume;
+    ec.resume_min_node_distance_m = node_distance_m;
+    ec.resume_near_node_unknown_m2 = near_node_unknown_m2;
     const ExploreResult r = RunFrom(w, Pose2(2.5, 2.5, 0.0), model, ec);
     EXPECT_EQ(r.terminated, "all_trs_visited");
     EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
@@ -649,6 +652,15 @@ furniture:
   const ExploreResult with = run(true);
   EXPECT_TRUE(Logged(with, "but a frontier"));
   EXPECT_GT(farthest(with), 12.0);  // the far wall (x = 22) within the laser's 10 m
+  // Every frontier near a node (30 m): without the exception for a room's worth of never
+  // seen space behind it, nothing is explored on; with it (20 m², B's far end is 5 x 6 m
+  // and more), B's far end is.
+  const ExploreResult near_no_exception = run(true, 30.0, 0.0);
+  EXPECT_FALSE(Logged(near_no_exception, "but a frontier"));
+  EXPECT_LT(farthest(near_no_exception), 10.0);
+  const ExploreResult near_room_behind = run(true, 30.0, 20.0);
+  EXPECT_TRUE(Logged(near_room_behind, "but a frontier"));
+  EXPECT_GT(farthest(near_room_behind), 12.0);
 }
 
 // Two doors side by side on a corridor, 0.6 m of wall between them, into two rooms: the second

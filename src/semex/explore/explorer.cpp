@@ -921,6 +921,7 @@ class Explorer {
     double min_width_m = 0.0;
     double min_unknown_m2 = 0.0;
     double min_node_distance_m = 0.0;
+    double near_node_unknown_m2 = 0.0;  ///< ...unless this much never seen space lies behind (0: no exception)
   };
   std::optional<FrontierStart> ReachableFrontier(const std::vector<Eigen::Vector2d>& tried, const FrontierQuery& q) {
     // Seen cells are known (walls hit and missed in turn stay walls, not unknown).
@@ -950,7 +951,6 @@ class Explorer {
       for (size_t i = 0; i < cells.size() && probed.size() < 12; ++i) {
         const Eigen::Vector2d& edge = cells[i].second;
         if (std::any_of(tried.begin(), tried.end(), [&](const Eigen::Vector2d& t) { return (t - edge).norm() < 1.5; })) continue;
-        if (q.min_node_distance_m > 0.0 && NodeWithin(edge, q.min_node_distance_m)) continue;
         if (std::any_of(probed.begin(), probed.end(), [&](const Eigen::Vector2d& t) { return (t - edge).norm() < 1.0; })) continue;
         // Into the unknown here: the mean offset to the unknown neighbours of the frontier
         // cells within 0.3 m; the unknown must go on for most of a metre that way.
@@ -966,6 +966,13 @@ class Explorer {
         if (dir.norm() < 1e-9) continue;
         dir.normalize();
         if (CellsAlong(g, edge, dir, world::Cell::kUnknown) < 6) continue;
+        // A node this near saw what is there (the room strategy's rule), unless a whole room's
+        // worth of never seen space lies behind: then the node looked elsewhere, or past a
+        // corner at an angle, and what is behind was never explored.
+        if (q.min_node_distance_m > 0.0 && NodeWithin(edge, q.min_node_distance_m) &&
+            !(q.near_node_unknown_m2 > 0.0 && UnseenBehind(g, edge, dir, q.near_node_unknown_m2))) {
+          continue;
+        }
         // Space behind it, not a pocket (a desk's far side the laser never saw).
         if (q.min_unknown_m2 > 0.0 && !UnseenBehind(g, edge, dir, q.min_unknown_m2)) continue;
         // Room for the robot up to 3 m before it: beams at the end of their range leave
@@ -1010,6 +1017,7 @@ class Explorer {
     q.min_m = cfg_.resume_min_frontier_m;
     q.min_unknown_m2 = cfg_.resume_min_unknown_m2;
     q.min_node_distance_m = cfg_.resume_min_node_distance_m;
+    q.near_node_unknown_m2 = cfg_.resume_near_node_unknown_m2;
     const std::optional<FrontierStart> f = ReachableFrontier(resume_tried_, q);
     if (!f) return false;
     ++resumes_;

@@ -64,6 +64,9 @@ struct ExplorerConfig {
   double resume_min_frontier_m = 1.0;  ///< ...a frontier at least this long [m]
   double resume_min_unknown_m2 = 6.0; ///< ...with at least this much never seen behind it [m^2]
   double resume_min_node_distance_m = 3.0;  ///< ...and no node this near (what a node sees there is explored) [m]
+  /// ...unless at least this much never seen space lies behind it: a room or corridor the node
+  /// did not look into (0: no exception) [m^2]
+  double resume_near_node_unknown_m2 = 0.0;
   int max_frontier_resumes = 12;       ///< ...at most this many times in a run
   int max_nodes = 400;
   double max_sim_time_s = 3000.0;
@@ -144,6 +147,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("resume_min_frontier_m", c.resume_min_frontier_m, "...a frontier at least this long [m]");
   v("resume_min_unknown_m2", c.resume_min_unknown_m2, "...with at least this much never seen space behind it (not a pocket behind furniture) [m^2]");
   v("resume_min_node_distance_m", c.resume_min_node_distance_m, "...and no node this near it (the topological exploration counts that as explored) [m]");
+  v("resume_near_node_unknown_m2", c.resume_near_node_unknown_m2, "...unless at least this much never seen space lies behind it (a room or corridor the node did not look into; 0: no exception) [m^2]");
   v("max_frontier_resumes", c.max_frontier_resumes, "...at most this many times in a run");
   v("max_nodes", c.max_nodes, "node budget of the whole exploration");
   v("max_sim_time_s", c.max_sim_time_s, "time budget of the whole exploration [s]");
