@@ -1597,9 +1597,9 @@ class Explorer {
   }
 
   // Path between two TRs' approach points, planned once and kept while neither approach
-  // point moves by more than 0.25 m: the space between two known doors rarely changes, and a
-  // run crosses its TRs one at a time, each choice re-planning every pair would cost O(n^2)
-  // plans.
+  // point moves by more than 0.25 m. The known space between two known doors rarely changes,
+  // and re-planning every pair at every choice would cost n^2 plans each time. A pair the grid
+  // had no path between keeps its 2x straight distance until one of them moves.
   double ApproachDistance(int a, int b) {
     const std::pair<int, int> key(std::min(a, b), std::max(a, b));
     const TrOdom& oa = tr_odom_[static_cast<size_t>(key.first)];
@@ -1618,8 +1618,8 @@ class Explorer {
   // its middle leaves the doors behind the robot for a drive back the length of the building
   // at the end. With cross_by_tour, the first TR of a short open tour from here over every
   // unvisited verified TR (planned paths between their approach points; geometry::ShortTour)
-  // is taken instead: each room behind a door is left through that door again, so the tour
-  // over the doors is the order of the rooms. The tour is planned again at every choice, with
+  // is taken instead: a room behind a door is usually left through that door again, so the
+  // tour over the doors is the order of the rooms. The tour is planned again at every choice, with
   // whatever TRs have been found since.
   map::TransitionRegion* ChooseNextToCross() {
     std::vector<map::TransitionRegion*> candidates;
