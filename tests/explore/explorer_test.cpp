@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <limits>
 #include <set>
 
 #include "semex/eval/place_eval.hpp"
@@ -629,12 +630,12 @@ furniture:
   - {kind: shelf, center: [12.0, 4.6], size: [1.6, 0.5], yaw: 0, height: 1.8}
 )");
   auto run = [&](bool resume, double node_distance_m = ExplorerConfig{}.resume_min_node_distance_m,
-                 double near_node_unknown_m2 = ExplorerConfig{}.resume_near_node_unknown_m2) {
+                 bool node_must_have_seen = ExplorerConfig{}.resume_node_must_have_seen) {
     ExplorerConfig ec;
     ec.max_nodes_per_construct = 2;
     ec.resume_at_frontiers = resume;
     ec.resume_min_node_distance_m = node_distance_m;
-    ec.resume_near_node_unknown_m2 = near_node_unknown_m2;
+    ec.resume_node_must_have_seen = node_must_have_seen;
     const ExploreResult r = RunFrom(w, Pose2(2.5, 2.5, 0.0), model, ec);
     EXPECT_EQ(r.terminated, "all_trs_visited");
     EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
@@ -652,15 +653,15 @@ furniture:
   const ExploreResult with = run(true);
   EXPECT_TRUE(Logged(with, "but a frontier"));
   EXPECT_GT(farthest(with), 12.0);  // the far wall (x = 22) within the laser's 10 m
-  // Every frontier near a node (30 m): without the exception for a room's worth of never
-  // seen space behind it, nothing is explored on; with it (20 m², B's far end is 5 x 6 m
-  // and more), B's far end is.
-  const ExploreResult near_no_exception = run(true, 30.0, 0.0);
-  EXPECT_FALSE(Logged(near_no_exception, "but a frontier"));
-  EXPECT_LT(farthest(near_no_exception), 10.0);
-  const ExploreResult near_room_behind = run(true, 30.0, 20.0);
-  EXPECT_TRUE(Logged(near_room_behind, "but a frontier"));
-  EXPECT_GT(farthest(near_room_behind), 12.0);
+  // Every frontier near a node (30 m): any node that near, and nothing is explored on; only a
+  // node whose laser had the frontier in view (none: B's far end is beyond the laser's 10 m
+  // from every node), and B's far end is.
+  const ExploreResult any_node = run(true, 30.0, false);
+  EXPECT_FALSE(Logged(any_node, "but a frontier"));
+  EXPECT_LT(farthest(any_node), 10.0);
+  const ExploreResult node_saw = run(true, 30.0, true);
+  EXPECT_TRUE(Logged(node_saw, "but a frontier"));
+  EXPECT_GT(farthest(node_saw), 12.0);
 }
 
 // Two doors side by side on a corridor, 0.6 m of wall between them, into two rooms: the second
@@ -735,6 +736,39 @@ TEST(Explorer, DeterministicForASeed) {
 
 // NIS against hand-computed values, and the two gates: below gate1 (the mapped TR itself,
 // nothing to correct) and above gate2 (another TR) there is no loop check.
+// A node's scan: the front half in 1 degree steps, every beam `range` long, the laser 0.1 m
+// ahead of the robot.
+map::NodeScan FrontHalfScan(float range) {
+  map::NodeScan s;
+  s.angle_min = -M_PI / 2;
+  s.angle_increment = M_PI / 180;
+  s.range_min = 0.05;
+  s.range_max = 10.0;
+  s.laser_x_m = 0.1;
+  s.ranges.assign(181, range);
+  return s;
+}
+
+TEST(LaserSaw, InViewUpToTheBeamsEndOnly) {
+  const Pose2 robot(1.0, 2.0, M_PI / 2);  // facing +y
+  const map::NodeScan open = FrontHalfScan(std::numeric_limits<float>::infinity());
+  EXPECT_TRUE(LaserSaw(open, robot, {1.0, 5.0}));    // ahead, within range
+  EXPECT_TRUE(LaserSaw(open, robot, {4.0, 2.2}));    // to the right, just ahead of the laser
+  EXPECT_FALSE(LaserSaw(open, robot, {1.0, -1.0}));  // behind: the laser sees the front half
+  EXPECT_FALSE(LaserSaw(open, robot, {1.0, 14.0}));  // beyond the laser's range
+  const map::NodeScan wall = FrontHalfScan(2.0f);    // a wall 2 m from the laser all round
+  EXPECT_TRUE(LaserSaw(wall, robot, {1.0, 4.05}));   // at the wall (within 0.1 m of the beam's end)
+  EXPECT_FALSE(LaserSaw(wall, robot, {1.0, 5.0}));   // behind the wall
+  map::NodeScan invalid = FrontHalfScan(std::numeric_limits<float>::quiet_NaN());
+  EXPECT_FALSE(LaserSaw(invalid, robot, {1.0, 3.0}));
+  EXPECT_FALSE(LaserSaw(map::NodeScan{}, robot, {1.0, 3.0}));
+  // A full circle starting at 0 rad: the bearing wraps.
+  map::NodeScan circle = FrontHalfScan(5.0f);
+  circle.angle_min = 0.0;
+  circle.ranges.assign(360, 5.0f);
+  EXPECT_TRUE(LaserSaw(circle, robot, {1.0, -1.0}));  // behind now seen
+}
+
 // The next TR to cross: doors on a line at x (the robot at 0), distances along the line.
 std::vector<std::vector<double>> DoorDistances(const std::vector<double>& xs) {
   std::vector<std::vector<double>> d(xs.size(), std::vector<double>(xs.size()));

@@ -650,6 +650,17 @@ class Explorer {
     return std::any_of(result_.map.nodes.begin(), result_.map.nodes.end(),
                        [&](const map::ImageNode& n) { return (n.T_odom_node.translation() - p).norm() < radius; });
   }
+  // Whether a node within `radius` of `p` had p in its laser's view: the node's beam towards p
+  // reached at least as far (or returned nothing, with p within the laser's range). The laser
+  // sees the front half only, so a node that faced away, or whose view a wall blocked, did not
+  // see what is at p however near it stood.
+  bool NodeSawWithin(const Eigen::Vector2d& p, double radius) const {
+    return std::any_of(result_.map.nodes.begin(), result_.map.nodes.end(), [&](const map::ImageNode& n) {
+      if ((n.T_odom_node.translation() - p).norm() >= radius) return false;
+      // Nothing to tell from: near counts, as without the rule.
+      return n.scan.empty() || !(n.scan.angle_increment > 0.0) || LaserSaw(n.scan, n.T_odom_node, p);
+    });
+  }
   // The node of `construct` nearest to `p` within `radius` (odometry frame), or -1.
   int NodeNear(int construct, const Eigen::Vector2d& p, double radius) const {
     int best = -1;
@@ -921,7 +932,7 @@ class Explorer {
     double min_width_m = 0.0;
     double min_unknown_m2 = 0.0;
     double min_node_distance_m = 0.0;
-    double near_node_unknown_m2 = 0.0;  ///< ...unless this much never seen space lies behind (0: no exception)
+    bool node_must_have_seen = false;   ///< ...and only a node whose laser had the frontier in view
   };
   std::optional<FrontierStart> ReachableFrontier(const std::vector<Eigen::Vector2d>& tried, const FrontierQuery& q) {
     // Seen cells are known (walls hit and missed in turn stay walls, not unknown).
@@ -966,11 +977,10 @@ class Explorer {
         if (dir.norm() < 1e-9) continue;
         dir.normalize();
         if (CellsAlong(g, edge, dir, world::Cell::kUnknown) < 6) continue;
-        // A node this near saw what is there (the room strategy's rule), unless a whole room's
-        // worth of never seen space lies behind: then the node looked elsewhere, or past a
-        // corner at an angle, and what is behind was never explored.
-        if (q.min_node_distance_m > 0.0 && NodeWithin(edge, q.min_node_distance_m) &&
-            !(q.near_node_unknown_m2 > 0.0 && UnseenBehind(g, edge, dir, q.near_node_unknown_m2))) {
+        // A node this near saw what is there (the room strategy's rule); with
+        // node_must_have_seen, only a node whose laser had the frontier in view.
+        if (q.min_node_distance_m > 0.0 &&
+            (q.node_must_have_seen ? NodeSawWithin(edge, q.min_node_distance_m) : NodeWithin(edge, q.min_node_distance_m))) {
           continue;
         }
         // Space behind it, not a pocket (a desk's far side the laser never saw).
@@ -1017,7 +1027,7 @@ class Explorer {
     q.min_m = cfg_.resume_min_frontier_m;
     q.min_unknown_m2 = cfg_.resume_min_unknown_m2;
     q.min_node_distance_m = cfg_.resume_min_node_distance_m;
-    q.near_node_unknown_m2 = cfg_.resume_near_node_unknown_m2;
+    q.node_must_have_seen = cfg_.resume_node_must_have_seen;
     const std::optional<FrontierStart> f = ReachableFrontier(resume_tried_, q);
     if (!f) return false;
     ++resumes_;
@@ -1974,6 +1984,19 @@ Eigen::Matrix2d TrInnovationCovariance(const Pose2& T_odom_earlier, const Pose2&
   J << 1, 0, -lever.y(), 0, 1, lever.x();
   const Eigen::Matrix2d R = T_odom_earlier.Rotation();
   return R * J * relative_covariance * J.transpose() * R.transpose() + 2 * sigma_m * sigma_m * Eigen::Matrix2d::Identity();
+}
+
+bool LaserSaw(const map::NodeScan& s, const Pose2& T_odom_robot, const Eigen::Vector2d& p) {
+  if (s.empty() || !(s.angle_increment > 0.0)) return false;
+  const Eigen::Vector2d q = (T_odom_robot * Pose2(s.laser_x_m, 0.0, 0.0)).Inverse() * p;
+  const double range = q.norm();
+  double from_min = std::remainder(std::atan2(q.y(), q.x()) - s.angle_min, 2.0 * M_PI);
+  if (from_min < 0.0) from_min += 2.0 * M_PI;
+  const long i = std::lround(from_min / s.angle_increment);
+  if (i < 0 || i >= static_cast<long>(s.ranges.size())) return false;  // outside the field of view
+  const float r = s.ranges[static_cast<size_t>(i)];
+  if (std::isnan(r)) return false;
+  return std::isinf(r) ? range <= s.range_max : r >= range - 0.1;
 }
 
 int NextToCross(const std::vector<double>& from_robot, const std::vector<std::vector<double>>& between, bool by_tour) {

@@ -64,9 +64,9 @@ struct ExplorerConfig {
   double resume_min_frontier_m = 1.0;  ///< ...a frontier at least this long [m]
   double resume_min_unknown_m2 = 6.0; ///< ...with at least this much never seen behind it [m^2]
   double resume_min_node_distance_m = 3.0;  ///< ...and no node this near (what a node sees there is explored) [m]
-  /// ...unless at least this much never seen space lies behind it: a room or corridor the node
-  /// did not look into (0: no exception) [m^2]
-  double resume_near_node_unknown_m2 = 0.0;
+  /// ...where a node counts only if its laser had the frontier in view (it sees the front
+  /// half: a node facing away saw nothing there); off: any node that near (docs/exploration.md)
+  bool resume_node_must_have_seen = false;
   int max_frontier_resumes = 12;       ///< ...at most this many times in a run
   int max_nodes = 400;
   double max_sim_time_s = 3000.0;
@@ -147,7 +147,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("resume_min_frontier_m", c.resume_min_frontier_m, "...a frontier at least this long [m]");
   v("resume_min_unknown_m2", c.resume_min_unknown_m2, "...with at least this much never seen space behind it (not a pocket behind furniture) [m^2]");
   v("resume_min_node_distance_m", c.resume_min_node_distance_m, "...and no node this near it (the topological exploration counts that as explored) [m]");
-  v("resume_near_node_unknown_m2", c.resume_near_node_unknown_m2, "...unless at least this much never seen space lies behind it (a room or corridor the node did not look into; 0: no exception) [m^2]");
+  v("resume_node_must_have_seen", c.resume_node_must_have_seen, "...where a node counts only if its laser had the frontier in view (false: any node that near)");
   v("max_frontier_resumes", c.max_frontier_resumes, "...at most this many times in a run");
   v("max_nodes", c.max_nodes, "node budget of the whole exploration");
   v("max_sim_time_s", c.max_sim_time_s, "time budget of the whole exploration [s]");
@@ -280,6 +280,12 @@ void BoundHeading(Eigen::Matrix3d* covariance, double max_sigma_rad);
 Eigen::Matrix2d TrInnovationCovariance(const Pose2& T_odom_earlier, const Pose2& T_odom_later,
                                        const Eigen::Matrix3d& relative_covariance, const Eigen::Vector2d& later_point,
                                        double sigma_m);
+
+/// Whether the laser scan `scan`, taken from robot pose `T_odom_robot`, saw the point `p`
+/// (odometry frame): p lies in its field of view and the beam towards it (the nearest in
+/// bearing) reached at least to within 0.1 m of it, or returned nothing with p within range.
+/// A NaN beam saw nothing; an empty scan sees nothing.
+bool LaserSaw(const map::NodeScan& scan, const Pose2& T_odom_robot, const Eigen::Vector2d& p);
 
 /// Which of n unvisited TRs to cross next (docs/exploration.md, step 7), given the robot's
 /// path distance to each (`from_robot`, n) and theirs to each other (`between`, n x n,
