@@ -16,6 +16,7 @@
 #include "semex/world/load.hpp"
 #include "semex/world/world_spec.hpp"
 #include "support/eigen_testing.hpp"
+#include "support/line_distances.hpp"
 
 namespace semex::explore {
 namespace {
@@ -770,26 +771,18 @@ TEST(LaserSaw, InViewUpToTheBeamsEndOnly) {
 }
 
 // The next TR to cross: doors on a line at x (the robot at 0), distances along the line.
-std::vector<std::vector<double>> DoorDistances(const std::vector<double>& xs) {
-  std::vector<std::vector<double>> d(xs.size(), std::vector<double>(xs.size()));
-  for (size_t a = 0; a < xs.size(); ++a) {
-    for (size_t b = 0; b < xs.size(); ++b) d[a][b] = std::abs(xs[a] - xs[b]);
-  }
-  return d;
-}
-
 TEST(NextToCross, TheDoorJustBehindTheRobotFirstNotAfterTheFarEnd) {
   // Doors 1, 2, 3, 4 m ahead and one 1.05 m behind: the nearest first leaves the one behind
   // for a drive back of 5.05 m at the end (9.05 m in all); the tour takes it first (6.1 m).
   const std::vector<double> xs = {1, 2, 3, 4, -1.05};
   std::vector<double> from_robot;
   for (const double x : xs) from_robot.push_back(std::abs(x));
-  EXPECT_EQ(NextToCross(from_robot, DoorDistances(xs), false), 0);
-  EXPECT_EQ(NextToCross(from_robot, DoorDistances(xs), true), 4);
+  EXPECT_EQ(NextToCross(from_robot, testing::LineDistances(xs), false), 0);
+  EXPECT_EQ(NextToCross(from_robot, testing::LineDistances(xs), true), 4);
   // Where the nearest first is the shortest tour too, both agree.
   const std::vector<double> ahead = {3, 1, 2};
-  EXPECT_EQ(NextToCross(ahead, DoorDistances(ahead), true), 1);
-  EXPECT_EQ(NextToCross(ahead, DoorDistances(ahead), false), 1);
+  EXPECT_EQ(NextToCross(ahead, testing::LineDistances(ahead), true), 1);
+  EXPECT_EQ(NextToCross(ahead, testing::LineDistances(ahead), false), 1);
 }
 
 TEST(NextToCross, NoneOneAndAMismatchedMatrix) {

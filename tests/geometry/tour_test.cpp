@@ -2,18 +2,12 @@
 
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include "support/line_distances.hpp"
 
 namespace semex::geometry {
 namespace {
 
-std::vector<std::vector<double>> LineDistances(const std::vector<double>& xs) {
-  std::vector<std::vector<double>> d(xs.size(), std::vector<double>(xs.size()));
-  for (size_t a = 0; a < xs.size(); ++a) {
-    for (size_t b = 0; b < xs.size(); ++b) d[a][b] = std::abs(xs[a] - xs[b]);
-  }
-  return d;
-}
+using testing::LineDistances;
 
 TEST(ShortTour, VisitsStopsOnALineInOrder) {
   // Start at 0; stops at 3, 1, 2, 5.
