@@ -1629,8 +1629,8 @@ class Explorer {
   // at the end. With cross_by_tour, the first TR of a short open tour from here over every
   // unvisited verified TR (planned paths between their approach points; geometry::ShortTour)
   // is taken instead: a room behind a door is usually left through that door again, so the
-  // tour over the doors is the order of the rooms. The tour is planned again at every choice, with
-  // whatever TRs have been found since.
+  // tour over the doors is the order of the rooms. The tour is planned again at every choice,
+  // with whatever TRs have been found since.
   map::TransitionRegion* ChooseNextToCross() {
     std::vector<map::TransitionRegion*> candidates;
     std::vector<double> from_here;
@@ -1643,13 +1643,13 @@ class Explorer {
     }
     if (candidates.empty()) return nullptr;
     const size_t n = candidates.size();
-    std::vector<std::vector<double>> between(n, std::vector<double>(n, 0.0));
-    for (size_t i = 0; cfg_.cross_by_tour && n > 1 && i < n; ++i) {
+    std::vector<std::vector<double>> between(n, std::vector<double>(n, 0.0));  // only the tour reads it
+    for (size_t i = 1; cfg_.cross_by_tour && i < n; ++i) {
       for (size_t j = 0; j < i; ++j) {
-        const TrOdom& oi = tr_odom_[static_cast<size_t>(candidates[i]->id)];
-        const TrOdom& oj = tr_odom_[static_cast<size_t>(candidates[j]->id)];
-        between[i][j] = between[j][i] = cfg_.cross_nearest_by_path ? ApproachDistance(candidates[i]->id, candidates[j]->id)
-                                                                   : (oi.midpoint - oj.midpoint).norm();
+        const int a = candidates[i]->id, b = candidates[j]->id;
+        between[i][j] = between[j][i] =
+            cfg_.cross_nearest_by_path ? ApproachDistance(a, b)
+                                       : (tr_odom_[static_cast<size_t>(a)].midpoint - tr_odom_[static_cast<size_t>(b)].midpoint).norm();
       }
     }
     return candidates[static_cast<size_t>(explore::NextToCross(from_here, between, cfg_.cross_by_tour))];
