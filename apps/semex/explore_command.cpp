@@ -1,5 +1,6 @@
 // semex explore: the main job (paper Sec. III-A, IV).
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -33,7 +34,29 @@ struct CoverageFigures {
   double coverage = 0.0;
   double path_to_90_m = -1.0, path_to_95_m = -1.0;
   std::vector<std::pair<double, double>> curve;  ///< (true path [m], coverage), every metre or so
+  robot::Image picture;  ///< the world's grid: reachable free space seen (white) and never seen (red)
 };
+
+// One pixel per grid cell, north up: walls and furniture black, space the robot cannot reach
+// grey, reachable space it saw white, reachable space it never saw red (coverage.png).
+robot::Image CoveragePicture(const world::OccupancyGrid& g, const std::vector<std::uint8_t>& reach,
+                             const std::vector<std::uint8_t>& seen) {
+  robot::Image im;
+  im.width = g.width();
+  im.height = g.height();
+  im.rgb.resize(3 * static_cast<size_t>(im.width) * static_cast<size_t>(im.height));
+  for (int y = 0; y < g.height(); ++y) {
+    for (int x = 0; x < g.width(); ++x) {
+      const size_t i = g.Index(x, y);
+      std::array<std::uint8_t, 3> c{160, 160, 160};
+      if (g.at(x, y) == world::Cell::kOccupied) c = {0, 0, 0};
+      else if (reach[i] != 0) c = seen[i] != 0 ? std::array<std::uint8_t, 3>{255, 255, 255} : std::array<std::uint8_t, 3>{230, 30, 30};
+      const size_t o = 3 * (static_cast<size_t>(g.height() - 1 - y) * static_cast<size_t>(g.width()) + static_cast<size_t>(x));
+      std::copy(c.begin(), c.end(), im.rgb.begin() + static_cast<std::ptrdiff_t>(o));
+    }
+  }
+  return im;
+}
 
 CoverageFigures Coverage(const world::World& w, const sim::SimRobot& robot, double range) {
   CoverageFigures f;
@@ -75,6 +98,7 @@ CoverageFigures Coverage(const world::World& w, const sim::SimRobot& robot, doub
     if (f.path_to_95_m < 0 && cov >= 0.95) f.path_to_95_m = path;
   }
   f.coverage = static_cast<double>(covered) / static_cast<double>(total);
+  f.picture = CoveragePicture(g, reach, seen);
   return f;
 }
 
@@ -202,6 +226,7 @@ nlohmann::json RunFigures(const world::World& w, const sim::SimRobot& robot, con
   for (const sim::TrajectorySample& s : robot.Trajectory()) truth.push_back({s.stamp_s, s.T_world_robot});
   io::WriteTum(out + "/trajectory_ground_truth.tum", truth);
   const CoverageFigures cov = Coverage(w, robot, config.sim.laser.range_max_m);
+  if (!cov.picture.empty()) io::WritePng(out + "/coverage.png", cov.picture);
   nlohmann::json s = {{"world", w.name}, {"path_length_m", robot.TruePathLength()}, {"coverage", cov.coverage},
                       {"path_to_90_m", cov.path_to_90_m}, {"path_to_95_m", cov.path_to_95_m}, {"sim_time_s", robot.Now()},
                       {"wall_time_s", wall_s}, {"collisions", robot.Collisions()}};

@@ -141,6 +141,35 @@ TEST(DetectGaps, FurnitureInARowMakesAFalseGap) {
   EXPECT_NEAR(det.gaps[0].width_m, 1.0, 0.1);
 }
 
+// The niche between the two cabinets is 0.6 m deep (their fronts to the wall behind); the
+// door leads into a 6 m room. The depth check tells them apart, measured across the line.
+TEST(DetectGaps, TheDepthCheckDropsANicheBetweenCabinetsAndKeepsTheDoor) {
+  const world::World w = DoorWorld(5.0, 1.0, {{"cabinet", {2.9, 0.45}, {2.2, 0.6}, 0.0, 1.0},
+                                              {"cabinet", {6.1, 0.45}, {2.2, 0.6}, 0.0, 1.0}});
+  GapConfig deep;
+  deep.min_depth_behind_m = 1.0;
+  for (const Pose2& pose : {Pose2(4.5, 3.5, -M_PI / 2), Pose2(7.5, 3.0, -2.2), Pose2(2.5, 3.0, -1.0)}) {
+    const robot::LaserScan scan = ScanFrom(w, pose);
+    const GapDetection off = DetectGaps(scan, pose, Eigen::Matrix3d::Zero(), GapConfig{});
+    ASSERT_EQ(off.gaps.size(), 1u) << "pose " << pose.x() << ", " << pose.y();
+    const GapDetection on = DetectGaps(scan, pose, Eigen::Matrix3d::Zero(), deep);
+    EXPECT_TRUE(on.gaps.empty()) << "pose " << pose.x() << ", " << pose.y();
+    bool measured = false;
+    for (const GapCandidate& c : on.candidates) {
+      if (!c.width_ok || !c.visible) continue;
+      measured = true;
+      EXPECT_FALSE(c.deep);
+      EXPECT_NEAR(c.depth_behind_m, 0.65, 0.1);  // not the longer way along an oblique beam
+    }
+    EXPECT_TRUE(measured);
+  }
+  for (const Pose2& pose : {Pose2(5.0, 4.0, M_PI / 2), Pose2(2.5, 5.0, 0.9), Pose2(7.5, 5.0, 2.3)}) {
+    const GapDetection det = DetectGaps(ScanFrom(w, pose), pose, Eigen::Matrix3d::Zero(), deep);
+    ASSERT_EQ(det.gaps.size(), 1u) << "pose " << pose.x() << ", " << pose.y();
+    EXPECT_NEAR(det.gaps[0].midpoint.x(), 5.0, 0.1);
+  }
+}
+
 TEST(DetectGaps, WidthOutsideTheDoorRangeIsNoCandidate) {
   const world::World narrow = DoorWorld(5.0, 0.4), wide = DoorWorld(5.0, 2.6);
   const Pose2 pose(5.0, 4.0, M_PI / 2);
@@ -171,6 +200,12 @@ TEST(DetectGaps, VisibilityAcceptsAndRejectsHandMadeScans) {
   EXPECT_EQ(DetectGaps(make(0.5), Pose2(), Eigen::Matrix3d::Zero(), c).gaps.size(), 1u);
   // A recess shallower than the margin is not a gap (visibility fails at every sample).
   EXPECT_TRUE(DetectGaps(make(0.2), Pose2(), Eigen::Matrix3d::Zero(), c).gaps.empty());
+  // With the depth check, a recess must reach that deep; a beam with no return always does.
+  GapConfig d = c;
+  d.min_depth_behind_m = 0.8;
+  EXPECT_EQ(DetectGaps(make(1.0), Pose2(), Eigen::Matrix3d::Zero(), d).gaps.size(), 1u);
+  EXPECT_TRUE(DetectGaps(make(0.5), Pose2(), Eigen::Matrix3d::Zero(), d).gaps.empty());
+  EXPECT_EQ(DetectGaps(make(std::numeric_limits<double>::infinity()), Pose2(), Eigen::Matrix3d::Zero(), d).gaps.size(), 1u);
 }
 
 TEST(FitSegments, RecoversLineEndpointsAndSplitsCorners) {

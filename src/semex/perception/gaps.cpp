@@ -3,6 +3,7 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace semex::perception {
@@ -264,6 +265,11 @@ GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, 
       const double z1 = face_b ? end_zone(cand.segment.b) : config.visibility_end_margin_m;
       const double usable = cand.width_m - z0 - z1;
       cand.visible = usable >= config.min_checked_width_m;
+      // How far behind the opening the beams through it reach, across its line: the space
+      // behind a door is a room or a corridor, behind a gap between two cabinets against a
+      // wall it is the wall a few decimetres back (our addition, `min_depth_behind_m`).
+      const Eigen::Vector2d across(-dir.y(), dir.x());
+      cand.depth_behind_m = 0.0;
       const int ns = static_cast<int>(std::floor(cand.width_m / config.visibility_spacing_m)) + 1;
       for (int q = 0; q < ns; ++q) {
         const double along = ns == 1 ? 0.5 * cand.width_m : cand.width_m * q / (ns - 1);
@@ -279,15 +285,21 @@ GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, 
         bool ok = false;
         if (beam >= 0 && beam < static_cast<long>(n)) {
           const float rr = scan.ranges[static_cast<size_t>(beam)];
-          if (std::isinf(rr) || (!std::isnan(rr) && rr >= scan.range_max)) ok = true;  // nothing up to max range
-          else if (!std::isnan(rr) && rr >= scan.range_min) ok = rr - r > config.visibility_margin_m;
+          if (std::isinf(rr) || (!std::isnan(rr) && rr >= scan.range_max)) {  // nothing up to max range
+            ok = true;
+            cand.depth_behind_m = std::numeric_limits<double>::infinity();
+          } else if (!std::isnan(rr) && rr >= scan.range_min) {
+            ok = rr - r > config.visibility_margin_m;
+            cand.depth_behind_m = std::max(cand.depth_behind_m, (rr - r) * std::abs(pl.dot(across)) / r);
+          }
         }
         cand.samples.push_back(p);
         cand.sample_visible.push_back(ok);
         cand.visible = cand.visible && ok;
       }
     }
-    if (cand.width_ok && cand.visible) {
+    cand.deep = cand.depth_behind_m >= config.min_depth_behind_m;
+    if (cand.width_ok && cand.visible && cand.deep) {
       Gap gap;
       const Eigen::Vector2d mid_r = cand.segment.Midpoint();
       gap.midpoint = T_map_robot * mid_r;

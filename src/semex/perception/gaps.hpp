@@ -7,7 +7,8 @@
 //   5. the connecting segment between adjacent segments of a group is a potential gap when
 //      its width is door-like;
 //   6. visibility check: points sampled on the connecting segment must lie in front of the
-//      actual readings, r' - r > margin for every sample.
+//      actual readings, r' - r > margin for every sample; optionally (our addition) some
+//      beam must reach min_depth_behind_m behind the opening's line.
 // Gaps carry the covariance of their midpoint (robot pose covariance propagated through the
 // measurement, plus range and bearing noise): loop detection gates on it with NIS.
 
@@ -44,6 +45,9 @@ struct GapConfig {
                                          ///< obliquely they cover depth / tan(incidence) of the
                                          ///< opening, which is skipped too [m]
   double min_checked_width_m = 0.3;      ///< less than this left to check: not visible [m]
+  double min_depth_behind_m = 0.0;       ///< some beam through the opening must reach this far
+                                         ///< behind its line, across it (0 = off): a niche
+                                         ///< between furniture against a wall is shallower [m]
   double range_stddev_m = 0.01;          ///< laser range noise, for the covariance [m]
   double bearing_stddev_rad = 0.002;     ///< laser bearing noise, for the covariance [rad]
 };
@@ -70,6 +74,7 @@ void VisitConfig(GapConfig& c, V&& v) {
   v("visibility_end_margin_m", c.visibility_end_margin_m, "samples this close to the endpoints are skipped [m]");
   v("jamb_depth_m", c.jamb_depth_m, "depth of door jambs behind the wall line, skipped when seen obliquely [m]");
   v("min_checked_width_m", c.min_checked_width_m, "less than this left to check: not visible [m]");
+  v("min_depth_behind_m", c.min_depth_behind_m, "some beam through the opening must reach this far behind its line, measured across it; 0 = off [m]");
   v("range_stddev_m", c.range_stddev_m, "laser range noise for the covariance [m]");
   v("bearing_stddev_rad", c.bearing_stddev_rad, "laser bearing noise for the covariance [rad]");
 }
@@ -93,6 +98,8 @@ struct GapCandidate {
   double width_m = 0.0;
   bool width_ok = false;
   bool visible = false;
+  double depth_behind_m = 0.0;  ///< deepest checked beam behind the line, across it (inf: no return) [m]
+  bool deep = false;            ///< depth_behind_m >= min_depth_behind_m
   std::vector<Eigen::Vector2d> samples;  ///< visibility samples (robot frame)
   std::vector<bool> sample_visible;
   std::vector<Eigen::Vector2d> skipped;  ///< points in the end zones, not checked
