@@ -39,7 +39,7 @@ semex_add_test(io_tests
 # trains it first, the CLI tests wait for it.
 add_test(NAME DefaultModel.TrainedIntoTheCache COMMAND $<TARGET_FILE:semex> train --default)
 set_tests_properties(DefaultModel.TrainedIntoTheCache PROPERTIES FIXTURES_SETUP default_model TIMEOUT 1500)
-semex_add_test(cli_tests SOURCES apps/cli_test.cpp DEPS semex::world nlohmann_json::nlohmann_json
+semex_add_test(cli_tests SOURCES apps/cli_test.cpp DEPS semex::world semex::io nlohmann_json::nlohmann_json
   PROPERTIES FIXTURES_REQUIRED default_model)
 add_dependencies(cli_tests semex)
 semex_add_test(localize_tests SOURCES localize/localizer_test.cpp DEPS semex::localize semex::sim opencv_calib3d)

@@ -37,10 +37,12 @@ struct CoverageFigures {
   robot::Image picture;  ///< the world's grid: reachable free space seen (white) and never seen (red)
 };
 
-// One pixel per grid cell, north up: walls and furniture black, space the robot cannot reach
-// grey, reachable space it saw white, reachable space it never saw red (coverage.png).
-robot::Image CoveragePicture(const world::OccupancyGrid& g, const std::vector<std::uint8_t>& reach,
+// One pixel per grid cell, north up: walls black, furniture brown, other space the robot
+// cannot reach grey, reachable space it saw white, reachable space it never saw red
+// (coverage.png).
+robot::Image CoveragePicture(const world::World& w, const std::vector<std::uint8_t>& reach,
                              const std::vector<std::uint8_t>& seen) {
+  const world::OccupancyGrid& g = w.grid;
   robot::Image im;
   im.width = g.width();
   im.height = g.height();
@@ -50,6 +52,7 @@ robot::Image CoveragePicture(const world::OccupancyGrid& g, const std::vector<st
       const size_t i = g.Index(x, y);
       std::array<std::uint8_t, 3> c{160, 160, 160};
       if (g.at(x, y) == world::Cell::kOccupied) c = {0, 0, 0};
+      else if (w.furniture_ids[i] != 0) c = {150, 100, 60};
       else if (reach[i] != 0) c = seen[i] != 0 ? std::array<std::uint8_t, 3>{255, 255, 255} : std::array<std::uint8_t, 3>{230, 30, 30};
       const size_t o = 3 * (static_cast<size_t>(g.height() - 1 - y) * static_cast<size_t>(g.width()) + static_cast<size_t>(x));
       std::copy(c.begin(), c.end(), im.rgb.begin() + static_cast<std::ptrdiff_t>(o));
@@ -98,7 +101,7 @@ CoverageFigures Coverage(const world::World& w, const sim::SimRobot& robot, doub
     if (f.path_to_95_m < 0 && cov >= 0.95) f.path_to_95_m = path;
   }
   f.coverage = static_cast<double>(covered) / static_cast<double>(total);
-  f.picture = CoveragePicture(g, reach, seen);
+  f.picture = CoveragePicture(w, reach, seen);
   return f;
 }
 

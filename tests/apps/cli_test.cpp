@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "semex/io/image_io.hpp"
 #include "support/eigen_testing.hpp"
 
 namespace {
@@ -220,11 +221,22 @@ TEST(Cli, ExploreWritesTheMapAndSummary) {
   const CliResult r = Semex("explore two-rooms --seed 1 --out " + dir.str());
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* f : {"map.json", "map.png", "map.svg", "semantic.dot", "topological.dot", "pose_graph.g2o",
-                        "trajectory_estimated.tum", "trajectory_ground_truth.tum", "summary.json"}) {
+                        "trajectory_estimated.tum", "trajectory_ground_truth.tum", "summary.json", "coverage.png"}) {
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
   }
   std::ifstream in(dir / "summary.json");
   const nlohmann::json s = nlohmann::json::parse(in);
+  // coverage.png: one pixel per cell, reachable space seen white and never seen red, in the
+  // proportion the coverage figure gives.
+  const semex::robot::Image cov = semex::io::ReadImage(dir / "coverage.png");
+  size_t white = 0, red = 0;
+  for (size_t i = 0; i + 2 < cov.rgb.size(); i += 3) {
+    white += cov.rgb[i] == 255 && cov.rgb[i + 1] == 255 && cov.rgb[i + 2] == 255;
+    red += cov.rgb[i] == 230 && cov.rgb[i + 1] == 30 && cov.rgb[i + 2] == 30;
+  }
+  ASSERT_GT(white, 1000u);
+  EXPECT_GT(red, 0u);
+  EXPECT_NEAR(static_cast<double>(white) / static_cast<double>(white + red), s["coverage"].get<double>(), 1e-9);
   for (const char* k : {"world", "seed", "constructs", "trs_found", "trs_true", "false_gaps_rejected", "nodes",
                         "path_length_m", "coverage", "sim_time_s", "wall_time_s", "terminated", "collisions"}) {
     EXPECT_TRUE(s.contains(k)) << k;

@@ -10,6 +10,7 @@
 
 #include "semex/eval/place_eval.hpp"
 #include "semex/io/map_io.hpp"
+#include "semex/sim/ray_grid.hpp"
 #include "semex/sim/sim_robot.hpp"
 #include "semex/sim/tour.hpp"
 #include "semex/slam/scan_matcher.hpp"
@@ -663,6 +664,53 @@ furniture:
   const ExploreResult node_saw = run(true, 30.0, true);
   EXPECT_TRUE(Logged(node_saw, "but a frontier"));
   EXPECT_GT(farthest(node_saw), 12.0);
+}
+
+// A long desk in front of a lab's north wall, with a 1 m strip of floor behind it that the
+// robot can walk into round either end. The camera looks over the desk (its far points are
+// the wall behind), so the room strategy saturates without the laser ever seeing the strip;
+// with room_frontiers the robot drives to look at it before it leaves the room.
+TEST(Explorer, LooksBehindADeskTheCameraSeesOverBeforeLeavingTheRoom) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = WorldFromYaml(R"(
+semex_world: 1
+name: desk-lab
+regions:
+  - {id: 1, label: lab, name: A, rect: [0, 0, 8, 6]}
+  - {id: 2, label: lab, name: B, rect: [8, 0, 12, 6]}
+doors:
+  - {name: D1, from: [8, 2.5], to: [8, 3.5]}
+furniture:
+  - {kind: desk, center: [4.0, 4.5], size: [5.0, 0.8], yaw: 0, height: 0.75}
+)");
+  const sim::RayGrid grid(w);
+  const Eigen::Vector2d behind(4.0, 5.4);  // the middle of the strip behind the desk
+  auto run = [&](bool room_frontiers, bool* saw_behind) {
+    ExplorerConfig ec;
+    ec.room_frontiers = room_frontiers;
+    sim::SimConfig sc;
+    sc.seed = 1;
+    sim::SimRobot robot(w, Pose2(2.0, 1.5, 0.0), sc);
+    const ExploreResult r = Explore(robot, model, ec, perception::GapConfig{}, false);
+    EXPECT_EQ(robot.Collisions(), 0);
+    EXPECT_EQ(r.terminated, "all_trs_visited");
+    EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
+    // Whether the robot ever stood in plain view of the strip, within the laser's range.
+    *saw_behind = false;
+    for (const sim::TrajectorySample& t : robot.Trajectory()) {
+      const Eigen::Vector2d o = t.T_world_robot.translation(), d = behind - o;
+      if (d.norm() < 8.0 && grid.Cast(o, d.normalized(), d.norm()).range_m >= d.norm() - 1e-6) *saw_behind = true;
+    }
+    return r;
+  };
+  bool saw_without = true, saw_with = false;
+  const ExploreResult without = run(false, &saw_without);
+  EXPECT_FALSE(Logged(without, "room: a frontier"));
+  EXPECT_FALSE(saw_without);
+  const ExploreResult with = run(true, &saw_with);
+  EXPECT_TRUE(Logged(with, "room: a frontier"));
+  EXPECT_TRUE(saw_with);
+  EXPECT_EQ(with.map.nodes.size(), without.map.nodes.size());  // it looks, it makes no node
 }
 
 // Two doors side by side on a corridor, 0.6 m of wall between them, into two rooms: the second

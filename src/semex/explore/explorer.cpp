@@ -104,7 +104,10 @@ class Explorer {
       Report(c.name, "exploring");
       if (!explored_.count(construct)) {
         if (IsCorridor(c.label)) ExploreCorridor(construct, &node);
-        else ExploreRoom(construct, &node);
+        else {
+          ExploreRoom(construct, &node);
+          LookAtRoomFrontiers(construct);
+        }
         explored_.insert(construct);
       }
       if (Budget()) break;
@@ -645,6 +648,35 @@ class Explorer {
     }
   }
 
+  // A room is explored when every node is saturated (step 3), but its far points come from
+  // the camera's horizon, which looks over a desk or a low cabinet that stops the laser: the
+  // floor behind it, often a strip along the far wall, was never in the laser's view. Like a
+  // frontier explorer, the robot drives to look at what its own grid left unknown inside the
+  // room (gap lines are walls: what lies beyond a door is another construct's), where no
+  // node's laser had it in view, nearest first, up to room_frontier_max times; it makes no
+  // node (the room's images are taken). Our extension (docs/exploration.md), `room_frontiers`.
+  void LookAtRoomFrontiers(int construct) {
+    if (!cfg_.room_frontiers) return;
+    FrontierQuery q;
+    q.confined = true;
+    q.min_m = cfg_.room_frontier_min_m;
+    q.min_unknown_m2 = cfg_.room_frontier_min_unknown_m2;
+    q.min_node_distance_m = cfg_.resume_min_node_distance_m;
+    q.node_must_have_seen = true;
+    q.max_path_m = cfg_.room_frontier_max_path_m;
+    std::vector<Eigen::Vector2d> tried;
+    for (int k = 0; k < cfg_.room_frontier_max && !Budget(); ++k) {
+      const std::optional<FrontierStart> f = ReachableFrontier(tried, q);
+      if (!f) return;
+      tried.push_back(f->edge);
+      Report(result_.map.FindConstruct(construct)->name, "looking behind furniture");
+      Log("room: a frontier at (" + Fmt(f->edge) + ") no node saw: looked at");
+      if (FollowScanning(f->path).status != robot::MotionStatus::kReached) continue;
+      Face(robot_.GetOdometry().T_odom_robot.translation() + f->dir);
+      Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
+    }
+  }
+
   // Whether any node lies within `radius` of `p` (odometry frame).
   bool NodeWithin(const Eigen::Vector2d& p, double radius) const {
     return std::any_of(result_.map.nodes.begin(), result_.map.nodes.end(),
@@ -933,6 +965,7 @@ class Explorer {
     double min_unknown_m2 = 0.0;
     double min_node_distance_m = 0.0;
     bool node_must_have_seen = false;   ///< ...and only a node whose laser had the frontier in view
+    double max_path_m = 0.0;            ///< ...at most this far to drive (0: any distance)
   };
   std::optional<FrontierStart> ReachableFrontier(const std::vector<Eigen::Vector2d>& tried, const FrontierQuery& q) {
     // Seen cells are known (walls hit and missed in turn stay walls, not unknown).
@@ -994,7 +1027,7 @@ class Explorer {
         if (!start) continue;
         probed.push_back(edge);
         const auto to_start = seen.Plan(here, *start, &plan_workspace_);
-        if (!to_start) continue;
+        if (!to_start || (q.max_path_m > 0.0 && world::GridPlanner::PathLength(*to_start) > q.max_path_m)) continue;
         // Fits into the unknown from this side: a path to 0.6 m beyond the frontier, planned
         // through unknown, no longer than the one to the start plus 2 m. A hole a grazing beam
         // left in a wall has the outside of the building behind it.
