@@ -52,7 +52,10 @@ robot::Image DrawGapDetection(const perception::GapDetection& det, const GapDraw
     for (const Eigen::Vector2d& q : c.skipped) cv::circle(img, px(q), 1, cv::Scalar(170, 170, 170), cv::FILLED);
   }
   for (const perception::GapCandidate& c : det.candidates) {
-    if (c.width_ok && c.visible) cv::line(img, px(c.segment.a), px(c.segment.b), cv::Scalar(0, 170, 0), 6, cv::LINE_AA);
+    // Accepted: green; visible but too shallow behind (min_depth_behind_m): brown.
+    if (c.width_ok && c.visible) {
+      cv::line(img, px(c.segment.a), px(c.segment.b), c.deep ? cv::Scalar(0, 170, 0) : cv::Scalar(40, 90, 150), 6, cv::LINE_AA);
+    }
   }
   cv::putText(img, options.title, cv::Point(8, 20), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
   const std::string legend = std::to_string(det.points.size()) +
@@ -60,7 +63,7 @@ robot::Image DrawGapDetection(const perception::GapDetection& det, const GapDraw
                              " segments, " + std::to_string(det.groups) + " groups, " + std::to_string(det.candidates.size()) +
                              " candidates, " + std::to_string(det.gaps.size()) + " gaps";
   cv::putText(img, legend, cv::Point(8, 40), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  cv::putText(img, "green: gap  blue: candidate  black/red: visibility samples ok/failed", cv::Point(8, S - 10),
+  cv::putText(img, "green: gap  brown: too shallow behind  blue: candidate  black/red: visibility samples ok/failed", cv::Point(8, S - 10),
               cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
   cv::Mat rgb;
   cv::cvtColor(img, rgb, cv::COLOR_BGR2RGB);
