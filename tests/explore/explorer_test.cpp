@@ -713,6 +713,20 @@ furniture:
   EXPECT_EQ(with.map.nodes.size(), without.map.nodes.size());  // it looks, it makes no node
 }
 
+TEST(Explorer, RefusesANegativeRoomFrontierSetting) {
+  const perception::PlaceClassifier model;  // refused before anything is classified
+  const world::World w = world::LoadWorld("two-rooms");
+  sim::SimRobot robot(w, sim::DefaultStartPose(w), sim::SimConfig{});
+  ExplorerConfig ec;
+  ec.room_frontier_max_path_m = -1.0;
+  try {
+    Explore(robot, model, ec, perception::GapConfig{}, false);
+    ADD_FAILURE() << "a negative room_frontier_max_path_m was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("explore.room_frontier_max_path_m"), std::string::npos) << e.what();
+  }
+}
+
 // Two doors side by side on a corridor, 0.6 m of wall between them, into two rooms: the second
 // room's first node is within reenter_radius_m of the first room's nodes, but through a wall,
 // so it is a construct of its own, not "back in" the first.

@@ -206,6 +206,14 @@ TEST(DetectGaps, VisibilityAcceptsAndRejectsHandMadeScans) {
   EXPECT_EQ(DetectGaps(make(1.0), Pose2(), Eigen::Matrix3d::Zero(), d).gaps.size(), 1u);
   EXPECT_TRUE(DetectGaps(make(0.5), Pose2(), Eigen::Matrix3d::Zero(), d).gaps.empty());
   EXPECT_EQ(DetectGaps(make(std::numeric_limits<double>::infinity()), Pose2(), Eigen::Matrix3d::Zero(), d).gaps.size(), 1u);
+  // A depth that is no number is refused, naming the setting.
+  d.min_depth_behind_m = std::numeric_limits<double>::quiet_NaN();
+  try {
+    DetectGaps(make(1.0), Pose2(), Eigen::Matrix3d::Zero(), d);
+    ADD_FAILURE() << "a NaN min_depth_behind_m was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("gaps.min_depth_behind_m"), std::string::npos) << e.what();
+  }
 }
 
 TEST(FitSegments, RecoversLineEndpointsAndSplitsCorners) {

@@ -155,13 +155,13 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("resume_min_frontier_m", c.resume_min_frontier_m, "...a frontier at least this long [m]");
   v("resume_min_unknown_m2", c.resume_min_unknown_m2, "...with at least this much never seen space behind it (not a pocket behind furniture) [m^2]");
   v("resume_min_node_distance_m", c.resume_min_node_distance_m, "...and no node this near it (the topological exploration counts that as explored) [m]");
+  v("resume_node_must_have_seen", c.resume_node_must_have_seen, "...where a node counts only if its laser had the frontier in view (false: any node that near)");
+  v("max_frontier_resumes", c.max_frontier_resumes, "...at most this many times in a run");
   v("room_frontiers", c.room_frontiers, "a room with every node saturated: look at the frontiers of the robot's grid left inside it (no node's laser saw them) before verifying its gaps");
   v("room_frontier_max", c.room_frontier_max, "...at most this many per room");
   v("room_frontier_min_m", c.room_frontier_min_m, "...a frontier at least this long [m]");
   v("room_frontier_min_unknown_m2", c.room_frontier_min_unknown_m2, "...with at least this much never seen space behind it [m^2]");
   v("room_frontier_max_path_m", c.room_frontier_max_path_m, "...at most this far to drive [m]");
-  v("resume_node_must_have_seen", c.resume_node_must_have_seen, "...where a node counts only if its laser had the frontier in view (false: any node that near)");
-  v("max_frontier_resumes", c.max_frontier_resumes, "...at most this many times in a run");
   v("max_nodes", c.max_nodes, "node budget of the whole exploration");
   v("max_sim_time_s", c.max_sim_time_s, "time budget of the whole exploration [s]");
   v("column_stride", c.column_stride, "image columns sampled for far features");

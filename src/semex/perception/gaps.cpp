@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 namespace semex::perception {
 namespace {
@@ -145,6 +147,11 @@ std::vector<LineSegment> FitSegments(const std::vector<Eigen::Vector2d>& points,
 
 GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, const Eigen::Matrix3d& pose_cov,
                         const GapConfig& config) {
+  // A bad setting is the caller's error, not the scan's: NaN would reject every opening.
+  if (!(config.min_depth_behind_m >= 0.0 && std::isfinite(config.min_depth_behind_m))) {
+    throw std::invalid_argument("gaps.min_depth_behind_m: must be a finite number of metres >= 0 (0 = off), not " +
+                                std::to_string(config.min_depth_behind_m));
+  }
   GapDetection det;
   const size_t n = scan.ranges.size();
   if (n < 2) {
