@@ -9,7 +9,8 @@ function(semex_add_test name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main semex_warnings)
   target_compile_definitions(${name} PRIVATE
     SEMEX_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data"
-    SEMEX_BINARY="$<TARGET_FILE:semex>")
+    SEMEX_BINARY="$<TARGET_FILE:semex>"
+    SEMEX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ${ARG_PROPERTIES})
 endfunction()
 

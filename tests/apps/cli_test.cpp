@@ -468,6 +468,14 @@ TEST(Cli, LocalizeAndEvalLocalizeOnASavedMap) {
   EXPECT_NE(Semex("localize " + (dir / "nowhere") + " " + (dir / "flat.pgm")).code, 0);
 }
 
+// The preset the docs recommend loads and sets both of its options.
+TEST(Cli, ThePresetForRoomsBehindFurnitureLoads) {
+  const CliResult r = Semex(std::string("config --config ") + SEMEX_SOURCE_DIR + "/data/configs/rooms_behind_furniture.yaml");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("min_depth_behind_m: 1 "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("room_frontiers: true"), std::string::npos) << r.out;
+}
+
 TEST(Cli, ConfigPrintsEverySection) {
   const CliResult r = Semex("config");
   EXPECT_EQ(r.code, 0);
