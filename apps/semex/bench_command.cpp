@@ -228,6 +228,7 @@ struct Row {
   double trs_found = NAN, trs_true = NAN, loops = NAN, false_loops = NAN, comparisons = NAN, all_pairs = NAN, collisions = NAN, nodes = NAN;
   std::vector<Eigen::Vector2d> curve;
   std::string map_png;
+  std::string coverage_png;  ///< what the run left unseen (coverage.png), both methods
   /// Loop detection on this run's images (semex runs; `semex eval-loops`): "tr" (the
   /// explorer's own, from summary.json), "all_pairs" and "inverted_index".
   std::map<std::string, LoopFigures> loop_methods;
@@ -276,6 +277,7 @@ Row ReadRow(const Job& j, const std::map<std::string, eval::ExplorationBound>& b
     for (const auto& p : s["coverage_curve"]) r.curve.emplace_back(p[0].get<double>(), p[1].get<double>());
   }
   if (fs::exists(j.dir + "/map.png")) r.map_png = j.dir + "/map.png";
+  if (fs::exists(j.dir + "/coverage.png")) r.coverage_png = j.dir + "/coverage.png";
   if (fs::exists(j.dir + "/loops.json")) {
     try {
       const nlohmann::json l = nlohmann::json::parse(ReadAll(j.dir + "/loops.json"));
@@ -492,7 +494,7 @@ std::string Html(const std::vector<Row>& rows, const nlohmann::json& summary, co
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>semex bench</title>\n"
                   "<style>body{font-family:sans-serif;margin:24px;max-width:1200px}table{border-collapse:collapse;margin:12px 0}"
                   "td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}th{background:#f3f3f3}td.l,th.l{text-align:left}"
-                  ".bad{color:#b00;font-weight:bold}figure{display:inline-block;margin:8px}img.map{max-width:560px;border:1px solid #ddd}</style>"
+                  ".bad{color:#b00;font-weight:bold}figure{display:inline-block;margin:8px}img.map{max-width:560px;border:1px solid #ddd}img.coverage{max-width:360px;image-rendering:pixelated;border:1px solid #ddd}</style>"
                   "</head><body>\n<h1>semex bench</h1>\n";
   char date[64];
   const std::time_t now = std::time(nullptr);
@@ -588,6 +590,16 @@ std::string Html(const std::vector<Row>& rows, const nlohmann::json& summary, co
     if (r.map_png.empty()) continue;
     h += "<figure class=\"map\"><img class=\"map\" alt=\"" + io::XmlEscape(r.world) + " seed " + std::to_string(r.seed) + "\" src=\"data:image/png;base64," +
          Base64(ReadAll(r.map_png)) + "\"><figcaption>" + io::XmlEscape(r.world) + ", seed " + std::to_string(r.seed) + "</figcaption></figure>\n";
+  }
+  // Where each method's coverage falls short: reachable space never in the laser's range and
+  // line of sight, in red, one picture per run.
+  h += "<h2 id=\"unseen\">What each run left unseen</h2>\n<p>Reachable space seen white, never seen red, walls black, "
+       "furniture brown (coverage.png of each run).</p>\n";
+  for (const Row& r : rows) {
+    if (r.coverage_png.empty()) continue;
+    const std::string what = io::XmlEscape(r.world) + ", seed " + std::to_string(r.seed) + ", " + r.method;
+    h += "<figure class=\"map\"><img class=\"coverage\" alt=\"" + what + " coverage\" src=\"data:image/png;base64," + Base64(ReadAll(r.coverage_png)) +
+         "\"><figcaption>" + what + ": " + Cell(r.coverage, 3) + "</figcaption></figure>\n";
   }
   h += "</body></html>\n";
   return h;

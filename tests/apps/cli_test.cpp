@@ -312,7 +312,8 @@ TEST(Cli, BenchQuickRunsEveryMethodAndWritesTheReport) {
   EXPECT_EQ(rows, 4);
   std::ifstream html(dir / "report.html");
   const std::string page((std::istreambuf_iterator<char>(html)), std::istreambuf_iterator<char>());
-  for (const char* id : {"id=\"ratios\"", "id=\"methods\"", "id=\"loops\"", "id=\"bounds\"", "id=\"runs\"", "<svg", "data:image/png;base64,"}) {
+  for (const char* id : {"id=\"ratios\"", "id=\"methods\"", "id=\"loops\"", "id=\"bounds\"", "id=\"runs\"", "id=\"unseen\"", "<svg",
+                         "data:image/png;base64,", "two-rooms, seed 1, frontier coverage"}) {
     EXPECT_NE(page.find(id), std::string::npos) << id;
   }
   EXPECT_EQ(page.find("http://", page.find("<body")), page.find("http://www.w3.org/2000/svg", page.find("<body")));  // nothing fetched

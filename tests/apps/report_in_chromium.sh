@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # semex bench's report.html in headless Chromium (tools/report-check): it loads, shows every
-# table and plot, decodes every map picture, logs no console error and fetches nothing.
+# table and plot, decodes every map and coverage picture, logs no console error and fetches nothing.
 # Usage: report_in_chromium.sh SEMEX_BINARY. Exit 77 (skipped) when Chromium or playwright-core
 # is missing (./scripts/install-deps.sh installs both).
 set -euo pipefail

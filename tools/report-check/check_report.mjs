@@ -36,9 +36,12 @@ try {
   const maps = await page.$$eval('img.map', (imgs) => imgs.map((im) => [im.complete, im.naturalWidth]));
   if (maps.length === 0) failures.push('no map pictures');
   maps.forEach(([complete, w], i) => { if (!complete || w === 0) failures.push('map picture ' + i + ' does not decode'); });
+  const unseen = await page.$$eval('img.coverage', (imgs) => imgs.map((im) => [im.complete, im.naturalWidth]));
+  if (unseen.length === 0) failures.push('no coverage pictures');
+  unseen.forEach(([complete, w], i) => { if (!complete || w === 0) failures.push('coverage picture ' + i + ' does not decode'); });
   if (errors.length) failures.push('console errors: ' + errors.join(' | '));
   if (requests.length) failures.push('network requests: ' + requests.join(' '));
-  console.log(`report: ${nplots} plots, ${maps.length} maps, tables ok: ${failures.length === 0}`);
+  console.log(`report: ${nplots} plots, ${maps.length} maps, ${unseen.length} coverage pictures, tables ok: ${failures.length === 0}`);
 } finally {
   await browser.close();
 }
