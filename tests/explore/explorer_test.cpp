@@ -141,13 +141,16 @@ int VisitedTrsAt(const ExploreResult& r, const Eigen::Vector2d& door, double wit
   return visited;
 }
 
-// One run of the explorer on `w` from `start` (noise seed 1), which must not touch anything.
-ExploreResult RunFrom(const world::World& w, const Pose2& start, const perception::PlaceClassifier& model, const ExplorerConfig& ec) {
+// One run of the explorer on `w` from `start` (noise seed 1), which must not touch anything;
+// the robot's true trajectory goes to `trajectory` when given.
+ExploreResult RunFrom(const world::World& w, const Pose2& start, const perception::PlaceClassifier& model, const ExplorerConfig& ec,
+                      std::vector<sim::TrajectorySample>* trajectory = nullptr) {
   sim::SimConfig sc;
   sc.seed = 1;
   sim::SimRobot robot(w, start, sc);
   ExploreResult r = Explore(robot, model, ec, perception::GapConfig{}, false);
   EXPECT_EQ(robot.Collisions(), 0);
+  if (trajectory != nullptr) *trajectory = robot.Trajectory();
   return r;
 }
 
@@ -688,16 +691,13 @@ furniture:
   auto run = [&](bool room_frontiers, bool* saw_behind) {
     ExplorerConfig ec;
     ec.room_frontiers = room_frontiers;
-    sim::SimConfig sc;
-    sc.seed = 1;
-    sim::SimRobot robot(w, Pose2(2.0, 1.5, 0.0), sc);
-    const ExploreResult r = Explore(robot, model, ec, perception::GapConfig{}, false);
-    EXPECT_EQ(robot.Collisions(), 0);
+    std::vector<sim::TrajectorySample> trajectory;
+    const ExploreResult r = RunFrom(w, Pose2(2.0, 1.5, 0.0), model, ec, &trajectory);
     EXPECT_EQ(r.terminated, "all_trs_visited");
     EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
     // Whether the robot ever stood in plain view of the strip, within the laser's range.
     *saw_behind = false;
-    for (const sim::TrajectorySample& t : robot.Trajectory()) {
+    for (const sim::TrajectorySample& t : trajectory) {
       const Eigen::Vector2d o = t.T_world_robot.translation(), d = behind - o;
       if (d.norm() < 8.0 && grid.Cast(o, d.normalized(), d.norm()).range_m >= d.norm() - 1e-6) *saw_behind = true;
     }

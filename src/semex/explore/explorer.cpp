@@ -1033,6 +1033,8 @@ class Explorer {
         }
         if (!start) continue;
         probed.push_back(edge);
+        // No path is shorter than the straight line: a start that far needs no plan.
+        if (q.max_path_m > 0.0 && (*start - here).norm() > q.max_path_m) continue;
         const auto to_start = seen.Plan(here, *start, &plan_workspace_);
         if (!to_start || (q.max_path_m > 0.0 && world::GridPlanner::PathLength(*to_start) > q.max_path_m)) continue;
         // Fits into the unknown from this side: a path to 0.6 m beyond the frontier, planned
