@@ -477,6 +477,42 @@ TEST(Cli, ThePresetForRoomsBehindFurnitureLoads) {
   EXPECT_NE(r.out.find("room_frontiers: true"), std::string::npos) << r.out;
 }
 
+// What `semex config` prints loads back through range checking: every default lies in the
+// range its setting documents, and the printout says what the range is.
+TEST(Cli, PrintedDefaultsLieInTheirRangesAndLoadBack) {
+  semex::testing::TempDir dir;
+  const CliResult printed = Semex("config");
+  ASSERT_EQ(printed.code, 0) << printed.out;
+  EXPECT_NE(printed.out.find("step_m: 1.8  # length of a local step [m] (> 0)"), std::string::npos) << printed.out;
+  std::ofstream(dir / "defaults.yaml") << printed.out;
+  const CliResult back = Semex("config --config " + dir / "defaults.yaml");
+  EXPECT_EQ(back.code, 0) << back.out;
+  EXPECT_EQ(back.out, printed.out);
+}
+
+// A setting outside its range is refused before anything runs, naming the file and the key;
+// a camera 0 px high used to crash the renderer and a 1-beam laser to end in a bare
+// "vector::_M_default_append".
+TEST(Cli, ASettingOutsideItsRangeIsRefusedNamingFileAndKey) {
+  semex::testing::TempDir dir;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"sim:\n  camera:\n    height: 0\n", "sim.camera.height: must be >= 16, not 0"},
+      {"sim:\n  laser:\n    beams: 1\n", "sim.laser.beams: must be >= 2, not 1"},
+      {"sim:\n  radius_m: -0.25\n", "sim.radius_m: must be > 0, not -0.25"},
+      {"explore:\n  loop_similarity: 1.5\n", "explore.loop_similarity: must be in [0, 1], not 1.5"},
+      {"explore:\n  optimizer:\n    relaxation_omega: 2\n", "explore.optimizer.relaxation_omega: must be in (0, 2), not 2"},
+      {"classifier:\n  c_grid: [1, -10]\n", "classifier.c_grid: element 1 must be > 0, not -10"},
+  };
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const std::string file = dir / ("bad" + std::to_string(i) + ".yaml");
+    std::ofstream(file) << cases[i].first;
+    const CliResult r = Semex("explore two-rooms --config " + file + " --out " + dir / "out");
+    EXPECT_EQ(r.code, 2) << cases[i].first << r.out;
+    EXPECT_NE(r.out.find(file + ": " + cases[i].second), std::string::npos) << r.out;
+    EXPECT_FALSE(std::filesystem::exists(dir / "out/map.json"));
+  }
+}
+
 TEST(Cli, ConfigPrintsEverySection) {
   const CliResult r = Semex("config");
   EXPECT_EQ(r.code, 0);

@@ -722,7 +722,7 @@ TEST(Explorer, RefusesANegativeRoomFrontierSetting) {
   try {
     Explore(robot, model, ec, perception::GapConfig{}, false);
     ADD_FAILURE() << "a negative room_frontier_max_path_m was accepted";
-  } catch (const std::invalid_argument& e) {
+  } catch (const semex::Error& e) {
     EXPECT_NE(std::string(e.what()).find("explore.room_frontier_max_path_m"), std::string::npos) << e.what();
   }
 }

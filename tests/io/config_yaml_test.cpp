@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <stdexcept>
 
 #include "semex/perception/place_classifier.hpp"
 #include "semex/sim/sim_robot.hpp"
@@ -70,6 +72,73 @@ TEST(ConfigYaml, UnknownKeyAndBadValueAreErrors) {
   std::ofstream(dir / "c.yaml") << "dt_s: 0.05\n";
   LoadConfigFile(dir / "c.yaml", &c);
   EXPECT_DOUBLE_EQ(c.dt_s, 0.05);
+}
+
+TEST(ConfigRange, ContainsAndDescribes) {
+  EXPECT_TRUE(Positive().Contains(1e-9));
+  EXPECT_FALSE(Positive().Contains(0.0));
+  EXPECT_TRUE(NonNegative().Contains(0.0));
+  EXPECT_FALSE(NonNegative().Contains(-1e-12));
+  EXPECT_TRUE(Fraction().Contains(1.0));
+  EXPECT_FALSE(Fraction().Contains(1.0 + 1e-9));
+  const Range open{0.0, 2.0, true, true};
+  EXPECT_FALSE(open.Contains(0.0));
+  EXPECT_FALSE(open.Contains(2.0));
+  EXPECT_TRUE(open.Contains(1.999));
+  for (const Range& r : {AnyNumber(), Positive(), Fraction(), AtLeast(2)}) EXPECT_FALSE(r.Contains(std::nan("")));
+  EXPECT_TRUE(AnyNumber().Contains(-1e300));
+  EXPECT_TRUE(AnyNumber().Unbounded());
+  EXPECT_FALSE(Positive().Unbounded());
+  EXPECT_EQ(Positive().Describe(), "> 0");
+  EXPECT_EQ(NonNegative().Describe(), ">= 0");
+  EXPECT_EQ(AtLeast(16).Describe(), ">= 16");
+  EXPECT_EQ(Fraction().Describe(), "in [0, 1]");
+  EXPECT_EQ(open.Describe(), "in (0, 2)");
+  EXPECT_EQ(RangeViolation(-1.0, Positive()), "must be > 0, not -1");
+  EXPECT_EQ(RangeViolation(0.5, Positive()), "");
+}
+
+TEST(ConfigYaml, AValueOutsideItsRangeIsRefusedNamingFileAndKey) {
+  semex::testing::TempDir dir;
+  std::ofstream(dir / "a.yaml") << "laser:\n  range_max_m: 0\n";
+  sim::SimConfig c;
+  try {
+    LoadConfigFile(dir / "a.yaml", &c);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(dir / "a.yaml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("laser.range_max_m: must be > 0, not 0"), std::string::npos) << e.what();
+  }
+  std::ofstream(dir / "b.yaml") << "class_weights: {TR: -2}\n";
+  perception::ClassifierConfig cc;
+  try {
+    LoadConfigFile(dir / "b.yaml", &cc);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("class_weights: TR must be > 0, not -2"), std::string::npos) << e.what();
+  }
+  // The edge of a range is a value of it.
+  std::ofstream(dir / "c.yaml") << "laser:\n  range_min_m: 0\n  beams: 2\n";
+  LoadConfigFile(dir / "c.yaml", &c);
+  EXPECT_EQ(c.laser.beams, 2);
+}
+
+// For configs filled in code: every default lies in its range, and the first value outside
+// one is named with its section.
+TEST(CheckConfig, DefaultsPassAndAValueOutsideItsRangeIsNamed) {
+  EXPECT_NO_THROW(CheckConfig(sim::SimConfig{}, "sim"));
+  EXPECT_NO_THROW(CheckConfig(perception::ClassifierConfig{}, "classifier"));
+  sim::SimConfig c;
+  c.camera.hfov_rad = M_PI;
+  try {
+    CheckConfig(c, "sim");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(), "sim.camera.hfov_rad: must be in (0, 3.14159), not 3.141592654");
+  }
+  c = sim::SimConfig{};
+  c.odometry.alpha2 = std::nan("");
+  EXPECT_THROW(CheckConfig(c, "sim"), Error);
 }
 
 }  // namespace

@@ -335,17 +335,17 @@ TEST(CheckLocalizerConfig, NamesTheFieldThatCannotWork) {
   try {
     CheckLocalizerConfig(c);
     ADD_FAILURE() << "no error";
-  } catch (const std::invalid_argument& e) {
+  } catch (const Error& e) {  // a number out of its range: semex::Error, as when a file is loaded
     EXPECT_NE(std::string(e.what()).find("localize.ambiguity_iterations"), std::string::npos) << e.what();
   }
   c = LocalizerConfig{};
   c.ransac_reprojection_px = std::nan("");
-  EXPECT_THROW(CheckLocalizerConfig(c), std::invalid_argument);
+  EXPECT_THROW(CheckLocalizerConfig(c), Error);
   auto expect_named = [](const LocalizerConfig& bad, const std::string& field) {
     try {
       CheckLocalizerConfig(bad);
       ADD_FAILURE() << field << ": no error";
-    } catch (const std::invalid_argument& e) {
+    } catch (const std::exception& e) {  // semex::Error for a number, std::invalid_argument for a name
       EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
     }
   };

@@ -1,5 +1,7 @@
 #include "semex/eval/place_eval.hpp"
 
+#include "semex/base/config.hpp"
+
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -148,7 +150,7 @@ namespace {
 class RecipeWriter {
  public:
   template <typename T>
-  void operator()(const char* name, const T& field, const char* /*doc*/) {
+  void operator()(const char* name, const T& field, const char* /*doc*/, const Range& /*range*/ = Range{}) {
     // Views the map keeps for localization only are never rendered for training.
     if (std::string_view(name) == "localization_views") return;
     out_ << name << '=';

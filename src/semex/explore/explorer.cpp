@@ -74,6 +74,8 @@ class Explorer {
            const perception::GapConfig& gaps, bool keep_images,
            const std::function<void(const ExploreProgress&)>& progress)
       : robot_(robot), drift_(robot.Info().odometry_drift), classifier_(classifier), cfg_(config), gap_cfg_(gaps), keep_images_(keep_images), progress_(progress) {
+    CheckConfig(config, "explore");  // every number in its range (ExplorerConfig's VisitConfig)
+    CheckConfig(gaps, "gaps");
     gap_cfg_.laser_x_m = robot.Info().laser_x_m;
     result_.map.classes = classifier.classes();
     try {

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "semex/base/config.hpp"
 #include "semex/map/hybrid_map.hpp"
 #include "semex/map/occupancy_mapper.hpp"
 #include "semex/geometry/gaussian.hpp"
@@ -121,73 +122,73 @@ struct ExplorerConfig {
 
 template <typename V>
 void VisitConfig(ExplorerConfig& c, V&& v) {
-  v("far_depth_m", c.far_depth_m, "a view column deeper than this sees far [m]");
-  v("explained_radius_m", c.explained_radius_m, "a far point within this of a node is explained [m]");
-  v("saturation_columns", c.saturation_columns, "a node with fewer unexplained far columns is saturated");
-  v("step_m", c.step_m, "length of a local step [m]");
+  v("far_depth_m", c.far_depth_m, "a view column deeper than this sees far [m]", Positive());
+  v("explained_radius_m", c.explained_radius_m, "a far point within this of a node is explained [m]", Positive());
+  v("saturation_columns", c.saturation_columns, "a node with fewer unexplained far columns is saturated", NonNegative());
+  v("step_m", c.step_m, "length of a local step [m]", Positive());
   v("step_to_admissible", c.step_to_admissible, "a step ending in furniture ends at the farthest point on its way where the robot fits");
-  v("node_spacing_m", c.node_spacing_m, "a step shorter than this makes no new node [m]");
-  v("corridor_node_spacing_m", c.corridor_node_spacing_m, "node spacing along a corridor [m]");
-  v("corridor_scan_spacing_m", c.corridor_scan_spacing_m, "corridors: a scan for gap identification this often [m]");
+  v("node_spacing_m", c.node_spacing_m, "a step shorter than this makes no new node [m]", NonNegative());
+  v("corridor_node_spacing_m", c.corridor_node_spacing_m, "node spacing along a corridor [m]", Positive());
+  v("corridor_scan_spacing_m", c.corridor_scan_spacing_m, "corridors: a scan for gap identification this often [m]", Positive());
   v("corridor_nearer_end_first", c.corridor_nearer_end_first, "corridors: the first leg goes to the end the grid shows nearer (false: the way the robot faces)");
   v("corridor_verify_in_passing", c.corridor_verify_in_passing, "corridors: measure a door in a side wall up close while driving past it, not after both ends");
-  v("corridor_passing_lateral_m", c.corridor_passing_lateral_m, "corridors, in passing: a door whose stand point is at most this far beside the way [m]");
-  v("corridor_max_branches", c.corridor_max_branches, "corridors: branches followed after both ends (0: both ends only)");
-  v("corridor_branch_min_m", c.corridor_branch_min_m, "corridors: a frontier shorter than this is no branch [m]");
-  v("corridor_open_floor_fraction", c.corridor_open_floor_fraction, "corridors: a gap across the way at least this fraction of the corridor's width is open floor");
-  v("corridor_branch_min_width_m", c.corridor_branch_min_width_m, "corridors: the way into a branch is this wide throughout (a door is not) [m]");
-  v("verify_distance_m", c.verify_distance_m, "gap verification image taken this far before the gap [m]");
+  v("corridor_passing_lateral_m", c.corridor_passing_lateral_m, "corridors, in passing: a door whose stand point is at most this far beside the way [m]", NonNegative());
+  v("corridor_max_branches", c.corridor_max_branches, "corridors: branches followed after both ends (0: both ends only)", NonNegative());
+  v("corridor_branch_min_m", c.corridor_branch_min_m, "corridors: a frontier shorter than this is no branch [m]", NonNegative());
+  v("corridor_open_floor_fraction", c.corridor_open_floor_fraction, "corridors: a gap across the way at least this fraction of the corridor's width is open floor", Between(0, 1));
+  v("corridor_branch_min_width_m", c.corridor_branch_min_width_m, "corridors: the way into a branch is this wide throughout (a door is not) [m]", NonNegative());
+  v("verify_distance_m", c.verify_distance_m, "gap verification image taken this far before the gap [m]", Positive());
   v("corner_gaps_last_resort", c.corner_gaps_last_resort, "when the start construct gives no TR with either strategy, look for openings at corners (gaps.corner_gaps) from then on");
   v("verify_nearest_first", c.verify_nearest_first, "verify a construct's gaps nearest first (from where the robot is), not in the order they were first seen");
-  v("cross_distance_m", c.cross_distance_m, "crossing: drive this far beyond the TR [m]");
+  v("cross_distance_m", c.cross_distance_m, "crossing: drive this far beyond the TR [m]", Positive());
   v("cross_by_estimate", c.cross_by_estimate, "crossing: a door the laser does not see again from its approach point is crossed by its (odometry-frame) estimate");
   v("cross_nearest_by_path", c.cross_nearest_by_path, "the next TR to cross is the nearest by planned path (false: by straight line)");
   v("cross_by_tour", c.cross_by_tour, "the next TR to cross is the first of a short tour over every unvisited verified TR (false: the nearest)");
-  v("reenter_radius_m", c.reenter_radius_m, "beyond a TR, a node of an explored construct this near means back in it [m]");
-  v("tr_gate_m", c.tr_gate_m, "a gap this close to a TR of the same construct is that TR [m]");
-  v("tr_max_normal_angle_rad", c.tr_max_normal_angle_rad, "a gap is a mapped TR only if seen through in the same direction, within this [rad]");
-  v("corridor_wall_offset_m", c.corridor_wall_offset_m, "corridors: a gap this near a TR's wall line is on its wall, for association by side and order [m]");
-  v("remeasure_max_m", c.remeasure_max_m, "a gap re-measured before a door lies within this of the one expected [m]");
-  v("remeasure_along_margin_m", c.remeasure_along_margin_m, "...and along the wall within its half width plus this [m]");
-  v("far_reach_m", c.far_reach_m, "far points taken at most this far along their ray [m]");
-  v("max_nodes_per_construct", c.max_nodes_per_construct, "a construct counts as explored after this many nodes");
+  v("reenter_radius_m", c.reenter_radius_m, "beyond a TR, a node of an explored construct this near means back in it [m]", NonNegative());
+  v("tr_gate_m", c.tr_gate_m, "a gap this close to a TR of the same construct is that TR [m]", NonNegative());
+  v("tr_max_normal_angle_rad", c.tr_max_normal_angle_rad, "a gap is a mapped TR only if seen through in the same direction, within this [rad]", Between(0, M_PI));
+  v("corridor_wall_offset_m", c.corridor_wall_offset_m, "corridors: a gap this near a TR's wall line is on its wall, for association by side and order [m]", NonNegative());
+  v("remeasure_max_m", c.remeasure_max_m, "a gap re-measured before a door lies within this of the one expected [m]", Positive());
+  v("remeasure_along_margin_m", c.remeasure_along_margin_m, "...and along the wall within its half width plus this [m]", NonNegative());
+  v("far_reach_m", c.far_reach_m, "far points taken at most this far along their ray [m]", Positive());
+  v("max_nodes_per_construct", c.max_nodes_per_construct, "a construct counts as explored after this many nodes", AtLeast(1));
   v("resume_at_frontiers", c.resume_at_frontiers, "every TR visited but a frontier of the robot's grid reachable without crossing a gap: explore on from there");
-  v("resume_min_frontier_m", c.resume_min_frontier_m, "...a frontier at least this long [m]");
-  v("resume_min_unknown_m2", c.resume_min_unknown_m2, "...with at least this much never seen space behind it (not a pocket behind furniture) [m^2]");
-  v("resume_min_node_distance_m", c.resume_min_node_distance_m, "...and no node this near it (the topological exploration counts that as explored) [m]");
+  v("resume_min_frontier_m", c.resume_min_frontier_m, "...a frontier at least this long [m]", NonNegative());
+  v("resume_min_unknown_m2", c.resume_min_unknown_m2, "...with at least this much never seen space behind it (not a pocket behind furniture) [m^2]", NonNegative());
+  v("resume_min_node_distance_m", c.resume_min_node_distance_m, "...and no node this near it (the topological exploration counts that as explored) [m]", NonNegative());
   v("resume_node_must_have_seen", c.resume_node_must_have_seen, "...where a node counts only if its laser had the frontier in view (false: any node that near)");
-  v("max_frontier_resumes", c.max_frontier_resumes, "...at most this many times in a run");
+  v("max_frontier_resumes", c.max_frontier_resumes, "...at most this many times in a run", NonNegative());
   v("room_frontiers", c.room_frontiers, "a room with every node saturated: look at the frontiers of the robot's grid left inside it (no node's laser saw them) before verifying its gaps");
-  v("room_frontier_max", c.room_frontier_max, "...at most this many per room");
-  v("room_frontier_min_m", c.room_frontier_min_m, "...a frontier at least this long [m]");
-  v("room_frontier_min_unknown_m2", c.room_frontier_min_unknown_m2, "...with at least this much never seen space behind it [m^2]");
-  v("room_frontier_max_path_m", c.room_frontier_max_path_m, "...at most this far to drive [m]");
-  v("max_nodes", c.max_nodes, "node budget of the whole exploration");
-  v("max_sim_time_s", c.max_sim_time_s, "time budget of the whole exploration [s]");
-  v("column_stride", c.column_stride, "image columns sampled for far features");
+  v("room_frontier_max", c.room_frontier_max, "...at most this many per room", NonNegative());
+  v("room_frontier_min_m", c.room_frontier_min_m, "...a frontier at least this long [m]", NonNegative());
+  v("room_frontier_min_unknown_m2", c.room_frontier_min_unknown_m2, "...with at least this much never seen space behind it [m^2]", NonNegative());
+  v("room_frontier_max_path_m", c.room_frontier_max_path_m, "...at most this far to drive [m]", NonNegative());
+  v("max_nodes", c.max_nodes, "node budget of the whole exploration", AtLeast(1));
+  v("max_sim_time_s", c.max_sim_time_s, "time budget of the whole exploration [s]", Positive());
+  v("column_stride", c.column_stride, "image columns sampled for far features", AtLeast(1));
   v("peek_far_side", c.peek_far_side, "take the far-side image of every verified TR (loop detection)");
-  v("min_passage_depth_m", c.min_passage_depth_m, "a peek stopped short of this beyond the opening rejects it; a crossing stopped beyond it is through [m]");
+  v("min_passage_depth_m", c.min_passage_depth_m, "a peek stopped short of this beyond the opening rejects it; a crossing stopped beyond it is through [m]", NonNegative());
   v("far_side_on_demand", c.far_side_on_demand,
     "a loop candidate TR with no far-side image: go through it, turn round and compare that view with its verification image");
-  v("loop_gate_low", c.loop_gate_low, "gate1: NIS must exceed this for a loop check");
-  v("loop_gate_high", c.loop_gate_high, "gate2: NIS must stay below this for a loop check");
-  v("loop_similarity", c.loop_similarity, "image similarity that confirms a loop");
+  v("loop_gate_low", c.loop_gate_low, "gate1: NIS must exceed this for a loop check", NonNegative());
+  v("loop_gate_high", c.loop_gate_high, "gate2: NIS must stay below this for a loop check", Positive());
+  v("loop_similarity", c.loop_similarity, "image similarity that confirms a loop", Fraction());
   v("loop_pooled_views", c.loop_pooled_views,
     "loop check: every classified view of the two looks against its counterpart, matches pooled (off: the door-facing views only)");
-  v("tr_sigma_m", c.tr_sigma_m, "door midpoint measurement noise [m]");
-  v("tr_sigma_rad", c.tr_sigma_rad, "door orientation measurement noise [rad]");
-  v("max_wall_depth_m", c.max_wall_depth_m, "a door's two sides are seen on the wall's two faces, up to this far apart along its normal [m]");
-  v("depth_window_s", c.depth_window_s, "a TR crossed without its wall's thickness re-measured: a node's scan from its far side this soon after measures it [s]");
+  v("tr_sigma_m", c.tr_sigma_m, "door midpoint measurement noise [m]", Positive());
+  v("tr_sigma_rad", c.tr_sigma_rad, "door orientation measurement noise [rad]", Positive());
+  v("max_wall_depth_m", c.max_wall_depth_m, "a door's two sides are seen on the wall's two faces, up to this far apart along its normal [m]", NonNegative());
+  v("depth_window_s", c.depth_window_s, "a TR crossed without its wall's thickness re-measured: a node's scan from its far side this soon after measures it [s]", NonNegative());
   v("far_side_depth_unknown_loose", c.far_side_depth_unknown_loose,
     "a far-side TR observation before the wall's thickness is measured: its position along the normal held only loosely");
   v("far_side_unknown_depth_sigma_m", c.far_side_unknown_depth_sigma_m,
-    "...its sigma along the normal (the far face lies 0 to max_wall_depth_m beyond the near one) [m]");
+    "...its sigma along the normal (the far face lies 0 to max_wall_depth_m beyond the near one) [m]", Positive());
   v("tr_sightings_in_graph", c.tr_sightings_in_graph, "every laser sighting of a TR from a node joins the pose graph");
   v("crossing_observation", c.crossing_observation, "after a crossing, the first node beyond the TR observes it as the robot saw it turned back");
   v("reported_drift", c.reported_drift, "odometry edges add the drift the robot reports (scan matcher: along corridors) to the drift model");
-  v("sighting_max_range_m", c.sighting_max_range_m, "sightings farther than this stay out of the graph [m]");
-  v("sighting_max_angle_rad", c.sighting_max_angle_rad, "sightings more oblique than this stay out of the graph [rad]");
-  v("sighting_max_yaw_diff_rad", c.sighting_max_yaw_diff_rad, "sightings whose wall line is turned more than this from the TR's stay out of the graph [rad]");
+  v("sighting_max_range_m", c.sighting_max_range_m, "sightings farther than this stay out of the graph [m]", NonNegative());
+  v("sighting_max_angle_rad", c.sighting_max_angle_rad, "sightings more oblique than this stay out of the graph [rad]", Between(0, M_PI));
+  v("sighting_max_yaw_diff_rad", c.sighting_max_yaw_diff_rad, "sightings whose wall line is turned more than this from the TR's stay out of the graph [rad]", Between(0, M_PI));
   v.Section("matching", c.matching);
   v.Section("optimizer", c.optimizer);
 }

@@ -97,6 +97,7 @@ std::vector<Frontier> FindFrontiers(const world::OccupancyGrid& g, const Eigen::
 
 FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& config,
                                 const std::function<void(int, double)>& progress) {
+  CheckConfig(config, "frontier");
   FrontierResult result;
   map::OccupancyMapper mapper(config.mapper);
   const robot::RobotInfo info = robot.Info();

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "semex/base/config.hpp"
 #include "semex/map/occupancy_mapper.hpp"
 #include "semex/robot/robot.hpp"
 #include "semex/world/occupancy_grid.hpp"
@@ -37,16 +38,16 @@ struct FrontierConfig {
 
 template <typename V>
 void VisitConfig(FrontierConfig& c, V&& v) {
-  v("potential_scale", c.potential_scale, "cost per metre to the frontier");
-  v("gain_scale", c.gain_scale, "cost bonus per metre of frontier size");
-  v("min_frontier_size_m", c.min_frontier_size_m, "smaller frontiers are ignored [m]");
-  v("blacklist_radius_m", c.blacklist_radius_m, "frontiers this close to a blacklisted goal are skipped [m]");
-  v("progress_timeout_s", c.progress_timeout_s, "no progress towards a goal for this long blacklists it [s]");
-  v("replan_distance_m", c.replan_distance_m, "drive at most this far before re-reading the map [m]");
-  v("robot_margin_m", c.robot_margin_m, "planner clearance beyond the robot radius [m]");
+  v("potential_scale", c.potential_scale, "cost per metre to the frontier", NonNegative());
+  v("gain_scale", c.gain_scale, "cost bonus per metre of frontier size", NonNegative());
+  v("min_frontier_size_m", c.min_frontier_size_m, "smaller frontiers are ignored [m]", NonNegative());
+  v("blacklist_radius_m", c.blacklist_radius_m, "frontiers this close to a blacklisted goal are skipped [m]", NonNegative());
+  v("progress_timeout_s", c.progress_timeout_s, "no progress towards a goal for this long blacklists it [s]", Positive());
+  v("replan_distance_m", c.replan_distance_m, "drive at most this far before re-reading the map [m]", Positive());
+  v("robot_margin_m", c.robot_margin_m, "planner clearance beyond the robot radius [m]", NonNegative());
   v("plan_through_unknown", c.plan_through_unknown, "unknown cells are free for the planner");
-  v("max_sim_time_s", c.max_sim_time_s, "time budget [s]");
-  v("max_goals", c.max_goals, "goal budget");
+  v("max_sim_time_s", c.max_sim_time_s, "time budget [s]", Positive());
+  v("max_goals", c.max_goals, "goal budget", AtLeast(1));
   v.Section("mapper", c.mapper);
 }
 

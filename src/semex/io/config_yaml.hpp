@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "semex/base/config.hpp"
 #include "semex/base/yaml_util.hpp"
 
 namespace semex::io {
@@ -22,12 +23,14 @@ class ConfigReader {
   }
 
   template <typename T>
-  void operator()(const char* name, T& field, const char* /*doc*/) {
+  void operator()(const char* name, T& field, const char* /*doc*/, const Range& range = Range{}) {
     known_.insert(name);
     if (!node_ || node_.IsNull()) return;
     const YAML::Node v = node_[name];
     if (!v) return;
     Read(v, where_ / name, &field);
+    const std::string why = config_detail::Violation(field, range);
+    if (!why.empty()) (where_ / name).Fail(why);
   }
 
   template <typename C>
@@ -80,10 +83,12 @@ class ConfigPrinter {
   explicit ConfigPrinter(int indent = 0) : indent_(indent) {}
 
   template <typename T>
-  void operator()(const char* name, T& field, const char* doc) {
+  void operator()(const char* name, T& field, const char* doc, const Range& range = Range{}) {
     std::ostringstream value;
     Format(field, value);
-    out_ << std::string(static_cast<size_t>(indent_), ' ') << name << ": " << value.str() << "  # " << doc << "\n";
+    out_ << std::string(static_cast<size_t>(indent_), ' ') << name << ": " << value.str() << "  # " << doc;
+    if (!range.Unbounded()) out_ << " (" << range.Describe() << ")";
+    out_ << "\n";
   }
 
   template <typename C>

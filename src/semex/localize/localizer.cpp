@@ -993,12 +993,11 @@ RansacPlanarPose PlanarPoseByRansac(const std::vector<cv::Point3d>& object, cons
 }
 
 void CheckLocalizerConfig(const LocalizerConfig& c) {
-  const std::pair<const char*, int> counts[] = {{"candidates", c.candidates}, {"max_views", c.max_views}, {"max_places", c.max_places},
-                                                {"ransac_iterations", c.ransac_iterations}, {"ambiguity_iterations", c.ambiguity_iterations},
-                                                {"min_ransac_inliers", c.min_ransac_inliers}, {"min_inliers", c.min_inliers}};
-  for (const auto& [name, v] : counts) {
-    if (v < 1) throw std::invalid_argument(std::string("localize.") + name + " must be at least 1, not " + std::to_string(v));
-  }
+  // Every number in its range (LocalizerConfig's VisitConfig); the tree's settings only when a
+  // tree is used.
+  LocalizerConfig ranged = c;
+  if (c.retrieval != "tree") ranged.vocabulary_tree = perception::VocabularyTreeConfig{};
+  CheckConfig(ranged, "localize");
   if (c.ransac_solver != "planar2" && c.ransac_solver != "ap3p") {
     throw std::invalid_argument("localize.ransac_solver must be planar2 or ap3p, not '" + c.ransac_solver + "'");
   }
@@ -1011,16 +1010,6 @@ void CheckLocalizerConfig(const LocalizerConfig& c) {
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(std::string("localize.") + e.what());
     }
-  }
-  const std::pair<const char*, double> positive[] = {{"ransac_reprojection_px", c.ransac_reprojection_px},
-                                                     {"epipolar_tolerance_px", c.epipolar_tolerance_px},
-                                                     {"max_triangulation_error_px", c.max_triangulation_error_px},
-                                                     {"guided_radius_px", c.guided_radius_px}, {"covariance_scale", c.covariance_scale},
-                                                     {"laser_max_depth_m", c.laser_max_depth_m}, {"laser_confirm_px", c.laser_confirm_px},
-                                                     {"laser_confirm_ratio", c.laser_confirm_ratio},
-                                                     {"laser_confirm_distance", c.laser_confirm_distance}};
-  for (const auto& [name, v] : positive) {
-    if (!(v > 0.0)) throw std::invalid_argument(std::string("localize.") + name + " must be positive, not " + std::to_string(v));
   }
   perception::CheckMatchConfig(c.matching);
 }

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "semex/base/config.hpp"
 #include "semex/geometry/pose2.hpp"
 #include "semex/map/hybrid_map.hpp"
 #include "semex/perception/features.hpp"
@@ -110,46 +111,46 @@ template <typename V>
 void VisitConfig(LocalizerConfig& c, V&& v) {
   v("retrieval", c.retrieval, "words the index retrieves by: tree (trained on the map's images at load) or classifier");
   v.Section("vocabulary_tree", c.vocabulary_tree);
-  v("candidates", c.candidates, "images the index pre-selects for verification");
-  v("min_matches", c.min_matches, "matches the nearest image needs");
-  v("expand_around", c.expand_around, "the map views around this many best-matching images are verified too");
-  v("expand_radius_m", c.expand_radius_m, "...those this close to such an image's camera [m]");
-  v("expand_angle_rad", c.expand_angle_rad, "...when they face within this of it [rad]");
-  v("max_expanded", c.max_expanded, "at most this many such views around each");
-  v("max_views", c.max_views, "verified map images of one place whose 3D points the query may use");
-  v("max_places", c.max_places, "places (a verified view and the verified views near it) solved on their own");
-  v("min_view_matches", c.min_view_matches, "matches a view after the nearest needs to be used");
-  v("max_neighbours", c.max_neighbours, "adjacent node images each view is triangulated with");
-  v("min_parallax_rad", c.min_parallax_rad, "a 3D point's rays must meet at least at this angle [rad]");
-  v("min_baseline_m", c.min_baseline_m, "a neighbour closer than this gives no depth [m]");
-  v("max_neighbour_distance_m", c.max_neighbour_distance_m, "neighbours farther than this are not used [m]");
-  v("max_view_angle_rad", c.max_view_angle_rad, "neighbour views face within this of each other [rad]");
-  v("epipolar_tolerance_px", c.epipolar_tolerance_px, "map-view matches lie this close to the map poses' epipolar line [px]");
-  v("guided_ratio", c.guided_ratio, "ratio test among the candidates on the epipolar line");
-  v("max_triangulation_error_px", c.max_triangulation_error_px, "reprojection error of a kept 3D point [px]");
+  v("candidates", c.candidates, "images the index pre-selects for verification", AtLeast(1));
+  v("min_matches", c.min_matches, "matches the nearest image needs", NonNegative());
+  v("expand_around", c.expand_around, "the map views around this many best-matching images are verified too", NonNegative());
+  v("expand_radius_m", c.expand_radius_m, "...those this close to such an image's camera [m]", NonNegative());
+  v("expand_angle_rad", c.expand_angle_rad, "...when they face within this of it [rad]", Between(0, M_PI));
+  v("max_expanded", c.max_expanded, "at most this many such views around each", NonNegative());
+  v("max_views", c.max_views, "verified map images of one place whose 3D points the query may use", AtLeast(1));
+  v("max_places", c.max_places, "places (a verified view and the verified views near it) solved on their own", AtLeast(1));
+  v("min_view_matches", c.min_view_matches, "matches a view after the nearest needs to be used", NonNegative());
+  v("max_neighbours", c.max_neighbours, "adjacent node images each view is triangulated with", NonNegative());
+  v("min_parallax_rad", c.min_parallax_rad, "a 3D point's rays must meet at least at this angle [rad]", Between(0, M_PI));
+  v("min_baseline_m", c.min_baseline_m, "a neighbour closer than this gives no depth [m]", NonNegative());
+  v("max_neighbour_distance_m", c.max_neighbour_distance_m, "neighbours farther than this are not used [m]", NonNegative());
+  v("max_view_angle_rad", c.max_view_angle_rad, "neighbour views face within this of each other [rad]", Between(0, M_PI));
+  v("epipolar_tolerance_px", c.epipolar_tolerance_px, "map-view matches lie this close to the map poses' epipolar line [px]", Positive());
+  v("guided_ratio", c.guided_ratio, "ratio test among the candidates on the epipolar line", Range{0.0, 1.0, true, false});
+  v("max_triangulation_error_px", c.max_triangulation_error_px, "reprojection error of a kept 3D point [px]", Positive());
   v("laser_depth", c.laser_depth, "keypoints without a triangulated point take their depth from the laser walls or the floor");
-  v("laser_max_depth_m", c.laser_max_depth_m, "...up to this depth [m]");
-  v("laser_confirm_px", c.laser_confirm_px, "...when an adjacent view has a matching keypoint this close to the projection [px]");
-  v("laser_confirm_ratio", c.laser_confirm_ratio, "...passing this ratio test against its neighbours");
-  v("laser_confirm_distance", c.laser_confirm_distance, "...and at most this times the median epipolar match distance");
-  v("min_ransac_inliers", c.min_ransac_inliers, "RANSAC inliers a first hypothesis needs");
-  v("guided_radius_px", c.guided_radius_px, "guided matching looks this far from a map point's projection [px]");
-  v("guided_view_radius_m", c.guided_view_radius_m, "...at the points of map views this close to the hypothesis [m]");
-  v("projection_ratio", c.projection_ratio, "ratio test among the query keypoints near a projection");
-  v("min_inliers", c.min_inliers, "inliers of the final pose needed to call it localized");
-  v("min_verified_inliers", c.min_verified_inliers, "...and inliers among the correspondences from whole-image matching");
+  v("laser_max_depth_m", c.laser_max_depth_m, "...up to this depth [m]", Positive());
+  v("laser_confirm_px", c.laser_confirm_px, "...when an adjacent view has a matching keypoint this close to the projection [px]", Positive());
+  v("laser_confirm_ratio", c.laser_confirm_ratio, "...passing this ratio test against its neighbours", Range{0.0, 1.0, true, false});
+  v("laser_confirm_distance", c.laser_confirm_distance, "...and at most this times the median epipolar match distance", Positive());
+  v("min_ransac_inliers", c.min_ransac_inliers, "RANSAC inliers a first hypothesis needs", AtLeast(1));
+  v("guided_radius_px", c.guided_radius_px, "guided matching looks this far from a map point's projection [px]", Positive());
+  v("guided_view_radius_m", c.guided_view_radius_m, "...at the points of map views this close to the hypothesis [m]", NonNegative());
+  v("projection_ratio", c.projection_ratio, "ratio test among the query keypoints near a projection", Range{0.0, 1.0, true, false});
+  v("min_inliers", c.min_inliers, "inliers of the final pose needed to call it localized", AtLeast(1));
+  v("min_verified_inliers", c.min_verified_inliers, "...and inliers among the correspondences from whole-image matching", NonNegative());
   v("pooled_support", c.pooled_support, "...counted over every place's whole-image matches, once per query keypoint (false: the place's own)");
-  v("ransac_reprojection_px", c.ransac_reprojection_px, "PnP RANSAC inlier threshold [px]");
-  v("ransac_iterations", c.ransac_iterations, "PnP RANSAC iterations");
+  v("ransac_reprojection_px", c.ransac_reprojection_px, "PnP RANSAC inlier threshold [px]", Positive());
+  v("ransac_iterations", c.ransac_iterations, "PnP RANSAC iterations", AtLeast(1));
   v("ransac_solver", c.ransac_solver, "PnP RANSAC minimal solver: planar2 (two points, level camera) or ap3p (OpenCV, 6-DoF)");
-  v("max_height_error_m", c.max_height_error_m, "solved camera height must be this close [m]");
-  v("max_tilt_rad", c.max_tilt_rad, "solved camera must be this close to level [rad]");
-  v("max_offset_from_nearest_m", c.max_offset_from_nearest_m, "solved camera must be this close to the nearest image's [m]");
-  v("max_turn_from_nearest_rad", c.max_turn_from_nearest_rad, "solved camera must face within this of the nearest image's [rad]");
-  v("ambiguity_ratio", c.ambiguity_ratio, "not localized when a second pose far away has this share of the support (0: no check)");
-  v("ambiguity_distance_m", c.ambiguity_distance_m, "...and lies farther than this from the first [m]");
-  v("ambiguity_iterations", c.ambiguity_iterations, "RANSAC iterations for the second pose");
-  v("covariance_scale", c.covariance_scale, "widens the reprojection part of the reported covariance");
+  v("max_height_error_m", c.max_height_error_m, "solved camera height must be this close [m]", NonNegative());
+  v("max_tilt_rad", c.max_tilt_rad, "solved camera must be this close to level [rad]", NonNegative());
+  v("max_offset_from_nearest_m", c.max_offset_from_nearest_m, "solved camera must be this close to the nearest image's [m]", NonNegative());
+  v("max_turn_from_nearest_rad", c.max_turn_from_nearest_rad, "solved camera must face within this of the nearest image's [rad]", NonNegative());
+  v("ambiguity_ratio", c.ambiguity_ratio, "not localized when a second pose far away has this share of the support (0: no check)", Fraction());
+  v("ambiguity_distance_m", c.ambiguity_distance_m, "...and lies farther than this from the first [m]", NonNegative());
+  v("ambiguity_iterations", c.ambiguity_iterations, "RANSAC iterations for the second pose", AtLeast(1));
+  v("covariance_scale", c.covariance_scale, "widens the reprojection part of the reported covariance", Positive());
   v("seed", c.seed, "RANSAC seed");
   v.Section("features", c.features);
   v.Section("matching", c.matching);

@@ -7,7 +7,7 @@
 namespace semex::map {
 
 OccupancyMapper::OccupancyMapper(const OccupancyMapperConfig& config) : config_(config) {
-  if (!(config.resolution > 0)) throw std::invalid_argument("OccupancyMapper: resolution must be positive");
+  CheckConfig(config, "mapper");
 }
 
 void OccupancyMapper::EnsureCovers(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {

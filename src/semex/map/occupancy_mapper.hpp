@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "semex/base/config.hpp"
 #include "semex/geometry/pose2.hpp"
 #include "semex/robot/sensor_data.hpp"
 #include "semex/world/occupancy_grid.hpp"
@@ -24,14 +25,14 @@ struct OccupancyMapperConfig {
 
 template <typename V>
 void VisitConfig(OccupancyMapperConfig& c, V&& v) {
-  v("resolution", c.resolution, "cell size [m]");
-  v("log_odds_hit", c.log_odds_hit, "log-odds added where a beam ends");
-  v("log_odds_miss", c.log_odds_miss, "log-odds added along a beam");
+  v("resolution", c.resolution, "cell size [m]", Positive());
+  v("log_odds_hit", c.log_odds_hit, "log-odds added where a beam ends", Positive());
+  v("log_odds_miss", c.log_odds_miss, "log-odds added along a beam", Range{-std::numeric_limits<double>::infinity(), 0.0, false, true});
   v("log_odds_min", c.log_odds_min, "lower clamp");
   v("log_odds_max", c.log_odds_max, "upper clamp");
   v("free_below", c.free_below, "log-odds below this is free");
   v("occupied_above", c.occupied_above, "log-odds above this is occupied");
-  v("no_return_range_m", c.no_return_range_m, "beams without a return clear this far, 0 = range_max [m]");
+  v("no_return_range_m", c.no_return_range_m, "beams without a return clear this far, 0 = range_max [m]", NonNegative());
 }
 
 class OccupancyMapper {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "semex/base/config.hpp"
 #include "semex/robot/sensor_data.hpp"
 
 namespace semex::perception {
@@ -27,10 +28,10 @@ struct FeatureConfig {
 template <typename V>
 void VisitConfig(FeatureConfig& c, V&& v) {
   v("type", c.type, "feature type: sift, orb or akaze");
-  v("max_features", c.max_features, "at most this many keypoints per image");
-  v("sift_contrast", c.sift_contrast, "SIFT contrast threshold");
-  v("akaze_threshold", c.akaze_threshold, "AKAZE detector threshold");
-  v("dense_step", c.dense_step, "also describe a grid of points every this many px, for the bag of words (0: none)");
+  v("max_features", c.max_features, "at most this many keypoints per image", AtLeast(1));
+  v("sift_contrast", c.sift_contrast, "SIFT contrast threshold", Positive());
+  v("akaze_threshold", c.akaze_threshold, "AKAZE detector threshold", Positive());
+  v("dense_step", c.dense_step, "also describe a grid of points every this many px, for the bag of words (0: none)", NonNegative());
 }
 
 struct ImageFeatures {

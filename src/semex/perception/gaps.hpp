@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "semex/base/config.hpp"
 #include "semex/geometry/pose2.hpp"
 #include "semex/geometry/segment2.hpp"
 #include "semex/robot/sensor_data.hpp"
@@ -55,28 +56,28 @@ struct GapConfig {
 template <typename V>
 void VisitConfig(GapConfig& c, V&& v) {
   v("laser_x_m", c.laser_x_m, "laser ahead of the robot centre [m]");
-  v("cluster_break_m", c.cluster_break_m, "breakpoint distance between neighbouring points at 0 m [m]");
-  v("cluster_break_per_m", c.cluster_break_per_m, "breakpoint growth with range [m/m]");
-  v("min_cluster_points", c.min_cluster_points, "smaller clusters are noise");
-  v("split_threshold_m", c.split_threshold_m, "split where a point is farther from the line [m]");
-  v("merge_angle_rad", c.merge_angle_rad, "merge adjacent pieces whose directions differ less [rad]");
-  v("min_segment_length_m", c.min_segment_length_m, "shorter segments are dropped [m]");
-  v("min_segment_points", c.min_segment_points, "segments with fewer points are dropped");
-  v("group_angle_rad", c.group_angle_rad, "slope tolerance for grouping [rad]");
-  v("group_offset_m", c.group_offset_m, "offset tolerance between grouped lines [m]");
-  v("min_width_m", c.min_width_m, "narrowest candidate gap [m]");
-  v("max_width_m", c.max_width_m, "widest candidate gap [m]");
+  v("cluster_break_m", c.cluster_break_m, "breakpoint distance between neighbouring points at 0 m [m]", Positive());
+  v("cluster_break_per_m", c.cluster_break_per_m, "breakpoint growth with range [m/m]", NonNegative());
+  v("min_cluster_points", c.min_cluster_points, "smaller clusters are noise", AtLeast(2));
+  v("split_threshold_m", c.split_threshold_m, "split where a point is farther from the line [m]", Positive());
+  v("merge_angle_rad", c.merge_angle_rad, "merge adjacent pieces whose directions differ less [rad]", Between(0, M_PI));
+  v("min_segment_length_m", c.min_segment_length_m, "shorter segments are dropped [m]", NonNegative());
+  v("min_segment_points", c.min_segment_points, "segments with fewer points are dropped", AtLeast(2));
+  v("group_angle_rad", c.group_angle_rad, "slope tolerance for grouping [rad]", Between(0, M_PI));
+  v("group_offset_m", c.group_offset_m, "offset tolerance between grouped lines [m]", NonNegative());
+  v("min_width_m", c.min_width_m, "narrowest candidate gap [m]", Positive());
+  v("max_width_m", c.max_width_m, "widest candidate gap [m]", Positive());
   v("corner_gaps", c.corner_gaps, "also openings whose one jamb is a wall across the opening's line (a door at a room's corner)");
-  v("corner_max_offset_m", c.corner_max_offset_m, "...that wall ending this near the opening's line [m]");
-  v("corner_min_angle_rad", c.corner_min_angle_rad, "...at least this far from parallel to it [rad]");
-  v("visibility_margin_m", c.visibility_margin_m, "r' - r must exceed this at every sample [m]");
-  v("visibility_spacing_m", c.visibility_spacing_m, "spacing of visibility samples [m]");
-  v("visibility_end_margin_m", c.visibility_end_margin_m, "samples this close to the endpoints are skipped [m]");
-  v("jamb_depth_m", c.jamb_depth_m, "depth of door jambs behind the wall line, skipped when seen obliquely [m]");
-  v("min_checked_width_m", c.min_checked_width_m, "less than this left to check: not visible [m]");
-  v("min_depth_behind_m", c.min_depth_behind_m, "some beam through the opening must reach this far behind its line, measured across it; 0 = off [m]");
-  v("range_stddev_m", c.range_stddev_m, "laser range noise for the covariance [m]");
-  v("bearing_stddev_rad", c.bearing_stddev_rad, "laser bearing noise for the covariance [rad]");
+  v("corner_max_offset_m", c.corner_max_offset_m, "...that wall ending this near the opening's line [m]", NonNegative());
+  v("corner_min_angle_rad", c.corner_min_angle_rad, "...at least this far from parallel to it [rad]", Between(0, M_PI));
+  v("visibility_margin_m", c.visibility_margin_m, "r' - r must exceed this at every sample [m]", NonNegative());
+  v("visibility_spacing_m", c.visibility_spacing_m, "spacing of visibility samples [m]", Positive());
+  v("visibility_end_margin_m", c.visibility_end_margin_m, "samples this close to the endpoints are skipped [m]", NonNegative());
+  v("jamb_depth_m", c.jamb_depth_m, "depth of door jambs behind the wall line, skipped when seen obliquely [m]", NonNegative());
+  v("min_checked_width_m", c.min_checked_width_m, "less than this left to check: not visible [m]", NonNegative());
+  v("min_depth_behind_m", c.min_depth_behind_m, "some beam through the opening must reach this far behind its line, measured across it; 0 = off [m]", NonNegative());
+  v("range_stddev_m", c.range_stddev_m, "laser range noise for the covariance [m]", NonNegative());
+  v("bearing_stddev_rad", c.bearing_stddev_rad, "laser bearing noise for the covariance [rad]", NonNegative());
 }
 
 /// A fitted line segment (robot frame).
@@ -149,9 +150,9 @@ struct GapTrackerConfig {
 
 template <typename V>
 void VisitConfig(GapTrackerConfig& c, V&& v) {
-  v("gate_m", c.gate_m, "same gap when midpoints are closer [m]");
-  v("max_width_diff_m", c.max_width_diff_m, "and widths differ less [m]");
-  v("min_normal_cos", c.min_normal_cos, "and gap lines are near parallel (|cos| above)");
+  v("gate_m", c.gate_m, "same gap when midpoints are closer [m]", Positive());
+  v("max_width_diff_m", c.max_width_diff_m, "and widths differ less [m]", NonNegative());
+  v("min_normal_cos", c.min_normal_cos, "and gap lines are near parallel (|cos| above)", Fraction());
 }
 
 /// A gap seen one or more times.
@@ -166,7 +167,7 @@ struct TrackedGap {
 /// observation made at the closest range.
 class GapTracker {
  public:
-  explicit GapTracker(const GapTrackerConfig& config = {}) : config_(config) {}
+  explicit GapTracker(const GapTrackerConfig& config = {}) : config_(config) { semex::CheckConfig(config, "gap_tracker"); }
   /// Adds the gaps of one scan seen from `node_id`; returns the ids of the tracks they joined.
   std::vector<int> Update(const std::vector<Gap>& gaps, int node_id);
   const std::vector<TrackedGap>& tracks() const { return tracks_; }

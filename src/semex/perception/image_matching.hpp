@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "semex/base/config.hpp"
 #include "semex/perception/features.hpp"
 
 namespace semex::perception {
@@ -28,12 +29,12 @@ struct MatchConfig {
 
 template <typename V>
 void VisitConfig(MatchConfig& c, V&& v) {
-  v("ratio", c.ratio, "Lowe ratio test threshold");
+  v("ratio", c.ratio, "Lowe ratio test threshold", Range{0.0, 1.0, true, false});
   v("mutual", c.mutual, "require mutual best matches");
   v("geometric_check", c.geometric_check, "keep only RANSAC fundamental-matrix inliers");
-  v("ransac_threshold_px", c.ransac_threshold_px, "epipolar inlier distance [px]");
-  v("min_matches_for_geometry", c.min_matches_for_geometry, "fewer matches than this: no match at all");
-  v("ransac_iterations", c.ransac_iterations, "at most this many RANSAC iterations");
+  v("ransac_threshold_px", c.ransac_threshold_px, "epipolar inlier distance [px]", Positive());
+  v("min_matches_for_geometry", c.min_matches_for_geometry, "fewer matches than this: no match at all", NonNegative());
+  v("ransac_iterations", c.ransac_iterations, "at most this many RANSAC iterations", AtLeast(1));
   v("geometric_method", c.geometric_method, "fundamental-matrix estimator: ransac or usac_fast");
   v("seed", c.seed, "RANSAC seed");
 }

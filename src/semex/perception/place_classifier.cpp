@@ -36,6 +36,7 @@ void CheckPyramidGrid(const ClassifierConfig& c) {
 }
 
 void CheckConfig(const ClassifierConfig& c) {
+  semex::CheckConfig(c, "classifier");  // every number in its range (ClassifierConfig's VisitConfig)
   CheckFeatureConfig(c.features);
   if (c.kernel != "chi2" && c.kernel != "rbf" && c.kernel != "intersection") {
     throw std::invalid_argument("kernel '" + c.kernel + "' is not one of chi2, rbf, intersection");

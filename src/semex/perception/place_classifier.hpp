@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "semex/base/config.hpp"
 #include "semex/perception/features.hpp"
 #include "semex/perception/vocabulary.hpp"
 #include "semex/robot/sensor_data.hpp"
@@ -53,13 +54,13 @@ void VisitConfig(ClassifierConfig& c, V&& v) {
   v.Section("vocabulary", c.vocabulary);
   v("kernel", c.kernel, "SVM kernel: chi2, rbf or intersection");
   v("spatial_pyramid", c.spatial_pyramid, "also histogram a grid of image cells");
-  v("pyramid_rows", c.pyramid_rows, "rows of the spatial pyramid's grid");
-  v("pyramid_columns", c.pyramid_columns, "columns of the spatial pyramid's grid");
-  v("c_grid", c.c_grid, "SVM C values tried by cross-validation");
-  v("gamma_grid", c.gamma_grid, "kernel gamma values tried, as multiples of 1 / mean kernel distance");
-  v("cv_folds", c.cv_folds, "cross-validation folds for the C/gamma search");
-  v("class_weights", c.class_weights, "per-class multipliers of C (class name: weight)");
-  v("min_keypoints", c.min_keypoints, "fewer keypoints: hard to classify (HTC)");
+  v("pyramid_rows", c.pyramid_rows, "rows of the spatial pyramid's grid", AtLeast(1));
+  v("pyramid_columns", c.pyramid_columns, "columns of the spatial pyramid's grid", AtLeast(1));
+  v("c_grid", c.c_grid, "SVM C values tried by cross-validation", Positive());
+  v("gamma_grid", c.gamma_grid, "kernel gamma values tried, as multiples of 1 / mean kernel distance", Positive());
+  v("cv_folds", c.cv_folds, "cross-validation folds for the C/gamma search", AtLeast(2));
+  v("class_weights", c.class_weights, "per-class multipliers of C (class name: weight)", Positive());
+  v("min_keypoints", c.min_keypoints, "fewer keypoints: hard to classify (HTC)", NonNegative());
   v("htc_class", c.htc_class, "class given to featureless images");
   v("seed", c.seed, "seed of libsvm's shuffles");
 }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "semex/base/config.hpp"
 #include "semex/geometry/random.hpp"
 #include "semex/perception/features.hpp"
 
@@ -25,9 +26,9 @@ struct VocabularyConfig {
 
 template <typename V>
 void VisitConfig(VocabularyConfig& c, V&& v) {
-  v("words", c.words, "vocabulary size K");
-  v("max_training_descriptors", c.max_training_descriptors, "k-means runs on at most this many descriptors");
-  v("iterations", c.iterations, "k-means (Lloyd) iterations");
+  v("words", c.words, "vocabulary size K", AtLeast(2));
+  v("max_training_descriptors", c.max_training_descriptors, "k-means runs on at most this many descriptors", AtLeast(1));
+  v("iterations", c.iterations, "k-means (Lloyd) iterations", AtLeast(1));
   v("seed", c.seed, "k-means++ seed");
   v("normalization", c.normalization, "histogram normalization: l1 or l2");
   v("tf_idf", c.tf_idf, "weight words by inverse document frequency");

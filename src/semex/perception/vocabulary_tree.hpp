@@ -12,6 +12,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "semex/base/config.hpp"
 #include "semex/perception/vocabulary.hpp"
 
 namespace semex::perception {
@@ -26,10 +27,10 @@ struct VocabularyTreeConfig {
 
 template <typename V>
 void VisitConfig(VocabularyTreeConfig& c, V&& v) {
-  v("branching", c.branching, "centres per node of the vocabulary tree");
-  v("depth", c.depth, "levels of the vocabulary tree (up to branching^depth words)");
-  v("iterations", c.iterations, "k-means (Lloyd) iterations per node");
-  v("max_training_descriptors", c.max_training_descriptors, "the tree is trained on at most this many descriptors");
+  v("branching", c.branching, "centres per node of the vocabulary tree", AtLeast(2));
+  v("depth", c.depth, "levels of the vocabulary tree (up to branching^depth words)", Between(1, 8));
+  v("iterations", c.iterations, "k-means (Lloyd) iterations per node", AtLeast(1));
+  v("max_training_descriptors", c.max_training_descriptors, "the tree is trained on at most this many descriptors", AtLeast(1));
   v("seed", c.seed, "k-means++ seed");
 }
 

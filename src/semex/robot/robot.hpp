@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "semex/base/config.hpp"
 #include "semex/robot/sensor_data.hpp"
 
 namespace semex::robot {
@@ -44,12 +45,12 @@ struct OdometryDrift {
 
 template <typename V>
 void VisitConfig(OdometryDrift& c, V&& v) {
-  v("sigma_m", c.sigma_m, "odometry drift between two poses (1 sigma): position, per stretch [m]");
-  v("sigma_per_m", c.sigma_per_m, "position, per metre driven");
-  v("sigma_rad", c.sigma_rad, "heading, per stretch [rad]");
-  v("sigma_rad_per_m", c.sigma_rad_per_m, "heading, per metre driven [rad/m]");
-  v("sigma_rad_per_rad", c.sigma_rad_per_rad, "heading, per radian turned");
-  v("sigma_rad_max", c.sigma_rad_max, "heading drift between any two poses stays below this (0: unbounded) [rad]");
+  v("sigma_m", c.sigma_m, "odometry drift between two poses (1 sigma): position, per stretch [m]", NonNegative());
+  v("sigma_per_m", c.sigma_per_m, "position, per metre driven", NonNegative());
+  v("sigma_rad", c.sigma_rad, "heading, per stretch [rad]", NonNegative());
+  v("sigma_rad_per_m", c.sigma_rad_per_m, "heading, per metre driven [rad/m]", NonNegative());
+  v("sigma_rad_per_rad", c.sigma_rad_per_rad, "heading, per radian turned", NonNegative());
+  v("sigma_rad_max", c.sigma_rad_max, "heading drift between any two poses stays below this (0: unbounded) [rad]", NonNegative());
 }
 
 /// Throws semex::Error naming `section`.<field> unless every sigma is finite and >= 0.

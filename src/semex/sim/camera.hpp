@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "semex/base/config.hpp"
 #include "semex/geometry/pose2.hpp"
 #include "semex/robot/sensor_data.hpp"
 #include "semex/sim/ray_grid.hpp"
@@ -59,15 +60,15 @@ struct CameraConfig {
 
 template <typename V>
 void VisitConfig(CameraConfig& c, V&& v) {
-  v("width", c.width, "image width [px]");
-  v("height", c.height, "image height [px]");
-  v("hfov_rad", c.hfov_rad, "horizontal field of view [rad]");
-  v("views", c.views, "views per node, evenly spread over the full circle");
-  v("localization_views", c.localization_views, "extra views per node for localization only (not classified), between the others");
-  v("height_m", c.height_m, "optical centre above the floor [m]");
-  v("max_depth_m", c.max_depth_m, "depth beyond this reads 0 [m]");
-  v("noise_stddev", c.noise_stddev, "per-pixel sensor noise [grey levels]");
-  v("lighting_variation", c.lighting_variation, "stddev of the per-image brightness factor");
+  v("width", c.width, "image width [px]", AtLeast(16));
+  v("height", c.height, "image height [px]", AtLeast(16));
+  v("hfov_rad", c.hfov_rad, "horizontal field of view [rad]", Range{0.0, M_PI, true, true});
+  v("views", c.views, "views per node, evenly spread over the full circle", AtLeast(1));
+  v("localization_views", c.localization_views, "extra views per node for localization only (not classified), between the others", NonNegative());
+  v("height_m", c.height_m, "optical centre above the floor [m]", Positive());
+  v("max_depth_m", c.max_depth_m, "depth beyond this reads 0 [m]", Positive());
+  v("noise_stddev", c.noise_stddev, "per-pixel sensor noise [grey levels]", NonNegative());
+  v("lighting_variation", c.lighting_variation, "stddev of the per-image brightness factor", NonNegative());
 }
 
 robot::CameraIntrinsics Intrinsics(const CameraConfig& config);

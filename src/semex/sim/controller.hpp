@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include "semex/base/config.hpp"
 #include "semex/robot/sensor_data.hpp"
 
 namespace semex::sim {
@@ -24,15 +25,15 @@ struct ControllerConfig {
 
 template <typename V>
 void VisitConfig(ControllerConfig& c, V&& v) {
-  v("max_speed_mps", c.max_speed_mps, "top speed [m/s]");
-  v("max_turn_rate_rps", c.max_turn_rate_rps, "top turn rate [rad/s]");
-  v("safety_margin_m", c.safety_margin_m, "clearance added to the robot radius [m]");
-  v("lookahead_m", c.lookahead_m, "free space checked along each candidate heading [m]");
-  v("slow_down_m", c.slow_down_m, "speed falls linearly below this much free space [m]");
-  v("heading_gain", c.heading_gain, "turn rate per rad of heading error [1/s]");
-  v("candidate_step_rad", c.candidate_step_rad, "spacing of candidate headings [rad]");
-  v("goal_tolerance_m", c.goal_tolerance_m, "goal reached within this distance [m]");
-  v("turn_in_place_rad", c.turn_in_place_rad, "turn in place above this heading error [rad]");
+  v("max_speed_mps", c.max_speed_mps, "top speed [m/s]", Positive());
+  v("max_turn_rate_rps", c.max_turn_rate_rps, "top turn rate [rad/s]", Positive());
+  v("safety_margin_m", c.safety_margin_m, "clearance added to the robot radius (negative: aims closer, as the bumper tests do) [m]");
+  v("lookahead_m", c.lookahead_m, "free space checked along each candidate heading [m]", Positive());
+  v("slow_down_m", c.slow_down_m, "speed falls linearly below this much free space [m]", NonNegative());
+  v("heading_gain", c.heading_gain, "turn rate per rad of heading error [1/s]", Positive());
+  v("candidate_step_rad", c.candidate_step_rad, "spacing of candidate headings [rad]", Range{0.0, M_PI, true, false});
+  v("goal_tolerance_m", c.goal_tolerance_m, "goal reached within this distance [m]", Positive());
+  v("turn_in_place_rad", c.turn_in_place_rad, "turn in place above this heading error [rad]", Between(0, M_PI));
 }
 
 struct VelocityCommand {

@@ -1,6 +1,7 @@
 #pragma once
 // A SICK-like 2D laser: 180 degree field of view, 361 beams, Gaussian range noise.
 
+#include "semex/base/config.hpp"
 #include "semex/geometry/pose2.hpp"
 #include "semex/geometry/random.hpp"
 #include "semex/robot/sensor_data.hpp"
@@ -18,11 +19,11 @@ struct LaserConfig {
 
 template <typename V>
 void VisitConfig(LaserConfig& c, V&& v) {
-  v("beams", c.beams, "number of beams");
-  v("fov_rad", c.fov_rad, "field of view centred on the forward axis [rad]");
-  v("range_min_m", c.range_min_m, "readings below are invalid [m]");
-  v("range_max_m", c.range_max_m, "maximum range; beams without a return read +inf [m]");
-  v("range_stddev_m", c.range_stddev_m, "Gaussian range noise [m]");
+  v("beams", c.beams, "number of beams", AtLeast(2));
+  v("fov_rad", c.fov_rad, "field of view centred on the forward axis [rad]", Range{0.0, 2.0 * M_PI, true, false});
+  v("range_min_m", c.range_min_m, "readings below are invalid [m]", NonNegative());
+  v("range_max_m", c.range_max_m, "maximum range; beams without a return read +inf [m]", Positive());
+  v("range_stddev_m", c.range_stddev_m, "Gaussian range noise [m]", NonNegative());
 }
 
 /// A scan from laser pose `T_world_laser`; `rng` adds noise (nullptr: noise-free).

@@ -6,6 +6,7 @@
 // (rot1^2 + rot2^2) (translation); plus systematic scale errors (wheel radius, wheel base),
 // which make the drift that loop closure has to remove.
 
+#include "semex/base/config.hpp"
 #include "semex/geometry/pose2.hpp"
 #include "semex/geometry/random.hpp"
 
@@ -22,12 +23,12 @@ struct OdometryNoiseConfig {
 
 template <typename V>
 void VisitConfig(OdometryNoiseConfig& c, V&& v) {
-  v("alpha1", c.alpha1, "rotation noise variance per squared rotation");
-  v("alpha2", c.alpha2, "rotation noise variance per squared translation [rad^2/m^2]");
-  v("alpha3", c.alpha3, "translation noise variance per squared translation");
-  v("alpha4", c.alpha4, "translation noise variance per squared rotation [m^2/rad^2]");
-  v("trans_scale_error", c.trans_scale_error, "systematic translation scale error (fraction)");
-  v("rot_scale_error", c.rot_scale_error, "systematic rotation scale error (fraction)");
+  v("alpha1", c.alpha1, "rotation noise variance per squared rotation", NonNegative());
+  v("alpha2", c.alpha2, "rotation noise variance per squared translation [rad^2/m^2]", NonNegative());
+  v("alpha3", c.alpha3, "translation noise variance per squared translation", NonNegative());
+  v("alpha4", c.alpha4, "translation noise variance per squared rotation [m^2/rad^2]", NonNegative());
+  v("trans_scale_error", c.trans_scale_error, "systematic translation scale error (fraction)", Range{-1.0, 1.0, true, true});
+  v("rot_scale_error", c.rot_scale_error, "systematic rotation scale error (fraction)", Range{-1.0, 1.0, true, true});
 }
 
 /// The odometry increment reported for a true motion from `T_prev` to `T_next` (both world

@@ -17,8 +17,7 @@ SimRobot::SimRobot(const world::World& world, const Pose2& start, const SimConfi
       T_world_robot_(start),
       T_odom_robot_(start),
       T_world_odom_() {
-  if (!(config.dt_s > 0.0)) throw std::invalid_argument("SimConfig.dt_s must be positive");
-  robot::ValidateOdometryDrift(config.odometry_drift, "sim.odometry_drift");
+  CheckConfig(config, "sim");  // every number in its range (SimConfig's VisitConfig)
   if (config.camera.views < 1 || config.camera.localization_views < 0 || config.camera.views + config.camera.localization_views > 16) {
     throw std::invalid_argument("sim.camera.views must be at least 1 and localization_views at least 0, at most 16 together (not " +
                                 std::to_string(config.camera.views) + " and " + std::to_string(config.camera.localization_views) + ")");

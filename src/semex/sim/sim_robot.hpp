@@ -8,6 +8,7 @@
 #include <functional>
 #include <vector>
 
+#include "semex/base/config.hpp"
 #include "semex/geometry/random.hpp"
 #include "semex/robot/robot.hpp"
 #include "semex/sim/camera.hpp"
@@ -37,11 +38,11 @@ struct SimConfig {
 
 template <typename V>
 void VisitConfig(SimConfig& c, V&& v) {
-  v("radius_m", c.radius_m, "robot footprint radius [m]");
+  v("radius_m", c.radius_m, "robot footprint radius [m]", Positive());
   v("laser_x_m", c.laser_x_m, "laser ahead of the robot centre [m]");
-  v("dt_s", c.dt_s, "simulation and control period [s]");
-  v("move_timeout_s", c.move_timeout_s, "a single motion gives up after this [s]");
-  v("stall_time_s", c.stall_time_s, "blocked this long ends a motion as blocked [s]");
+  v("dt_s", c.dt_s, "simulation and control period [s]", Positive());
+  v("move_timeout_s", c.move_timeout_s, "a single motion gives up after this [s]", Positive());
+  v("stall_time_s", c.stall_time_s, "blocked this long ends a motion as blocked [s]", Positive());
   v("seed", c.seed, "noise seed");
   v.Section("laser", c.laser);
   v.Section("odometry", c.odometry);

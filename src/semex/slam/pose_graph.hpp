@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "semex/base/config.hpp"
 #include "semex/geometry/pose2.hpp"
 
 namespace semex::slam {
@@ -53,14 +54,14 @@ RobustCost Robust(const OptimizerConfig& config, double s);
 template <typename V>
 void VisitConfig(OptimizerConfig& c, V&& v) {
   v("method", c.method, "gn, lm or relaxation");
-  v("max_iterations", c.max_iterations, "Gauss-Newton / LM iterations at most");
-  v("relative_tolerance", c.relative_tolerance, "stop when chi2 improves by less than this fraction");
-  v("absolute_tolerance", c.absolute_tolerance, "or when chi2 falls below this");
-  v("relaxation_tolerance_m", c.relaxation_tolerance_m, "relaxation: stop when no position moves more [m]");
-  v("relaxation_max_sweeps", c.relaxation_max_sweeps, "relaxation: sweeps at most");
-  v("relaxation_omega", c.relaxation_omega, "relaxation: over-relaxation factor in (0, 2)");
+  v("max_iterations", c.max_iterations, "Gauss-Newton / LM iterations at most", NonNegative());
+  v("relative_tolerance", c.relative_tolerance, "stop when chi2 improves by less than this fraction", NonNegative());
+  v("absolute_tolerance", c.absolute_tolerance, "or when chi2 falls below this", NonNegative());
+  v("relaxation_tolerance_m", c.relaxation_tolerance_m, "relaxation: stop when no position moves more [m]", NonNegative());
+  v("relaxation_max_sweeps", c.relaxation_max_sweeps, "relaxation: sweeps at most", NonNegative());
+  v("relaxation_omega", c.relaxation_omega, "relaxation: over-relaxation factor in (0, 2)", Range{0.0, 2.0, true, true});
   v("robust_kernel", c.robust_kernel, "gn/lm: none, huber or cauchy (IRLS)");
-  v("robust_delta", c.robust_delta, "gn/lm: robust kernel width in sqrt(chi2) units");
+  v("robust_delta", c.robust_delta, "gn/lm: robust kernel width in sqrt(chi2) units", Positive());
 }
 
 struct OptimizationReport {

@@ -234,19 +234,17 @@ ScanMatch MatchScan(const std::vector<Eigen::Vector2d>& points, const std::vecto
   return m;
 }
 
+namespace {
+// Every number of `c` in its range (ScanMatcherConfig's VisitConfig), before the likelihood
+// field is sized by it.
+const ScanMatcherConfig& Checked(const ScanMatcherConfig& c) {
+  CheckConfig(c, "scan_matching");
+  return c;
+}
+}  // namespace
+
 ScanMatchedRobot::ScanMatchedRobot(robot::Robot& robot, const ScanMatcherConfig& config)
-    : robot_(robot), config_(config), field_(config.resolution_m, config.max_distance_m) {
-  const std::pair<const char*, double> positive[] = {{"huber_m", config.huber_m}, {"point_sigma_m", config.point_sigma_m},
-                                                     {"prior_sigma_m", config.prior_sigma_m}, {"prior_sigma_rad", config.prior_sigma_rad},
-                                                     {"normal_radius_m", config.normal_radius_m}};
-  for (const auto& [name, v] : positive) {
-    if (!(v > 0.0)) throw Error("", std::string("scan_matching.") + name, "must be positive, not " + std::to_string(v));
-  }
-  if (config.iterations < 1 || config.point_stride < 1) throw Error("", "scan_matching.iterations / point_stride", "must be at least 1");
-  if (!(config.max_normal_angle_deg > 0.0 && config.max_normal_angle_deg <= 90.0)) {
-    throw Error("", "scan_matching.max_normal_angle_deg", "must be in (0, 90] degrees, not " + std::to_string(config.max_normal_angle_deg));
-  }
-  robot::ValidateOdometryDrift(config.drift, "scan_matching.drift");
+    : robot_(robot), config_(Checked(config)), field_(config.resolution_m, config.max_distance_m) {
   robot_.SetScanListener([this](const robot::LaserScan& scan, const robot::Odometry& odometry) { OnScan(scan, odometry); });
   robot_.SetGoalFrame([this] { return goal_frame_ ? T_map_odom_.Inverse() * goal_frame_() : T_map_odom_.Inverse(); });
 }

@@ -12,6 +12,7 @@
 #include <memory>
 #include <vector>
 
+#include "semex/base/config.hpp"
 #include "semex/geometry/pose2.hpp"
 #include "semex/robot/robot.hpp"
 
@@ -55,26 +56,26 @@ struct ScanMatcherConfig {
 template <typename V>
 void VisitConfig(ScanMatcherConfig& c, V&& v) {
   v("enabled", c.enabled, "align every scan to the map built so far (off: raw wheel odometry)");
-  v("resolution_m", c.resolution_m, "likelihood-field cell size [m]");
-  v("max_distance_m", c.max_distance_m, "likelihood-field distance saturates here [m]");
-  v("huber_m", c.huber_m, "residuals beyond this weigh less (Huber) [m]");
-  v("point_sigma_m", c.point_sigma_m, "matched point residual, 1 sigma [m]");
-  v("prior_sigma_m", c.prior_sigma_m, "odometry prior, position at no motion [m]");
-  v("prior_sigma_per_m", c.prior_sigma_per_m, "odometry prior, position per metre driven");
-  v("prior_sigma_rad", c.prior_sigma_rad, "odometry prior, heading at no motion [rad]");
-  v("prior_sigma_rad_per_rad", c.prior_sigma_rad_per_rad, "odometry prior, heading per radian turned");
-  v("prior_sigma_rad_per_m", c.prior_sigma_rad_per_m, "odometry prior, heading per metre driven [rad/m]");
-  v("iterations", c.iterations, "Gauss-Newton iterations at most");
-  v("point_stride", c.point_stride, "use every n-th beam");
-  v("min_inlier_fraction", c.min_inlier_fraction, "fraction of points near a wall below which the match is refused");
-  v("max_correction_m", c.max_correction_m, "corrections larger than this are refused [m]");
-  v("max_correction_rad", c.max_correction_rad, "heading corrections larger than this are refused [rad]");
+  v("resolution_m", c.resolution_m, "likelihood-field cell size [m]", Positive());
+  v("max_distance_m", c.max_distance_m, "likelihood-field distance saturates here [m]", Positive());
+  v("huber_m", c.huber_m, "residuals beyond this weigh less (Huber) [m]", Positive());
+  v("point_sigma_m", c.point_sigma_m, "matched point residual, 1 sigma [m]", Positive());
+  v("prior_sigma_m", c.prior_sigma_m, "odometry prior, position at no motion [m]", Positive());
+  v("prior_sigma_per_m", c.prior_sigma_per_m, "odometry prior, position per metre driven", NonNegative());
+  v("prior_sigma_rad", c.prior_sigma_rad, "odometry prior, heading at no motion [rad]", Positive());
+  v("prior_sigma_rad_per_rad", c.prior_sigma_rad_per_rad, "odometry prior, heading per radian turned", NonNegative());
+  v("prior_sigma_rad_per_m", c.prior_sigma_rad_per_m, "odometry prior, heading per metre driven [rad/m]", NonNegative());
+  v("iterations", c.iterations, "Gauss-Newton iterations at most", AtLeast(1));
+  v("point_stride", c.point_stride, "use every n-th beam", AtLeast(1));
+  v("min_inlier_fraction", c.min_inlier_fraction, "fraction of points near a wall below which the match is refused", Fraction());
+  v("max_correction_m", c.max_correction_m, "corrections larger than this are refused [m]", NonNegative());
+  v("max_correction_rad", c.max_correction_rad, "heading corrections larger than this are refused [rad]", NonNegative());
   v("point_to_line", c.point_to_line, "residuals along the mapped wall's normal (off: distance to the nearest wall point)");
-  v("normal_radius_m", c.normal_radius_m, "scan neighbours within this give a point's surface normal [m]");
-  v("max_normal_angle_deg", c.max_normal_angle_deg, "a point pairs with a wall only when their normals are within this angle [deg]");
+  v("normal_radius_m", c.normal_radius_m, "scan neighbours within this give a point's surface normal [m]", Positive());
+  v("max_normal_angle_deg", c.max_normal_angle_deg, "a point pairs with a wall only when their normals are within this angle [deg]", Range{0.0, 90.0, true, false});
   v("oriented_normals", c.oriented_normals, "a point pairs only with a wall seen from the same side (normals towards the robot)");
-  v("match_every_m", c.match_every_m, "during a motion, a streamed scan is matched after this much travel (0: none) [m]");
-  v("match_every_rad", c.match_every_rad, "during a motion, a streamed scan is matched after this much turning (0: none) [rad]");
+  v("match_every_m", c.match_every_m, "during a motion, a streamed scan is matched after this much travel (0: none) [m]", NonNegative());
+  v("match_every_rad", c.match_every_rad, "during a motion, a streamed scan is matched after this much turning (0: none) [rad]", NonNegative());
   v.Section("drift", c.drift);
 }
 
