@@ -105,8 +105,8 @@ void AddClassifierCommands(CLI::App& app) {
   auto d = std::make_shared<DatasetArgs>();
   CLI::App* ds = app.add_subcommand("dataset", "Render labelled camera views (images + labels.csv)");
   ds->add_option("worlds", d->worlds, "built-in names or world files")->required();
-  ds->add_option("--views", d->views, "views per world")->capture_default_str();
-  ds->add_option("--seed", d->seed, "seed (generator seeds >= 100 are for evaluation)")->capture_default_str();
+  ds->add_option("--views", d->views, "views per world")->capture_default_str()->check(CLI::Range(1, 1000000));
+  ds->add_option("--seed", d->seed, "seed (generator seeds >= 100 are for evaluation)")->capture_default_str()->check(InRange(NonNegative()));
   ds->add_option("--out", d->out, "output directory")->capture_default_str();
   ds->callback([d]() {
     const auto views = RenderViews(d->worlds, d->views, d->seed);
@@ -144,9 +144,9 @@ void AddClassifierCommands(CLI::App& app) {
   train->add_flag("--default", t->default_model,
                   "train the default model into the cache, as the first `semex explore` would (loaded if cached already)");
   train->add_option("--out", t->out, "model file")->capture_default_str();
-  train->add_option("--views", t->views, "views per world when rendering")->capture_default_str();
-  train->add_option("--seed", t->seed, "dataset seed")->capture_default_str();
-  train->add_option("--tr-fraction", t->tr_fraction, "share of rendered views placed before doors")->capture_default_str();
+  train->add_option("--views", t->views, "views per world when rendering")->capture_default_str()->check(CLI::Range(1, 1000000));
+  train->add_option("--seed", t->seed, "dataset seed")->capture_default_str()->check(InRange(NonNegative()));
+  train->add_option("--tr-fraction", t->tr_fraction, "share of rendered views placed before doors")->capture_default_str()->check(CLI::Range(0.0, 1.0));
   train->add_option("--config", t->config, "YAML config (classifier section)");
   train->callback([t]() {
     if (t->default_model) {
@@ -200,8 +200,8 @@ void AddClassifierCommands(CLI::App& app) {
   CLI::App* ev = app.add_subcommand("eval-classifier", "Table I: accuracy per class on worlds, confusion matrix, calibration");
   ev->add_option("model", e->model, "model file, or 'default' for the cached default model")->required();
   ev->add_option("--worlds", e->worlds, "worlds to test on (not used for training)")->required();
-  ev->add_option("--views", e->views, "views per world")->capture_default_str();
-  ev->add_option("--seed", e->seed, "view sampling seed")->capture_default_str();
+  ev->add_option("--views", e->views, "views per world")->capture_default_str()->check(CLI::Range(1, 1000000));
+  ev->add_option("--seed", e->seed, "view sampling seed")->capture_default_str()->check(InRange(NonNegative()));
   ev->add_option("--json", e->json, "write the figures as JSON");
   ev->callback([e]() {
     const perception::PlaceClassifier model = e->model == "default"

@@ -15,6 +15,21 @@
 
 namespace semex::app {
 
+CLI::Validator InRange(const Range& range) {
+  return CLI::Validator(
+      [range](std::string& text) -> std::string {
+        try {
+          size_t used = 0;
+          const double v = std::stod(text, &used);
+          if (used != text.size()) return "'" + text + "' is not a number";
+          return RangeViolation(v, range);
+        } catch (const std::exception&) {
+          return "'" + text + "' is not a number";
+        }
+      },
+      range.Describe());
+}
+
 Pose2 ParsePose(const std::string& text, const std::string& what) {
   std::vector<double> v;
   std::stringstream ss(text);
@@ -29,6 +44,9 @@ Pose2 ParsePose(const std::string& text, const std::string& what) {
     }
   }
   if (v.size() != 2 && v.size() != 3) throw Error("", what, "'" + text + "' is not x,y[,yaw]");
+  for (const double x : v) {
+    if (!std::isfinite(x)) throw Error("", what, "'" + text + "' holds a number that is not finite");
+  }
   return Pose2(v[0], v[1], v.size() == 3 ? v[2] : 0.0);
 }
 
@@ -53,10 +71,14 @@ std::vector<Eigen::Vector2d> ReadWaypoints(const std::string& path) {
     for (char& c : line) {
       if (c == ',') c = ' ';
     }
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;  // blank or a comment
     std::istringstream is(line);
     double x, y;
-    if (!(is >> x)) continue;
-    if (!(is >> y)) throw Error(path, "line " + std::to_string(n), "expected 'x y' (metres, world frame)");
+    // Every other line is a waypoint: one that does not start with two finite numbers is an
+    // error, not a line skipped (a path missing a waypoint drives elsewhere).
+    if (!(is >> x >> y) || !std::isfinite(x) || !std::isfinite(y)) {
+      throw Error(path, "line " + std::to_string(n), "expected 'x y' (two finite numbers: metres, world frame)");
+    }
     out.emplace_back(x, y);
   }
   if (out.empty()) throw Error(path, "", "no waypoints (one 'x y' per line)");

@@ -1,16 +1,21 @@
 #pragma once
 // Small helpers shared by the CLI commands.
 
+#include <CLI/CLI.hpp>
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
 #include "apps/semex/app_config.hpp"
+#include "semex/base/config.hpp"
 #include "semex/geometry/pose2.hpp"
 #include "semex/perception/features.hpp"
 
 namespace semex::app {
 
+/// A CLI11 check that an option's value is a number in `range` (the config ranges of
+/// semex/base/config.hpp): "--seed: must be >= 0, not -1".
+CLI::Validator InRange(const Range& range);
 /// Parses "x,y,yaw" (yaw optional, radians); throws semex::Error naming `what`.
 Pose2 ParsePose(const std::string& text, const std::string& what);
 /// The default config, overridden by `path` when it is not empty.

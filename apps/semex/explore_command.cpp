@@ -216,7 +216,7 @@ struct RunArgs {
 void AddRunOptions(CLI::App* cmd, RunArgs* a, const char* config_help) {
   cmd->add_option("world", a->world, "built-in name or world file")->capture_default_str();
   cmd->add_option("--out", a->out, "output directory")->capture_default_str();
-  cmd->add_option("--seed", a->seed, "noise seed")->capture_default_str();
+  cmd->add_option("--seed", a->seed, "noise seed")->capture_default_str()->check(InRange(NonNegative()));
   cmd->add_option("--config", a->config, config_help);
   cmd->add_option("--json", a->json, "also write summary.json here");
 }

@@ -215,11 +215,11 @@ void AddGapsCommand(CLI::App& app) {
   cmd->add_option("world", a->world, "built-in name or world file");
   cmd->add_option("--pose", a->pose, "one scan from this pose x,y,yaw");
   cmd->add_option("--path", a->path, "drive this waypoint file ('x y' per line, world frame) and detect on every scan");
-  cmd->add_option("--runs", a->runs, "start poses per construct (Table II protocol)")->capture_default_str();
+  cmd->add_option("--runs", a->runs, "start poses per construct (Table II protocol)")->capture_default_str()->check(CLI::Range(1, 1000));
   cmd->add_option("--carmen", a->carmen, "run on every scan of a CARMEN log (.log or .log.gz; FLASER / ROBOTLASER1)");
-  cmd->add_option("--max-range", a->max_range, "CARMEN readings at or beyond this are no return [m]")->capture_default_str();
-  cmd->add_option("--overlays", a->overlays, "number of overlay pictures for a log")->capture_default_str();
-  cmd->add_option("--seed", a->seed, "seed")->capture_default_str();
+  cmd->add_option("--max-range", a->max_range, "CARMEN readings at or beyond this are no return [m]")->capture_default_str()->check(InRange(Positive()));
+  cmd->add_option("--overlays", a->overlays, "number of overlay pictures for a log")->capture_default_str()->check(InRange(NonNegative()));
+  cmd->add_option("--seed", a->seed, "seed")->capture_default_str()->check(InRange(NonNegative()));
   cmd->add_option("--out", a->out, "output directory")->capture_default_str();
   cmd->add_option("--json", a->json, "write the figures as JSON");
   cmd->add_option("--config", a->config, "YAML config");

@@ -105,8 +105,8 @@ void AddLocalizeCommands(CLI::App& app) {
 
   CLI::App* ev = app.add_subcommand("eval-localize", "Localize rendered query views in a saved map and score them against the truth");
   ev->add_option("map_dir", a->map_dir, "directory written by semex explore")->required();
-  ev->add_option("--queries", a->queries, "number of query views")->capture_default_str();
-  ev->add_option("--seed", a->seed, "query seed")->capture_default_str();
+  ev->add_option("--queries", a->queries, "number of query views")->capture_default_str()->check(CLI::Range(1, 1000000));
+  ev->add_option("--seed", a->seed, "query seed")->capture_default_str()->check(InRange(NonNegative()));
   ev->add_option("--world", a->world, "world the map was built in (default: from MAP_DIR/summary.json)");
   ev->add_option("--json", a->json, "write the figures as JSON");
   ev->add_flag("--per-query", a->per_query, "print every query's truth, nearest image, matches, points, inliers and outcome");

@@ -21,10 +21,11 @@ void AddRelaxCommand(CLI::App& app) {
   cmd->add_option("--method", a->config.method, "relaxation | gn | lm")->capture_default_str()->check(CLI::IsMember({"relaxation", "gn", "lm"}));
   CLI::Option* iterations =
       cmd->add_option("--iterations", a->config.max_iterations, "at most this many GN/LM iterations (relaxation: sweeps, unless --sweeps is given)")
-          ->capture_default_str();
-  CLI::Option* sweeps = cmd->add_option("--sweeps", a->config.relaxation_max_sweeps, "at most this many relaxation sweeps")->capture_default_str();
+          ->capture_default_str()
+          ->check(InRange(NonNegative()));
+  CLI::Option* sweeps = cmd->add_option("--sweeps", a->config.relaxation_max_sweeps, "at most this many relaxation sweeps")->capture_default_str()->check(InRange(NonNegative()));
   cmd->add_option("--robust", a->config.robust_kernel, "gn/lm robust kernel: none | huber | cauchy")->capture_default_str()->check(CLI::IsMember({"none", "huber", "cauchy"}));
-  cmd->add_option("--robust-delta", a->config.robust_delta, "robust kernel width [sqrt(chi2)]")->capture_default_str();
+  cmd->add_option("--robust-delta", a->config.robust_delta, "robust kernel width [sqrt(chi2)]")->capture_default_str()->check(InRange(Positive()));
   cmd->add_option("--out", a->out, "optimised graph to write (g2o)");
   cmd->add_option("--json", a->json, "write the figures as JSON");
   cmd->callback([a, iterations, sweeps]() {

@@ -115,7 +115,7 @@ void AddSimCommands(CLI::App& app) {
   render->add_option("--pose", r->pose, "camera pose x,y,yaw (metres, radians; yaw = optical axis)")->required();
   render->add_option("--out", r->out, "image to write (PNG)")->capture_default_str();
   render->add_option("--depth", r->depth, "depth image to write (16-bit PNG, millimetres)");
-  render->add_option("--seed", r->seed, "noise seed")->capture_default_str();
+  render->add_option("--seed", r->seed, "noise seed")->capture_default_str()->check(InRange(NonNegative()));
   render->add_option("--config", r->config, "YAML config (sim.camera settings)");
   render->callback([r]() {
     const AppConfig config = LoadAppConfig(r->config);
@@ -139,8 +139,8 @@ void AddSimCommands(CLI::App& app) {
   simulate->add_option("--out", s->out, "output directory")->capture_default_str();
   simulate->add_option("--path", s->path, "waypoint file, one 'x y' per line (world frame); default: a tour through every region");
   simulate->add_option("--start", s->start, "start pose x,y,yaw (default: the middle of the first region)");
-  simulate->add_option("--seed", s->seed, "noise seed")->capture_default_str();
-  simulate->add_option("--stop-spacing", s->stop_spacing_m, "distance between stops where images are taken [m]")->capture_default_str();
+  simulate->add_option("--seed", s->seed, "noise seed")->capture_default_str()->check(InRange(NonNegative()));
+  simulate->add_option("--stop-spacing", s->stop_spacing_m, "distance between stops where images are taken [m]")->capture_default_str()->check(InRange(Positive()));
   simulate->add_flag("--depth", s->depth, "also write depth images");
   simulate->add_option("--config", s->config, "YAML config");
   simulate->callback([s]() { RunSimulate(*s); });

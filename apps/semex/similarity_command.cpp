@@ -30,10 +30,10 @@ void AddSimilarityCommand(CLI::App& app) {
   auto a = std::make_shared<Args>();
   CLI::App* cmd = app.add_subcommand("eval-similarity", "Calibrate the loop-detection image similarity on rendered doorway views");
   cmd->add_option("--worlds", a->worlds, "worlds whose doors are used")->capture_default_str();
-  cmd->add_option("--position-sigma", a->cal.position_sigma_m, "perturbation of the second view [m]")->capture_default_str();
-  cmd->add_option("--yaw-sigma", a->cal.yaw_sigma_rad, "heading perturbation [rad]")->capture_default_str();
-  cmd->add_option("--seed", a->cal.seed, "render seed")->capture_default_str();
-  cmd->add_option("--views", a->cal.views, "classified views per pose, pooled (1: the door-facing view alone)")->capture_default_str();
+  cmd->add_option("--position-sigma", a->cal.position_sigma_m, "perturbation of the second view [m]")->capture_default_str()->check(InRange(NonNegative()));
+  cmd->add_option("--yaw-sigma", a->cal.yaw_sigma_rad, "heading perturbation [rad]")->capture_default_str()->check(InRange(NonNegative()));
+  cmd->add_option("--seed", a->cal.seed, "render seed")->capture_default_str()->check(InRange(NonNegative()));
+  cmd->add_option("--views", a->cal.views, "classified views per pose, pooled (1: the door-facing view alone)")->capture_default_str()->check(CLI::Range(1, 16));
   cmd->add_option("--json", a->json, "write the distributions as JSON");
   cmd->add_option("--config", a->config, "YAML config (explore.matching, classifier.features)");
   cmd->callback([a]() {

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "apps/semex/cli_util.hpp"
 #include "apps/semex/commands.hpp"
 #include "semex/base/error.hpp"
 #include "semex/io/files.hpp"
@@ -79,7 +80,7 @@ void AddWorldCommands(CLI::App& app) {
   CLI::App* show = world_cmd->add_subcommand("show", "Draw a world: occupancy, regions coloured by label, doors");
   show->add_option("world", show_args->world, "built-in name or a world file (semex .yaml, map_server .yaml, .png/.pgm, HouseExpo .json)")->required();
   show->add_option("--out", show_args->out, "picture to write (PNG)")->capture_default_str();
-  show->add_option("--resolution", show_args->resolution, "cell size of a bare image [m] (default 0.05)");
+  show->add_option("--resolution", show_args->resolution, "cell size of a bare image [m] (default 0.05)")->check(InRange(Positive()));
   show->add_option("--convention", show_args->convention, "bare image convention: ros, ipa-gt, ipa-training (default: recognised by name/content)");
   show->add_option("--json", show_args->json, "also write the world's semantics as JSON");
   show->callback([show_args]() {
@@ -102,7 +103,7 @@ void AddWorldCommands(CLI::App& app) {
   auto gen_out = std::make_shared<std::string>();
   auto gen_png = std::make_shared<std::string>();
   CLI::App* generate = world_cmd->add_subcommand("generate", "Generate an office building as a semex YAML world");
-  generate->add_option("--seed", gen->seed, "generator seed (100 and above are reserved for evaluation)")->capture_default_str();
+  generate->add_option("--seed", gen->seed, "generator seed (100 and above are reserved for evaluation)")->capture_default_str()->check(InRange(NonNegative()));
   generate->add_option("--rooms", gen->rooms, "number of rooms")->capture_default_str()->check(CLI::Range(1, 200));
   generate->add_option("--loop-probability", gen->loop_probability, "chance of a door between neighbouring rooms")->capture_default_str();
   generate->add_option("--furniture", gen->furniture_density, "furniture density (0 = none, 1 = typical)")->capture_default_str();

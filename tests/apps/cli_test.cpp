@@ -491,14 +491,15 @@ TEST(Cli, PrintedDefaultsLieInTheirRangesAndLoadBack) {
 }
 
 // A setting outside its range is refused before anything runs, naming the file and the key;
-// a camera 0 px high used to crash the renderer and a 1-beam laser to end in a bare
-// "vector::_M_default_append".
+// a camera 0 px high used to crash the renderer, saturation_columns 0 the room strategy
+// (a sector chosen among none), and a 1-beam laser ended in a bare "vector::_M_default_append".
 TEST(Cli, ASettingOutsideItsRangeIsRefusedNamingFileAndKey) {
   semex::testing::TempDir dir;
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {"sim:\n  camera:\n    height: 0\n", "sim.camera.height: must be >= 16, not 0"},
-      {"sim:\n  laser:\n    beams: 1\n", "sim.laser.beams: must be >= 2, not 1"},
+      {"sim:\n  camera:\n    height: 0\n", "sim.camera.height: must be in [16, 4096], not 0"},
+      {"sim:\n  laser:\n    beams: 1\n", "sim.laser.beams: must be in [2, 100000], not 1"},
       {"sim:\n  radius_m: -0.25\n", "sim.radius_m: must be > 0, not -0.25"},
+      {"explore:\n  saturation_columns: 0\n", "explore.saturation_columns: must be >= 1, not 0"},
       {"explore:\n  loop_similarity: 1.5\n", "explore.loop_similarity: must be in [0, 1], not 1.5"},
       {"explore:\n  optimizer:\n    relaxation_omega: 2\n", "explore.optimizer.relaxation_omega: must be in (0, 2), not 2"},
       {"classifier:\n  c_grid: [1, -10]\n", "classifier.c_grid: element 1 must be > 0, not -10"},
@@ -511,6 +512,46 @@ TEST(Cli, ASettingOutsideItsRangeIsRefusedNamingFileAndKey) {
     EXPECT_NE(r.out.find(file + ": " + cases[i].second), std::string::npos) << r.out;
     EXPECT_FALSE(std::filesystem::exists(dir / "out/map.json"));
   }
+  // Settings that are each in range but contradict one another: refused naming them.
+  const std::vector<std::pair<std::string, std::string>> pairs = {
+      {"explore two-rooms", "sim:\n  laser:\n    range_min_m: 12\n"},
+      {"explore two-rooms", "explore:\n  loop_gate_low: 10\n"},
+      {"explore two-rooms", "gaps:\n  min_width_m: 3\n"},
+      {"frontier two-rooms", "frontier:\n  mapper:\n    occupied_above: -1\n"},
+  };
+  const char* named[] = {"sim.laser.range_min_m: must be below range_max_m", "explore.loop_gate_low: must be below loop_gate_high",
+                         "gaps.min_width_m: must not exceed max_width_m", "mapper: needs log_odds_min < free_below < occupied_above"};
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    const std::string file = dir / ("pair" + std::to_string(i) + ".yaml");
+    std::ofstream(file) << pairs[i].second;
+    const CliResult r = Semex(pairs[i].first + " --config " + file + " --out " + dir / "out");
+    EXPECT_EQ(r.code, 2) << pairs[i].second << r.out;
+    EXPECT_NE(r.out.find(named[i]), std::string::npos) << r.out;
+  }
+}
+
+// Numbers given on the command line are checked too: a count of 0 used to print a report of
+// nothing as if it were a result (gaps --runs 0: "recall 1.000"), a negative seed wrapped
+// round, a NaN pose was rendered, and a waypoint line that did not read was skipped.
+TEST(Cli, NumbersOnTheCommandLineAreChecked) {
+  semex::testing::TempDir dir;
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"gaps two-rooms --runs 0 --out " + dir / "g", "--runs: Value 0 not in range 1 to 1000"},
+      {"eval-classifier default --views 0 --worlds two-rooms", "--views: Value 0 not in range"},
+      {"explore two-rooms --seed -1 --out " + dir / "e", "--seed: must be >= 0, not -1"},
+      {"relax x.g2o --iterations -5", "--iterations: must be >= 0, not -5"},
+      {"world show two-rooms --resolution 0 --out " + dir / "w.png", "--resolution: must be > 0, not 0"},
+      {"render two-rooms --pose nan,1,0 --out " + dir / "v.png", "--pose: 'nan,1,0' holds a number that is not finite"},
+  };
+  for (const auto& [args, message] : cases) {
+    const CliResult r = Semex(args);
+    EXPECT_NE(r.code, 0) << args << "\n" << r.out;
+    EXPECT_NE(r.out.find(message), std::string::npos) << args << "\n" << r.out;
+  }
+  std::ofstream(dir / "path.txt") << "# a path\n1.0 1.0\n\nabc 2\n";
+  const CliResult r = Semex("simulate two-rooms --path " + dir / "path.txt" + " --out " + dir / "s");
+  EXPECT_EQ(r.code, 2) << r.out;
+  EXPECT_NE(r.out.find("path.txt: line 4: expected 'x y'"), std::string::npos) << r.out;
 }
 
 TEST(Cli, ConfigPrintsEverySection) {

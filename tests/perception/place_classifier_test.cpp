@@ -224,10 +224,10 @@ TEST(DefaultModel, CacheNameIsAStableHashOfTheRecipe) {
 TEST(PlaceClassifier, BadTrainingSettingsAreRejectedUpFront) {
   ClassifierConfig c;
   c.class_weights = {{"TR", -1.0}};
-  EXPECT_THROW(PlaceClassifier::Train({}, {"A", "B"}, c), std::invalid_argument);
+  EXPECT_THROW(PlaceClassifier::Train({}, {"A", "B"}, c), semex::Error);  // a number out of its range, as when a file is loaded
   c.class_weights.clear();
   c.pyramid_rows = 0;
-  EXPECT_THROW(PlaceClassifier::Train({}, {"A", "B"}, c), std::invalid_argument);
+  EXPECT_THROW(PlaceClassifier::Train({}, {"A", "B"}, c), semex::Error);  // a number out of its range, as when a file is loaded
 }
 
 TEST_F(SmallModel, CorruptTruncatedAndWrongVersionFilesAreRejected) {

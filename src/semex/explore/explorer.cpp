@@ -76,6 +76,14 @@ class Explorer {
       : robot_(robot), drift_(robot.Info().odometry_drift), classifier_(classifier), cfg_(config), gap_cfg_(gaps), keep_images_(keep_images), progress_(progress) {
     CheckConfig(config, "explore");  // every number in its range (ExplorerConfig's VisitConfig)
     CheckConfig(gaps, "gaps");
+    if (!(cfg_.loop_gate_low < cfg_.loop_gate_high)) {
+      throw Error("", "explore.loop_gate_low", "must be below loop_gate_high (" + std::to_string(cfg_.loop_gate_high) + "), not " +
+                                                  std::to_string(cfg_.loop_gate_low));
+    }
+    if (!(gaps.min_width_m <= gaps.max_width_m)) {
+      throw Error("", "gaps.min_width_m", "must not exceed max_width_m (" + std::to_string(gaps.max_width_m) + "), not " +
+                                              std::to_string(gaps.min_width_m));
+    }
     gap_cfg_.laser_x_m = robot.Info().laser_x_m;
     result_.map.classes = classifier.classes();
     try {
@@ -588,7 +596,7 @@ class Explorer {
   void ExploreRoom(int construct, int* node) {
     while (!Budget() && static_cast<int>(result_.map.FindConstruct(construct)->nodes.size()) < NodeCap(construct)) {
       const std::vector<FarPoint> far = Unexplained(*node);
-      if (static_cast<int>(far.size()) >= cfg_.saturation_columns) {
+      if (!far.empty() && static_cast<int>(far.size()) >= cfg_.saturation_columns) {
         // Local decision: towards the 45-degree sector with the most unexplained far points.
         std::map<int, std::vector<const FarPoint*>> sectors;
         for (const FarPoint& f : far) sectors[static_cast<int>(std::floor((NormalizeAngle(f.bearing) + M_PI) / (M_PI / 4)))].push_back(&f);

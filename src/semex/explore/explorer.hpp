@@ -124,7 +124,7 @@ template <typename V>
 void VisitConfig(ExplorerConfig& c, V&& v) {
   v("far_depth_m", c.far_depth_m, "a view column deeper than this sees far [m]", Positive());
   v("explained_radius_m", c.explained_radius_m, "a far point within this of a node is explained [m]", Positive());
-  v("saturation_columns", c.saturation_columns, "a node with fewer unexplained far columns is saturated", NonNegative());
+  v("saturation_columns", c.saturation_columns, "a node with fewer unexplained far columns is saturated", AtLeast(1));
   v("step_m", c.step_m, "length of a local step [m]", Positive());
   v("step_to_admissible", c.step_to_admissible, "a step ending in furniture ends at the farthest point on its way where the robot fits");
   v("node_spacing_m", c.node_spacing_m, "a step shorter than this makes no new node [m]", NonNegative());

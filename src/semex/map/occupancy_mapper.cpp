@@ -8,6 +8,12 @@ namespace semex::map {
 
 OccupancyMapper::OccupancyMapper(const OccupancyMapperConfig& config) : config_(config) {
   CheckConfig(config, "mapper");
+  if (!(config.log_odds_min < config.free_below && config.free_below < config.occupied_above &&
+        config.occupied_above < config.log_odds_max)) {
+    throw Error("", "mapper", "needs log_odds_min < free_below < occupied_above < log_odds_max, not " +
+                                  std::to_string(config.log_odds_min) + ", " + std::to_string(config.free_below) + ", " +
+                                  std::to_string(config.occupied_above) + ", " + std::to_string(config.log_odds_max));
+  }
 }
 
 void OccupancyMapper::EnsureCovers(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {

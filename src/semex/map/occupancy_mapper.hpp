@@ -25,7 +25,7 @@ struct OccupancyMapperConfig {
 
 template <typename V>
 void VisitConfig(OccupancyMapperConfig& c, V&& v) {
-  v("resolution", c.resolution, "cell size [m]", Positive());
+  v("resolution", c.resolution, "cell size [m]", Between(0.005, 1.0));
   v("log_odds_hit", c.log_odds_hit, "log-odds added where a beam ends", Positive());
   v("log_odds_miss", c.log_odds_miss, "log-odds added along a beam", Range{-std::numeric_limits<double>::infinity(), 0.0, false, true});
   v("log_odds_min", c.log_odds_min, "lower clamp");

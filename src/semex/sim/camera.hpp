@@ -60,8 +60,8 @@ struct CameraConfig {
 
 template <typename V>
 void VisitConfig(CameraConfig& c, V&& v) {
-  v("width", c.width, "image width [px]", AtLeast(16));
-  v("height", c.height, "image height [px]", AtLeast(16));
+  v("width", c.width, "image width [px]", Between(16, 4096));
+  v("height", c.height, "image height [px]", Between(16, 4096));
   v("hfov_rad", c.hfov_rad, "horizontal field of view [rad]", Range{0.0, M_PI, true, true});
   v("views", c.views, "views per node, evenly spread over the full circle", AtLeast(1));
   v("localization_views", c.localization_views, "extra views per node for localization only (not classified), between the others", NonNegative());

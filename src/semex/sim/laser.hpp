@@ -19,7 +19,7 @@ struct LaserConfig {
 
 template <typename V>
 void VisitConfig(LaserConfig& c, V&& v) {
-  v("beams", c.beams, "number of beams", AtLeast(2));
+  v("beams", c.beams, "number of beams", Between(2, 100000));
   v("fov_rad", c.fov_rad, "field of view centred on the forward axis [rad]", Range{0.0, 2.0 * M_PI, true, false});
   v("range_min_m", c.range_min_m, "readings below are invalid [m]", NonNegative());
   v("range_max_m", c.range_max_m, "maximum range; beams without a return read +inf [m]", Positive());

@@ -18,6 +18,10 @@ SimRobot::SimRobot(const world::World& world, const Pose2& start, const SimConfi
       T_odom_robot_(start),
       T_world_odom_() {
   CheckConfig(config, "sim");  // every number in its range (SimConfig's VisitConfig)
+  if (!(config.laser.range_min_m < config.laser.range_max_m)) {
+    throw Error("", "sim.laser.range_min_m", "must be below range_max_m (" + std::to_string(config.laser.range_max_m) + "), not " +
+                                                 std::to_string(config.laser.range_min_m));
+  }
   if (config.camera.views < 1 || config.camera.localization_views < 0 || config.camera.views + config.camera.localization_views > 16) {
     throw std::invalid_argument("sim.camera.views must be at least 1 and localization_views at least 0, at most 16 together (not " +
                                 std::to_string(config.camera.views) + " and " + std::to_string(config.camera.localization_views) + ")");

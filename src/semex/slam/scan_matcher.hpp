@@ -56,7 +56,7 @@ struct ScanMatcherConfig {
 template <typename V>
 void VisitConfig(ScanMatcherConfig& c, V&& v) {
   v("enabled", c.enabled, "align every scan to the map built so far (off: raw wheel odometry)");
-  v("resolution_m", c.resolution_m, "likelihood-field cell size [m]", Positive());
+  v("resolution_m", c.resolution_m, "likelihood-field cell size [m]", Between(0.005, 1.0));
   v("max_distance_m", c.max_distance_m, "likelihood-field distance saturates here [m]", Positive());
   v("huber_m", c.huber_m, "residuals beyond this weigh less (Huber) [m]", Positive());
   v("point_sigma_m", c.point_sigma_m, "matched point residual, 1 sigma [m]", Positive());
