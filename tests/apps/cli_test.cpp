@@ -500,6 +500,9 @@ TEST(Cli, ASettingOutsideItsRangeIsRefusedNamingFileAndKey) {
       {"sim:\n  laser:\n    beams: 1\n", "sim.laser.beams: must be in [2, 100000], not 1"},
       {"sim:\n  radius_m: -0.25\n", "sim.radius_m: must be > 0, not -0.25"},
       {"explore:\n  saturation_columns: 0\n", "explore.saturation_columns: must be >= 1, not 0"},
+      // Spacings so fine that a run never ends (a sweep of 1e-6 for every number found these two).
+      {"sim:\n  controller:\n    candidate_step_rad: 0.000001\n", "sim.controller.candidate_step_rad: must be in [0.001, 3.14159], not 1e-06"},
+      {"explore:\n  corridor_scan_spacing_m: 0.000001\n", "explore.corridor_scan_spacing_m: must be >= 0.05, not 1e-06"},
       {"explore:\n  loop_similarity: 1.5\n", "explore.loop_similarity: must be in [0, 1], not 1.5"},
       {"explore:\n  optimizer:\n    relaxation_omega: 2\n", "explore.optimizer.relaxation_omega: must be in (0, 2), not 2"},
       {"classifier:\n  c_grid: [1, -10]\n", "classifier.c_grid: element 1 must be > 0, not -10"},

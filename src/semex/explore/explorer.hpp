@@ -129,7 +129,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v("step_to_admissible", c.step_to_admissible, "a step ending in furniture ends at the farthest point on its way where the robot fits");
   v("node_spacing_m", c.node_spacing_m, "a step shorter than this makes no new node [m]", NonNegative());
   v("corridor_node_spacing_m", c.corridor_node_spacing_m, "node spacing along a corridor [m]", Positive());
-  v("corridor_scan_spacing_m", c.corridor_scan_spacing_m, "corridors: a scan for gap identification this often [m]", Positive());
+  v("corridor_scan_spacing_m", c.corridor_scan_spacing_m, "corridors: a scan for gap identification this often [m]", AtLeast(0.05));
   v("corridor_nearer_end_first", c.corridor_nearer_end_first, "corridors: the first leg goes to the end the grid shows nearer (false: the way the robot faces)");
   v("corridor_verify_in_passing", c.corridor_verify_in_passing, "corridors: measure a door in a side wall up close while driving past it, not after both ends");
   v("corridor_passing_lateral_m", c.corridor_passing_lateral_m, "corridors, in passing: a door whose stand point is at most this far beside the way [m]", NonNegative());

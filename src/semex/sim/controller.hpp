@@ -31,7 +31,7 @@ void VisitConfig(ControllerConfig& c, V&& v) {
   v("lookahead_m", c.lookahead_m, "free space checked along each candidate heading [m]", Positive());
   v("slow_down_m", c.slow_down_m, "speed falls linearly below this much free space [m]", NonNegative());
   v("heading_gain", c.heading_gain, "turn rate per rad of heading error [1/s]", Positive());
-  v("candidate_step_rad", c.candidate_step_rad, "spacing of candidate headings [rad]", Range{0.0, M_PI, true, false});
+  v("candidate_step_rad", c.candidate_step_rad, "spacing of candidate headings [rad]", Between(0.001, M_PI));
   v("goal_tolerance_m", c.goal_tolerance_m, "goal reached within this distance [m]", Positive());
   v("turn_in_place_rad", c.turn_in_place_rad, "turn in place above this heading error [rad]", Between(0, M_PI));
 }
