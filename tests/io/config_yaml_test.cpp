@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 
 #include "semex/perception/place_classifier.hpp"
@@ -87,6 +88,9 @@ TEST(ConfigRange, ContainsAndDescribes) {
   EXPECT_TRUE(open.Contains(1.999));
   for (const Range& r : {AnyNumber(), Positive(), Fraction(), AtLeast(2)}) EXPECT_FALSE(r.Contains(std::nan("")));
   EXPECT_TRUE(AnyNumber().Contains(-1e300));
+  // A setting is a finite number: a file cannot hold inf, and a value set in code may not either.
+  EXPECT_FALSE(NonNegative().Contains(std::numeric_limits<double>::infinity()));
+  EXPECT_FALSE(AnyNumber().Contains(-std::numeric_limits<double>::infinity()));
   EXPECT_TRUE(AnyNumber().Unbounded());
   EXPECT_FALSE(Positive().Unbounded());
   EXPECT_EQ(Positive().Describe(), "> 0");

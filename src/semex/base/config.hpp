@@ -15,15 +15,15 @@
 #include <map>
 #include <sstream>
 #include <string>
-#include <type_traits>
 #include <vector>
 
 #include "semex/base/error.hpp"
 
 namespace semex {
 
-/// The values a numeric setting may take: an interval, closed or open at either end. Every
-/// range excludes NaN.
+/// The values a numeric setting may take: an interval, closed or open at either end, of
+/// finite numbers (a file cannot hold inf or NaN either; a value set in code is held to the
+/// same).
 struct Range {
   double lo = -std::numeric_limits<double>::infinity();
   double hi = std::numeric_limits<double>::infinity();
@@ -31,7 +31,7 @@ struct Range {
   bool hi_open = false;
 
   bool Contains(double x) const {
-    if (std::isnan(x)) return false;
+    if (!std::isfinite(x)) return false;
     return (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
   }
   bool Unbounded() const { return std::isinf(lo) && lo < 0 && std::isinf(hi) && hi > 0; }
@@ -117,8 +117,8 @@ class Checker {
 }  // namespace config_detail
 
 /// Throws semex::Error naming `section`.key ("explore.step_m: must be > 0, not -1")
-/// unless every setting of `config` lies in the range its VisitConfig gives (and no number
-/// is NaN). For configs filled in code; a file is checked as it is loaded.
+/// unless every setting of `config` lies in the range its VisitConfig gives (and every number
+/// is finite). For configs filled in code; a file is checked as it is loaded.
 template <typename C>
 void CheckConfig(C config, const std::string& section) {
   config_detail::Checker checker(section);

@@ -1,7 +1,5 @@
 #include "semex/eval/place_eval.hpp"
 
-#include "semex/base/config.hpp"
-
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -14,6 +12,7 @@
 #include <string_view>
 
 #include "semex/base/atomic_file.hpp"
+#include "semex/base/config.hpp"
 #include "semex/base/error.hpp"
 #include "semex/world/generator.hpp"
 #include "semex/world/load.hpp"

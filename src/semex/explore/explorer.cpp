@@ -91,17 +91,6 @@ class Explorer {
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(std::string("explore.optimizer: ") + e.what());
     }
-    for (const auto& [name, value] : {std::pair<const char*, double>{"room_frontier_min_m", cfg_.room_frontier_min_m},
-                                      {"room_frontier_min_unknown_m2", cfg_.room_frontier_min_unknown_m2},
-                                      {"room_frontier_max_path_m", cfg_.room_frontier_max_path_m}}) {
-      if (!(value >= 0.0 && std::isfinite(value))) {
-        throw std::invalid_argument(std::string("explore.") + name + ": must be a finite number >= 0, not " + std::to_string(value));
-      }
-    }
-    if (!(cfg_.far_side_unknown_depth_sigma_m > 0.0 && std::isfinite(cfg_.far_side_unknown_depth_sigma_m))) {
-      throw std::invalid_argument("explore.far_side_unknown_depth_sigma_m: must be a positive number of metres, not " +
-                                  std::to_string(cfg_.far_side_unknown_depth_sigma_m));
-    }
   }
 
   ExploreResult Run() {

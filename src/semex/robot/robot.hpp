@@ -53,9 +53,6 @@ void VisitConfig(OdometryDrift& c, V&& v) {
   v("sigma_rad_max", c.sigma_rad_max, "heading drift between any two poses stays below this (0: unbounded) [rad]", NonNegative());
 }
 
-/// Throws semex::Error naming `section`.<field> unless every sigma is finite and >= 0.
-void ValidateOdometryDrift(const OdometryDrift& drift, const std::string& section);
-
 /// What the robot is: geometry and sensor layout, for planning and perception.
 struct RobotInfo {
   double radius_m = 0.25;

@@ -22,8 +22,8 @@ SimRobot::SimRobot(const world::World& world, const Pose2& start, const SimConfi
     throw Error("", "sim.laser.range_min_m", "must be below range_max_m (" + std::to_string(config.laser.range_max_m) + "), not " +
                                                  std::to_string(config.laser.range_min_m));
   }
-  if (config.camera.views < 1 || config.camera.localization_views < 0 || config.camera.views + config.camera.localization_views > 16) {
-    throw std::invalid_argument("sim.camera.views must be at least 1 and localization_views at least 0, at most 16 together (not " +
+  if (config.camera.views + config.camera.localization_views > 16) {  // each is in its range already
+    throw std::invalid_argument("sim.camera.views and localization_views: at most 16 together (not " +
                                 std::to_string(config.camera.views) + " and " + std::to_string(config.camera.localization_views) + ")");
   }
   if (!grid_.DiscFree(start.translation(), config.radius_m)) {
