@@ -14,9 +14,9 @@ install(TARGETS ${semex_modules} semex_libsvm semex_cholmod EXPORT semexTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS semex RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# Public headers only: explorer_internal.hpp is the explore module's own.
+# Public headers only: explore/internal/ is the explore module's own.
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/src/semex DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
-        FILES_MATCHING PATTERN "*.hpp" PATTERN "explorer_internal.hpp" EXCLUDE)
+        FILES_MATCHING PATTERN "*.hpp" PATTERN "internal" EXCLUDE)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/data/configs DESTINATION ${CMAKE_INSTALL_DATADIR}/semex)
 
 set(semex_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/semex)

@@ -269,7 +269,7 @@ void AddExploreCommand(CLI::App& app) {
         });
     sim::SimRobot robot(w, sim::DefaultStartPose(w), config.sim);
     slam::ScanMatchedRobot matched(robot, config.scan_matching);
-    const explore::ExploreResult r = explore::Explore(matched, model, config.explore, config.gaps, true,
+    const explore::ExploreResult r = explore::Explore(matched, model, config.explore, config.gaps, config.gap_tracker, true,
                                                       [](const explore::ExploreProgress& p) {
       std::fprintf(stderr, "\r  %-14s nodes %3d  TRs %2d  sim %5.0f s  %-24s", p.construct.c_str(), p.nodes, p.trs, p.sim_time_s, p.activity.c_str());
     });
@@ -283,7 +283,7 @@ void AddExploreCommand(CLI::App& app) {
     nlohmann::json s = RunFigures(w, robot, config, wall, a->out);
     s.update({{"method", "semex"}, {"world_source", std::filesystem::exists(a->world) ? std::filesystem::absolute(a->world).string() : a->world}, {"seed", a->seed}, {"trs_found", score.found.size()}, {"trs_true", w.doors.size()},
               {"false_gaps_rejected", r.false_gaps_rejected}, {"false_trs", score.false_trs}, {"nodes", r.map.nodes.size()},
-              {"terminated", r.terminated}, {"loops_closed", r.loops_closed},
+              {"terminated", explore::ToString(r.terminated)}, {"loops_closed", r.loops_closed},
               {"false_loops", score.false_loops}, {"missed_loops", score.missed_loops}, {"ate_before_m", Ate(r.map, robot, false)},
               {"ate_after_m", Ate(r.map, robot, true)}, {"image_comparisons", r.image_comparisons},
               {"image_comparisons_all_pairs", r.image_comparisons_all_pairs},
@@ -303,7 +303,7 @@ void AddExploreCommand(CLI::App& app) {
     WriteSummary(s, *a);
     std::printf("explored %s: %zu constructs, %zu nodes, TRs %zu/%zu, %d false gaps rejected, coverage %.1f%%, %.0f m, %.0f s sim in %.1f s, %d collisions, %s\n",
                 w.name.c_str(), r.map.constructs.size(), r.map.nodes.size(), score.found.size(), w.doors.size(), r.false_gaps_rejected,
-                100 * s["coverage"].get<double>(), robot.TruePathLength(), robot.Now(), wall, robot.Collisions(), r.terminated.c_str());
+                100 * s["coverage"].get<double>(), robot.TruePathLength(), robot.Now(), wall, robot.Collisions(), explore::ToString(r.terminated));
     std::printf("construct labels %d/%d correct, path to 95%% coverage %.0f m\n", labels_correct, labels_scored, s["path_to_95_m"].get<double>());
     std::printf("loops closed %d (false %d), ATE %.2f m -> %.2f m, image comparisons %d (all-pairs: %lld)\n", r.loops_closed,
                 s["false_loops"].get<int>(), s["ate_before_m"].get<double>(), s["ate_after_m"].get<double>(), r.image_comparisons,

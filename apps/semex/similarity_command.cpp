@@ -35,14 +35,14 @@ void AddSimilarityCommand(CLI::App& app) {
   cmd->add_option("--seed", a->cal.seed, "render seed")->capture_default_str()->check(InRange(NonNegative()));
   cmd->add_option("--views", a->cal.views, "classified views per pose, pooled (1: the door-facing view alone)")->capture_default_str()->check(CLI::Range(1, 16));
   cmd->add_option("--json", a->json, "write the distributions as JSON");
-  cmd->add_option("--config", a->config, "YAML config (explore.matching, classifier.features)");
+  cmd->add_option("--config", a->config, "YAML config (explore.loops.matching, classifier.features)");
   cmd->callback([a]() {
     const AppConfig config = LoadAppConfig(a->config);
     std::vector<world::World> ws;
     for (const std::string& w : a->worlds) ws.push_back(world::LoadWorld(w));
     std::vector<const world::World*> ptrs;
     for (const world::World& w : ws) ptrs.push_back(&w);
-    const eval::SimilarityCalibration c = eval::CalibrateSimilarity(ptrs, config.classifier.features, config.explore.matching, a->cal);
+    const eval::SimilarityCalibration c = eval::CalibrateSimilarity(ptrs, config.classifier.features, config.explore.loops.matching, a->cal);
     auto q = [](std::vector<double> v, double p) {
       if (v.empty()) return 0.0;
       std::sort(v.begin(), v.end());
@@ -56,7 +56,7 @@ void AddSimilarityCommand(CLI::App& app) {
       for (const double s : c.same) missed += s < th;
       for (const double s : c.different) accepted += s >= th;
       std::printf("  threshold %.2f: %d same-place pairs missed, %d other-place pairs accepted%s\n", th, missed, accepted,
-                  std::abs(th - config.explore.loop_similarity) < 1e-9 ? "   <- explore.loop_similarity" : "");
+                  std::abs(th - config.explore.loops.similarity) < 1e-9 ? "   <- explore.loops.similarity" : "");
     }
     if (!a->json.empty()) WriteJson(a->json, nlohmann::json({{"same", c.same}, {"different", c.different}}).dump(1));
   });
@@ -113,17 +113,17 @@ void AddLoopsCommand(CLI::App& app) {
   cmd->add_option("map_dir", a->map_dir, "directory written by semex explore (map.json, images/, trajectory_ground_truth.tum)")->required();
   cmd->add_option("--min-separation", a->baseline.min_separation_s, "stored images taken this recently are the same visit [s]")->capture_default_str();
   cmd->add_option("--candidates", a->baseline.index_candidates, "inverted index: stored images verified per query")->capture_default_str();
-  cmd->add_option("--similarity", a->similarity, "threshold for the baselines (default: explore.loop_similarity, the TR method's)");
+  cmd->add_option("--similarity", a->similarity, "threshold for the baselines (default: explore.loops.similarity, the TR method's)");
   cmd->add_option("--json", a->json, "write the figures as JSON");
-  cmd->add_option("--config", a->config, "YAML config (explore.matching, explore.loop_similarity, classifier.features)");
+  cmd->add_option("--config", a->config, "YAML config (explore.loops.matching, explore.loops.similarity, classifier.features)");
   cmd->callback([a]() {
     const AppConfig config = LoadAppConfig(a->config);
     eval::LoopBaselineConfig bc = a->baseline;
-    bc.similarity = a->similarity >= 0.0 ? a->similarity : config.explore.loop_similarity;
+    bc.similarity = a->similarity >= 0.0 ? a->similarity : config.explore.loops.similarity;
     const map::HybridMap m = io::LoadMap(a->map_dir + "/map.json");
     const perception::PlaceClassifier model = eval::LoadOrTrainDefaultModel(eval::DefaultCacheDir(), {});
     const std::vector<eval::LoopImage> images = LoadLoopImages(a->map_dir, m, config.classifier.features, model.vocabulary());
-    const std::vector<eval::LoopMethodResult> results = eval::EvaluateLoopBaselines(images, model.vocabulary().size(), config.explore.matching, bc);
+    const std::vector<eval::LoopMethodResult> results = eval::EvaluateLoopBaselines(images, model.vocabulary().size(), config.explore.loops.matching, bc);
     // Loops at TRs, as the exploration scored them (summary.json).
     nlohmann::json tr = nullptr;
     if (std::ifstream in(a->map_dir + "/summary.json"); in) {

@@ -11,4 +11,5 @@
 gaps:
   min_depth_behind_m: 1.0
 explore:
-  room_frontiers: true
+  room:
+    frontiers: true

@@ -491,7 +491,7 @@ TEST(Cli, ThePresetForRoomsBehindFurnitureLoads) {
   const CliResult r = Semex(std::string("config --config ") + SEMEX_SOURCE_DIR + "/data/configs/rooms_behind_furniture.yaml");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("min_depth_behind_m: 1 "), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("room_frontiers: true"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("    frontiers: true"), std::string::npos) << r.out;
 }
 
 // What `semex config` prints loads back through range checking: every default lies in the
@@ -516,12 +516,13 @@ TEST(Cli, ASettingOutsideItsRangeIsRefusedNamingFileAndKey) {
       {"sim:\n  camera:\n    height: 0\n", "sim.camera.height: must be in [16, 4096], not 0"},
       {"sim:\n  laser:\n    beams: 1\n", "sim.laser.beams: must be in [2, 100000], not 1"},
       {"sim:\n  radius_m: -0.25\n", "sim.radius_m: must be > 0, not -0.25"},
-      {"explore:\n  saturation_columns: 0\n", "explore.saturation_columns: must be >= 1, not 0"},
+      {"explore:\n  room:\n    saturation_columns: 0\n", "explore.room.saturation_columns: must be >= 1, not 0"},
       // Spacings so fine that a run never ends (a sweep of 1e-6 for every number found these two).
       {"sim:\n  controller:\n    candidate_step_rad: 0.000001\n", "sim.controller.candidate_step_rad: must be in [0.001, 3.14159], not 1e-06"},
-      {"explore:\n  corridor_scan_spacing_m: 0.000001\n", "explore.corridor_scan_spacing_m: must be >= 0.05, not 1e-06"},
-      {"explore:\n  loop_similarity: 1.5\n", "explore.loop_similarity: must be in [0, 1], not 1.5"},
-      {"explore:\n  optimizer:\n    relaxation_omega: 2\n", "explore.optimizer.relaxation_omega: must be in (0, 2), not 2"},
+      {"explore:\n  corridor:\n    scan_spacing_m: 0.000001\n", "explore.corridor.scan_spacing_m: must be >= 0.05, not 1e-06"},
+      {"explore:\n  loops:\n    similarity: 1.5\n", "explore.loops.similarity: must be in [0, 1], not 1.5"},
+      {"explore:\n  graph:\n    optimizer:\n      relaxation_omega: 2\n", "explore.graph.optimizer.relaxation_omega: must be in (0, 2), not 2"},
+      {"explore:\n  policy: frontier\n", "explore.policy: must be v2 or paper, not \"frontier\""},
       {"classifier:\n  c_grid: [1, -10]\n", "classifier.c_grid: element 1 must be > 0, not -10"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {
@@ -535,12 +536,12 @@ TEST(Cli, ASettingOutsideItsRangeIsRefusedNamingFileAndKey) {
   // Settings that are each in range but contradict one another: refused naming them.
   const std::vector<std::pair<std::string, std::string>> pairs = {
       {"explore two-rooms", "sim:\n  laser:\n    range_min_m: 12\n"},
-      {"explore two-rooms", "explore:\n  loop_gate_low: 10\n"},
+      {"explore two-rooms", "explore:\n  loops:\n    gate_low: 10\n"},
       {"explore two-rooms", "gaps:\n  min_width_m: 3\n"},
       {"frontier two-rooms", "frontier:\n  mapper:\n    occupied_above: -1\n"},
       {"explore two-rooms", "sim:\n  laser_x_m: 0.3\n"},
   };
-  const char* named[] = {"sim.laser.range_min_m: must be below range_max_m", "explore.loop_gate_low: must be below loop_gate_high",
+  const char* named[] = {"sim.laser.range_min_m: must be below range_max_m", "explore.loops.gate_low: must be below gate_high",
                          "gaps.min_width_m: must not exceed max_width_m", "mapper: needs log_odds_min < free_below < occupied_above",
                          "sim.laser_x_m: must lie inside the robot's disc"};
   for (size_t i = 0; i < pairs.size(); ++i) {
@@ -579,8 +580,8 @@ TEST(Cli, NumbersOnTheCommandLineAreChecked) {
 TEST(Cli, ConfigPrintsEverySection) {
   const CliResult r = Semex("config");
   EXPECT_EQ(r.code, 0);
-  for (const char* key : {"laser:", "odometry:", "camera:", "controller:", "alpha1", "range_max_m", "explore:", "loop_similarity",
-                          "optimizer:"}) {
+  for (const char* key : {"laser:", "odometry:", "camera:", "controller:", "alpha1", "range_max_m", "explore:", "loops:", "similarity",
+                          "optimizer:", "policy: \"paper\"  # which explorer drives"}) {
     EXPECT_NE(r.out.find(key), std::string::npos) << key;
   }
 }

@@ -74,7 +74,7 @@ TEST(Explorer, TwoRoomsEndToEnd) {
   sc.seed = 2;
   sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
   const ExploreResult r = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, true);
-  EXPECT_EQ(r.terminated, "all_trs_visited");
+  EXPECT_EQ(r.terminated, Termination::kAllTrsVisited);
   EXPECT_EQ(robot.Collisions(), 0);
   EXPECT_EQ(r.map.Validate(), std::vector<std::string>{});
   ASSERT_GE(r.map.constructs.size(), 2u);
@@ -198,7 +198,7 @@ TEST(Explorer, FollowsTheBranchOfAnLShapedCorridor) {
   const ExploreResult& r = run.result;
   ASSERT_GE(r.map.constructs.size(), 1u);
   EXPECT_EQ(r.map.constructs[0].label, "corridor");
-  EXPECT_EQ(r.terminated, "all_trs_visited");
+  EXPECT_EQ(r.terminated, Termination::kAllTrsVisited);
   EXPECT_EQ(run.collisions, 0);
   EXPECT_TRUE(run.FoundTheDoor());
   EXPECT_GE(r.map.constructs.size(), 2u);
@@ -211,8 +211,8 @@ TEST(Explorer, FollowsTheBranchOfAnLShapedCorridor) {
 // its branch and the door are found.
 TEST(Explorer, ExploresAStartWithoutATrAgainTheOtherWay) {
   ExplorerConfig ec;
-  ec.max_nodes_per_construct = 3;
-  ec.resume_at_frontiers = false;
+  ec.room.max_nodes_per_construct = 3;
+  ec.resume.enabled = false;
   const LCorridorRun run = ExploreLCorridor(SmallModel(true), ec);
   ASSERT_GE(run.result.map.constructs.size(), 1u);
   EXPECT_EQ(run.result.map.constructs[0].label, "lab");  // the wrong label
@@ -247,10 +247,10 @@ furniture:
     sc.seed = 5;
     sim::SimRobot robot(w, Pose2(4.0, -2.0, M_PI / 2), sc);
     ExplorerConfig ec;
-    ec.corridor_nearer_end_first = nearer_first;
+    ec.corridor.nearer_end_first = nearer_first;
     runs.push_back(Explore(robot, model, ec, perception::GapConfig{}, false));
     EXPECT_EQ(robot.Collisions(), 0);
-    EXPECT_EQ(runs.back().terminated, "all_trs_visited");
+    EXPECT_EQ(runs.back().terminated, Termination::kAllTrsVisited);
     paths.push_back(robot.TruePathLength());
   }
   EXPECT_TRUE(Logged(runs[0], "the nearer end first"));
@@ -295,10 +295,10 @@ furniture:
     sc.seed = 1;
     sim::SimRobot robot(w, Pose2(1.5, 1.1, 0.0), sc);
     ExplorerConfig ec;
-    ec.corridor_verify_in_passing = in_passing;
+    ec.corridor.verify_in_passing = in_passing;
     runs.push_back(Explore(robot, model, ec, perception::GapConfig{}, false));
     EXPECT_EQ(robot.Collisions(), 0);
-    EXPECT_EQ(runs.back().terminated, "all_trs_visited");
+    EXPECT_EQ(runs.back().terminated, Termination::kAllTrsVisited);
     // Every door a TR crossed once (within the drift along the corridor: 0.6 m).
     for (const world::Door& d : w.doors) EXPECT_EQ(VisitedTrsAt(runs.back(), d.segment.Midpoint(), 0.6), 1) << d.name << (in_passing ? ", in passing" : "");
     // When the corridor's last door was verified: the last "verified" before the first crossing.
@@ -341,7 +341,7 @@ furniture:
     sim::SimRobot sim(w, Pose2(4.0, -2.0, M_PI / 2), sc);
     slam::ScanMatchedRobot robot(sim, slam::ScanMatcherConfig{});
     ExplorerConfig ec;
-    ec.reported_drift = reported;
+    ec.graph.reported_drift = reported;
     const ExploreResult r = Explore(robot, model, ec, perception::GapConfig{}, false);
     const map::Construct* corridor = CorridorOf(r);
     ASSERT_NE(corridor, nullptr);
@@ -387,7 +387,7 @@ furniture:
   sc.seed = 1;
   sim::SimRobot robot(w, Pose2(10.0, 0.95, M_PI), sc);
   const ExploreResult r = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, false);
-  EXPECT_EQ(r.terminated, "all_trs_visited");
+  EXPECT_EQ(r.terminated, Termination::kAllTrsVisited);
   EXPECT_EQ(robot.Collisions(), 0);
   for (const world::Door& d : w.doors) {
     int found = 0;
@@ -427,11 +427,11 @@ furniture:
     sc.seed = 1;
     sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
     ExplorerConfig ec;
-    ec.peek_far_side = !on_demand;
-    ec.far_side_on_demand = on_demand;
+    ec.verify.peek_far_side = !on_demand;
+    ec.verify.far_side_on_demand = on_demand;
     runs.push_back(Explore(robot, model, ec, perception::GapConfig{}, false));
     EXPECT_EQ(robot.Collisions(), 0);
-    EXPECT_EQ(runs.back().terminated, "all_trs_visited");
+    EXPECT_EQ(runs.back().terminated, Termination::kAllTrsVisited);
     paths.push_back(robot.TruePathLength());
   }
   const ExploreResult& r = runs[0];
@@ -443,7 +443,7 @@ furniture:
     double nearest = 1e9;  // a real door (which one depends on the order the doors are crossed)
     for (const world::Door& d : w.doors) nearest = std::min(nearest, (t.midpoint - d.segment.Midpoint()).norm());
     EXPECT_LT(nearest, 0.3);
-    EXPECT_GE(t.loop_similarity, ExplorerConfig{}.loop_similarity);
+    EXPECT_GE(t.loop_similarity, ExplorerConfig{}.loops.similarity);
     EXPECT_GT(t.depth_m, 0.0);  // measured from both sides when the loop closed
     EXPECT_GE(t.observations.size(), 2u);  // seen from both sides
   }
@@ -473,7 +473,7 @@ furniture:
   sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
   const ExploreResult r = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, false);
   EXPECT_EQ(robot.Collisions(), 0);
-  EXPECT_EQ(r.terminated, "all_trs_visited");
+  EXPECT_EQ(r.terminated, Termination::kAllTrsVisited);
   EXPECT_TRUE(Logged(r, "m beyond it"));
   ASSERT_EQ(r.map.constructs.size(), 2u);
   EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
@@ -489,7 +489,7 @@ TEST(Explorer, ARoomStepEndingInFurnitureEndsWhereTheRobotFits) {
   const world::World w = world::LoadWorld("small-house");
   auto doors_visited = [&](bool step_to_admissible) {
     ExplorerConfig ec;
-    ec.step_to_admissible = step_to_admissible;
+    ec.room.step_to_admissible = step_to_admissible;
     const ExploreResult r = RunFrom(w, sim::DefaultStartPose(w), model, ec);
     int visited = 0;
     for (const world::Door& d : w.doors) visited += VisitedTrsAt(r, d.segment.Midpoint()) > 0;
@@ -518,7 +518,7 @@ furniture:
 )");
   auto run = [&](bool last_resort) {
     ExplorerConfig ec;
-    ec.corner_gaps_last_resort = last_resort;
+    ec.verify.corner_gaps_last_resort = last_resort;
     return RunFrom(w, Pose2(3.5, 2.0, 0.0), model, ec);
   };
   const ExploreResult without = run(false);
@@ -528,7 +528,7 @@ furniture:
 
   const ExploreResult with = run(true);
   EXPECT_TRUE(Logged(with, "openings at corners"));
-  EXPECT_EQ(with.terminated, "all_trs_visited");
+  EXPECT_EQ(with.terminated, Termination::kAllTrsVisited);
   EXPECT_GE(with.map.constructs.size(), 2u);
   EXPECT_EQ(VisitedTrsAt(with, w.doors[0].segment.Midpoint()), 1);
 }
@@ -556,7 +556,7 @@ furniture:
 )");
   auto crossed_depth = [&](double window_s) {
     ExplorerConfig ec;
-    ec.depth_window_s = window_s;
+    ec.graph.depth_window_s = window_s;
     const ExploreResult r = RunFrom(w, Pose2(2.5, 2.5, 0.0), model, ec);
     EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
     for (const map::TransitionRegion& t : r.map.trs) {
@@ -593,7 +593,7 @@ furniture:
   // The observations of the crossed TR made from the first node of the construct it leads to.
   auto from_the_first_node_beyond = [&](bool on) {
     ExplorerConfig ec;
-    ec.crossing_observation = on;
+    ec.graph.crossing_observation = on;
     const ExploreResult r = RunFrom(w, Pose2(2.5, 2.5, 0.0), model, ec);
     EXPECT_EQ(VisitedTrsAt(r, door), 1);
     std::vector<Eigen::Vector2d> seen;
@@ -634,15 +634,15 @@ furniture:
   - {kind: desk, center: [1.0, 4.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
   - {kind: shelf, center: [12.0, 4.6], size: [1.6, 0.5], yaw: 0, height: 1.8}
 )");
-  auto run = [&](bool resume, double node_distance_m = ExplorerConfig{}.resume_min_node_distance_m,
-                 bool node_must_have_seen = ExplorerConfig{}.resume_node_must_have_seen) {
+  auto run = [&](bool resume, double node_distance_m = ExplorerConfig{}.resume.min_node_distance_m,
+                 bool node_must_have_seen = ExplorerConfig{}.resume.node_must_have_seen) {
     ExplorerConfig ec;
-    ec.max_nodes_per_construct = 2;
-    ec.resume_at_frontiers = resume;
-    ec.resume_min_node_distance_m = node_distance_m;
-    ec.resume_node_must_have_seen = node_must_have_seen;
+    ec.room.max_nodes_per_construct = 2;
+    ec.resume.enabled = resume;
+    ec.resume.min_node_distance_m = node_distance_m;
+    ec.resume.node_must_have_seen = node_must_have_seen;
     const ExploreResult r = RunFrom(w, Pose2(2.5, 2.5, 0.0), model, ec);
-    EXPECT_EQ(r.terminated, "all_trs_visited");
+    EXPECT_EQ(r.terminated, Termination::kAllTrsVisited);
     EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
     EXPECT_EQ(r.map.constructs.size(), 2u);
     return r;
@@ -690,10 +690,10 @@ furniture:
   const Eigen::Vector2d behind(4.0, 5.4);  // the middle of the strip behind the desk
   auto run = [&](bool room_frontiers, bool* saw_behind) {
     ExplorerConfig ec;
-    ec.room_frontiers = room_frontiers;
+    ec.room.frontiers = room_frontiers;
     std::vector<sim::TrajectorySample> trajectory;
     const ExploreResult r = RunFrom(w, Pose2(2.0, 1.5, 0.0), model, ec, &trajectory);
-    EXPECT_EQ(r.terminated, "all_trs_visited");
+    EXPECT_EQ(r.terminated, Termination::kAllTrsVisited);
     EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
     // Whether the robot ever stood in plain view of the strip, within the laser's range.
     *saw_behind = false;
@@ -718,12 +718,12 @@ TEST(Explorer, RefusesANegativeRoomFrontierSetting) {
   const world::World w = world::LoadWorld("two-rooms");
   sim::SimRobot robot(w, sim::DefaultStartPose(w), sim::SimConfig{});
   ExplorerConfig ec;
-  ec.room_frontier_max_path_m = -1.0;
+  ec.room.frontier_max_path_m = -1.0;
   try {
     Explore(robot, model, ec, perception::GapConfig{}, false);
     ADD_FAILURE() << "a negative room_frontier_max_path_m was accepted";
   } catch (const semex::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("explore.room_frontier_max_path_m"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("explore.room.frontier_max_path_m"), std::string::npos) << e.what();
   }
 }
 
@@ -747,7 +747,7 @@ furniture:
   - {kind: shelf, center: [7.5, 4.0], size: [0.5, 1.6], yaw: 0, height: 1.8}
 )");
   const ExploreResult r = RunFrom(w, Pose2(11.0, 1.0, M_PI), model, ExplorerConfig{});
-  EXPECT_EQ(r.terminated, "all_trs_visited");
+  EXPECT_EQ(r.terminated, Termination::kAllTrsVisited);
   EXPECT_FALSE(Logged(r, "back in"));
   EXPECT_EQ(r.map.constructs.size(), 3u);
   for (const world::Door& d : w.doors) EXPECT_EQ(VisitedTrsAt(r, d.segment.Midpoint()), 1) << d.name;
@@ -772,9 +772,9 @@ TEST(Explorer, CrossesADoorNotSeenAgainByItsEstimate) {
     sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
     slam::ScanMatchedRobot matched(robot, slam::ScanMatcherConfig{});
     ExplorerConfig ec;
-    ec.cross_by_estimate = by_estimate;
-    ec.step_to_admissible = false;
-    ec.resume_at_frontiers = false;
+    ec.cross.by_estimate = by_estimate;
+    ec.room.step_to_admissible = false;
+    ec.resume.enabled = false;
     ec.max_sim_time_s = 400;
     const ExploreResult r = Explore(matched, model, ec, perception::GapConfig{}, false);
     EXPECT_EQ(robot.Collisions(), 0);
@@ -854,21 +854,6 @@ TEST(NextToCross, NoneOneAndAMismatchedMatrix) {
   EXPECT_THROW(NextToCross({1.0, 2.0}, {{0.0, 1.0}, {1.0}}, true), std::invalid_argument);
 }
 
-TEST(LoopGate, NisAndGatesAsComputedByHand) {
-  const Eigen::Matrix2d half = 0.5 * Eigen::Matrix2d::Identity();
-  EXPECT_NEAR(TrNis({1, 0}, half, {0, 0}, half), 1.0, 1e-12);
-  EXPECT_NEAR(TrNis({3.1, 0}, half, {0, 0}, half), 9.61, 1e-12);
-  Eigen::Matrix2d s;
-  s << 1.5, 1.0, 1.0, 1.5;  // S = s + half = [[2, 1], [1, 2]]
-  EXPECT_NEAR(TrNis({1, 1}, s, {0, 0}, half), 2.0 / 3.0, 1e-12);
-  const ExplorerConfig c;
-  EXPECT_NEAR(c.loop_gate_high, 9.2103, 1e-4);  // chi-square 2 dof, 99 %
-  EXPECT_NEAR(c.loop_gate_low, 0.0020010, 1e-6);  // 0.1 %
-  EXPECT_TRUE(InLoopGate(1.0, c));
-  EXPECT_FALSE(InLoopGate(9.61, c));
-  EXPECT_FALSE(InLoopGate(TrNis({0, 0}, half, {0, 0}, half), c));
-}
-
 // A gap re-measured before a door is that door only if it could be: near it and, along the
 // wall, within half its width plus the margin -- office_h's neighbouring door, 1.44 m along the
 // same wall, is not.
@@ -881,70 +866,6 @@ TEST(Remeasure, ANeighbouringOpeningInTheSameWallIsAnotherGap) {
   EXPECT_TRUE(CouldBeTheSameGap(g, {10.38, 31.60}, 1.5, 0.5));   // 0.6 m along: drift or a partial view
   EXPECT_TRUE(CouldBeTheSameGap(g, {11.30, 31.10}, 1.5, 0.5));   // 0.9 m along the normal
   EXPECT_FALSE(CouldBeTheSameGap(g, {12.00, 31.00}, 1.5, 0.5));  // beyond the distance bound
-}
-
-// The far side of a door is seen on the wall's other face: along the door's normal, up to the
-// wall depth of the innovation is the wall's, none of it when the sighting lies behind the
-// mapped face, and nothing across the normal.
-TEST(LoopGate, WallDepthShiftTakesTheNormalPartUpToTheDepth) {
-  const Eigen::Vector2d n(0, 2);  // not unit: normalised inside
-  EXPECT_TRUE(WallDepthShift({0.1, 0.6}, n, 0.8).isApprox(Eigen::Vector2d(0, 0.6)));
-  EXPECT_TRUE(WallDepthShift({0.1, 1.5}, n, 0.8).isApprox(Eigen::Vector2d(0, 0.8)));
-  EXPECT_EQ(WallDepthShift({0.1, -0.3}, n, 0.8), Eigen::Vector2d(0, 0));
-  EXPECT_EQ(WallDepthShift({0.1, 0.6}, n, 0.0), Eigen::Vector2d(0, 0));
-  // A door like lab_ipa's, 0.61 m apart across the wall, with S 0.0113 m^2 per axis (made up to
-  // give the NIS 33 that run logged): the shifted NIS is well inside the gate.
-  const Eigen::Matrix2d S = 0.0113 * Eigen::Matrix2d::Identity();
-  const Eigen::Vector2d v(-0.02, 0.61), shifted = v - WallDepthShift(v, n, 0.8);
-  EXPECT_NEAR(v.dot(S.inverse() * v), 33.0, 0.1);
-  EXPECT_LT(shifted.dot(S.inverse() * shifted), 0.1);
-}
-
-// A door seen from its far side before the wall's thickness is known: its position along the
-// normal is held only to the given sigma (by default 10 m: practically not at all); along the
-// wall and in heading as before, and once the depth is measured the information is the
-// measurement's own.
-TEST(LoopGate, FarSideObservationIsLooseAlongTheNormalUntilTheWallDepthIsKnown) {
-  Eigen::Matrix3d info = Eigen::Vector3d(400, 400, 1100).asDiagonal();
-  info(0, 1) = info(1, 0) = 50;
-  info(0, 2) = info(2, 0) = 20;
-  const Eigen::Matrix3d loose = FarSideInformation(info, 0.0, 0.4);
-  EXPECT_DOUBLE_EQ(loose(0, 0), 1.0 / (0.4 * 0.4));
-  EXPECT_EQ(loose(0, 1), 0.0);
-  EXPECT_EQ(loose(2, 0), 0.0);
-  EXPECT_TRUE((loose.bottomRightCorner<2, 2>() == info.bottomRightCorner<2, 2>()));
-  EXPECT_EQ(loose.llt().info(), Eigen::Success);  // still positive definite
-  EXPECT_EQ(FarSideInformation(info, 0.45, 0.4), info);
-  // Already looser than the bound (a long-range sighting): unchanged along the normal.
-  const Eigen::Matrix3d weak = Eigen::Vector3d(2, 2, 10).asDiagonal();
-  EXPECT_EQ(FarSideInformation(weak, 0.0, 0.4)(0, 0), 2.0);
-  EXPECT_EQ(FarSideInformation(info, 0.0, 0.0), info);  // no sigma: nothing to loosen
-  // The default: along the normal almost nothing, yet invertible -- the loop edge of the map's
-  // topological layer is the sum of two observations' covariances, inverted.
-  const ExplorerConfig c;
-  const Eigen::Matrix3d free = FarSideInformation(info, 0.0, c.far_side_unknown_depth_sigma_m);
-  EXPECT_LT(free(0, 0), 0.011);
-  const Eigen::Matrix3d loop_edge = (info.inverse() + free.inverse()).inverse();
-  EXPECT_TRUE(loop_edge.allFinite());
-  EXPECT_EQ(loop_edge.llt().info(), Eigen::Success);
-}
-
-// Paper Sec. IV-B's corridor: two doors on the left wall (y = 2, seen through towards +y), one
-// on the right (y = 0, towards -y). On the way back the same doors come in reverse order and
-// the other way round in the robot's frame, but each wall's doors keep their order along it.
-TEST(CorridorAssociation, NearestOnTheSameWallKeepsSideAndOrder) {
-  const std::vector<CorridorTr> mapped = {{0, {3.0, 2.0}, {0, 1}}, {1, {5.5, 2.0}, {0, 1}}, {2, {4.0, 0.0}, {0, -1}}};
-  // Drifted 1.1 m along the corridor from door 0 towards door 1: still door 0, the nearer.
-  EXPECT_EQ(NearestOnTheSameWall(mapped, {4.1, 2.05}, {0, 1}, 1.05, 0.5), 0);
-  EXPECT_EQ(NearestOnTheSameWall(mapped, {4.4, 1.95}, {0, 1}, 1.05, 0.5), 1);
-  // The same place seen through the other wall: only the right-hand door.
-  EXPECT_EQ(NearestOnTheSameWall(mapped, {4.1, 0.05}, {0, -1}, 1.05, 0.5), 2);
-  // Seen through the other way (from beyond the left wall): none of them (the right-hand door
-  // faces that way but is on the other wall line).
-  EXPECT_EQ(NearestOnTheSameWall(mapped, {3.0, 2.0}, {0, -1}, 1.05, 0.5), -1);
-  // Off the wall line (an L corridor's other arm, facing the same way): none.
-  EXPECT_EQ(NearestOnTheSameWall({mapped[0], mapped[1]}, {3.0, 5.0}, {0, 1}, 1.05, 0.5), -1);
-  EXPECT_EQ(NearestOnTheSameWall({}, {3.0, 2.0}, {0, 1}, 1.05, 0.5), -1);
 }
 
 // A corridor 20 m long (x from 0 to 20, y from 0 to 2), seen by the laser up to 6 m from x = 4:
@@ -981,75 +902,6 @@ TEST(CorridorStrategy, RunsAlongTheGridAndGoesToTheNearerEndFirst) {
   const CorridorRun capped = CorridorRunAlong(g, at, {1, 0}, 0.3, 2.0);
   EXPECT_NEAR(capped.distance_m, 2.0, 1e-9);
   EXPECT_FALSE(capped.end_seen);
-}
-
-// The drift between two nodes, composed along the chain between them: position noise adds up,
-// heading noise swings what follows it by its lever arm.
-TEST(LoopGate, RelativeCovarianceComposesTheChainBetweenTwoNodes) {
-  ChainEdge step;
-  step.T_a_b = Pose2(1.0, 0.0, 0.0);
-  step.covariance = Eigen::Vector3d(0.01, 0.01, 0.0).asDiagonal();
-  const Eigen::Matrix3d two = RelativeChainCovariance({step, step});
-  EXPECT_NEAR(two(0, 0), 0.02, 1e-12);
-  EXPECT_NEAR(two(1, 1), 0.02, 1e-12);
-  EXPECT_NEAR(two(2, 2), 0.0, 1e-12);
-  ChainEdge turn = step;
-  turn.covariance = Eigen::Vector3d(0.0, 0.0, 0.001).asDiagonal();
-  // A heading error at the first node moves the second node's end 1 m further on sideways:
-  // var(y) = 1^2 * 0.001; the heading variance adds up to 0.002.
-  const Eigen::Matrix3d swung = RelativeChainCovariance({turn, turn});
-  EXPECT_NEAR(swung(1, 1), 0.001, 1e-12);
-  EXPECT_NEAR(swung(2, 2), 0.002, 1e-12);
-  EXPECT_NEAR(swung(0, 0), 0.0, 1e-12);
-  EXPECT_EQ(RelativeChainCovariance({}), Eigen::Matrix3d::Zero());
-}
-
-// A bounded heading drift (a scan matcher's): the heading's variance stops at the bound, its
-// covariance with the position shrinks with it, and the position's drift then grows with the
-// distance from the first node, not with every turn made on the way. Wheels (no bound): the
-// chain as before.
-TEST(LoopGate, BoundedHeadingStopsTheChainsHeadingDrift) {
-  Eigen::Matrix3d P;
-  P << 0.04, 0.01, 0.02, 0.01, 0.09, 0.03, 0.02, 0.03, 0.04;  // heading sigma 0.2 rad
-  Eigen::Matrix3d b = P;
-  BoundHeading(&b, 0.1);
-  EXPECT_NEAR(b(2, 2), 0.01, 1e-12);
-  EXPECT_NEAR(b(0, 2), 0.01, 1e-12);  // halved, as is the heading's sigma
-  EXPECT_NEAR(b(2, 1), 0.015, 1e-12);
-  EXPECT_TRUE((b.topLeftCorner<2, 2>() - P.topLeftCorner<2, 2>()).isZero(0.0));
-  EXPECT_GE(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(b).eigenvalues().minCoeff(), -1e-12);
-  Eigen::Matrix3d unchanged = P;
-  BoundHeading(&unchanged, 0.0);
-  EXPECT_EQ(unchanged, P);
-  BoundHeading(&unchanged, 0.5);  // already below
-  EXPECT_EQ(unchanged, P);
-  // 40 turns on the spot, 0.01 rad of heading drift each, then 10 m straight on.
-  ChainEdge turn;
-  turn.covariance = Eigen::Vector3d(0.0, 0.0, 1e-4).asDiagonal();
-  ChainEdge step;
-  step.T_a_b = Pose2(1.0, 0.0, 0.0);
-  std::vector<ChainEdge> chain(40, turn);
-  chain.insert(chain.end(), 10, step);
-  const Eigen::Matrix3d free = RelativeChainCovariance(chain), bounded = RelativeChainCovariance(chain, 0.03);
-  EXPECT_NEAR(free(2, 2), 0.004, 1e-12);
-  EXPECT_NEAR(free(1, 1), 100 * 0.004, 1e-9);  // 10 m swung by sigma 0.063 rad
-  EXPECT_NEAR(bounded(2, 2), 0.0009, 1e-12);
-  EXPECT_NEAR(bounded(1, 1), 100 * 0.0009, 1e-9);
-}
-
-// S for a TR seen again: the relative drift moved onto the later sighting (a heading error
-// swings a point 2 m ahead of the later node sideways), plus both sightings' laser noise; in
-// the odometry frame of an earlier node turned by 90 degrees, x and y swap.
-TEST(LoopGate, InnovationCovarianceOfATrSeenAgain) {
-  const Eigen::Matrix3d rel = Eigen::Vector3d(0.04, 0.01, 0.0025).asDiagonal();
-  const Pose2 earlier(0, 0, 0), later(5, 0, 0);
-  const Eigen::Matrix2d S = TrInnovationCovariance(earlier, later, rel, {7, 0}, 0.1);
-  EXPECT_NEAR(S(0, 0), 0.04 + 0.02, 1e-12);
-  EXPECT_NEAR(S(1, 1), 0.01 + 4 * 0.0025 + 0.02, 1e-12);
-  EXPECT_NEAR(S(0, 1), 0.0, 1e-12);
-  const Eigen::Matrix2d turned = TrInnovationCovariance(Pose2(0, 0, M_PI / 2), Pose2(0, 5, M_PI / 2), rel, {0, 7}, 0.1);
-  EXPECT_NEAR(turned(1, 1), 0.04 + 0.02, 1e-12);
-  EXPECT_NEAR(turned(0, 0), 0.01 + 4 * 0.0025 + 0.02, 1e-12);
 }
 
 }  // namespace

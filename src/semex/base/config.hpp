@@ -15,6 +15,8 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "semex/base/error.hpp"
@@ -70,8 +72,44 @@ inline std::string RangeViolation(double value, const Range& range) {
   return os.str();
 }
 
+/// Modes are enums with names. For an enum E, declare next to it (found by argument-dependent
+/// lookup)
+///   const std::vector<std::pair<E, const char*>>& EnumNames(E);
+/// and the config visitors read, print and check the setting by name; an unknown name is refused
+/// naming the allowed ones.
+template <typename E, typename = std::enable_if_t<std::is_enum_v<E>>>
+const char* EnumName(E e) {
+  for (const auto& [value, name] : EnumNames(e)) {
+    if (value == e) return name;
+  }
+  return "?";
+}
+/// The value named `name`; false when no value has that name.
+template <typename E, typename = std::enable_if_t<std::is_enum_v<E>>>
+bool EnumFromName(const std::string& name, E* out) {
+  for (const auto& [value, n] : EnumNames(*out)) {
+    if (name == n) {
+      *out = value;
+      return true;
+    }
+  }
+  return false;
+}
+/// "a, b or c": the names an enum setting may take.
+template <typename E, typename = std::enable_if_t<std::is_enum_v<E>>>
+std::string EnumChoices(E e) {
+  const auto& names = EnumNames(e);
+  std::string out;
+  for (size_t i = 0; i < names.size(); ++i) out += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + std::string(names[i].second);
+  return out;
+}
+
 namespace config_detail {
 
+template <typename E, typename = std::enable_if_t<std::is_enum_v<E>>>
+std::string Violation(E, const Range&) {
+  return "";
+}
 inline std::string Violation(double v, const Range& r) { return RangeViolation(v, r); }
 inline std::string Violation(int v, const Range& r) { return RangeViolation(static_cast<double>(v), r); }
 inline std::string Violation(std::uint64_t v, const Range& r) { return RangeViolation(static_cast<double>(v), r); }

@@ -2,7 +2,11 @@
 // next (a short tour over the unvisited ones), the way there, through the door, and whether
 // the space beyond is a construct already explored.
 
-#include "semex/explore/explorer_internal.hpp"
+#include "semex/explore/internal/steps.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
 
 #include "semex/geometry/tour.hpp"
 
@@ -38,86 +42,42 @@ int NextToCross(const std::vector<double>& from_robot, const std::vector<std::ve
 
 namespace internal {
 
-double Explorer::ApproachDistance(int a, int b) {
-  const std::pair<int, int> key(std::min(a, b), std::max(a, b));
-  const TrOdom& oa = tr_odom_[static_cast<size_t>(key.first)];
-  const TrOdom& ob = tr_odom_[static_cast<size_t>(key.second)];
-  const Eigen::Vector2d pa = ApproachPoint(oa.midpoint, oa.normal), pb = ApproachPoint(ob.midpoint, ob.normal);
-  auto it = approach_distances_.find(key);
-  if (it == approach_distances_.end() || (it->second.a - pa).norm() > 0.25 || (it->second.b - pb).norm() > 0.25) {
-    it = approach_distances_.insert_or_assign(key, ApproachDistanceCache{pa, pb, PathDistance(pa, pb)}).first;
-  }
-  return it->second.d;
-}
-
-map::TransitionRegion* Explorer::ChooseNextToCross() {
+map::TransitionRegion* Crossing::ChooseNextToCross() {
   std::vector<map::TransitionRegion*> candidates;
   std::vector<double> from_here;
-  const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
-  for (map::TransitionRegion& t : result_.map.trs) {
+  const Eigen::Vector2d here = s_.motion.Position();
+  const bool by_path = s_.cfg.cross.nearest_by_path;
+  for (map::TransitionRegion& t : s_.result.map.trs) {
     if (t.visited || t.status != map::TrStatus::kVerified) continue;
-    const TrOdom& o = tr_odom_[static_cast<size_t>(t.id)];
+    const slam::TrLoopDetector::Estimate& o = s_.loops.estimate(t.id);
     candidates.push_back(&t);
-    from_here.push_back(cfg_.cross_nearest_by_path ? PathDistance(here, ApproachPoint(o.midpoint, o.normal)) : (o.midpoint - here).norm());
+    from_here.push_back(by_path ? s_.nav.PathDistance(here, Session::ApproachPoint(o.midpoint, o.normal)) : (o.midpoint - here).norm());
   }
   if (candidates.empty()) return nullptr;
   const size_t n = candidates.size();
   std::vector<std::vector<double>> between(n, std::vector<double>(n, 0.0));  // only the tour reads it
-  for (size_t i = 1; cfg_.cross_by_tour && i < n; ++i) {
+  for (size_t i = 1; s_.cfg.cross.by_tour && i < n; ++i) {
     for (size_t j = 0; j < i; ++j) {
-      const int a = candidates[i]->id, b = candidates[j]->id;
+      const slam::TrLoopDetector::Estimate& a = s_.loops.estimate(candidates[i]->id);
+      const slam::TrLoopDetector::Estimate& b = s_.loops.estimate(candidates[j]->id);
       between[i][j] = between[j][i] =
-          cfg_.cross_nearest_by_path ? ApproachDistance(a, b)
-                                     : (tr_odom_[static_cast<size_t>(a)].midpoint - tr_odom_[static_cast<size_t>(b)].midpoint).norm();
+          by_path ? s_.nav.ApproachDistance(candidates[i]->id, candidates[j]->id, Session::ApproachPoint(a.midpoint, a.normal),
+                                            Session::ApproachPoint(b.midpoint, b.normal))
+                  : (a.midpoint - b.midpoint).norm();
     }
   }
-  return candidates[static_cast<size_t>(explore::NextToCross(from_here, between, cfg_.cross_by_tour))];
+  return candidates[static_cast<size_t>(explore::NextToCross(from_here, between, s_.cfg.cross.by_tour))];
 }
 
-bool Explorer::ThroughDoor(const Eigen::Vector2d& mid, const Eigen::Vector2d& n, perception::Gap* seen) {
-  Face(mid);
-  // Through the opening the laser sees now, where it sees it: a stale estimate (drift) would
-  // drive the robot into the wall beside it.
-  std::optional<perception::Gap> again = Remeasure(mid);
-  if (!again || again->normal.dot(n) < 0.5) {
-    // Not seen again from here (clutter at a jamb, a door seen edge-on from the approach
-    // point): through it by its estimate all the same. The controller stops before anything
-    // in the way, and a robot that does not get beyond the door line backs out, as below.
-    if (!cfg_.cross_by_estimate) return false;
-    Log("the opening at (" + Fmt(mid) + ") not seen again: through it by its estimate");
-    perception::Gap estimate;
-    estimate.midpoint = mid;
-    estimate.normal = n;
-    again = estimate;
-  }
-  if (seen) *seen = *again;
-  Drive(ApproachPoint(again->midpoint, again->normal));
-  Face(again->midpoint);
-  const Eigen::Vector2d start = robot_.GetOdometry().T_odom_robot.translation();
-  const Eigen::Vector2d through = again->midpoint + cfg_.cross_distance_m * again->normal;
-  const robot::MotionResult r = Drive(through);
-  crossing_steps_.insert(trail_.size() - 1);
-  if (r.status == robot::MotionStatus::kReached) return true;
-  // Stopped on the way (something just behind the door): through all the same if the robot
-  // is clear of the opening by the depth the peek asks of a passage; otherwise back out of
-  // the doorway, whose gap line would leave it nowhere to plan from.
-  const double beyond = BeyondDoorLine(*again);
-  Log("through the opening at (" + Fmt(again->midpoint) + "): " + robot::ToString(r.status) + " " + Fmt(beyond) + " m beyond it");
-  if (beyond >= cfg_.min_passage_depth_m) return true;
-  crossing_steps_.insert(trail_.size());
-  Drive(start);
-  return false;
-}
-
-bool Explorer::NavigateTo(const Eigen::Vector2d& goal, int goal_construct) {
-  if (GoTo(goal)) return true;
-  if (goal_construct < 0 || here_construct_ < 0 || here_construct_ == goal_construct) return false;
+bool Crossing::NavigateTo(const Eigen::Vector2d& goal, int goal_construct) {
+  if (s_.GoTo(goal)) return true;
+  if (goal_construct < 0 || s_.here_construct < 0 || s_.here_construct == goal_construct) return false;
   // Breadth-first over constructs; a hop is a visited TR joining two constructs.
   std::map<int, std::pair<int, int>> came;  // construct -> (previous construct, TR)
-  std::vector<int> frontier{here_construct_};
-  came[here_construct_] = {-1, -1};
+  std::vector<int> frontier{s_.here_construct};
+  came[s_.here_construct] = {-1, -1};
   for (size_t i = 0; i < frontier.size() && came.count(goal_construct) == 0; ++i) {
-    for (const map::TransitionRegion& t : result_.map.trs) {
+    for (const map::TransitionRegion& t : s_.result.map.trs) {
       if (!t.visited || t.loop_closed || t.status != map::TrStatus::kVerified || t.construct_a < 0 || t.construct_b < 0) continue;
       const int c = frontier[i];
       const int other = t.construct_a == c ? t.construct_b : (t.construct_b == c ? t.construct_a : -1);
@@ -131,82 +91,82 @@ bool Explorer::NavigateTo(const Eigen::Vector2d& goal, int goal_construct) {
   for (int c = goal_construct; came[c].first >= 0; c = came[c].first) hops.push_back({came[c].first, came[c].second});
   std::reverse(hops.begin(), hops.end());
   for (const auto& [from, tr] : hops) {
-    const TrOdom& o = tr_odom_[static_cast<size_t>(tr)];
-    const map::TransitionRegion& t = result_.map.trs[static_cast<size_t>(tr)];
+    const slam::TrLoopDetector::Estimate& o = s_.loops.estimate(tr);
+    const map::TransitionRegion& t = s_.result.map.trs[static_cast<size_t>(tr)];
     const Eigen::Vector2d n = t.construct_a == from ? o.normal : Eigen::Vector2d(-o.normal);
-    Log("route: through TR" + std::to_string(tr));
-    if (!GoTo(ApproachPoint(o.midpoint, n)) || !ThroughDoor(o.midpoint, n)) return false;
-    here_construct_ = t.construct_a == from ? t.construct_b : t.construct_a;
+    s_.Log("route: through TR" + std::to_string(tr));
+    if (!s_.GoTo(Session::ApproachPoint(o.midpoint, n)) || !s_.ThroughDoor(o.midpoint, n)) return false;
+    s_.here_construct = t.construct_a == from ? t.construct_b : t.construct_a;
   }
-  return GoTo(goal);
+  return s_.GoTo(goal);
 }
 
-bool Explorer::Cross(map::TransitionRegion* tr, int* construct, int* node) {
+bool Crossing::Cross(map::TransitionRegion* tr, int* construct, int* node) {
   const int tr_id = tr->id;
-  const Eigen::Vector2d mid = tr_odom_[static_cast<size_t>(tr_id)].midpoint, n = tr_odom_[static_cast<size_t>(tr_id)].normal;
-  Report(result_.map.FindConstruct(*construct)->name, "crossing TR" + std::to_string(tr_id));
-  if (!NavigateTo(ApproachPoint(mid, n), tr->construct_a)) {
-    Log("TR" + std::to_string(tr_id) + ": no way to its approach point (" + Fmt(ApproachPoint(mid, n)) + ")");
+  const Eigen::Vector2d mid = s_.loops.estimate(tr_id).midpoint, n = s_.loops.estimate(tr_id).normal;
+  s_.Report(s_.result.map.FindConstruct(*construct)->name, "crossing TR" + std::to_string(tr_id));
+  if (!NavigateTo(Session::ApproachPoint(mid, n), tr->construct_a)) {
+    s_.Log("TR" + std::to_string(tr_id) + ": no way to its approach point (" + Session::Fmt(Session::ApproachPoint(mid, n)) + ")");
     return false;
   }
   perception::Gap near;
-  if (!ThroughDoor(mid, n, &near)) {
-    Log("TR" + std::to_string(tr_id) + ": not through the opening");
+  if (!s_.ThroughDoor(mid, n, &near)) {
+    s_.Log("TR" + std::to_string(tr_id) + ": not through the opening");
     return false;
   }
-  Rotate(M_PI);
+  s_.motion.Rotate(M_PI);
   // A TR no peek measured from both sides (far_side_on_demand): its wall's thickness now.
-  const std::optional<perception::Gap> other = Remeasure(near.midpoint);
+  const std::optional<perception::Gap> other = s_.Remeasure(near.midpoint);
   const bool seen_back = other && other->normal.dot(near.normal) < -0.5;
   if (seen_back) {
-    SetDepth(tr_id, (other->midpoint - near.midpoint).dot(near.normal));
+    s_.trs.SetDepth(tr_id, (other->midpoint - near.midpoint).dot(near.normal));
   } else if (tr->depth_m <= 0.0) {
     // Too close to see it as a gap (a thick wall's far face is 1 m minus its thickness away,
     // and its reveal hides the opening's edges): a node's scan from this side soon after will.
-    pending_depth_[tr_id] = {near.midpoint, near.normal, robot_.Now()};
+    s_.trs.PendDepth(tr_id, near.midpoint, near.normal, s_.robot.Now());
   }
   // The peek's image, taken at the verification distance like the one a loop check takes,
   // stays the far-side image.
-  if (far_features_.count(tr_id) == 0) TakeFarSideImage(tr_id, robot_.Sense());
-  map::TransitionRegion& t = result_.map.trs[static_cast<size_t>(tr_id)];
+  if (s_.loops.FarSideLook(tr_id) == nullptr) loops_.TakeFarSideImage(tr_id, s_.robot.Sense());
+  map::TransitionRegion& t = s_.result.map.trs[static_cast<size_t>(tr_id)];
   t.visited = true;
-  for (size_t k = 0; k < tracker_.tracks().size(); ++k) {
-    if ((tracker_.tracks()[k].best.midpoint - mid).norm() < cfg_.tr_gate_m) passable_tracks_.insert(static_cast<int>(k));
+  for (size_t k = 0; k < s_.gaps.size(); ++k) {
+    if ((s_.gaps.best(k).midpoint - mid).norm() < s_.cfg.loops.tr_gate_m) s_.gaps.SetPassable(k, true);
   }
-  planner_dirty_ = true;
-  Rotate(M_PI);
-  const robot::Frame f = robot_.Sense();
+  s_.nav.Invalidate();
+  s_.motion.Rotate(M_PI);
+  const robot::Frame f = s_.robot.Sense();
   // Through a door not mapped from this side into a construct already explored (a loop
   // through rooms back into the corridor): that construct, not a new one to explore again.
   const int known = KnownConstructAt(f.odometry.T_odom_robot.translation(), t.construct_a);
-  std::vector<perception::ImageFeatures> features = ClassifiedFeatures(f);
+  std::vector<perception::ImageFeatures> features = s_.ClassifiedFeatures(f);
   if (known >= 0) {
     *construct = known;
-    Log("back in " + result_.map.FindConstruct(known)->name + " through TR" + std::to_string(tr_id));
+    s_.Log("back in " + s_.result.map.FindConstruct(known)->name + " through TR" + std::to_string(tr_id));
   } else {
-    *construct = OpenConstruct(features, tr_id);
+    *construct = s_.OpenConstruct(features, tr_id);
   }
   t.construct_b = *construct;
-  here_construct_ = *construct;
-  *node = MakeNode(*construct, f, std::move(features));
+  s_.here_construct = *construct;
+  *node = s_.MakeNode(*construct, f, std::move(features));
   // The opening as just seen from this side, from where the node stands (the robot only
   // turned in place since): the new construct's first node holds the TR too, so in the
   // graph the crossing is not the odometry edge alone (docs/exploration.md, "Graph").
-  if (seen_back && cfg_.crossing_observation) AddFarSideObservation(&t, *node, *other);
+  if (seen_back && s_.cfg.graph.crossing_observation) s_.trs.AddFarSideObservation(&t, *node, *other);
   return true;
 }
 
-int Explorer::KnownConstructAt(const Eigen::Vector2d& p, int except) const {
+int Crossing::KnownConstructAt(const Eigen::Vector2d& p, int except) const {
   int best = -1;
-  double best_d = cfg_.reenter_radius_m;
+  double best_d = s_.cfg.cross.reenter_radius_m;
   std::optional<world::OccupancyGrid> seen;  // only when a node is near
-  for (const map::ImageNode& n : result_.map.nodes) {
+  for (const map::ImageNode& n : s_.result.map.nodes) {
     if (n.construct == except || !explored_.count(n.construct)) continue;
     const double d = (n.T_odom_node.translation() - p).norm();
-    if (d >= best_d || CrossesGap(p, n.T_odom_node.translation())) continue;
+    if (d >= best_d || s_.CrossesGap(p, n.T_odom_node.translation())) continue;
     // In plain view means through no wall either: two doors side by side lead into two rooms
     // whose nodes may be 2 m apart, through the wall between them.
-    if (!seen) seen = mapper_.SeenGrid();
+    if (!seen) seen = s_.mapper.SeenGrid();
     if (!NoWallBetween(*seen, p, n.T_odom_node.translation())) continue;
     best_d = d;
     best = n.construct;
@@ -215,5 +175,4 @@ int Explorer::KnownConstructAt(const Eigen::Vector2d& p, int except) const {
 }
 
 }  // namespace internal
-
 }  // namespace semex::explore

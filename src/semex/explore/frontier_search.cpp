@@ -2,7 +2,12 @@
 // room frontiers behind furniture, and exploring on when every TR is visited but the map still
 // shows reachable space nobody has seen (our extensions; docs/exploration.md, steps 3, 4, 9).
 
-#include "semex/explore/explorer_internal.hpp"
+#include "semex/explore/internal/steps.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "semex/explore/frontier_explorer.hpp"
 
 namespace semex::explore {
 namespace {
@@ -25,24 +30,6 @@ bool UnknownReaches(const world::OccupancyGrid& g, const Eigen::Vector2i& seed, 
   return seen.size() >= cells;
 }
 
-// How many of the points 0.1, 0.2, ..., 1.0 m beyond the frontier cell `edge` along `dir` are
-// cells of kind `cell`.
-int CellsAlong(const world::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, world::Cell cell) {
-  int n = 0;
-  for (int k = 1; k <= 10; ++k) n += g.Is(edge + 0.1 * k * dir, cell);
-  return n;
-}
-
-// Whether at least `min_m2` of never seen space lies behind the frontier cell `edge`, looking
-// along `dir`: the unknown cells 4-connected to the first unknown one within 1 m that way.
-bool UnseenBehind(const world::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, double min_m2) {
-  for (int k = 1; k <= 10; ++k) {
-    const Eigen::Vector2d p = edge + 0.1 * k * dir;
-    if (g.Is(p, world::Cell::kUnknown)) return UnknownReaches(g, g.WorldToCell(p), static_cast<size_t>(min_m2 / (g.resolution() * g.resolution())));
-  }
-  return false;
-}
-
 }  // namespace
 
 bool LaserSaw(const map::NodeScan& s, const Pose2& T_odom_robot, const Eigen::Vector2d& p) {
@@ -60,7 +47,7 @@ bool LaserSaw(const map::NodeScan& s, const Pose2& T_odom_robot, const Eigen::Ve
 
 namespace internal {
 
-world::OccupancyGrid Explorer::FillSpecks(world::OccupancyGrid g) {
+world::OccupancyGrid FrontierSearch::FillSpecks(world::OccupancyGrid g) {
   for (int pass = 0; pass < 2; ++pass) {
     world::OccupancyGrid out = g;
     for (int y = 1; y + 1 < g.height(); ++y) {
@@ -78,7 +65,7 @@ world::OccupancyGrid Explorer::FillSpecks(world::OccupancyGrid g) {
   return g;
 }
 
-bool Explorer::WideAlong(const world::GridPlanner& planner, const std::vector<Eigen::Vector2d>& path, double half_width) {
+bool FrontierSearch::WideAlong(const world::GridPlanner& planner, const std::vector<Eigen::Vector2d>& path, double half_width) {
   double along = 0.0;
   for (size_t i = 1; i < path.size(); ++i) {
     const Eigen::Vector2d step = path[i] - path[i - 1];
@@ -97,29 +84,48 @@ bool Explorer::WideAlong(const world::GridPlanner& planner, const std::vector<Ei
   return true;
 }
 
-std::optional<Explorer::FrontierStart> Explorer::CorridorBranch(const std::vector<Eigen::Vector2d>& tried) {
-  FrontierQuery q;
-  q.confined = true;
-  q.min_m = cfg_.corridor_branch_min_m;
-  q.min_width_m = cfg_.corridor_branch_min_width_m;
-  return ReachableFrontier(tried, q);
+bool FrontierSearch::UnseenBehind(const world::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, double min_m2) {
+  for (int k = 1; k <= 10; ++k) {
+    const Eigen::Vector2d p = edge + 0.1 * k * dir;
+    if (g.Is(p, world::Cell::kUnknown)) return UnknownReaches(g, g.WorldToCell(p), static_cast<size_t>(min_m2 / (g.resolution() * g.resolution())));
+  }
+  return false;
 }
 
-std::optional<Explorer::FrontierStart> Explorer::ReachableFrontier(const std::vector<Eigen::Vector2d>& tried, const FrontierQuery& q) {
+int FrontierSearch::CellsAlong(const world::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, world::Cell cell) {
+  int n = 0;
+  for (int k = 1; k <= 10; ++k) n += g.Is(edge + 0.1 * k * dir, cell);
+  return n;
+}
+
+bool FrontierSearch::NodeWithin(const Eigen::Vector2d& p, double radius) const {
+  return std::any_of(s_.result.map.nodes.begin(), s_.result.map.nodes.end(),
+                     [&](const map::ImageNode& n) { return (n.T_odom_node.translation() - p).norm() < radius; });
+}
+
+bool FrontierSearch::NodeSawWithin(const Eigen::Vector2d& p, double radius) const {
+  return std::any_of(s_.result.map.nodes.begin(), s_.result.map.nodes.end(), [&](const map::ImageNode& n) {
+    if ((n.T_odom_node.translation() - p).norm() >= radius) return false;
+    // Nothing to tell from: near counts, as without the rule.
+    return n.scan.empty() || !(n.scan.angle_increment > 0.0) || LaserSaw(n.scan, n.T_odom_node, p);
+  });
+}
+
+std::optional<FrontierSearch::Start> FrontierSearch::Reachable(const std::vector<Eigen::Vector2d>& tried, const Query& q) {
   // Seen cells are known (walls hit and missed in turn stay walls, not unknown).
-  const world::OccupancyGrid g = WithGapLines(mapper_.SeenGrid(), q.confined);
-  const Eigen::Vector2d here = robot_.GetOdometry().T_odom_robot.translation();
+  const world::OccupancyGrid g = s_.gaps.WithLines(s_.mapper.SeenGrid(), q.confined, s_.motion.trail());
+  const Eigen::Vector2d here = s_.motion.Position();
   const int min_cells = static_cast<int>(std::ceil(q.min_m / g.resolution()));
   std::vector<Frontier> frontiers = FindFrontiers(g, here, min_cells);
   std::sort(frontiers.begin(), frontiers.end(),
             [&](const Frontier& a, const Frontier& b) { return (a.nearest - here).norm() < (b.nearest - here).norm(); });
   // Plans through unknown; its clearance is the distance to the nearest wall seen.
-  const world::GridPlanner open(g, OpenPlannerConfig());
+  const world::GridPlanner open(g, s_.nav.OpenConfig());
   // Plans on everything seen (a cell one beam crossed, at the end of its range, is free
   // here; the explorer's planner waits for more evidence): the way to the branch.
   // Never-seen specks in the free space (between beams at the end of their range) filled.
-  const world::GridPlanner seen(FillSpecks(g), PlannerConfig());
-  const double fits = PlannerConfig().robot_radius_m;
+  const world::GridPlanner seen(FillSpecks(g), s_.nav.Config());
+  const double fits = s_.nav.Config().robot_radius_m;
   for (const Frontier& f : frontiers) {
     // The open end of a corridor is far from walls; a gap in a wall seen edge-on is not.
     // Cells the robot fits at, at least 1 m apart, farthest from walls first, at most 12.
@@ -166,73 +172,33 @@ std::optional<Explorer::FrontierStart> Explorer::ReachableFrontier(const std::ve
       probed.push_back(edge);
       // No path is shorter than the straight line: a start that far needs no plan.
       if (q.max_path_m > 0.0 && (*start - here).norm() > q.max_path_m) continue;
-      const auto to_start = seen.Plan(here, *start, &plan_workspace_);
+      const auto to_start = seen.Plan(here, *start, s_.nav.workspace());
       if (!to_start || (q.max_path_m > 0.0 && world::GridPlanner::PathLength(*to_start) > q.max_path_m)) continue;
       // Fits into the unknown from this side: a path to 0.6 m beyond the frontier, planned
       // through unknown, no longer than the one to the start plus 2 m. A hole a grazing beam
       // left in a wall has the outside of the building behind it.
-      const auto into = open.Plan(here, edge + 0.6 * dir, &plan_workspace_);
+      const auto into = open.Plan(here, edge + 0.6 * dir, s_.nav.workspace());
       if (!into || world::GridPlanner::PathLength(*into) > world::GridPlanner::PathLength(*to_start) + 2.0) continue;
       // A branch of the corridor is about as wide as the corridor all the way in; a doorway
       // (0.8-1.2 m) whose gap no scan has picked up yet is not, and what lies behind it is a
       // room, not this corridor's.
       const double half = 0.5 * q.min_width_m;
       if (half > 0.0 && (!WideAlong(open, *to_start, half) || !WideAlong(open, *into, half) || !WideAlong(open, {*start, edge}, half))) continue;
-      return FrontierStart{*to_start, dir, edge};
+      return Start{*to_start, dir, edge};
     }
   }
   return std::nullopt;
 }
 
-bool Explorer::ResumeAtFrontier(int* construct, int* node) {
-  if (!cfg_.resume_at_frontiers || resumes_ >= cfg_.max_frontier_resumes || Budget()) return false;
-  FrontierQuery q;
-  q.min_m = cfg_.resume_min_frontier_m;
-  q.min_unknown_m2 = cfg_.resume_min_unknown_m2;
-  q.min_node_distance_m = cfg_.resume_min_node_distance_m;
-  q.node_must_have_seen = cfg_.resume_node_must_have_seen;
-  const std::optional<FrontierStart> f = ReachableFrontier(resume_tried_, q);
-  if (!f) return false;
-  ++resumes_;
-  resume_tried_.push_back(f->edge);
-  resume_tried_.push_back(f->path.back());
-  const int c = ConstructOfSpace(f->path.back());
-  const map::Construct& con = *result_.map.FindConstruct(c);
-  Log("every TR visited, but a frontier at (" + Fmt(f->edge) + ") is reachable: " + con.name + " explored on from there");
-  // On the way the robot is still where it was: what it sees there is that construct's.
-  const robot::MotionStatus arrived = FollowScanning(f->path).status;
-  current_construct_ = here_construct_ = *construct = c;
-  if (arrived != robot::MotionStatus::kReached) return true;
-  Face(robot_.GetOdometry().T_odom_robot.translation() + f->dir);
-  Integrate(robot_.Scan(), robot_.GetOdometry().T_odom_robot, last_node_);
-  // Seen from here, the never seen space may be gone: a wall the laser had grazed, or a
-  // corner it had not seen into. Nothing to explore then. Space that is still unseen, or
-  // now seen free beyond the frontier, is explored on.
-  {
-    const world::OccupancyGrid g = mapper_.SeenGrid();
-    if (CellsAlong(g, f->edge, f->dir, world::Cell::kFree) < 8 && !UnseenBehind(g, f->edge, f->dir, cfg_.resume_min_unknown_m2)) {
-      Log("the frontier at (" + Fmt(f->edge) + ") seen from close by: nothing behind it");
-      return true;
-    }
-  }
-  node_cap_[c] = static_cast<int>(con.nodes.size()) + cfg_.max_nodes_per_construct;
-  *node = MakeNode(c, robot_.Sense());
-  // The way to explore on is what the images there show, not the construct's label: the
-  // robot may have walked from a room into a corridor.
-  if (IsCorridor(PlaceLabel({result_.map.FindNode(*node)->probabilities}))) ExploreCorridorFrom(c, node, CorridorAxis(f->dir, true));
-  else ExploreRoom(c, node);
-  return true;
-}
-
-int Explorer::ConstructOfSpace(const Eigen::Vector2d& p) {
+int FrontierSearch::ConstructOfSpace(const Eigen::Vector2d& p) {
   std::vector<std::pair<double, const map::ImageNode*>> near;
-  for (const map::ImageNode& n : result_.map.nodes) near.push_back({(n.T_odom_node.translation() - p).norm(), &n});
+  for (const map::ImageNode& n : s_.result.map.nodes) near.push_back({(n.T_odom_node.translation() - p).norm(), &n});
   std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  const world::GridPlanner confined(FillSpecks(WithGapLines(mapper_.SeenGrid(), true)), PlannerConfig());
+  const world::GridPlanner confined(FillSpecks(s_.gaps.WithLines(s_.mapper.SeenGrid(), true, s_.motion.trail())), s_.nav.Config());
   for (size_t i = 0; i < near.size() && i < 8; ++i) {
-    if (confined.Plan(p, near[i].second->T_odom_node.translation(), &plan_workspace_)) return near[i].second->construct;
+    if (confined.Plan(p, near[i].second->T_odom_node.translation(), s_.nav.workspace())) return near[i].second->construct;
   }
-  return near.empty() ? here_construct_ : near.front().second->construct;
+  return near.empty() ? s_.here_construct : near.front().second->construct;
 }
 
 }  // namespace internal

@@ -9,6 +9,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "semex/base/config.hpp"
@@ -60,6 +61,11 @@ class ConfigReader {
     *out = yaml::AsDoubles(v, w);
     if (out->empty()) w.Fail("must not be empty");
   }
+  template <typename E, typename = std::enable_if_t<std::is_enum_v<E>>>
+  static void Read(const YAML::Node& v, const yaml::Where& w, E* out) {
+    const std::string name = yaml::AsString(v, w);
+    if (!EnumFromName(name, out)) w.Fail("must be " + EnumChoices(*out) + ", not \"" + name + "\"");
+  }
   static void Read(const YAML::Node& v, const yaml::Where& w, std::uint64_t* out) {
     *out = yaml::AsUint64(v, w);
   }
@@ -87,6 +93,7 @@ class ConfigPrinter {
     std::ostringstream value;
     Format(field, value);
     out_ << std::string(static_cast<size_t>(indent_), ' ') << name << ": " << value.str() << "  # " << doc;
+    if constexpr (std::is_enum_v<T>) out_ << " (" << EnumChoices(field) << ")";
     if (!range.Unbounded()) out_ << " (" << range.Describe() << ")";
     out_ << "\n";
   }
@@ -107,6 +114,10 @@ class ConfigPrinter {
   static void Format(bool v, std::ostream& os) { os << (v ? "true" : "false"); }
   static void Format(const std::string& v, std::ostream& os) { os << '"' << v << '"'; }
   static void Format(std::uint64_t v, std::ostream& os) { os << v; }
+  template <typename E, typename = std::enable_if_t<std::is_enum_v<E>>>
+  static void Format(E v, std::ostream& os) {
+    os << '"' << EnumName(v) << '"';
+  }
   static void Format(const std::vector<double>& v, std::ostream& os) {
     os.precision(10);
     os << "[";

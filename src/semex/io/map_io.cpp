@@ -15,7 +15,7 @@
 #include "semex/io/files.hpp"
 #include "semex/io/image_io.hpp"
 #include "semex/io/world_draw.hpp"
-#include "semex/map/map_pose_graph.hpp"
+#include "semex/slam/map_pose_graph.hpp"
 #include "semex/io/cv_convert.hpp"
 
 namespace semex::io {
@@ -304,7 +304,7 @@ map::HybridMap LoadMap(const std::string& path) {
   return MapFromJson(os.str(), path);
 }
 
-std::string MapToG2o(const map::HybridMap& m) { return map::MapPoseGraph(m).ToG2o(); }
+std::string MapToG2o(const map::HybridMap& m) { return slam::MapPoseGraph(m).ToG2o(); }
 
 std::string SemanticDot(const map::HybridMap& m) {
   std::ostringstream os;

@@ -1,2 +1,2 @@
-semex_add_module(map SOURCES hybrid_map.cpp occupancy_mapper.cpp map_pose_graph.cpp
-  DEPS semex::geometry semex::robot semex::world semex::slam)
+semex_add_module(map SOURCES hybrid_map.cpp occupancy_mapper.cpp
+  DEPS semex::geometry semex::robot semex::world)

@@ -1,11 +1,19 @@
-#include "semex/map/map_pose_graph.hpp"
+#include "semex/slam/map_pose_graph.hpp"
 
 #include <cmath>
 
-namespace semex::map {
+namespace semex::slam {
 
-slam::PoseGraph MapPoseGraph(const HybridMap& m) {
-  slam::PoseGraph g;
+using map::EdgeKind;
+using map::HybridMap;
+using map::ImageNode;
+using map::kTrVertexOffset;
+using map::MapEdge;
+using map::TransitionRegion;
+using map::TrObservation;
+
+PoseGraph MapPoseGraph(const HybridMap& m) {
+  PoseGraph g;
   for (const ImageNode& n : m.nodes) g.AddVertex(n.id, n.T_map_node, &n == &m.nodes.front());
   for (const MapEdge& e : m.edges) {
     if (e.kind == EdgeKind::kOdometry) g.AddEdge(e.from, e.to, e.T_from_to, e.information);
@@ -19,7 +27,7 @@ slam::PoseGraph MapPoseGraph(const HybridMap& m) {
   return g;
 }
 
-void ApplyPoseGraph(const slam::PoseGraph& g, HybridMap* m) {
+void ApplyPoseGraph(const PoseGraph& g, HybridMap* m) {
   for (ImageNode& n : m->nodes) {
     if (g.IndexOf(n.id) >= 0) n.T_map_node = g.Pose(n.id);
   }
@@ -34,4 +42,4 @@ void ApplyPoseGraph(const slam::PoseGraph& g, HybridMap* m) {
   }
 }
 
-}  // namespace semex::map
+}  // namespace semex::slam

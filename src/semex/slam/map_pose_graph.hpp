@@ -5,14 +5,14 @@
 #include "semex/map/hybrid_map.hpp"
 #include "semex/slam/pose_graph.hpp"
 
-namespace semex::map {
+namespace semex::slam {
 
 /// Nodes (initial guess `T_map_node`, the first one fixed), odometry edges, and every
 /// measured TR as a door-pose vertex (id kTrVertexOffset + TR id, initial guess from its first
 /// observation) linked to the nodes it was measured from. Loop edges are left out: each is the
 /// composition of two TR observations already in the graph.
-slam::PoseGraph MapPoseGraph(const HybridMap& map);
+PoseGraph MapPoseGraph(const map::HybridMap& map);
 /// Writes optimised poses back: nodes' T_map_node, TRs' midpoint, normal and endpoints.
-void ApplyPoseGraph(const slam::PoseGraph& graph, HybridMap* map);
+void ApplyPoseGraph(const PoseGraph& graph, map::HybridMap* map);
 
-}  // namespace semex::map
+}  // namespace semex::slam
