@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
+#include <vector>
 
 namespace semex::world {
 namespace {
@@ -35,6 +37,36 @@ TEST(GridPlanner, GoesAroundTheWallThroughTheGap) {
       EXPECT_GE(planner.Clearance(q), 0.25 - 1e-6);
     }
   }
+}
+
+// The distance field agrees with the planned path round the wall (8-connected, so a few per
+// cent longer than the shortcut path), stops at its bound, and leaves enclosed space infinite.
+TEST(GridPlanner, DistanceFieldMeasuresPathsAroundWalls) {
+  OccupancyGrid g = WallWithGap();
+  for (int ix = 140; ix <= 180; ++ix) {  // a closed 2 m box at x 7-9, y 2.5-4.5: unreachable inside
+    g.set(ix, 50, Cell::kOccupied);
+    g.set(ix, 90, Cell::kOccupied);
+  }
+  for (int iy = 50; iy <= 90; ++iy) {
+    g.set(140, iy, Cell::kOccupied);
+    g.set(180, iy, Cell::kOccupied);
+  }
+  const GridPlanner planner(g, PlannerConfig{});
+  std::vector<float> field;
+  planner.DistanceField({2, 1}, 100.0, &field);
+  ASSERT_EQ(field.size(), g.cells().size());
+  const double planned = GridPlanner::PathLength(*planner.Plan({2, 1}, {8, 1}));
+  const double d = planner.DistanceAt(field, {8, 1});
+  // The planner keeps its preferred clearance where it can, so its path is a little longer.
+  EXPECT_LE(d, planned + 0.05);
+  EXPECT_GE(d, 0.9 * planned);
+  EXPECT_NEAR(planner.DistanceAt(field, {3, 1}), 1.0, 0.06);
+  EXPECT_TRUE(std::isinf(planner.DistanceAt(field, {8.0, 3.5})));  // inside the box
+  planner.DistanceField({2, 1}, 5.0, &field);
+  EXPECT_TRUE(std::isinf(planner.DistanceAt(field, {8, 1})));         // beyond the bound
+  EXPECT_NEAR(planner.DistanceAt(field, {3, 1}), 1.0, 0.06);
+  // A goal next to the wall (inadmissible) reads the nearest admissible cell's value.
+  EXPECT_FALSE(std::isinf(planner.DistanceAt(field, {4.9, 1})));
 }
 
 TEST(GridPlanner, UnreachableGoalIsNullopt) {

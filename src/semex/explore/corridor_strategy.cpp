@@ -87,7 +87,7 @@ bool CorridorStrategy::StopsLeg(const Eigen::Vector2d& a, const Eigen::Vector2d&
   double width = -1.0;  // measured (a scan) once, when the first gap is crossed
   for (int k = s_.gaps.FirstCrossed(a, b, 1.0); k >= 0; k = s_.gaps.FirstCrossed(a, b, 1.0)) {
     const perception::Gap& g = s_.gaps.best(static_cast<size_t>(k));
-    if (width < 0.0) width = Width((b - a).normalized());
+    if (width < 0.0) width = s_.CorridorWidth((b - a).normalized());
     if (width <= 0.0 || g.width_m < s_.cfg.corridor.open_floor_fraction * width) return true;
     s_.Log("gap at (" + Session::Fmt(g.midpoint) + ") spans the corridor (" + Session::Fmt(g.width_m) + " of " + Session::Fmt(width) + " m): open floor");
     s_.gaps.SetOpenFloor(static_cast<size_t>(k));
@@ -98,13 +98,8 @@ bool CorridorStrategy::StopsLeg(const Eigen::Vector2d& a, const Eigen::Vector2d&
 
 Eigen::Vector2d CorridorStrategy::CentreOffset(const Eigen::Vector2d& dir) {
   double left = 0.0, right = 0.0;
-  if (!WallsBeside(dir, &left, &right)) return Eigen::Vector2d::Zero();
+  if (!s_.WallsBeside(dir, &left, &right)) return Eigen::Vector2d::Zero();
   return std::clamp(0.5 * (left - right), -1.0, 1.0) * Eigen::Vector2d(-dir.y(), dir.x());
-}
-
-double CorridorStrategy::Width(const Eigen::Vector2d& dir) {
-  double left = 0.0, right = 0.0;
-  return WallsBeside(dir, &left, &right) ? left + right : 0.0;
 }
 
 std::optional<FrontierSearch::Start> CorridorStrategy::Branch(const std::vector<Eigen::Vector2d>& tried) {
@@ -113,23 +108,6 @@ std::optional<FrontierSearch::Start> CorridorStrategy::Branch(const std::vector<
   q.min_m = s_.cfg.corridor.branch_min_m;
   q.min_width_m = s_.cfg.corridor.branch_min_width_m;
   return frontiers_.Reachable(tried, q);
-}
-
-bool CorridorStrategy::WallsBeside(const Eigen::Vector2d& dir, double* left_out, double* right_out) {
-  const Pose2 T = s_.motion.Pose();
-  const perception::GapDetection det = perception::DetectGaps(s_.robot.Scan(), T, Eigen::Matrix3d::Zero(), s_.gap_cfg);
-  const Eigen::Vector2d n(-dir.y(), dir.x());  // left of the way ahead
-  double left = 1e9, right = 1e9;
-  for (const perception::LineSegment& s : det.segments) {
-    const Pose2 R(0, 0, T.yaw());
-    if (s.segment.Length() < 1.0 || std::abs((R * s.direction).dot(dir)) < std::cos(10.0 * M_PI / 180.0)) continue;
-    const double lateral = (R * (0.5 * (s.segment.a + s.segment.b))).dot(n);
-    if (lateral > 0) left = std::min(left, lateral);
-    else right = std::min(right, -lateral);
-  }
-  *left_out = left;
-  *right_out = right;
-  return left <= 5.0 && right <= 5.0;
 }
 
 Eigen::Vector2d CorridorStrategy::DriveLeg(int construct, int* node, Eigen::Vector2d dir) {

@@ -42,13 +42,13 @@ int NextToCross(const std::vector<double>& from_robot, const std::vector<std::ve
 
 namespace internal {
 
-map::TransitionRegion* Crossing::ChooseNextToCross() {
+map::TransitionRegion* Crossing::ChooseNextToCross(const std::function<bool(const map::TransitionRegion&)>& among) {
   std::vector<map::TransitionRegion*> candidates;
   std::vector<double> from_here;
   const Eigen::Vector2d here = s_.motion.Position();
   const bool by_path = s_.cfg.cross.nearest_by_path;
   for (map::TransitionRegion& t : s_.result.map.trs) {
-    if (t.visited || t.status != map::TrStatus::kVerified) continue;
+    if (t.visited || t.status != map::TrStatus::kVerified || (among && !among(t))) continue;
     const slam::TrLoopDetector::Estimate& o = s_.loops.estimate(t.id);
     candidates.push_back(&t);
     from_here.push_back(by_path ? s_.nav.PathDistance(here, Session::ApproachPoint(o.midpoint, o.normal)) : (o.midpoint - here).norm());
@@ -138,7 +138,8 @@ bool Crossing::Cross(map::TransitionRegion* tr, int* construct, int* node) {
   const robot::Frame f = s_.robot.Sense();
   // Through a door not mapped from this side into a construct already explored (a loop
   // through rooms back into the corridor): that construct, not a new one to explore again.
-  const int known = KnownConstructAt(f.odometry.T_odom_robot.translation(), t.construct_a);
+  const Eigen::Vector2d beyond = f.odometry.T_odom_robot.translation();
+  const int known = known_ ? known_(beyond, t.construct_a) : KnownConstructAt(beyond, t.construct_a);
   std::vector<perception::ImageFeatures> features = s_.ClassifiedFeatures(f);
   if (known >= 0) {
     *construct = known;
@@ -148,11 +149,13 @@ bool Crossing::Cross(map::TransitionRegion* tr, int* construct, int* node) {
   }
   t.construct_b = *construct;
   s_.here_construct = *construct;
-  *node = s_.MakeNode(*construct, f, std::move(features));
+  *node = s_.MakeNode(*construct, f, std::move(features));  // may add TRs: `t` is looked up again
   // The opening as just seen from this side, from where the node stands (the robot only
   // turned in place since): the new construct's first node holds the TR too, so in the
   // graph the crossing is not the odometry edge alone (docs/exploration.md, "Graph").
-  if (seen_back && s_.cfg.graph.crossing_observation) s_.trs.AddFarSideObservation(&t, *node, *other);
+  if (seen_back && s_.cfg.graph.crossing_observation) {
+    s_.trs.AddFarSideObservation(&s_.result.map.trs[static_cast<size_t>(tr_id)], *node, *other);
+  }
   return true;
 }
 

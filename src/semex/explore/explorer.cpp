@@ -3,6 +3,7 @@
 #include "semex/explore/explorer.hpp"
 
 #include "semex/explore/internal/paper_policy.hpp"
+#include "semex/explore/internal/v2_policy.hpp"
 
 namespace semex::explore {
 
@@ -10,7 +11,11 @@ ExploreResult Explore(robot::Robot& robot, const perception::PlaceClassifier& cl
                       const perception::GapConfig& gap_config, const perception::GapTrackerConfig& tracker_config, bool keep_images,
                       const std::function<void(const ExploreProgress&)>& progress) {
   internal::Session session(robot, classifier, config, gap_config, tracker_config, keep_images, progress);
-  internal::PaperPolicy policy(session);
+  if (config.policy == Policy::kPaper) {
+    internal::PaperPolicy policy(session);
+    return policy.Run();
+  }
+  internal::V2Policy policy(session);
   return policy.Run();
 }
 

@@ -61,6 +61,9 @@ struct ExploreResult {
   int image_comparisons = 0;            ///< similarity evaluations made by loop detection at TRs
   long long image_comparisons_all_pairs = 0;  ///< had every new image been compared with every stored one
   std::vector<slam::OptimizationReport> optimizations;  ///< one per loop closure
+  /// Distance driven (odometry) under each activity the progress reports ("exploring",
+  /// "verifying a gap", "crossing TRn" as "crossing", ...) [m]
+  std::map<std::string, double> path_by_activity_m;
 };
 
 /// Whether gap `g`, measured now, can be the opening expected at `expected` (its midpoint as

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "semex/base/config.hpp"
+#include "semex/explore/view_check.hpp"
 #include "semex/slam/pose_graph.hpp"
 #include "semex/slam/tr_loop_detector.hpp"
 
@@ -196,10 +197,46 @@ void VisitConfig(GraphConfig& c, V&& v) {
   v.Section("optimizer", c.optimizer);
 }
 
+/// v2: one planner of pending work over the hybrid map (docs/exploration.md, "v2").
+struct V2Config {
+  double leg_m = 1.0;                    ///< drive at most this far before reading the map again and replanning [m]
+  double frontier_min_m = 0.8;           ///< a frontier of the robot's grid shorter than this is no work [m]
+  double frontier_min_unknown_m2 = 0.5;  ///< ...nor one with less never-seen space behind it [m^2]
+  double room_node_spacing_m = 1.8;      ///< rooms: a node where no node of the construct is this near [m] (corridors: corridor.node_spacing_m)
+  double scan_every_m = 0.3;             ///< while driving, a scan joins the grid and the gap book after this much travel [m]
+  double scan_every_rad = 0.5;           ///< ...or this much turning [rad]
+  ViewCheckConfig view;                  ///< a view that shows a gap this well verifies it without a stop
+  double reject_below = 0.25;            ///< such a view with P(TR) below this rejects the gap; between this and a TR label: stand before it
+  double complete_min_unknown_m2 = 4.0;  ///< complete when no reachable frontier has this much never-seen space behind it [m^2]
+  int max_frontier_resumes = 50;         ///< every TR visited: explore on from a reachable frontier at most this many times
+  double stall_time_s = 600.0;           ///< nothing new seen and nothing decided for this long ends the run, stalled [s]
+  double progress_timeout_s = 30.0;      ///< no progress towards a goal for this long: give it up [s]
+  double blacklist_radius_m = 0.5;       ///< a goal this near a given-up one is given up too [m]
+  bool unseen_first = true;              ///< the next TR: the tour over those with space never seen behind them first
+};
+
+template <typename V>
+void VisitConfig(V2Config& c, V&& v) {
+  v("leg_m", c.leg_m, "drive at most this far before reading the map again and replanning [m]", Between(0.2, 10));
+  v("frontier_min_m", c.frontier_min_m, "a frontier of the robot's grid shorter than this is no work [m]", NonNegative());
+  v("frontier_min_unknown_m2", c.frontier_min_unknown_m2, "...nor one with less never-seen space behind it [m^2]", NonNegative());
+  v("room_node_spacing_m", c.room_node_spacing_m, "rooms: a node where no node of the construct is this near [m]", Positive());
+  v("scan_every_m", c.scan_every_m, "while driving, a scan joins the grid and the gap book after this much travel [m]", AtLeast(0.05));
+  v("scan_every_rad", c.scan_every_rad, "...or this much turning [rad]", AtLeast(0.05));
+  v.Section("view", c.view);
+  v("reject_below", c.reject_below, "a view showing a gap with P(TR) below this rejects it; up to a TR label: stand before it", Fraction());
+  v("complete_min_unknown_m2", c.complete_min_unknown_m2, "complete when no reachable frontier has this much never-seen space behind it [m^2]", NonNegative());
+  v("max_frontier_resumes", c.max_frontier_resumes, "every TR visited: explore on from a reachable frontier at most this many times", NonNegative());
+  v("stall_time_s", c.stall_time_s, "nothing new seen and nothing decided for this long ends the run as stalled [s]", Positive());
+  v("progress_timeout_s", c.progress_timeout_s, "no progress towards a goal for this long: give it up [s]", Positive());
+  v("blacklist_radius_m", c.blacklist_radius_m, "a goal this near a given-up one is given up too [m]", NonNegative());
+  v("unseen_first", c.unseen_first, "the next TR: the tour over those with space never seen behind them first");
+}
+
 struct ExplorerConfig {
   Policy policy = Policy::kPaper;
   int max_nodes = 400;               ///< node budget of the whole exploration
-  double max_sim_time_s = 3000.0;    ///< time budget of the whole exploration [s]
+  double max_sim_time_s = 3000.0;    ///< time budget of the whole exploration (0: none) [s]
   RoomConfig room;
   CorridorConfig corridor;
   VerifyConfig verify;
@@ -207,13 +244,14 @@ struct ExplorerConfig {
   ResumeConfig resume;
   slam::TrLoopConfig loops;          ///< loop detection at TRs (paper Sec. III-D)
   GraphConfig graph;
+  V2Config v2;
 };
 
 template <typename V>
 void VisitConfig(ExplorerConfig& c, V&& v) {
   v("policy", c.policy, "which explorer drives: v2 (one planner of pending work) or the paper's strategies");
   v("max_nodes", c.max_nodes, "node budget of the whole exploration", AtLeast(1));
-  v("max_sim_time_s", c.max_sim_time_s, "time budget of the whole exploration [s]", Positive());
+  v("max_sim_time_s", c.max_sim_time_s, "time budget of the whole exploration (0: none; v2 ends a run that stalls) [s]", NonNegative());
   v.Section("room", c.room);
   v.Section("corridor", c.corridor);
   v.Section("verify", c.verify);
@@ -221,6 +259,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v.Section("resume", c.resume);
   v.Section("loops", c.loops);
   v.Section("graph", c.graph);
+  v.Section("v2", c.v2);
 }
 
 }  // namespace semex::explore

@@ -68,6 +68,11 @@ void TakeGeometry(const perception::Gap& g, map::TransitionRegion* tr) {
 }  // namespace
 
 void GapVerifier::VerifyGap(int construct, size_t k) {
+  struct Verifying {  // set for the call's duration, whichever way it returns
+    int* at;
+    Verifying(int* a, int k) : at(a) { *at = k; }
+    ~Verifying() { *at = -1; }
+  } verifying(&verifying_, static_cast<int>(k));
   const bool corridor = IsCorridor(s_.result.map.FindConstruct(construct)->label);
   const perception::Gap* seen = s_.gaps.SeenBy(k, construct);
   const bool own = s_.gaps.owner(k) == construct;
@@ -81,12 +86,7 @@ void GapVerifier::VerifyGap(int construct, size_t k) {
   }
   // A gap first seen from another construct is that construct's, unless it may close a loop.
   if (!own && candidate < 0) return;
-  map::TransitionRegion tr;
-  TakeGeometry(g, &tr);
-  tr.covariance = g.covariance;
-  tr.construct_a = construct;
-  tr.seen_from = s_.gaps.tracks()[k].nodes;
-  tr.closest_node = g.node_id;
+  const std::vector<int> seen_from = s_.gaps.tracks()[k].nodes;  // before the verification node joins them
   // Corridors skip verification (paper Sec. IV-A), but the robot still measures the TR up
   // close when loop detection needs its far-side image or the gap may close a loop.
   const bool approach = !corridor || s_.cfg.verify.peek_far_side || s_.cfg.verify.far_side_on_demand || candidate >= 0;
@@ -97,8 +97,10 @@ void GapVerifier::VerifyGap(int construct, size_t k) {
     measured = s_.Approach(g);
     if (measured) node = s_.MakeNode(construct, s_.robot.Sense());  // view 0 faces the gap
   }
+  map::TrStatus status = map::TrStatus::kVerified;
+  std::optional<perception::Classification> c;
   if (approach && !measured) {
-    tr.status = map::TrStatus::kUnreachable;
+    status = map::TrStatus::kUnreachable;
   } else {
     if (candidate >= 0) {
       // Loop detection, second step: the image facing the gap against the TR's far-side
@@ -112,16 +114,30 @@ void GapVerifier::VerifyGap(int construct, size_t k) {
         return;
       }
     }
-    if (corridor) {
-      tr.status = map::TrStatus::kVerified;
-    } else {
-      const perception::Classification c = s_.classifier.ClassifyFeatures(s_.node_features().front());
-      tr.verification_image = s_.result.map.FindNode(node)->views.front().image;
-      tr.verification_probabilities = c.probabilities;
-      tr.status = c.label == "TR" ? map::TrStatus::kVerified : map::TrStatus::kRejected;
-      if (tr.status == map::TrStatus::kRejected) s_.RejectTrack(k);
+    if (!corridor) {
+      c = s_.classifier.ClassifyFeatures(s_.node_features().front());
+      status = c->label == "TR" ? map::TrStatus::kVerified : map::TrStatus::kRejected;
     }
   }
+  const int id = RecordTr(construct, k, g, seen_from, measured, node, status, c ? &*c : nullptr);
+  if (status == map::TrStatus::kVerified && measured && s_.cfg.verify.peek_far_side) Peek(id, *measured, static_cast<int>(k));
+}
+
+int GapVerifier::RecordTr(int construct, size_t k, const perception::Gap& g, const std::vector<int>& seen_from,
+                          const std::optional<perception::Gap>& measured, int node, map::TrStatus status, const perception::Classification* c,
+                          size_t view) {
+  map::TransitionRegion tr;
+  TakeGeometry(g, &tr);
+  tr.covariance = g.covariance;
+  tr.construct_a = construct;
+  tr.seen_from = seen_from;
+  tr.closest_node = g.node_id;
+  tr.status = status;
+  if (c != nullptr) {
+    tr.verification_image = s_.result.map.FindNode(node)->views.at(view).image;
+    tr.verification_probabilities = c->probabilities;
+  }
+  if (status == map::TrStatus::kRejected) s_.RejectTrack(k);
   if (measured) {
     TakeGeometry(*measured, &tr);
     tr.observations.push_back(s_.Observe(node, *measured));
@@ -132,7 +148,7 @@ void GapVerifier::VerifyGap(int construct, size_t k) {
   s_.trs.AddTrack(id, static_cast<int>(k));
   if (s_.cfg.verify.far_side_on_demand && measured && tr.status == map::TrStatus::kVerified) s_.loops.SetNearLook(id, s_.node_features());
   s_.Log("gap at (" + Session::Fmt(g.midpoint) + ") -> TR" + std::to_string(id) + " " + map::ToString(tr.status));
-  if (tr.status == map::TrStatus::kVerified && measured && s_.cfg.verify.peek_far_side) Peek(id, *measured, static_cast<int>(k));
+  return id;
 }
 
 void GapVerifier::Peek(int tr_id, const perception::Gap& g, int track) {

@@ -4,6 +4,8 @@
 
 #include "semex/explore/internal/steps.hpp"
 
+#include <optional>
+
 #include "semex/slam/map_pose_graph.hpp"
 
 namespace semex::explore::internal {
@@ -38,13 +40,17 @@ void LoopCloser::CloseLoop(int tr_id, int construct, int node, const perception:
   t.loop_closed = true;
   t.loop_similarity = similarity;
   t.construct_b = construct;
-  const map::TrObservation first = t.observations.front();
+  const std::optional<map::TrObservation> first =
+      t.observations.empty() ? std::nullopt : std::optional<map::TrObservation>(t.observations.front());
   const map::TrObservation o = s_.trs.AddFarSideObservation(&t, node, measured);
   // The loop edge node -> node, for the map's topological layer (the optimiser uses the
-  // two observations through the TR vertex instead).
-  const Pose2 T_a_b = first.T_node_tr * o.T_node_tr.Inverse();
-  const Eigen::Matrix3d cov = first.information.inverse() + o.information.inverse();
-  s_.result.map.AddEdge(first.node, node, T_a_b, cov.inverse(), map::EdgeKind::kLoop);
+  // two observations through the TR vertex instead). A TR verified from a view, never
+  // measured from a node of its first side, has only its sightings in the graph.
+  if (first) {
+    const Pose2 T_a_b = first->T_node_tr * o.T_node_tr.Inverse();
+    const Eigen::Matrix3d cov = first->information.inverse() + o.information.inverse();
+    s_.result.map.AddEdge(first->node, node, T_a_b, cov.inverse(), map::EdgeKind::kLoop);
+  }
   s_.gaps.SetPassable(static_cast<size_t>(track), false);
   s_.trs.AddTrack(tr_id, track);
   ++s_.result.loops_closed;

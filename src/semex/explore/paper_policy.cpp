@@ -62,6 +62,7 @@ ExploreResult PaperPolicy::Run() {
                                                                                                   : Termination::kTimeBudget;
   s_.result.image_comparisons = s_.loops.comparisons();
   s_.result.path_length_m = s_.motion.distance_m();
+  s_.CloseActivity();
   return std::move(s_.result);
 }
 

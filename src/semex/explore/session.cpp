@@ -62,12 +62,24 @@ Session::Session(robot::Robot& robot, const perception::PlaceClassifier& classif
 void Session::Log(const std::string& s) { result.log.push_back(std::to_string(static_cast<int>(robot.Now())) + " s: " + s); }
 
 void Session::Report(const std::string& construct, const std::string& activity) {
+  // What the path went to: "crossing TR3" and "node 12" count as "crossing" and "node".
+  std::string kind = activity;
+  const size_t digit = kind.find_first_of("0123456789");
+  if (digit != std::string::npos) kind = kind.substr(0, digit);
+  while (!kind.empty() && (kind.back() == ' ' || kind.back() == 'R' || kind.back() == 'T')) kind.pop_back();
+  CloseActivity();
+  if (kind != "node") activity_ = kind;  // a node is made on the way: the activity goes on
   if (!progress_) return;
   progress_({construct, static_cast<int>(result.map.nodes.size()), static_cast<int>(result.map.trs.size()), robot.Now(), activity});
 }
 
+void Session::CloseActivity() {
+  if (!activity_.empty()) result.path_by_activity_m[activity_] += motion.distance_m() - activity_from_m_;
+  activity_from_m_ = motion.distance_m();
+}
+
 bool Session::Budget() const {
-  return robot.Now() > cfg.max_sim_time_s || result.map.nodes.size() >= static_cast<size_t>(cfg.max_nodes);
+  return (cfg.max_sim_time_s > 0.0 && robot.Now() > cfg.max_sim_time_s) || result.map.nodes.size() >= static_cast<size_t>(cfg.max_nodes);
 }
 
 std::string Session::PlaceLabel(const std::vector<std::vector<double>>& probs) const {
@@ -175,6 +187,7 @@ int Session::MakeNode(int construct, const robot::Frame& f, std::vector<percepti
   // drift (odometry's systematic turn error), and the robot keeps moving on anyway.
   Integrate(f.scan, T, id, true);
   Report(c.name, "node " + std::to_string(id));
+  if (node_made_) node_made_(id, f);
   return id;
 }
 
@@ -313,6 +326,23 @@ bool Session::ThroughDoor(const Eigen::Vector2d& mid, const Eigen::Vector2d& n, 
   motion.MarkNextStepCrossing();
   motion.Drive(start);
   return false;
+}
+
+bool Session::WallsBeside(const Eigen::Vector2d& dir, double* left_out, double* right_out) {
+  const Pose2 T = motion.Pose();
+  const perception::GapDetection det = perception::DetectGaps(robot.Scan(), T, Eigen::Matrix3d::Zero(), gap_cfg);
+  const Eigen::Vector2d n(-dir.y(), dir.x());  // left of the way ahead
+  double left = 1e9, right = 1e9;
+  for (const perception::LineSegment& s : det.segments) {
+    const Pose2 R(0, 0, T.yaw());
+    if (s.segment.Length() < 1.0 || std::abs((R * s.direction).dot(dir)) < std::cos(10.0 * M_PI / 180.0)) continue;
+    const double lateral = (R * (0.5 * (s.segment.a + s.segment.b))).dot(n);
+    if (lateral > 0) left = std::min(left, lateral);
+    else right = std::min(right, -lateral);
+  }
+  *left_out = left;
+  *right_out = right;
+  return left <= 5.0 && right <= 5.0;
 }
 
 map::TrObservation Session::Observe(int node, const perception::Gap& g) const { return trs.Observe(node, g); }

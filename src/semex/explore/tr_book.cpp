@@ -67,7 +67,9 @@ map::TrObservation TrBook::AddFarSideObservation(map::TransitionRegion* t, int n
 void TrBook::AddSightings(const GapBook& gaps, const slam::TrLoopDetector& loops) {
   if (!cfg_.graph.tr_sightings) return;
   for (map::TransitionRegion& t : map_.trs) {
-    if (t.observations.empty() || t.status != map::TrStatus::kVerified) continue;
+    // A TR verified from a camera view may have no observation yet: its sightings alone
+    // link it to the graph.
+    if (t.status != map::TrStatus::kVerified) continue;
     std::set<int> have;
     for (const map::TrObservation& o : t.observations) have.insert(o.node);
     for (const int k : tracks_[t.id]) {

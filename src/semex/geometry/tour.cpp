@@ -65,4 +65,61 @@ std::vector<int> ShortTour(const std::vector<std::vector<double>>& d) {
   return order;
 }
 
+std::vector<int> OpenTour(const std::vector<std::vector<double>>& d) {
+  const int n = static_cast<int>(d.size()) - 1;
+  std::vector<int> order;
+  std::vector<bool> used(static_cast<size_t>(std::max(0, n)), false);
+  int at = 0;
+  for (int k = 0; k < n; ++k) {
+    int best = -1;
+    for (int s = 0; s < n; ++s) {
+      if (used[static_cast<size_t>(s)]) continue;
+      if (best < 0 || d[static_cast<size_t>(at)][static_cast<size_t>(s + 1)] < d[static_cast<size_t>(at)][static_cast<size_t>(best + 1)]) best = s;
+    }
+    used[static_cast<size_t>(best)] = true;
+    order.push_back(best);
+    at = best + 1;
+  }
+  double length = TourLength(d, order);
+  // With asymmetric costs a reversed run changes the cost of every step inside it, so each
+  // candidate is judged on the whole tour (n is a few dozen at most: cheap).
+  auto try_order = [&](const std::vector<int>& trial) {
+    const double l = TourLength(d, trial);
+    if (l < length - 1e-9) {
+      order = trial;
+      length = l;
+      return true;
+    }
+    return false;
+  };
+  for (int round = 0; round < 100; ++round) {
+    bool improved = false;
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        std::vector<int> trial = order;
+        std::reverse(trial.begin() + i, trial.begin() + j + 1);
+        improved = try_order(trial) || improved;
+      }
+    }
+    for (int run = 1; run <= 3; ++run) {
+      for (int i = 0; i + run <= n; ++i) {
+        std::vector<int> rest = order;
+        const std::vector<int> moved(rest.begin() + i, rest.begin() + i + run);
+        rest.erase(rest.begin() + i, rest.begin() + i + run);
+        for (int k = 0; k <= static_cast<int>(rest.size()); ++k) {
+          if (k == i) continue;
+          std::vector<int> trial = rest;
+          trial.insert(trial.begin() + k, moved.begin(), moved.end());
+          if (try_order(trial)) {
+            improved = true;
+            break;
+          }
+        }
+      }
+    }
+    if (!improved) break;
+  }
+  return order;
+}
+
 }  // namespace semex::geometry

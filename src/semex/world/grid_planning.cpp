@@ -114,6 +114,47 @@ bool GridPlanner::LineAdmissible(const Eigen::Vector2d& a, const Eigen::Vector2d
   return true;
 }
 
+void GridPlanner::DistanceField(const Eigen::Vector2d& start, double max_m, std::vector<float>* out) const {
+  const float inf = std::numeric_limits<float>::infinity();
+  out->assign(grid_.cells().size(), inf);
+  const auto s = NearestAdmissible(grid_.WorldToCell(start));
+  if (!s) return;
+  const int w = grid_.width();
+  const double res = grid_.resolution();
+  using Entry = std::pair<float, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  const int si = static_cast<int>(grid_.Index(s->x(), s->y()));
+  (*out)[static_cast<size_t>(si)] = 0.f;
+  open.push({0.f, si});
+  const int dx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, dy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  while (!open.empty()) {
+    const auto [c, cur] = open.top();
+    open.pop();
+    if (c > (*out)[static_cast<size_t>(cur)]) continue;  // a stale entry
+    const int cx = cur % w, cy = cur / w;
+    for (int k = 0; k < 8; ++k) {
+      const int x = cx + dx[k], y = cy + dy[k];
+      if (!grid_.InBounds(x, y)) continue;
+      const size_t ni = grid_.Index(x, y);
+      if (clearance_m_[ni] < config_.robot_radius_m) continue;
+      const float next = c + static_cast<float>(res * (k < 4 ? 1.0 : M_SQRT2));
+      if (next < (*out)[ni] && next <= max_m) {
+        (*out)[ni] = next;
+        open.push({next, static_cast<int>(ni)});
+      }
+    }
+  }
+}
+
+double GridPlanner::DistanceAt(const std::vector<float>& field, const Eigen::Vector2d& p) const {
+  const Eigen::Vector2i c = grid_.WorldToCell(p);
+  if (grid_.InBounds(c.x(), c.y()) && clearance_m_[grid_.Index(c.x(), c.y())] >= config_.robot_radius_m) {
+    return field[grid_.Index(c.x(), c.y())];
+  }
+  const auto a = NearestAdmissible(c);
+  return a ? field[grid_.Index(a->x(), a->y())] : std::numeric_limits<double>::infinity();
+}
+
 double GridPlanner::PathLength(const std::vector<Eigen::Vector2d>& path) {
   double len = 0.0;
   for (size_t i = 1; i < path.size(); ++i) len += (path[i] - path[i - 1]).norm();

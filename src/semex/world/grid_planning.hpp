@@ -56,6 +56,14 @@ class GridPlanner {
   std::optional<std::vector<Eigen::Vector2d>> Plan(const Eigen::Vector2d& start,
                                                    const Eigen::Vector2d& goal,
                                                    PlanWorkspace* workspace = nullptr) const;
+  /// Path lengths [m] from `start` to every cell the robot can reach from it: 8-connected
+  /// over admissible cells (Plan's moves, without its clearance cost), up to `max_m` (cells
+  /// not reached within it: infinity). A start inside the clearance margin is moved as Plan
+  /// moves it; none within 0.5 m: every cell infinite. `out` gets one value per grid cell.
+  void DistanceField(const Eigen::Vector2d& start, double max_m, std::vector<float>* out) const;
+  /// A DistanceField's value at `p`: at its cell, or (the cell not admissible: a goal next to
+  /// a wall) at the nearest admissible cell within 0.5 m; infinity when there is none.
+  double DistanceAt(const std::vector<float>& field, const Eigen::Vector2d& p) const;
   /// Length of a polyline [m].
   static double PathLength(const std::vector<Eigen::Vector2d>& path);
   /// Clearance (distance to the nearest obstacle) at a point [m].

@@ -70,14 +70,9 @@ class CorridorStrategy {
   /// (corridor.open_floor_fraction of the wall-to-wall width) is open floor -- the wall ends
   /// of two doors facing each other across the corridor, seen in line -- and is struck off.
   bool StopsLeg(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
-  /// Distances to the nearest wall lines parallel to `dir` on either side (left of the way
-  /// ahead, right of it), from the current scan; false unless both are within 5 m.
-  bool WallsBeside(const Eigen::Vector2d& dir, double* left_out, double* right_out);
   /// How far, and which way, the corridor's centre line lies from the robot: halfway between
   /// the nearest wall lines either side; zero unless both are seen. At most 1 m.
   Eigen::Vector2d CentreOffset(const Eigen::Vector2d& dir);
-  /// Wall-to-wall width across `dir` where the robot is; 0 unless both walls are seen.
-  double Width(const Eigen::Vector2d& dir);
   /// A branch not driven yet: a frontier of the confined grid the robot can reach and fit
   /// into by a way as wide as a corridor (FrontierSearch). `tried`: starts tried before.
   std::optional<FrontierSearch::Start> Branch(const std::vector<Eigen::Vector2d>& tried);

@@ -64,7 +64,11 @@ class Session {
 
   // ---- Shared steps ----
   void Log(const std::string& s);
+  /// Progress to the caller's callback; the distance driven since the last report counts to
+  /// the activity reported then (ExploreResult::path_by_activity_m).
   void Report(const std::string& construct, const std::string& activity);
+  /// The distance driven since the last report counted (the run's end).
+  void CloseActivity();
   /// The node or time budget is used up.
   bool Budget() const;
 
@@ -90,6 +94,9 @@ class Session {
   std::vector<perception::ImageFeatures> ClassifiedFeatures(const robot::Frame& f) const;
   /// The newest node's classified views' features, view 0 first.
   const std::vector<perception::ImageFeatures>& node_features() const { return node_features_; }
+  /// Called with every node made and the frame it was made from (after it joined the map).
+  /// The hook may add TRs to the map: whoever makes a node holds TRs by id across it.
+  void OnNodeMade(std::function<void(int node, const robot::Frame& f)> hook) { node_made_ = std::move(hook); }
   /// An image stored with the map (io writes it): "images/<name>".
   std::string SaveImage(const robot::Image& im, const std::string& name);
   /// A new image stored: what comparing every new image with every stored one would cost.
@@ -153,6 +160,15 @@ class Session {
   /// The door's pose in node `node`'s frame, from a gap measured where the node stands.
   map::TrObservation Observe(int node, const perception::Gap& g) const;
 
+  /// Distances to the nearest wall lines parallel to `dir` on either side (left of the way
+  /// ahead, right of it), from a scan taken now; false unless both are within 5 m.
+  bool WallsBeside(const Eigen::Vector2d& dir, double* left_out, double* right_out);
+  /// Wall-to-wall width across `dir` where the robot is; 0 unless both walls are seen.
+  double CorridorWidth(const Eigen::Vector2d& dir) {
+    double left = 0.0, right = 0.0;
+    return WallsBeside(dir, &left, &right) ? left + right : 0.0;
+  }
+
   /// Every track into the log (the run's end).
   void LogTracks();
 
@@ -166,6 +182,9 @@ class Session {
   std::map<int, std::vector<FarPoint>> far_;        ///< by node
   std::vector<perception::ImageFeatures> node_features_;
   long long stored_images_ = 0;
+  std::function<void(int, const robot::Frame&)> node_made_;
+  std::string activity_;            ///< the activity last reported, without its TR or node number
+  double activity_from_m_ = 0.0;    ///< the distance driven when it was reported
 };
 
 }  // namespace semex::explore::internal

@@ -4,6 +4,7 @@
 // construct (Sec. III-A), and the search for frontiers of the robot's grid that the robot can
 // reach and fit into (our extensions). The policies (paper_policy.hpp, v2_policy.hpp) call them.
 
+#include <functional>
 #include <optional>
 #include <set>
 #include <vector>
@@ -44,6 +45,8 @@ class GapVerifier {
   /// re-measure it, classify the view facing it (corridors: no classification, Sec. IV-A),
   /// and first of all check whether it is a TR mapped from elsewhere (a loop, Sec. III-D).
   void VerifyGap(int construct, size_t k);
+  /// The track VerifyGap is verifying now (a node it makes may be seen by others), or -1.
+  int verifying() const { return verifying_; }
   /// A corridor's doors in its side walls, to verify as the robot drives past them
   /// (corridor.verify_in_passing; docs/exploration.md step 4): the gaps this construct found
   /// itself and has not made TRs of, whose stand point lies along the way from 0.5 m behind
@@ -51,6 +54,15 @@ class GapVerifier {
   /// normal is across the way, nearest along the way first, not those in `passed`.
   std::vector<size_t> GapsInPassing(int construct, const Eigen::Vector2d& dir, double ahead_m, double lateral_m,
                                     const std::set<int>& passed) const;
+  /// The TR (or rejected gap, or gap that could not be reached) made of track k of
+  /// `construct`, seen there as `g` from the nodes `seen_from`: its geometry as `measured` when it was re-measured at node
+  /// `node` (which then observes it), its status, and with a classification `c` the view it
+  /// came from (view `view` of `node`) and its probabilities. With verify.far_side_on_demand a
+  /// verified TR measured at a node keeps the node's views (the newest node's) as its near
+  /// look. Returns the TR's id.
+  int RecordTr(int construct, size_t k, const perception::Gap& g, const std::vector<int>& seen_from,
+               const std::optional<perception::Gap>& measured, int node, map::TrStatus status, const perception::Classification* c,
+               size_t view = 0);
 
  private:
   /// Paper Sec. III-B: "the robot moves through the gap (TR), turns 180 deg and takes an image
@@ -59,6 +71,7 @@ class GapVerifier {
 
   Session& s_;
   LoopCloser& loops_;
+  int verifying_ = -1;
 };
 
 /// Crossing to the next construct (crossing.cpp).
@@ -69,7 +82,8 @@ class Crossing {
   /// The unvisited verified TR to cross next: the nearest (by planned path with
   /// cross.nearest_by_path), or with cross.by_tour the first of a short open tour from here
   /// over every unvisited verified TR. Null when none is left.
-  map::TransitionRegion* ChooseNextToCross();
+  /// `among`: only the TRs it accepts (none: all).
+  map::TransitionRegion* ChooseNextToCross(const std::function<bool(const map::TransitionRegion&)>& among = {});
   /// Goes to `goal` in construct `goal_construct`: on a planned path when the grid has one,
   /// otherwise construct by construct through visited TRs (the semantic graph as the route),
   /// driving through each doorway by the laser.
@@ -80,11 +94,15 @@ class Crossing {
   /// The explored construct (other than `except`) with a node within cross.reenter_radius_m
   /// of `p` in plain view (no gap line, no wall between), or -1.
   int KnownConstructAt(const Eigen::Vector2d& p, int except) const;
+  /// Replaces KnownConstructAt in Cross: `known(p, except)` gives the explored construct the
+  /// space at `p` belongs to, or -1 (empty: KnownConstructAt).
+  void SetKnownConstructRule(std::function<int(const Eigen::Vector2d&, int)> known) { known_ = std::move(known); }
 
  private:
   Session& s_;
   LoopCloser& loops_;
   const std::set<int>& explored_;
+  std::function<int(const Eigen::Vector2d&, int)> known_;
 };
 
 /// Frontiers of the robot's grid that it can reach and fit into (frontier_search.cpp).

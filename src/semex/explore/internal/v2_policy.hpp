@@ -1,0 +1,133 @@
+#pragma once
+// Explorer v2 (`explore: {policy: v2}`; docs/exploration.md, "v2"): one planner of pending
+// work over the hybrid map. Inside the construct the robot is in, every piece of pending work
+// -- a frontier of its own grid with never-seen space behind it, a gap to verify, a loop check
+// -- is a stop of a short open tour from where the robot is (geometry::OpenTour over planned
+// distances), planned again after every leg. The paper's rule stays a constraint: the current
+// construct's work before any crossing (its gap lines are walls to the planner). A gap that a
+// camera view already shows near, centred and square (ViewOfGap) is verified from that view;
+// the robot stands before a gap only when no view qualifies or the view's class is
+// uncertain. Across constructs the next TR is the first of a tour over the TRs with space
+// never seen behind them (then the rest), and the run ends complete only when no reachable
+// frontier of the robot's grid has more than a set area never seen behind it.
+
+#include <memory>
+#include <set>
+#include <vector>
+
+#include "semex/explore/internal/paper_policy.hpp"
+#include "semex/explore/internal/steps.hpp"
+
+namespace semex::explore::internal {
+
+/// What is pending in a construct.
+enum class WorkKind { kFrontier, kVerify, kLoopCheck };
+
+/// One piece of pending work: where the robot goes for it.
+struct Work {
+  WorkKind kind = WorkKind::kFrontier;
+  Eigen::Vector2d goal = Eigen::Vector2d::Zero();  ///< odometry frame
+  size_t track = 0;                                ///< kVerify, kLoopCheck: the gap's track
+};
+
+/// The order to do `work` in from `robot`: the first stop of a short open tour
+/// (geometry::OpenTour) with `from_robot[i]` the planned distance to work i (infinite: not
+/// reachable, left out) and straight lines between the stops. -1 when none is reachable.
+int FirstOfTour(const std::vector<Work>& work, const std::vector<double>& from_robot);
+
+class V2Policy {
+ public:
+  explicit V2Policy(Session& s);
+  ~V2Policy();
+  V2Policy(const V2Policy&) = delete;
+  V2Policy& operator=(const V2Policy&) = delete;
+  ExploreResult Run();
+
+ private:
+  // ---- The construct the robot is in (v2_policy.cpp) ----
+  /// Every piece of work of `construct`, in tour order, until none is left.
+  void ExploreConstruct(int construct, int* node);
+  /// The grid the construct is explored on: what the laser has seen with every gap line a
+  /// wall, its planner (through unknown space, as frontier exploration plans), and the planned
+  /// distances from the robot.
+  void RefreshGrid();
+  std::vector<Work> ConstructWork(int construct);
+  /// One step of work `w`: its action when the robot is there, otherwise a leg towards it.
+  void Pursue(const Work& w, int construct, int* node);
+  /// A leg of at most v2.leg_m along the planned path to `goal`; true when the robot got to
+  /// the goal. A goal with no path or no progress is given up (blacklisted).
+  bool LegTowards(const Eigen::Vector2d& goal, int construct, int* node);
+  /// A node here when no node of `construct` is within the node spacing.
+  void NodeIfFar(int construct, int* node);
+  bool Blacklisted(const Eigen::Vector2d& p) const;
+  void GiveUp(const Eigen::Vector2d& p, const char* why);
+
+  // ---- Gaps (v2_verification.cpp) ----
+  /// The gaps `construct` still has to decide: seen directly, its own (or a loop candidate),
+  /// neither open floor nor rejected nor a TR it knows.
+  std::vector<size_t> Undecided(int construct);
+  /// A node was made: its classified views decide every undecided gap one of them shows.
+  void DecideFromViews(int node, const robot::Frame& f);
+  /// The robot stands where a view of the gap would show it (ViewOfGap from here, turned to
+  /// face it), with nothing in the way on its grid.
+  bool InView(const perception::Gap& g) const;
+  /// Gaps the robot has in view from where it is: turns to face each and makes a node, whose
+  /// view decides it (DecideFromViews); those it leaves uncertain wait for a stand.
+  void VerifyFromHere(int construct, int* node);
+  /// Corridors: a gap across the way about as wide as the corridor is open floor (the wall
+  /// ends of two doors facing each other), struck off once, when seen from nearby.
+  void StrikeOpenFloor(int construct);
+  /// The construct's gaps left undecided when its work is done: verified standing before them.
+  void VerifyTheRest(int construct);
+
+  // ---- Across constructs ----
+  /// Whether the robot's grid shows space never seen behind TR `t` (beyond its line, from
+  /// the side it was mapped from): unknown there, or a frontier in the free space seen there.
+  bool UnseenBehind(const map::TransitionRegion& t) const;
+  /// Every TR visited: a reachable frontier of the grid with unseen space behind it, driven
+  /// to; its space is explored on as the construct it lies in. False when there is none.
+  bool ResumeAtFrontier(int* construct, int* node);
+  /// The explored construct (not `except`) whose space `p` is in: one with a node in plain
+  /// view within cross.reenter_radius_m (Crossing::KnownConstructAt), else one whose nodes the
+  /// robot's grid connects to `p` without crossing a gap line (one construct per space). -1.
+  int KnownSpaceAt(const Eigen::Vector2d& p, int except);
+  /// The budget or the stall guard ends the run.
+  bool Ended();
+
+  Session& s_;
+  LoopCloser loops_;
+  GapVerifier verifier_;
+  std::set<int> explored_;
+  Crossing crossing_;
+  FrontierSearch frontiers_;
+  CorridorStrategy corridor_;   ///< corridors first go along their axis to both ends (paper Sec. IV)
+
+  world::OccupancyGrid seen_;   ///< what the laser has seen (SeenGrid)
+  world::OccupancyGrid grid_;   ///< seen_ with every gap line a wall
+  std::unique_ptr<world::GridPlanner> planner_;  ///< on grid_, through unknown cells
+  world::PlanWorkspace workspace_;
+  std::vector<float> field_;    ///< planned distances from the robot on planner_
+
+  /// (construct, track): gaps the construct made TRs of, rejected, checked for a loop, or
+  /// found to be a TR it knows
+  std::set<std::pair<int, size_t>> decided_;
+  /// (construct, track): gaps a view left uncertain, verified standing before them
+  std::set<std::pair<int, size_t>> stand_;
+  std::set<size_t> checked_open_floor_;
+  std::vector<Eigen::Vector2d> blacklist_;
+  Eigen::Vector2d goal_ = Eigen::Vector2d::Constant(1e9);  ///< the goal driven to
+  double best_remaining_ = 0.0, last_progress_s_ = 0.0;
+  bool reached_once_ = false;
+  std::vector<Eigen::Vector2d> resume_tried_;
+  int resumes_ = 0;
+
+  bool streaming_ = true;       ///< scans streamed while driving join the grid and the gap book
+  bool have_streamed_ = false;
+  Pose2 last_streamed_;
+  double last_change_s_ = 0.0;  ///< when something new was last seen or decided
+  double free_area_m2_ = 0.0;
+  size_t decided_count_ = 0;
+  std::optional<Termination> ended_;
+};
+
+}  // namespace semex::explore::internal

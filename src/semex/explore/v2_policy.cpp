@@ -1,0 +1,389 @@
+// Explorer v2's main loop and the construct the robot is in (docs/exploration.md, "v2"): the
+// pending work of the construct ordered by a short tour and done a leg at a time, then the
+// next TR, then exploring on from reachable frontiers, until the run is complete.
+
+#include "semex/explore/internal/v2_policy.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "semex/explore/frontier_explorer.hpp"
+#include "semex/geometry/segment2.hpp"
+#include "semex/geometry/tour.hpp"
+
+namespace semex::explore::internal {
+namespace {
+
+// Whether at least `min_m2` of never seen space lies next to frontier `f` of `g`: the unknown
+// cells 4-connected to the unknown neighbours of its cells (the grid's border counts as
+// unknown going on).
+bool UnknownNextTo(const world::OccupancyGrid& g, const Frontier& f, double min_m2) {
+  const size_t need = static_cast<size_t>(std::ceil(min_m2 / (g.resolution() * g.resolution())));
+  if (need == 0) return true;
+  std::set<std::pair<int, int>> seen;
+  std::vector<Eigen::Vector2i> todo;
+  for (const Eigen::Vector2d& p : f.cells) {
+    const Eigen::Vector2i c = g.WorldToCell(p);
+    for (const Eigen::Vector2i& d : {Eigen::Vector2i(1, 0), Eigen::Vector2i(-1, 0), Eigen::Vector2i(0, 1), Eigen::Vector2i(0, -1)}) {
+      const Eigen::Vector2i n = c + d;
+      if (!g.InBounds(n.x(), n.y())) return true;
+      if (g.at(n.x(), n.y()) == world::Cell::kUnknown && seen.insert({n.x(), n.y()}).second) todo.push_back(n);
+    }
+  }
+  while (!todo.empty() && seen.size() < need) {
+    const Eigen::Vector2i c = todo.back();
+    todo.pop_back();
+    for (const Eigen::Vector2i& d : {Eigen::Vector2i(1, 0), Eigen::Vector2i(-1, 0), Eigen::Vector2i(0, 1), Eigen::Vector2i(0, -1)}) {
+      const Eigen::Vector2i n = c + d;
+      if (!g.InBounds(n.x(), n.y())) return true;
+      if (g.at(n.x(), n.y()) == world::Cell::kUnknown && seen.insert({n.x(), n.y()}).second) todo.push_back(n);
+    }
+  }
+  return seen.size() >= need;
+}
+
+}  // namespace
+
+int FirstOfTour(const std::vector<Work>& work, const std::vector<double>& from_robot) {
+  std::vector<size_t> reachable;
+  for (size_t i = 0; i < work.size(); ++i) {
+    if (std::isfinite(from_robot[i])) reachable.push_back(i);
+  }
+  if (reachable.empty()) return -1;
+  const size_t n = reachable.size();
+  std::vector<std::vector<double>> d(n + 1, std::vector<double>(n + 1, 0.0));
+  for (size_t a = 0; a < n; ++a) {
+    d[0][a + 1] = from_robot[reachable[a]];
+    d[a + 1][0] = from_robot[reachable[a]];
+    for (size_t b = 0; b < n; ++b) d[a + 1][b + 1] = (work[reachable[a]].goal - work[reachable[b]].goal).norm();
+  }
+  return static_cast<int>(reachable[static_cast<size_t>(geometry::OpenTour(d).front())]);
+}
+
+V2Policy::V2Policy(Session& s)
+    : s_(s), loops_(s), verifier_(s, loops_), crossing_(s, loops_, explored_), frontiers_(s), corridor_(s, verifier_, frontiers_) {
+  s_.OnNodeMade([this](int node, const robot::Frame& f) { DecideFromViews(node, f); });
+  crossing_.SetKnownConstructRule([this](const Eigen::Vector2d& p, int except) { return KnownSpaceAt(p, except); });
+  // The laser's stream while the robot drives: every scan_every_m or scan_every_rad of motion
+  // a scan joins the grid and the gap book (doors are seen from many angles on the way, and
+  // the grid the next leg is planned on is up to date).
+  s_.robot.SetScanListener([this](const robot::LaserScan& scan, const robot::Odometry& odometry) {
+    if (!streaming_) return;
+    const Pose2& T = odometry.T_odom_robot;
+    if (have_streamed_) {
+      const Pose2 d = last_streamed_.Between(T);
+      if (d.translation().norm() < s_.cfg.v2.scan_every_m && std::abs(d.yaw()) < s_.cfg.v2.scan_every_rad) return;
+    }
+    have_streamed_ = true;
+    last_streamed_ = T;
+    s_.Integrate(scan, T, s_.last_node);
+  });
+}
+
+V2Policy::~V2Policy() {
+  s_.robot.SetScanListener(nullptr);
+  s_.OnNodeMade(nullptr);
+}
+
+ExploreResult V2Policy::Run() {
+  const robot::Frame first = s_.robot.Sense();
+  if (!first.views.empty()) {
+    const robot::CameraIntrinsics& K = first.views.front().intrinsics;
+    s_.result.map.camera = {K.width, K.height, K.fx, K.fy, K.cx, K.cy, s_.robot.Info().camera_height_m};
+  }
+  s_.chain.Start(first.odometry.T_odom_robot.yaw());
+  std::vector<perception::ImageFeatures> first_features = s_.ClassifiedFeatures(first);
+  int construct = s_.OpenConstruct(first_features, -1);
+  s_.here_construct = construct;
+  int node = s_.MakeNode(construct, first, std::move(first_features));
+  // The laser sees its front half: one look all round before the first decision.
+  for (int k = 0; k < 2; ++k) {
+    s_.motion.Rotate(M_PI);
+    s_.ScanHere();
+  }
+  last_change_s_ = s_.robot.Now();
+  while (!Ended()) {
+    s_.Report(s_.result.map.FindConstruct(construct)->name, "exploring");
+    ExploreConstruct(construct, &node);
+    explored_.insert(construct);
+    if (Ended()) break;
+    RefreshGrid();
+    map::TransitionRegion* next =
+        crossing_.ChooseNextToCross(s_.cfg.v2.unseen_first ? [this](const map::TransitionRegion& t) { return UnseenBehind(t); }
+                                                           : std::function<bool(const map::TransitionRegion&)>{});
+    if (next == nullptr && s_.cfg.v2.unseen_first) next = crossing_.ChooseNextToCross();
+    if (next != nullptr) {
+      const int tr_id = next->id;  // crossing makes nodes, which may add TRs: by id from here on
+      streaming_ = false;          // through the door by the laser: what it sees there is the next construct's
+      const bool crossed = crossing_.Cross(next, &construct, &node);
+      streaming_ = true;
+      if (!crossed) {
+        s_.result.map.trs[static_cast<size_t>(tr_id)].status = map::TrStatus::kUnreachable;
+        s_.Log("TR" + std::to_string(tr_id) + " unreachable");
+      }
+      continue;
+    }
+    if (ResumeAtFrontier(&construct, &node)) continue;
+    ended_ = Termination::kComplete;
+  }
+  streaming_ = false;
+  s_.LogTracks();
+  if (s_.result.loops_closed > 0 || s_.cfg.graph.tr_sightings) loops_.OptimizeMap();
+  s_.result.terminated = *ended_;
+  s_.result.image_comparisons = s_.loops.comparisons();
+  s_.result.path_length_m = s_.motion.distance_m();
+  s_.CloseActivity();
+  return std::move(s_.result);
+}
+
+bool V2Policy::Ended() {
+  if (ended_) return true;
+  if (s_.cfg.max_sim_time_s > 0.0 && s_.robot.Now() > s_.cfg.max_sim_time_s) {
+    ended_ = Termination::kTimeBudget;
+  } else if (s_.result.map.nodes.size() >= static_cast<size_t>(s_.cfg.max_nodes)) {
+    ended_ = Termination::kNodeBudget;
+  } else {
+    // The stall guard: a run that neither sees anything new nor decides anything for the stall
+    // time is going round in circles.
+    const double free = s_.mapper.FreeArea();
+    const size_t decided = decided_.size() + s_.result.map.trs.size();
+    if (free > free_area_m2_ + 0.5 || decided != decided_count_) {
+      free_area_m2_ = std::max(free_area_m2_, free);
+      decided_count_ = decided;
+      last_change_s_ = s_.robot.Now();
+    } else if (s_.robot.Now() - last_change_s_ > s_.cfg.v2.stall_time_s) {
+      ended_ = Termination::kStalled;
+      s_.Log("nothing new for " + Session::Fmt(s_.cfg.v2.stall_time_s) + " s: stalled");
+    }
+  }
+  return ended_.has_value();
+}
+
+void V2Policy::RefreshGrid() {
+  seen_ = s_.mapper.SeenGrid();
+  grid_ = s_.gaps.WithLines(seen_, true, s_.motion.trail());
+  world::PlannerConfig pc = s_.nav.OpenConfig();
+  pc.max_clearance_m = pc.PlanningClearance();
+  if (planner_) {
+    planner_->Update(grid_);
+  } else {
+    planner_ = std::make_unique<world::GridPlanner>(grid_, pc);
+  }
+  planner_->DistanceField(s_.motion.Position(), std::numeric_limits<double>::infinity(), &field_);
+}
+
+void V2Policy::ExploreConstruct(int construct, int* node) {
+  s_.current_construct = s_.here_construct = construct;
+  // A corridor is driven along its axis to both ends first (paper Sec. IV), its doors
+  // measured in passing: a frontier explorer sees a corridor's far end, and the doors along
+  // it, from its middle, and sees those only edge-on, too obliquely to find them as gaps.
+  if (!explored_.count(construct) && IsCorridor(s_.result.map.FindConstruct(construct)->label)) corridor_.Explore(construct, node);
+  while (!Ended()) {
+    RefreshGrid();
+    StrikeOpenFloor(construct);
+    VerifyFromHere(construct, node);
+    const std::vector<Work> work = ConstructWork(construct);
+    std::vector<double> from_robot;
+    for (const Work& w : work) from_robot.push_back(planner_->DistanceAt(field_, w.goal));
+    const int first = FirstOfTour(work, from_robot);
+    if (first < 0) break;
+    Pursue(work[static_cast<size_t>(first)], construct, node);
+  }
+  if (!Ended()) VerifyTheRest(construct);
+}
+
+std::vector<Work> V2Policy::ConstructWork(int construct) {
+  std::vector<Work> work;
+  const V2Config& c = s_.cfg.v2;
+  const Eigen::Vector2d here = s_.motion.Position();
+  const int min_cells = std::max(1, static_cast<int>(std::ceil(c.frontier_min_m / grid_.resolution())));
+  for (const Frontier& f : FindFrontiers(grid_, here, min_cells)) {
+    // The cell nearest the frontier's centroid that the robot fits on (as frontier
+    // exploration drives to), with never-seen space behind it, not given up.
+    std::optional<Eigen::Vector2d> goal;
+    double best = std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector2d& p : f.cells) {
+      if ((p - f.centroid).squaredNorm() < best && planner_->Admissible(p)) {
+        best = (p - f.centroid).squaredNorm();
+        goal = p;
+      }
+    }
+    if (!goal) goal = f.goal;
+    if (Blacklisted(*goal) || !UnknownNextTo(grid_, f, c.frontier_min_unknown_m2)) continue;
+    work.push_back({WorkKind::kFrontier, *goal, 0});
+  }
+  for (const size_t k : Undecided(construct)) {
+    const perception::Gap g = s_.gaps.SeenHere(k, construct);
+    double nis = 0.0;
+    int closest = -1;
+    const bool loop = s_.loops.Candidate(*s_.gaps.SeenBy(k, construct), construct, s_.result.map, s_.chain, &nis, &closest) >= 0;
+    const Eigen::Vector2d stand = s_.StandPoint(g);
+    if (Blacklisted(stand)) continue;
+    work.push_back({loop ? WorkKind::kLoopCheck : WorkKind::kVerify, stand, k});
+  }
+  return work;
+}
+
+void V2Policy::Pursue(const Work& w, int construct, int* node) {
+  if (w.kind == WorkKind::kLoopCheck || (w.kind == WorkKind::kVerify && stand_.count({construct, w.track}))) {
+    // Loop checks and gaps a view left uncertain: standing before them (paper Sec. III-B, D).
+    // The drive there is leg by leg like any other; the stand itself is gap verification's.
+    if ((s_.motion.Position() - w.goal).norm() > s_.cfg.v2.leg_m && !LegTowards(w.goal, construct, node)) return;
+    s_.Report(s_.result.map.FindConstruct(construct)->name, w.kind == WorkKind::kLoopCheck ? "loop check" : "verifying a gap");
+    streaming_ = false;  // the loop check may look from the far side
+    verifier_.VerifyGap(construct, w.track);
+    streaming_ = true;
+    decided_.insert({construct, w.track});
+    return;
+  }
+  s_.Report(s_.result.map.FindConstruct(construct)->name, w.kind == WorkKind::kVerify ? "to a gap" : "exploring");
+  const bool arrived = LegTowards(w.goal, construct, node);
+  if (w.kind == WorkKind::kFrontier && arrived) {
+    // At the frontier: what the laser sees from here decides. It sees the front half: look
+    // behind too; a frontier still there after that cannot be seen away from here.
+    s_.motion.Rotate(M_PI);
+    s_.ScanHere();
+    if (reached_once_) GiveUp(w.goal, "reached, still a frontier");
+    reached_once_ = true;
+  } else if (w.kind == WorkKind::kVerify && arrived) {
+    // At the stand point and the gap still undecided (no view showed it): stand before it.
+    stand_.insert({construct, w.track});
+  }
+}
+
+bool V2Policy::LegTowards(const Eigen::Vector2d& goal, int construct, int* node) {
+  const Eigen::Vector2d here = s_.motion.Position();
+  if ((goal - goal_).norm() > s_.cfg.v2.blacklist_radius_m) {
+    goal_ = goal;
+    best_remaining_ = std::numeric_limits<double>::infinity();
+    last_progress_s_ = s_.robot.Now();
+    reached_once_ = false;
+  }
+  const auto path = planner_->Plan(here, goal, &workspace_);
+  if (!path || path->size() < 2) {
+    GiveUp(goal, "no path to");
+    return false;
+  }
+  const double remaining = world::GridPlanner::PathLength(*path);
+  if (remaining < best_remaining_ - 0.1) {
+    best_remaining_ = remaining;
+    last_progress_s_ = s_.robot.Now();
+  } else if (s_.robot.Now() - last_progress_s_ > s_.cfg.v2.progress_timeout_s) {
+    GiveUp(goal, "no progress towards");
+    return false;
+  }
+  const std::vector<std::vector<Eigen::Vector2d>> legs = SplitPolyline(*path, s_.cfg.v2.leg_m);
+  const std::vector<Eigen::Vector2d>& leg = legs.front();
+  const robot::MotionResult r = s_.motion.Follow(std::vector<Eigen::Vector2d>(leg.begin() + 1, leg.end()));
+  s_.ScanHere();
+  NodeIfFar(construct, node);
+  if (r.status != robot::MotionStatus::kReached) {
+    if (r.distance_m < 0.02) GiveUp(goal, robot::ToString(r.status));
+    return false;
+  }
+  return legs.size() == 1;
+}
+
+void V2Policy::NodeIfFar(int construct, int* node) {
+  const double spacing =
+      IsCorridor(s_.result.map.FindConstruct(construct)->label) ? s_.cfg.corridor.node_spacing_m : s_.cfg.v2.room_node_spacing_m;
+  const Eigen::Vector2d here = s_.motion.Position();
+  for (const int id : s_.result.map.FindConstruct(construct)->nodes) {
+    if ((s_.OdomPose(id).translation() - here).norm() < spacing) return;
+  }
+  *node = s_.MakeNode(construct, s_.robot.Sense());
+}
+
+bool V2Policy::Blacklisted(const Eigen::Vector2d& p) const {
+  return std::any_of(blacklist_.begin(), blacklist_.end(), [&](const Eigen::Vector2d& b) { return (b - p).norm() < s_.cfg.v2.blacklist_radius_m; });
+}
+
+void V2Policy::GiveUp(const Eigen::Vector2d& p, const char* why) {
+  blacklist_.push_back(p);
+  s_.Log(std::string("gave up the goal at (") + Session::Fmt(p) + "): " + why);
+}
+
+bool V2Policy::UnseenBehind(const map::TransitionRegion& t) const {
+  const slam::TrLoopDetector::Estimate& e = s_.loops.estimate(t.id);
+  const Eigen::Vector2d start = e.midpoint + 0.6 * e.normal;
+  const Eigen::Vector2i s = grid_.WorldToCell(start);
+  if (!grid_.InBounds(s.x(), s.y()) || grid_.at(s.x(), s.y()) == world::Cell::kUnknown) return true;
+  if (grid_.at(s.x(), s.y()) != world::Cell::kFree) return false;
+  // The free space seen beyond the door (its own gap line and every other one a wall): a
+  // frontier there -- a free cell next to an unknown one that is no speck between beams --
+  // is space never seen. Bounded: a flood that large has surely more to see.
+  auto unknown_no_speck = [&](int x, int y) {
+    if (!grid_.InBounds(x, y)) return true;
+    if (grid_.at(x, y) != world::Cell::kUnknown) return false;
+    int free = 0;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) free += grid_.InBounds(x + dx, y + dy) && grid_.at(x + dx, y + dy) == world::Cell::kFree;
+    }
+    return free < 5;
+  };
+  constexpr size_t kMaxCells = 40000;  // 100 m^2 at 5 cm
+  std::vector<std::uint8_t> seen(grid_.cells().size(), 0);
+  std::vector<Eigen::Vector2i> todo{s};
+  seen[grid_.Index(s.x(), s.y())] = 1;
+  size_t count = 0;
+  int frontier_cells = 0;
+  while (!todo.empty()) {
+    const Eigen::Vector2i c = todo.back();
+    todo.pop_back();
+    if (++count > kMaxCells) return true;
+    for (const Eigen::Vector2i& d : {Eigen::Vector2i(1, 0), Eigen::Vector2i(-1, 0), Eigen::Vector2i(0, 1), Eigen::Vector2i(0, -1)}) {
+      const Eigen::Vector2i n = c + d;
+      if (unknown_no_speck(n.x(), n.y())) {
+        if (++frontier_cells >= 10) return true;
+        continue;
+      }
+      if (!grid_.InBounds(n.x(), n.y()) || grid_.at(n.x(), n.y()) != world::Cell::kFree || seen[grid_.Index(n.x(), n.y())]) continue;
+      seen[grid_.Index(n.x(), n.y())] = 1;
+      todo.push_back(n);
+    }
+  }
+  return false;
+}
+
+int V2Policy::KnownSpaceAt(const Eigen::Vector2d& p, int except) {
+  const int near = crossing_.KnownConstructAt(p, except);
+  if (near >= 0) return near;
+  // The space beyond the door as the grid shows it, every gap line a wall: a node of an
+  // explored construct reachable in it (the nearest few, by straight line) is that construct's.
+  std::vector<std::pair<double, const map::ImageNode*>> nodes;
+  for (const map::ImageNode& n : s_.result.map.nodes) {
+    if (n.construct != except && explored_.count(n.construct)) nodes.push_back({(n.T_odom_node.translation() - p).norm(), &n});
+  }
+  std::sort(nodes.begin(), nodes.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  if (nodes.empty()) return -1;
+  const world::GridPlanner confined(FrontierSearch::FillSpecks(s_.gaps.WithLines(s_.mapper.SeenGrid(), true, s_.motion.trail())),
+                                    s_.nav.Config());
+  for (size_t i = 0; i < nodes.size() && i < 6; ++i) {
+    if (confined.Plan(p, nodes[i].second->T_odom_node.translation(), s_.nav.workspace())) return nodes[i].second->construct;
+  }
+  return -1;
+}
+
+bool V2Policy::ResumeAtFrontier(int* construct, int* node) {
+  if (resumes_ >= s_.cfg.v2.max_frontier_resumes) return false;
+  FrontierSearch::Query q;
+  q.min_m = s_.cfg.v2.frontier_min_m;
+  q.min_unknown_m2 = s_.cfg.v2.complete_min_unknown_m2;
+  const std::optional<FrontierSearch::Start> f = frontiers_.Reachable(resume_tried_, q);
+  if (!f) return false;
+  ++resumes_;
+  resume_tried_.push_back(f->edge);
+  s_.Log("every TR visited, but a frontier at (" + Session::Fmt(f->edge) + ") is reachable: explored on from there");
+  streaming_ = false;  // on the way the robot passes other constructs
+  const robot::MotionStatus arrived = s_.FollowScanning(f->path).status;
+  streaming_ = true;
+  const int c = frontiers_.ConstructOfSpace(s_.motion.Position());
+  s_.current_construct = s_.here_construct = *construct = c;
+  if (arrived == robot::MotionStatus::kReached) s_.motion.Face(s_.motion.Position() + f->dir);
+  s_.ScanHere();
+  NodeIfFar(c, node);
+  return true;
+}
+
+}  // namespace semex::explore::internal
