@@ -300,6 +300,9 @@ void AddExploreCommand(CLI::App& app) {
     s["construct_labels_scored"] = labels_scored;
     s["construct_labels_correct"] = labels_correct;
     s["path_by_activity_m"] = r.path_by_activity_m;
+    for (const explore::ExploreResult::ActivityChange& c : r.activity_timeline) {
+      s["activity_timeline"].push_back({c.at_m, c.activity, c.position.x(), c.position.y()});
+    }
     s["log"] = r.log;
     WriteSummary(s, *a);
     std::printf("explored %s: %zu constructs, %zu nodes, TRs %zu/%zu, %d false gaps rejected, coverage %.1f%%, %.0f m, %.0f s sim in %.1f s, %d collisions, %s\n",

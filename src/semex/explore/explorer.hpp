@@ -64,6 +64,14 @@ struct ExploreResult {
   /// Distance driven (odometry) under each activity the progress reports ("exploring",
   /// "verifying a gap", "crossing TRn" as "crossing", ...) [m]
   std::map<std::string, double> path_by_activity_m;
+  /// Each change of activity: the distance driven by then, where the robot was (odometry
+  /// frame) and the activity from there on
+  struct ActivityChange {
+    double at_m = 0.0;
+    Eigen::Vector2d position = Eigen::Vector2d::Zero();
+    std::string activity;
+  };
+  std::vector<ActivityChange> activity_timeline;
 };
 
 /// Whether gap `g`, measured now, can be the opening expected at `expected` (its midpoint as

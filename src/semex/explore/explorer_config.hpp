@@ -213,6 +213,9 @@ struct V2Config {
   double progress_timeout_s = 30.0;      ///< no progress towards a goal for this long: give it up [s]
   double blacklist_radius_m = 0.5;       ///< a goal this near a given-up one is given up too [m]
   bool unseen_first = true;              ///< the next TR: the tour over those with space never seen behind them first
+  double unseen_min_m2 = 1.5;            ///< ...at least this much, in line of sight from 1 m beyond the door [m^2]
+  double unseen_fraction = 0.5;          ///< ...and at least this fraction of the most behind any TR
+  double unseen_radius_m = 5.0;          ///< ...within this of that point [m]
 };
 
 template <typename V>
@@ -231,6 +234,9 @@ void VisitConfig(V2Config& c, V&& v) {
   v("progress_timeout_s", c.progress_timeout_s, "no progress towards a goal for this long: give it up [s]", Positive());
   v("blacklist_radius_m", c.blacklist_radius_m, "a goal this near a given-up one is given up too [m]", NonNegative());
   v("unseen_first", c.unseen_first, "the next TR: the tour over those with space never seen behind them first");
+  v("unseen_min_m2", c.unseen_min_m2, "...at least this much, in line of sight from 1 m beyond the door [m^2]", NonNegative());
+  v("unseen_fraction", c.unseen_fraction, "...and at least this fraction of the most behind any TR", Fraction());
+  v("unseen_radius_m", c.unseen_radius_m, "...within this of that point [m]", Positive());
 }
 
 struct ExplorerConfig {

@@ -59,6 +59,12 @@ const std::vector<GapBook::Sighting>& GapBook::sightings(size_t k) const {
   return it == sightings_.end() ? kNone : it->second;
 }
 
+void GapBook::Adopt(size_t k, int construct) {
+  if (owner_.size() <= k) owner_.resize(k + 1, -1);
+  owner_[k] = construct;
+  seen_by_[{static_cast<int>(k), construct}] = best(k);
+}
+
 void GapBook::SetPassable(size_t k, bool passable) {
   if (passable) {
     passable_.insert(static_cast<int>(k));
@@ -71,7 +77,7 @@ int GapBook::FirstCrossed(const Eigen::Vector2d& a, const Eigen::Vector2d& b, do
   int first = -1;
   double first_at = fraction;
   for (size_t k = 0; k < size(); ++k) {
-    if (static_cast<int>(k) == self || open_floor(k)) continue;
+    if (static_cast<int>(k) == self || open_floor(k) || (rejected_transparent_ && rejected(k))) continue;
     const auto hit = RaySegmentIntersection(a, b - a, best(k).endpoints);
     if (hit && *hit <= first_at) {
       first = static_cast<int>(k);

@@ -66,13 +66,19 @@ class GapBook {
   bool passable(size_t k) const { return passable_.count(static_cast<int>(k)) > 0; }
   /// A false gap: no longer a wall between constructs.
   void Reject(size_t k) { rejected_.insert(static_cast<int>(k)); }
+  /// Track k, so far seen only through another opening, is `construct`'s: the robot now sees
+  /// its line directly from there (its best sighting stands for what the construct saw).
+  void Adopt(size_t k, int construct);
   /// A "gap" spanning a corridor: open floor, no wall, no TR, ignored by every sight line.
   void SetOpenFloor(size_t k) { open_floor_.insert(static_cast<int>(k)); }
   /// The gap of a visited TR: a known passage, open to the planner (but not when confined).
   void SetPassable(size_t k, bool passable);
 
+  /// Sight lines pass through the lines of rejected gaps (false gaps are no openings into
+  /// another space); off: they count like any other gap line.
+  void SetRejectedTransparent(bool transparent) { rejected_transparent_ = transparent; }
   /// The track whose line a -> b crosses first (up to `fraction` of its length), other than
-  /// `self` and open floor, or -1.
+  /// `self`, open floor and (SetRejectedTransparent) rejected gaps, or -1.
   int FirstCrossed(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double fraction, int self = -1) const;
   bool Crosses(const Eigen::Vector2d& a, const Eigen::Vector2d& b, double fraction, int self = -1) const {
     return FirstCrossed(a, b, fraction, self) >= 0;
@@ -92,6 +98,7 @@ class GapBook {
 
  private:
   perception::GapTracker tracker_;
+  bool rejected_transparent_ = false;
   std::vector<int> owner_;
   std::set<int> rejected_, passable_, open_floor_;
   std::map<std::pair<int, int>, perception::Gap> seen_by_;  ///< (track, construct) -> latest direct sighting

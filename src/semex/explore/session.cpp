@@ -68,7 +68,10 @@ void Session::Report(const std::string& construct, const std::string& activity) 
   if (digit != std::string::npos) kind = kind.substr(0, digit);
   while (!kind.empty() && (kind.back() == ' ' || kind.back() == 'R' || kind.back() == 'T')) kind.pop_back();
   CloseActivity();
-  if (kind != "node") activity_ = kind;  // a node is made on the way: the activity goes on
+  if (kind != "node" && kind != activity_) {  // a node is made on the way: the activity goes on
+    activity_ = kind;
+    result.activity_timeline.push_back({motion.distance_m(), motion.Position(), kind});
+  }
   if (!progress_) return;
   progress_({construct, static_cast<int>(result.map.nodes.size()), static_cast<int>(result.map.trs.size()), robot.Now(), activity});
 }

@@ -45,25 +45,41 @@ bool UnknownNextTo(const world::OccupancyGrid& g, const Frontier& f, double min_
 
 }  // namespace
 
-int FirstOfTour(const std::vector<Work>& work, const std::vector<double>& from_robot) {
-  std::vector<size_t> reachable;
+int FirstOfTour(const std::vector<Work>& work, const std::vector<double>& from_robot, const std::vector<Eigen::Vector2d>& exits,
+                const std::vector<double>& exit_from_robot) {
+  std::vector<Eigen::Vector2d> at;  // the reachable work, then the exits
+  std::vector<double> from;
+  std::vector<size_t> index;
   for (size_t i = 0; i < work.size(); ++i) {
-    if (std::isfinite(from_robot[i])) reachable.push_back(i);
+    if (!std::isfinite(from_robot[i])) continue;
+    at.push_back(work[i].goal);
+    from.push_back(from_robot[i]);
+    index.push_back(i);
   }
-  if (reachable.empty()) return -1;
-  const size_t n = reachable.size();
-  std::vector<std::vector<double>> d(n + 1, std::vector<double>(n + 1, 0.0));
-  for (size_t a = 0; a < n; ++a) {
-    d[0][a + 1] = from_robot[reachable[a]];
-    d[a + 1][0] = from_robot[reachable[a]];
-    for (size_t b = 0; b < n; ++b) d[a + 1][b + 1] = (work[reachable[a]].goal - work[reachable[b]].goal).norm();
+  const size_t n = at.size();
+  if (n == 0) return -1;
+  for (size_t e = 0; e < exits.size(); ++e) {
+    at.push_back(exits[e]);
+    from.push_back(exit_from_robot[e]);
   }
-  return static_cast<int>(reachable[static_cast<size_t>(geometry::OpenTour(d).front())]);
+  // Nothing comes back from an exit: the cost of a step from an exit to work outweighs any tour.
+  double longest = 0.0;
+  for (const double d : from) longest = std::max(longest, std::isfinite(d) ? d : 0.0);
+  const size_t m = at.size();
+  const double never = 1e3 * (longest + 1.0) * static_cast<double>(m + 1);
+  std::vector<std::vector<double>> d(m + 1, std::vector<double>(m + 1, 0.0));
+  for (size_t a = 0; a < m; ++a) {
+    d[0][a + 1] = std::isfinite(from[a]) ? from[a] : never;
+    d[a + 1][0] = d[0][a + 1];
+    for (size_t b = 0; b < m; ++b) d[a + 1][b + 1] = a >= n && b < n ? never : (at[a] - at[b]).norm();
+  }
+  return static_cast<int>(index[static_cast<size_t>(geometry::OpenTour(d).front())]);
 }
 
 V2Policy::V2Policy(Session& s)
     : s_(s), loops_(s), verifier_(s, loops_), crossing_(s, loops_, explored_), frontiers_(s), corridor_(s, verifier_, frontiers_) {
   s_.OnNodeMade([this](int node, const robot::Frame& f) { DecideFromViews(node, f); });
+  s_.gaps.SetRejectedTransparent(true);
   crossing_.SetKnownConstructRule([this](const Eigen::Vector2d& p, int except) { return KnownSpaceAt(p, except); });
   // The laser's stream while the robot drives: every scan_every_m or scan_every_rad of motion
   // a scan joins the grid and the gap book (doors are seen from many angles on the way, and
@@ -109,10 +125,7 @@ ExploreResult V2Policy::Run() {
     explored_.insert(construct);
     if (Ended()) break;
     RefreshGrid();
-    map::TransitionRegion* next =
-        crossing_.ChooseNextToCross(s_.cfg.v2.unseen_first ? [this](const map::TransitionRegion& t) { return UnseenBehind(t); }
-                                                           : std::function<bool(const map::TransitionRegion&)>{});
-    if (next == nullptr && s_.cfg.v2.unseen_first) next = crossing_.ChooseNextToCross();
+    map::TransitionRegion* next = NextTr();
     if (next != nullptr) {
       const int tr_id = next->id;  // crossing makes nodes, which may add TRs: by id from here on
       streaming_ = false;          // through the door by the laser: what it sees there is the next construct's
@@ -163,14 +176,41 @@ bool V2Policy::Ended() {
 void V2Policy::RefreshGrid() {
   seen_ = s_.mapper.SeenGrid();
   grid_ = s_.gaps.WithLines(seen_, true, s_.motion.trail());
+  // The robot drives through the TRs it has visited (a room's work may be best reached round
+  // through the corridor, and a robot stopped on a door line must be able to plan off it);
+  // what is the construct's is told by the confined grid instead (Inside).
+  const world::OccupancyGrid drive = s_.gaps.WithLines(seen_, false, s_.motion.trail());
   world::PlannerConfig pc = s_.nav.OpenConfig();
   pc.max_clearance_m = pc.PlanningClearance();
   if (planner_) {
-    planner_->Update(grid_);
+    planner_->Update(drive);
   } else {
-    planner_ = std::make_unique<world::GridPlanner>(grid_, pc);
+    planner_ = std::make_unique<world::GridPlanner>(drive, pc);
   }
   planner_->DistanceField(s_.motion.Position(), std::numeric_limits<double>::infinity(), &field_);
+  // The construct's space: the free cells the confined grid connects to the robot's cell.
+  inside_.assign(grid_.cells().size(), 0);
+  const Eigen::Vector2i start = grid_.WorldToCell(s_.motion.Position());
+  if (!grid_.InBounds(start.x(), start.y())) return;
+  std::vector<Eigen::Vector2i> todo{start};
+  inside_[grid_.Index(start.x(), start.y())] = 1;
+  while (!todo.empty()) {
+    const Eigen::Vector2i c = todo.back();
+    todo.pop_back();
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = c.x() + dx, y = c.y() + dy;
+        if (!grid_.InBounds(x, y) || inside_[grid_.Index(x, y)] || grid_.at(x, y) != world::Cell::kFree) continue;
+        inside_[grid_.Index(x, y)] = 1;
+        todo.push_back({x, y});
+      }
+    }
+  }
+}
+
+bool V2Policy::Inside(const Eigen::Vector2d& p) const {
+  const Eigen::Vector2i c = grid_.WorldToCell(p);
+  return grid_.InBounds(c.x(), c.y()) && inside_[grid_.Index(c.x(), c.y())] != 0;
 }
 
 void V2Policy::ExploreConstruct(int construct, int* node) {
@@ -181,13 +221,31 @@ void V2Policy::ExploreConstruct(int construct, int* node) {
   if (!explored_.count(construct) && IsCorridor(s_.result.map.FindConstruct(construct)->label)) corridor_.Explore(construct, node);
   while (!Ended()) {
     RefreshGrid();
+    AdoptSeenThrough(construct);
     StrikeOpenFloor(construct);
     VerifyFromHere(construct, node);
     const std::vector<Work> work = ConstructWork(construct);
     std::vector<double> from_robot;
     for (const Work& w : work) from_robot.push_back(planner_->DistanceAt(field_, w.goal));
-    const int first = FirstOfTour(work, from_robot);
+    std::vector<Eigen::Vector2d> exits;
+    std::vector<double> exit_from_robot;
+    Exits(&exits, &exit_from_robot);
+    const int first = FirstOfTour(work, from_robot, exits, exit_from_robot);
+    if (first < 0 && !work.empty() && !planner_->Admissible(s_.motion.Position()) && recoveries_++ < 3) {
+      // Work to do, but where the robot stands is not free enough to plan from (just through a
+      // door with a screen behind it, say; its laser sees the front half): it looks round in
+      // quarter turns, as move_base's rotate recovery does, then edges out to where it is.
+      s_.Log("no plan from (" + Session::Fmt(s_.motion.Position()) + "): looking round");
+      for (int k = 0; k < 4; ++k) {
+        s_.motion.Rotate(M_PI / 2);
+        s_.ScanHere();
+      }
+      RefreshGrid();
+      EdgeOut(work);
+      continue;
+    }
     if (first < 0) break;
+    recoveries_ = 0;
     Pursue(work[static_cast<size_t>(first)], construct, node);
   }
   if (!Ended()) VerifyTheRest(construct);
@@ -210,7 +268,7 @@ std::vector<Work> V2Policy::ConstructWork(int construct) {
       }
     }
     if (!goal) goal = f.goal;
-    if (Blacklisted(*goal) || !UnknownNextTo(grid_, f, c.frontier_min_unknown_m2)) continue;
+    if (!Inside(f.goal) || Blacklisted(*goal) || !UnknownNextTo(grid_, f, c.frontier_min_unknown_m2)) continue;
     work.push_back({WorkKind::kFrontier, *goal, 0});
   }
   for (const size_t k : Undecided(construct)) {
@@ -252,6 +310,25 @@ void V2Policy::Pursue(const Work& w, int construct, int* node) {
   }
 }
 
+void V2Policy::Exits(std::vector<Eigen::Vector2d>* exits, std::vector<double>* from_robot) const {
+  // The nearest few unvisited verified TRs' approach points: planned distances inside the
+  // construct, half as much again as the straight line to those beyond it.
+  std::vector<std::pair<double, Eigen::Vector2d>> all;
+  const Eigen::Vector2d here = s_.motion.Position();
+  for (const map::TransitionRegion& t : s_.result.map.trs) {
+    if (t.visited || t.status != map::TrStatus::kVerified) continue;
+    const slam::TrLoopDetector::Estimate& e = s_.loops.estimate(t.id);
+    const Eigen::Vector2d p = Session::ApproachPoint(e.midpoint, e.normal);
+    const double planned = planner_->DistanceAt(field_, p);
+    all.emplace_back(std::isfinite(planned) ? planned : 1.5 * (p - here).norm(), p);
+  }
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (size_t i = 0; i < all.size() && i < 5; ++i) {
+    from_robot->push_back(all[i].first);
+    exits->push_back(all[i].second);
+  }
+}
+
 bool V2Policy::LegTowards(const Eigen::Vector2d& goal, int construct, int* node) {
   const Eigen::Vector2d here = s_.motion.Position();
   if ((goal - goal_).norm() > s_.cfg.v2.blacklist_radius_m) {
@@ -285,6 +362,25 @@ bool V2Policy::LegTowards(const Eigen::Vector2d& goal, int construct, int* node)
   return legs.size() == 1;
 }
 
+void V2Policy::EdgeOut(const std::vector<Work>& work) {
+  // A planner that keeps only a few centimetres more than the robot's radius from walls (the
+  // controller's own margin): a leg of the shortest way so to the nearest work.
+  world::PlannerConfig tight = s_.nav.OpenConfig();
+  tight.robot_radius_m = s_.robot.Info().radius_m + 0.03;
+  tight.preferred_clearance_m = tight.robot_radius_m;
+  const world::GridPlanner squeeze(s_.gaps.WithLines(seen_, false, s_.motion.trail()), tight);
+  std::optional<std::vector<Eigen::Vector2d>> best;
+  for (const Work& w : work) {
+    const auto path = squeeze.Plan(s_.motion.Position(), w.goal, &workspace_);
+    if (path && path->size() >= 2 && (!best || world::GridPlanner::PathLength(*path) < world::GridPlanner::PathLength(*best))) best = path;
+  }
+  if (!best) return;
+  const std::vector<Eigen::Vector2d> leg = SplitPolyline(*best, s_.cfg.v2.leg_m).front();
+  s_.Log("edging out towards (" + Session::Fmt(best->back()) + ")");
+  s_.motion.Follow(std::vector<Eigen::Vector2d>(leg.begin() + 1, leg.end()));
+  s_.ScanHere();
+}
+
 void V2Policy::NodeIfFar(int construct, int* node) {
   const double spacing =
       IsCorridor(s_.result.map.FindConstruct(construct)->label) ? s_.cfg.corridor.node_spacing_m : s_.cfg.v2.room_node_spacing_m;
@@ -304,46 +400,52 @@ void V2Policy::GiveUp(const Eigen::Vector2d& p, const char* why) {
   s_.Log(std::string("gave up the goal at (") + Session::Fmt(p) + "): " + why);
 }
 
-bool V2Policy::UnseenBehind(const map::TransitionRegion& t) const {
+map::TransitionRegion* V2Policy::NextTr() {
+  if (!s_.cfg.v2.unseen_first) return crossing_.ChooseNextToCross();
+  // The TRs with the most never seen behind them first (at least unseen_fraction of the most
+  // behind any, and unseen_min_m2), by a tour over them; when none has that much, all of them.
+  std::map<int, double> unseen;
+  double most = 0.0;
+  for (const map::TransitionRegion& t : s_.result.map.trs) {
+    if (t.visited || t.status != map::TrStatus::kVerified) continue;
+    unseen[t.id] = UnseenBehind(t);
+    most = std::max(most, unseen[t.id]);
+  }
+  const double bar = std::max(s_.cfg.v2.unseen_min_m2, s_.cfg.v2.unseen_fraction * std::min(most, 1e9));
+  map::TransitionRegion* next = crossing_.ChooseNextToCross([&](const map::TransitionRegion& t) { return unseen.at(t.id) >= bar; });
+  if (next == nullptr) next = crossing_.ChooseNextToCross();
+  if (next != nullptr) {
+    std::string all;
+    for (const auto& [id, a] : unseen) all += " TR" + std::to_string(id) + " " + Session::Fmt(a);
+    s_.Log("next TR" + std::to_string(next->id) + ", m^2 never seen behind:" + all);
+  }
+  return next;
+}
+
+double V2Policy::UnseenBehind(const map::TransitionRegion& t) const {
   const slam::TrLoopDetector::Estimate& e = s_.loops.estimate(t.id);
-  const Eigen::Vector2d start = e.midpoint + 0.6 * e.normal;
-  const Eigen::Vector2i s = grid_.WorldToCell(start);
-  if (!grid_.InBounds(s.x(), s.y()) || grid_.at(s.x(), s.y()) == world::Cell::kUnknown) return true;
-  if (grid_.at(s.x(), s.y()) != world::Cell::kFree) return false;
-  // The free space seen beyond the door (its own gap line and every other one a wall): a
-  // frontier there -- a free cell next to an unknown one that is no speck between beams --
-  // is space never seen. Bounded: a flood that large has surely more to see.
-  auto unknown_no_speck = [&](int x, int y) {
-    if (!grid_.InBounds(x, y)) return true;
-    if (grid_.at(x, y) != world::Cell::kUnknown) return false;
-    int free = 0;
-    for (int dy = -1; dy <= 1; ++dy) {
-      for (int dx = -1; dx <= 1; ++dx) free += grid_.InBounds(x + dx, y + dy) && grid_.at(x + dx, y + dy) == world::Cell::kFree;
-    }
-    return free < 5;
-  };
-  constexpr size_t kMaxCells = 40000;  // 100 m^2 at 5 cm
-  std::vector<std::uint8_t> seen(grid_.cells().size(), 0);
-  std::vector<Eigen::Vector2i> todo{s};
-  seen[grid_.Index(s.x(), s.y())] = 1;
-  size_t count = 0;
-  int frontier_cells = 0;
-  while (!todo.empty()) {
-    const Eigen::Vector2i c = todo.back();
-    todo.pop_back();
-    if (++count > kMaxCells) return true;
-    for (const Eigen::Vector2i& d : {Eigen::Vector2i(1, 0), Eigen::Vector2i(-1, 0), Eigen::Vector2i(0, 1), Eigen::Vector2i(0, -1)}) {
-      const Eigen::Vector2i n = c + d;
-      if (unknown_no_speck(n.x(), n.y())) {
-        if (++frontier_cells >= 10) return true;
-        continue;
+  const Eigen::Vector2d from = e.midpoint + 1.0 * e.normal;
+  if (!grid_.Is(from, world::Cell::kFree) && !grid_.Is(from, world::Cell::kOccupied)) return std::numeric_limits<double>::infinity();
+  // A fan of rays; each step of a ray through an unknown cell stands for the ring sector it
+  // sweeps (r dtheta dr), so the sum is the unknown area in view. Cells behind walls or gap
+  // lines are not in view.
+  constexpr int kRays = 180;
+  const double step = 0.5 * grid_.resolution(), dtheta = 2.0 * M_PI / kRays;
+  double area = 0.0;
+  for (int k = 0; k < kRays; ++k) {
+    const Eigen::Vector2d dir(std::cos(k * dtheta), std::sin(k * dtheta));
+    for (double r = step; r <= s_.cfg.v2.unseen_radius_m; r += step) {
+      const Eigen::Vector2i c = grid_.WorldToCell(from + r * dir);
+      if (!grid_.InBounds(c.x(), c.y())) {
+        area += 0.5 * dtheta * (s_.cfg.v2.unseen_radius_m * s_.cfg.v2.unseen_radius_m - r * r);  // beyond the grid: all unseen
+        break;
       }
-      if (!grid_.InBounds(n.x(), n.y()) || grid_.at(n.x(), n.y()) != world::Cell::kFree || seen[grid_.Index(n.x(), n.y())]) continue;
-      seen[grid_.Index(n.x(), n.y())] = 1;
-      todo.push_back(n);
+      const world::Cell cell = grid_.at(c.x(), c.y());
+      if (cell == world::Cell::kOccupied) break;
+      if (cell == world::Cell::kUnknown) area += r * dtheta * step;
     }
   }
-  return false;
+  return area;
 }
 
 int V2Policy::KnownSpaceAt(const Eigen::Vector2d& p, int except) {

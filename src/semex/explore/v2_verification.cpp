@@ -142,6 +142,22 @@ void V2Policy::VerifyFromHere(int construct, int* node) {
   }
 }
 
+void V2Policy::AdoptSeenThrough(int construct) {
+  const Eigen::Vector2d p = s_.motion.Position();
+  for (size_t k = 0; k < s_.gaps.size(); ++k) {
+    if (s_.gaps.owner(k) != GapBook::kSeenThrough || s_.gaps.rejected(k) || s_.gaps.open_floor(k)) continue;
+    const Eigen::Vector2d m = s_.gaps.best(k).midpoint;
+    if ((m - p).norm() > 6.0 || s_.gaps.SeenThrough(p, m, static_cast<int>(k))) continue;
+    const int steps = static_cast<int>(std::ceil((m - p).norm() / (0.5 * seen_.resolution()))) + 1;
+    bool clear = true;
+    for (int i = 0; i < steps && clear; ++i) clear = !seen_.Is(p + (m - p) * (static_cast<double>(i) / steps), world::Cell::kOccupied);
+    if (!clear) continue;
+    s_.gaps.Adopt(k, construct);
+    s_.Log("gap at (" + Session::Fmt(m) + "), seen through an opening before, is in view: " +
+           s_.result.map.FindConstruct(construct)->name + "'s");
+  }
+}
+
 void V2Policy::StrikeOpenFloor(int construct) {
   if (!IsCorridor(s_.result.map.FindConstruct(construct)->label)) return;
   for (const size_t k : Undecided(construct)) {

@@ -30,10 +30,14 @@ struct Work {
   size_t track = 0;                                ///< kVerify, kLoopCheck: the gap's track
 };
 
-/// The order to do `work` in from `robot`: the first stop of a short open tour
-/// (geometry::OpenTour) with `from_robot[i]` the planned distance to work i (infinite: not
-/// reachable, left out) and straight lines between the stops. -1 when none is reachable.
-int FirstOfTour(const std::vector<Work>& work, const std::vector<double>& from_robot);
+/// The first piece of `work` to do from the robot: the first stop of a short open tour
+/// (geometry::OpenTour) over the reachable work (`from_robot[i]`, its planned distance;
+/// infinite: left out) and then the `exits` (the approach points of the TRs the robot may
+/// cross next, `exit_from_robot` their distances), with straight lines between stops and no
+/// way back from an exit to the work: the construct's work comes first (the paper's rule),
+/// and is done in an order that ends near a way out. -1 when no work is reachable.
+int FirstOfTour(const std::vector<Work>& work, const std::vector<double>& from_robot, const std::vector<Eigen::Vector2d>& exits = {},
+                const std::vector<double>& exit_from_robot = {});
 
 class V2Policy {
  public:
@@ -48,15 +52,24 @@ class V2Policy {
   /// Every piece of work of `construct`, in tour order, until none is left.
   void ExploreConstruct(int construct, int* node);
   /// The grid the construct is explored on: what the laser has seen with every gap line a
-  /// wall, its planner (through unknown space, as frontier exploration plans), and the planned
-  /// distances from the robot.
+  /// wall (the construct's space), the planner the robot drives by (through unknown space, as
+  /// frontier exploration plans, and through visited TRs), and its distances from the robot.
   void RefreshGrid();
+  /// Whether `p` lies in the construct's space: a free cell the confined grid (every gap line
+  /// a wall) connects to the robot's.
+  bool Inside(const Eigen::Vector2d& p) const;
   std::vector<Work> ConstructWork(int construct);
+  /// Where the robot may go once the construct's work is done: the approach points of the
+  /// nearest unvisited verified TRs, and their distances from the robot.
+  void Exits(std::vector<Eigen::Vector2d>* exits, std::vector<double>* from_robot) const;
   /// One step of work `w`: its action when the robot is there, otherwise a leg towards it.
   void Pursue(const Work& w, int construct, int* node);
   /// A leg of at most v2.leg_m along the planned path to `goal`; true when the robot got to
   /// the goal. A goal with no path or no progress is given up (blacklisted).
   bool LegTowards(const Eigen::Vector2d& goal, int construct, int* node);
+  /// From a place too tight to plan from, a leg towards the nearest of `work` on a planner
+  /// that keeps only the controller's margin from walls.
+  void EdgeOut(const std::vector<Work>& work);
   /// A node here when no node of `construct` is within the node spacing.
   void NodeIfFar(int construct, int* node);
   bool Blacklisted(const Eigen::Vector2d& p) const;
@@ -74,6 +87,11 @@ class V2Policy {
   /// Gaps the robot has in view from where it is: turns to face each and makes a node, whose
   /// view decides it (DecideFromViews); those it leaves uncertain wait for a stand.
   void VerifyFromHere(int construct, int* node);
+  /// Gaps seen so far only through another opening whose line the robot now has in plain view
+  /// from inside `construct` (within 6 m, through no other gap line, no wall on its grid) are
+  /// the construct's: they lie in its space (a line between a jamb and a cupboard seen through
+  /// the door from outside, say), and left to nobody they would stay walls for good.
+  void AdoptSeenThrough(int construct);
   /// Corridors: a gap across the way about as wide as the corridor is open floor (the wall
   /// ends of two doors facing each other), struck off once, when seen from nearby.
   void StrikeOpenFloor(int construct);
@@ -81,9 +99,14 @@ class V2Policy {
   void VerifyTheRest(int construct);
 
   // ---- Across constructs ----
-  /// Whether the robot's grid shows space never seen behind TR `t` (beyond its line, from
-  /// the side it was mapped from): unknown there, or a frontier in the free space seen there.
-  bool UnseenBehind(const map::TransitionRegion& t) const;
+  /// The next TR to cross: the first of a short tour over those with the most space never
+  /// seen behind them (UnseenBehind; v2.unseen_first), else over all unvisited verified TRs.
+  map::TransitionRegion* NextTr();
+  /// The space never seen behind TR `t` (beyond its line, from the side it was mapped from)
+  /// that the robot would see standing 1 m beyond it: the unknown cells of its grid in line of
+  /// sight from there within v2.unseen_radius_m (walls and gap lines block the view) [m^2];
+  /// infinite when that point itself was never seen.
+  double UnseenBehind(const map::TransitionRegion& t) const;
   /// Every TR visited: a reachable frontier of the grid with unseen space behind it, driven
   /// to; its space is explored on as the construct it lies in. False when there is none.
   bool ResumeAtFrontier(int* construct, int* node);
@@ -104,7 +127,9 @@ class V2Policy {
 
   world::OccupancyGrid seen_;   ///< what the laser has seen (SeenGrid)
   world::OccupancyGrid grid_;   ///< seen_ with every gap line a wall
-  std::unique_ptr<world::GridPlanner> planner_;  ///< on grid_, through unknown cells
+  std::vector<std::uint8_t> inside_;  ///< grid_'s cells connected to the robot's: the construct's space
+  /// On seen_ with the gap lines a wall but those of visited TRs, through unknown cells
+  std::unique_ptr<world::GridPlanner> planner_;
   world::PlanWorkspace workspace_;
   std::vector<float> field_;    ///< planned distances from the robot on planner_
 
@@ -118,6 +143,7 @@ class V2Policy {
   Eigen::Vector2d goal_ = Eigen::Vector2d::Constant(1e9);  ///< the goal driven to
   double best_remaining_ = 0.0, last_progress_s_ = 0.0;
   bool reached_once_ = false;
+  int recoveries_ = 0;          ///< rotate recoveries in a row without a plan
   std::vector<Eigen::Vector2d> resume_tried_;
   int resumes_ = 0;
 
