@@ -2,6 +2,7 @@
 // The whole configuration the CLI works with: every module's Config, loadable from one YAML
 // file (--config FILE) and printed by `semex config`.
 
+#include "semex/base/limits.hpp"
 #include "semex/explore/explorer.hpp"
 #include "semex/explore/frontier_explorer.hpp"
 #include "semex/localize/localizer.hpp"
@@ -21,6 +22,7 @@ struct AppConfig {
   explore::ExplorerConfig explore;
   explore::FrontierConfig frontier;  ///< the frontier-exploration baseline (`semex frontier`)
   localize::LocalizerConfig localize;
+  InputLimits limits;  ///< what the readers accept (semex/base/limits.hpp)
 };
 
 template <typename V>
@@ -33,6 +35,7 @@ void VisitConfig(AppConfig& c, V&& v) {
   v.Section("explore", c.explore);
   v.Section("frontier", c.frontier);
   v.Section("localize", c.localize);
+  v.Section("limits", c.limits);
 }
 
 }  // namespace semex::app

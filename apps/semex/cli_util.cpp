@@ -4,11 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <vector>
 
+#include "semex/base/atomic_file.hpp"
 #include "semex/base/error.hpp"
 #include "semex/io/config_yaml.hpp"
 #include "semex/io/files.hpp"
@@ -64,6 +68,45 @@ void WarnIfBlocked(const world::World& world, const Pose2& pose, const std::stri
   if (where.empty()) return;
   std::fprintf(stderr, "warning: %s (%.2f, %.2f) lies %s %s, not on free floor: it sees the inside of an obstacle\n",
                what.c_str(), pose.x(), pose.y(), where.c_str(), world.name.c_str());
+}
+
+namespace {
+
+// Creates and removes a probe file in `dir`: the one test of writability that holds for root
+// too (access(2) says yes to root on a read-only file system).
+void ProbeDirectory(const std::string& dir, const std::string& option, const std::string& shown) {
+  const std::string probe = (std::filesystem::path(dir) / (".semex-write-probe-" + std::to_string(::getpid()))).string();
+  {
+    std::ofstream f(probe);
+    if (!f) throw Error("", option, "cannot write into '" + dir + "' (for " + shown + ")");
+  }
+  std::remove(probe.c_str());
+}
+
+}  // namespace
+
+void CheckWritableFile(const std::string& path, const std::string& option) {
+  if (path.empty()) throw Error("", option, "an empty path");
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw Error("", option, "'" + path + "' is a directory, not a file");
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  const std::string dir = parent.empty() ? "." : parent.string();
+  try {
+    EnsureDirectory(dir);
+  } catch (const Error& e) {
+    throw Error("", option, std::string("cannot write '") + path + "': " + e.what());
+  }
+  ProbeDirectory(dir, option, "'" + path + "'");
+}
+
+void CheckWritableDirectory(const std::string& dir, const std::string& option) {
+  if (dir.empty()) throw Error("", option, "an empty path");
+  try {
+    EnsureDirectory(dir);
+  } catch (const Error& e) {
+    throw Error("", option, std::string("cannot make the output folder: ") + e.what());
+  }
+  ProbeDirectory(dir, option, "the output folder");
 }
 
 AppConfig LoadAppConfig(const std::string& path) {

@@ -25,6 +25,12 @@ std::string WhereBlocked(const world::World& world, const Pose2& pose);
 /// Warns on stderr (and goes on) when `pose`, given as option `what`, is not on free floor:
 /// a view or a scan from inside a wall shows only that wall.
 void WarnIfBlocked(const world::World& world, const Pose2& pose, const std::string& what);
+/// Checks, before any long work, that a file can be written at `path` (given as option
+/// `option`): its folder exists or can be made, and a file can be created in it. Throws
+/// semex::Error naming the option and the path. Creates the folder; writes nothing else.
+void CheckWritableFile(const std::string& path, const std::string& option);
+/// The same for an output folder: it is created if needed and a file can be made in it.
+void CheckWritableDirectory(const std::string& dir, const std::string& option);
 /// The default config, overridden by `path` when it is not empty.
 AppConfig LoadAppConfig(const std::string& path);
 /// Writes a JSON document atomically (pretty-printed).

@@ -6,8 +6,10 @@
 
 #include <cstdio>
 #include <exception>
+#include <new>
 
 #include "apps/semex/commands.hpp"
+#include "apps/semex/exit_status.hpp"
 #include "semex/base/error.hpp"
 
 namespace {
@@ -45,16 +47,24 @@ int main(int argc, char** argv) {
   semex::app::AddLoopsCommand(app);
   semex::app::AddBenchCommand(app);
   semex::app::AddConfigCommand(app);
+  using semex::app::ExitCode;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    const int code = app.exit(e);  // 0 for --help and --version
+    return code == 0 ? 0 : static_cast<int>(ExitCode::kBadInput);
+  } catch (const semex::app::Degraded& e) {
+    std::fprintf(stderr, "semex: degraded: %s\n", e.what());
+    return static_cast<int>(ExitCode::kDegraded);
   } catch (const semex::Error& e) {
     std::fprintf(stderr, "semex: error: %s\n", e.what());
-    return 2;
+    return static_cast<int>(ExitCode::kBadInput);
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "semex: internal error: out of memory (an input passed the limits but needed more; please report it)\n");
+    return static_cast<int>(ExitCode::kInternalError);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "semex: error: %s\n", e.what());
-    return 1;
+    std::fprintf(stderr, "semex: internal error: %s\n", e.what());
+    return static_cast<int>(ExitCode::kInternalError);
   }
-  return 0;
+  return static_cast<int>(ExitCode::kComplete);
 }

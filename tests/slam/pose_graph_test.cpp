@@ -192,6 +192,14 @@ TEST(PoseGraph, MalformedG2oNamesTheLine) {
       {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 -1 0 0 1 0 1\n", "not positive semi-definite"},
       {"VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 0 1 0 0 1 0 0 1 0 1\n", "to itself"},
       {"EDGE_SE2 0 2 1 0 0 1 0 0 1 0 1\n", "no odometry edge"},
+      {"EDGE_SE2 0 50000000 1 0 0 1 0 0 1 0 1\n", "no odometry edge reaches vertex 50000000"},
+      {"VERTEX_SE2 0 0 0 0 7\n", "line 1: VERTEX_SE2 has a field too many: '7'"},
+      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1 x\n", "line 3: EDGE_SE2 has a field too many"},
+      {"VERTEX_SE2 0 0 0 0\nFIX 0 a\n", "line 2: FIX id is not a number: 'a'"},
+      {std::string("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n\0\0", 40), "line 3: holds a NUL byte"},
+      {"", "no VERTEX_SE2 or EDGE_SE2 lines"},
+      {"# only a comment\n", "no VERTEX_SE2 or EDGE_SE2 lines"},
+      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1e308 0 0 1 0 0 1 0 1\n", "line 3: EDGE_SE2 0 -> 1: its chi2 at the initial poses is not finite"},
   };
   for (const auto& [text, needle] : bad) {
     try {
@@ -203,6 +211,58 @@ TEST(PoseGraph, MalformedG2oNamesTheLine) {
     }
   }
   EXPECT_THROW(PoseGraph::ReadG2o("/nonexistent.g2o"), Error);
+  try {
+    PoseGraph::ReadG2o("/tmp");
+    FAIL() << "a directory was read as a graph";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+}
+
+// A result that is not finite is no estimate: the report says the optimisation failed and the
+// poses stay as they were. A graph built in code can hold a pose the reader refuses (NaN); an
+// information of 1e308 on poses off by 0.5 m passes the reader (chi2 5e307) and sums past the
+// largest double in the normal equations: every method either gives finite numbers or says
+// it failed.
+TEST(PoseGraph, ANonFiniteResultIsAFailureAndLeavesThePoses) {
+  for (const char* method : {"gn", "lm", "relaxation"}) {
+    OptimizerConfig config;
+    config.method = method;
+    PoseGraph nan;
+    nan.AddVertex(0, Pose2(0, 0, 0), true);
+    nan.AddVertex(1, Pose2(std::nan(""), 0, 0));
+    nan.AddVertex(2, Pose2(2, 0, 0));
+    nan.AddEdge(0, 1, Pose2(1, 0, 0), Eigen::Matrix3d::Identity());
+    nan.AddEdge(1, 2, Pose2(1, 0, 0), Eigen::Matrix3d::Identity());
+    const OptimizationReport r = nan.Optimize(config);
+    EXPECT_TRUE(r.failed) << method;
+    EXPECT_FALSE(r.converged) << method;
+    EXPECT_NE(r.message.find("not finite"), std::string::npos) << method << ": " << r.message;
+    EXPECT_EIGEN_NEAR(nan.Pose(2).Vector(), Eigen::Vector3d(2, 0, 0), 0.0);
+
+    PoseGraph huge = PoseGraph::ParseG2o(
+        "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1.5 0 0\nVERTEX_SE2 2 2 0 0\n"
+        "EDGE_SE2 0 1 1 0 0 1e308 0 0 1e308 0 1e308\nEDGE_SE2 1 2 1 0 0 1e308 0 0 1e308 0 1e308\n",
+        "huge.g2o");
+    const OptimizationReport h = huge.Optimize(config);
+    if (h.failed) {
+      EXPECT_EIGEN_NEAR(huge.Pose(1).Vector(), Eigen::Vector3d(1.5, 0, 0), 0.0);
+    } else {
+      EXPECT_TRUE(std::isfinite(h.chi2_final)) << method;
+      EXPECT_TRUE(huge.Pose(1).Vector().allFinite()) << method;
+    }
+  }
+  // A factorization that fails (a component not tied to a fixed vertex) is a failure too.
+  PoseGraph split = PoseGraph::ParseG2o(
+      "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 1 0 0\nVERTEX_SE2 3 1 0 0\n"
+      "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 2 3 1 0 0 1 0 0 1 0 1\n",
+      "split.g2o");
+  OptimizerConfig gn;
+  gn.method = "gn";
+  const OptimizationReport r = split.Optimize(gn);
+  EXPECT_TRUE(r.failed);
+  EXPECT_FALSE(r.converged);
+  EXPECT_NE(r.message.find("factorization failed"), std::string::npos) << r.message;
 }
 
 struct Reference {

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "semex/base/limits.hpp"
 #include "semex/robot/sensor_data.hpp"
 
 namespace semex::io {
@@ -25,7 +26,12 @@ struct CarmenLog {
 };
 
 /// Reads a log; `max_range_m` marks readings at or beyond it as "no return" (SICK logs use
-/// 80+ m for that). Throws semex::Error naming the line when a laser line is malformed.
-CarmenLog ReadCarmenLog(const std::string& path, double max_range_m = 50.0);
+/// 80+ m for that). Throws semex::Error naming the line when a laser line is malformed, and
+/// naming the limit when a line is longer than `limits.max_line_kb`, the log (decompressed)
+/// larger than `limits.max_log_mb` or a scan has more than `limits.max_beams` beams.
+CarmenLog ReadCarmenLog(const std::string& path, double max_range_m = 50.0, const InputLimits& limits = {});
+/// The same from the text of a log (`source` names it in errors).
+CarmenLog ParseCarmenLog(const std::string& text, const std::string& source, double max_range_m = 50.0,
+                         const InputLimits& limits = {});
 
 }  // namespace semex::io

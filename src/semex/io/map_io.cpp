@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "semex/base/error.hpp"
+#include "semex/base/text_file.hpp"
 #include "semex/geometry/gaussian.hpp"
 #include "semex/io/files.hpp"
 #include "semex/io/image_io.hpp"
@@ -46,6 +47,7 @@ json MatJson(const Eigen::Matrix<double, R, C>& m) {
 
 struct Reader {
   const std::string& source;
+  const InputLimits& limits;
   [[noreturn]] void Fail(const std::string& field, const std::string& what) const { throw Error(source, field, what); }
   const json& At(const json& j, const char* key, const std::string& where) const {
     if (!j.is_object() || !j.contains(key)) Fail(where + "." + key, "missing");
@@ -101,9 +103,33 @@ struct Reader {
     if (!j.is_string()) Fail(where, "expected a string");
     return j.get<std::string>();
   }
+  // A position: finite, within max_coordinate_m (the drawings and the localizer size their
+  // rasters by the map's extent).
+  Eigen::Vector2d Point(const json& j, const std::string& where) const {
+    const std::vector<double> v = Nums(j, 2, where);
+    CheckCoordinates(v[0], v[1], where);
+    return {v[0], v[1]};
+  }
+  void CheckCoordinates(double x, double y, const std::string& where) const {
+    if (!std::isfinite(x) || !std::isfinite(y) || std::abs(x) > limits.max_coordinate_m || std::abs(y) > limits.max_coordinate_m) {
+      std::ostringstream os;
+      os << "position (" << x << ", " << y << ") is not finite or lies farther from the origin than "
+         << LimitName("max_coordinate_m", limits.max_coordinate_m) << " m";
+      Fail(where, os.str());
+    }
+  }
   Pose2 PoseOf(const json& j, const std::string& where) const {
     const std::vector<double> v = Nums(j, 3, where);
+    CheckCoordinates(v[0], v[1], where);
+    if (!std::isfinite(v[2])) Fail(where, "yaw is not finite");
     return Pose2(v[0], v[1], v[2]);
+  }
+  // An image path of the map: inside its folder, or empty where the format allows none.
+  std::string ImagePath(const json& j, const std::string& where, bool may_be_empty) const {
+    const std::string p = Str(j, where);
+    if (p.empty() && may_be_empty) return p;
+    if (!IsMapRelativePath(p)) Fail(where, "image path '" + p + "' must be relative and stay inside the map's folder (no '..')");
+    return p;
   }
   template <int R, int C>
   Eigen::Matrix<double, R, C> Mat(const json& j, const std::string& where) const {
@@ -165,14 +191,26 @@ std::string MapToJson(const map::HybridMap& m) {
   return j.dump(1);
 }
 
-map::HybridMap MapFromJson(const std::string& text, const std::string& source) {
+bool IsMapRelativePath(const std::string& path) {
+  if (path.empty() || path.size() > 4096 || path.front() == '/') return false;
+  if (path.find('\\') != std::string::npos || path.find('\0') != std::string::npos) return false;
+  size_t start = 0;
+  while (start <= path.size()) {
+    const size_t end = std::min(path.find('/', start), path.size());
+    if (path.compare(start, end - start, "..") == 0 && end - start == 2) return false;
+    start = end + 1;
+  }
+  return true;
+}
+
+map::HybridMap MapFromJson(const std::string& text, const std::string& source, const InputLimits& limits) {
   json j;
   try {
     j = json::parse(text);
   } catch (const json::exception& e) {
     throw Error(source, "", std::string("not valid JSON: ") + e.what());
   }
-  const Reader r{source};
+  const Reader r{source, limits};
   if (!j.is_object() || !j.contains("format") || j["format"] != "semex hybrid map") r.Fail("format", "not a semex hybrid map");
   if (r.Int(r.At(j, "version", ""), "version") != 1) r.Fail("version", "unsupported version (this semex reads 1)");
   map::HybridMap m;
@@ -188,6 +226,9 @@ map::HybridMap MapFromJson(const std::string& text, const std::string& source) {
   m.camera.cy = r.Num(r.At(cam, "cy", "camera"), "camera.cy");
   m.camera.height_m = r.Num(r.At(cam, "height_m", "camera"), "camera.height_m");
   if (m.camera.width < 0 || m.camera.height < 0 || m.camera.fx < 0 || m.camera.fy < 0) r.Fail("camera", "negative size or focal length");
+  if (static_cast<double>(m.camera.width) * m.camera.height > limits.max_image_pixels) {
+    r.Fail("camera", "width x height is above " + LimitName("max_image_pixels", limits.max_image_pixels));
+  }
   auto list = [&](const char* key) -> const json& {
     const json& l = r.At(j, key, "");
     if (!l.is_array()) r.Fail(key, "expected a list");
@@ -220,7 +261,7 @@ map::HybridMap MapFromJson(const std::string& text, const std::string& source) {
     for (size_t k = 0; k < vs.size(); ++k) {
       const std::string wv = w + ".views[" + std::to_string(k) + "]";
       map::NodeView v;
-      v.image = r.Str(r.At(vs[k], "image", wv), wv + ".image");
+      v.image = r.ImagePath(r.At(vs[k], "image", wv), wv + ".image", false);
       v.yaw_in_robot = r.Num(r.At(vs[k], "yaw_in_robot", wv), wv + ".yaw_in_robot");
       v.keypoints = r.Int(r.At(vs[k], "keypoints", wv), wv + ".keypoints");
       v.probabilities = r.Nums(r.At(vs[k], "probabilities", wv), 0, wv + ".probabilities");
@@ -251,13 +292,11 @@ map::HybridMap MapFromJson(const std::string& text, const std::string& source) {
     const std::string w = "trs[" + std::to_string(i) + "]";
     map::TransitionRegion t;
     t.id = r.Int(r.At(ts[i], "id", w), w + ".id");
-    const std::vector<double> mid = r.Nums(r.At(ts[i], "midpoint", w), 2, w + ".midpoint");
-    t.midpoint = {mid[0], mid[1]};
+    t.midpoint = r.Point(r.At(ts[i], "midpoint", w), w + ".midpoint");
     t.covariance = r.Mat<2, 2>(r.At(ts[i], "covariance", w), w + ".covariance");
     const json& ep = r.At(ts[i], "endpoints", w);
     if (!ep.is_array() || ep.size() != 2) r.Fail(w + ".endpoints", "expected [[x, y], [x, y]]");
-    const std::vector<double> a = r.Nums(ep[0], 2, w + ".endpoints[0]"), b = r.Nums(ep[1], 2, w + ".endpoints[1]");
-    t.endpoints = {{a[0], a[1]}, {b[0], b[1]}};
+    t.endpoints = {r.Point(ep[0], w + ".endpoints[0]"), r.Point(ep[1], w + ".endpoints[1]")};
     t.width_m = r.Num(r.At(ts[i], "width", w), w + ".width");
     const std::vector<double> nv = r.Nums(r.At(ts[i], "normal", w), 2, w + ".normal");
     t.normal = {nv[0], nv[1]};
@@ -271,8 +310,8 @@ map::HybridMap MapFromJson(const std::string& text, const std::string& source) {
     const json& vis = r.At(ts[i], "visited", w);
     if (!vis.is_boolean()) r.Fail(w + ".visited", "expected true or false");
     t.visited = vis.get<bool>();
-    t.far_side_image = r.Str(r.At(ts[i], "far_side_image", w), w + ".far_side_image");
-    t.verification_image = r.Str(r.At(ts[i], "verification_image", w), w + ".verification_image");
+    t.far_side_image = r.ImagePath(r.At(ts[i], "far_side_image", w), w + ".far_side_image", true);
+    t.verification_image = r.ImagePath(r.At(ts[i], "verification_image", w), w + ".verification_image", true);
     t.verification_probabilities = r.Nums(r.At(ts[i], "verification_probabilities", w), 0, w + ".verification_probabilities");
     const json& obs = r.At(ts[i], "observations", w);
     if (!obs.is_array()) r.Fail(w + ".observations", "expected a list");
@@ -296,12 +335,8 @@ map::HybridMap MapFromJson(const std::string& text, const std::string& source) {
   return m;
 }
 
-map::HybridMap LoadMap(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path, "", "cannot open map file");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return MapFromJson(os.str(), path);
+map::HybridMap LoadMap(const std::string& path, const InputLimits& limits) {
+  return MapFromJson(ReadTextFile(path, limits.DocumentBytes(), LimitName("max_document_mb", limits.max_document_mb)), path, limits);
 }
 
 std::string MapToG2o(const map::HybridMap& m) { return slam::MapPoseGraph(m).ToG2o(); }

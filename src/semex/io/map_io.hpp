@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "semex/base/limits.hpp"
 #include "semex/io/trajectory_io.hpp"
 #include "semex/map/hybrid_map.hpp"
 #include "semex/robot/sensor_data.hpp"
@@ -13,9 +14,16 @@
 namespace semex::io {
 
 std::string MapToJson(const map::HybridMap& m);
-/// Parses map.json; throws semex::Error naming `source` and the field.
-map::HybridMap MapFromJson(const std::string& text, const std::string& source);
-map::HybridMap LoadMap(const std::string& path);
+/// Parses map.json; throws semex::Error naming `source` and the field. Beyond the format's
+/// types and HybridMap::Validate(): every position lies within `limits.max_coordinate_m`,
+/// the camera within `limits.max_image_pixels`, and every image path is relative and stays
+/// inside the map's folder (no "..", no absolute path).
+map::HybridMap MapFromJson(const std::string& text, const std::string& source, const InputLimits& limits = {});
+/// Reads map.json (at most `limits.max_document_mb`).
+map::HybridMap LoadMap(const std::string& path, const InputLimits& limits = {});
+/// Whether `path`, an image path of a map, names a file inside the map's folder: relative,
+/// not empty, no ".." component, no backslash or NUL.
+bool IsMapRelativePath(const std::string& path);
 
 std::string MapToG2o(const map::HybridMap& m);
 std::string SemanticDot(const map::HybridMap& m);

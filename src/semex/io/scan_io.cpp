@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "semex/base/error.hpp"
+#include "semex/base/text_file.hpp"
 
 namespace semex::io {
 
@@ -28,14 +29,20 @@ std::string FormatScanLine(const robot::LaserScan& s, const Pose2& T) {
   return out;
 }
 
-std::vector<LoggedScan> ReadScanLog(const std::string& path) {
-  std::ifstream in(path);
+std::vector<LoggedScan> ReadScanLog(const std::string& path, const InputLimits& limits) {
+  CheckReadableFile(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path, "", "cannot open file");
   std::vector<LoggedScan> out;
   std::string line;
   int n = 0;
-  while (std::getline(in, line)) {
+  std::uint64_t total = 0;
+  while (GetLineBounded(in, &line, limits.LineBytes(), path, n + 1, LimitName("max_line_kb", limits.max_line_kb))) {
     ++n;
+    total += line.size() + 1;
+    if (total > limits.LogBytes()) {
+      throw Error(path, "", "larger than " + std::to_string(limits.LogBytes()) + " bytes (" + LimitName("max_log_mb", limits.max_log_mb) + ")");
+    }
     if (line.empty() || line[0] == '#') continue;
     std::istringstream is(line);
     std::string tag;
@@ -48,7 +55,9 @@ std::vector<LoggedScan> ReadScanLog(const std::string& path) {
           ls.scan.range_min >> ls.scan.range_max >> count)) {
       throw Error(path, where, "expected stamp x y yaw angle_min angle_increment range_min range_max n");
     }
-    if (count > 100000) throw Error(path, where, "beam count " + std::to_string(count) + " is implausible");
+    if (count > static_cast<size_t>(limits.max_beams)) {
+      throw Error(path, where, "beam count " + std::to_string(count) + " is above " + LimitName("max_beams", limits.max_beams));
+    }
     ls.T_odom_robot = Pose2(x, y, yaw);
     ls.scan.ranges.resize(count);
     for (size_t i = 0; i < count; ++i) {

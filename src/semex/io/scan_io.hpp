@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "semex/base/limits.hpp"
 #include "semex/robot/sensor_data.hpp"
 
 namespace semex::io {
@@ -17,6 +18,6 @@ struct LoggedScan {
 
 std::string FormatScanLine(const robot::LaserScan& scan, const Pose2& T_odom_robot);
 /// Reads a scan log; throws semex::Error naming the line.
-std::vector<LoggedScan> ReadScanLog(const std::string& path);
+std::vector<LoggedScan> ReadScanLog(const std::string& path, const InputLimits& limits = {});
 
 }  // namespace semex::io

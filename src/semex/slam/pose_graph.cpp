@@ -17,6 +17,7 @@
 #include <stdexcept>
 
 #include "semex/base/error.hpp"
+#include "semex/base/text_file.hpp"
 
 namespace semex::slam {
 namespace {
@@ -90,10 +91,25 @@ OptimizationReport PoseGraph::Optimize(const OptimizerConfig& config) {
   if (std::none_of(vertices_.begin(), vertices_.end(), [](const PoseGraphVertex& v) { return v.fixed; })) {
     vertices_.front().fixed = true;  // the gauge
   }
-  if (config.method == "gn") return OptimizeGaussNewton(config, false);
-  if (config.method == "lm") return OptimizeGaussNewton(config, true);
-  if (config.method == "relaxation") return Relax(config);
-  throw std::invalid_argument("method '" + config.method + "' is not one of gn, lm, relaxation");
+  if (config.method != "gn" && config.method != "lm" && config.method != "relaxation") {
+    throw std::invalid_argument("method '" + config.method + "' is not one of gn, lm, relaxation");
+  }
+  std::vector<Pose2> before(vertices_.size());
+  for (size_t i = 0; i < vertices_.size(); ++i) before[i] = vertices_[i].pose;
+  OptimizationReport r = config.method == "relaxation" ? Relax(config) : OptimizeGaussNewton(config, config.method == "lm");
+  // A result that is not finite (a step that overflowed, a singular system solved into NaN)
+  // is no estimate: the poses go back to where they were and the report says it failed.
+  const bool finite = std::isfinite(r.chi2_final) &&
+                      std::all_of(vertices_.begin(), vertices_.end(), [](const PoseGraphVertex& v) { return v.pose.Vector().allFinite(); });
+  if (!finite) {
+    for (size_t i = 0; i < vertices_.size(); ++i) vertices_[i].pose = before[i];
+    r.converged = false;
+    r.failed = true;
+    r.message = "the result was not finite (diverged); poses left as they were";
+    r.chi2_final = Chi2();
+    position_covariances_.clear();
+  }
+  return r;
 }
 
 RobustCost Robust(const OptimizerConfig& c, double s) {
@@ -314,6 +330,7 @@ OptimizationReport PoseGraph::OptimizeGaussNewton(const OptimizerConfig& config,
           continue;
         }
         rep.message = "factorization failed (graph not connected to a fixed vertex?)";
+        rep.failed = true;
         rep.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
         return rep;
       }
@@ -465,6 +482,13 @@ int ReadId(std::istringstream& is, const char* field, const std::string& element
   return static_cast<int>(x);
 }
 
+// Anything after a line's last field is an error: a column too many is a file of another
+// kind (a 3D graph, a misaligned edge), not data to drop.
+void RefuseTrailing(std::istringstream& is, const std::string& element, const std::string& file, const std::string& where) {
+  std::string extra;
+  if (is >> extra) throw Error(file, where, element + " has a field too many: '" + extra + "'");
+}
+
 }  // namespace
 
 PoseGraph PoseGraph::ParseG2o(const std::string& text, const std::string& name) {
@@ -480,6 +504,7 @@ PoseGraph PoseGraph::ParseG2o(const std::string& text, const std::string& name) 
   };
   std::vector<RawEdge> raw;
   std::vector<int> fixed;
+  RefuseNulBytes(text, name);
   while (std::getline(in, line)) {
     ++n;
     std::istringstream is(line);
@@ -489,6 +514,7 @@ PoseGraph PoseGraph::ParseG2o(const std::string& text, const std::string& name) 
     if (tag == "VERTEX_SE2") {
       const int id = ReadId(is, "id", tag, name, where);
       const std::vector<double> p = ReadNumbers(is, {"x", "y", "theta"}, tag, name, where);
+      RefuseTrailing(is, tag, name, where);
       if (g.IndexOf(id) >= 0) throw Error(name, where, "vertex " + std::to_string(id) + " defined twice");
       g.AddVertex(id, Pose2(p[0], p[1], p[2]));
     } else if (tag == "EDGE_SE2") {
@@ -497,6 +523,7 @@ PoseGraph PoseGraph::ParseG2o(const std::string& text, const std::string& name) 
       e.to = ReadId(is, "to", tag, name, where);
       const std::vector<double> v =
           ReadNumbers(is, {"dx", "dy", "dtheta", "I11", "I12", "I13", "I22", "I23", "I33"}, tag, name, where);
+      RefuseTrailing(is, tag, name, where);
       e.z = Pose2(v[0], v[1], v[2]);
       e.info << v[3], v[4], v[5], v[4], v[6], v[7], v[5], v[7], v[8];
       if (e.from == e.to) throw Error(name, where, "EDGE_SE2 from vertex " + std::to_string(e.from) + " to itself");
@@ -512,8 +539,11 @@ PoseGraph PoseGraph::ParseG2o(const std::string& text, const std::string& name) 
       e.line = n;
       raw.push_back(e);
     } else if (tag == "FIX") {
-      int id;
-      while (is >> id) fixed.push_back(id);
+      std::string token;
+      while (is >> token) {
+        std::istringstream one(token);
+        fixed.push_back(ReadId(one, "id", tag, name, where));
+      }
     } else {
       throw Error(name, where, "unsupported element '" + tag + "' (2D: VERTEX_SE2, EDGE_SE2, FIX)");
     }
@@ -522,6 +552,12 @@ PoseGraph PoseGraph::ParseG2o(const std::string& text, const std::string& name) 
     // No vertices: compose the odometry chain (i -> i+1) from the origin.
     int max_id = 0;
     for (const RawEdge& e : raw) max_id = std::max({max_id, e.from, e.to});
+    // The chain needs an odometry edge into every id up to the largest: more ids than edges
+    // cannot all be reached (and are refused before the poses are allocated).
+    if (static_cast<size_t>(max_id) > raw.size()) {
+      throw Error(name, "", "no vertices and no odometry edge reaches vertex " + std::to_string(max_id) + " (" + std::to_string(raw.size()) +
+                                " edges cannot chain that far)");
+    }
     std::vector<Pose2> pose(static_cast<size_t>(max_id) + 1);
     std::vector<bool> known(static_cast<size_t>(max_id) + 1, false);
     known[0] = true;
@@ -550,15 +586,22 @@ PoseGraph PoseGraph::ParseG2o(const std::string& text, const std::string& name) 
     if (g.IndexOf(id) < 0) throw Error(name, "FIX", "vertex " + std::to_string(id) + " does not exist");
     g.SetFixed(id, true);
   }
+  if (g.vertices_.empty()) throw Error(name, "", "no VERTEX_SE2 or EDGE_SE2 lines: not a 2D pose graph");
+  // Every edge's error must be computable at the initial guess: a measurement or pose of
+  // 1e308 passes as a finite number but overflows the products of chi2.
+  for (size_t k = 0; k < raw.size(); ++k) {
+    const PoseGraphEdge& e = g.edges_[k];
+    const Eigen::Vector3d r = EdgeError(g.Pose(e.from), g.Pose(e.to), e.measurement);
+    if (!std::isfinite(r.dot(e.information * r))) {
+      throw Error(name, "line " + std::to_string(raw[k].line), "EDGE_SE2 " + std::to_string(e.from) + " -> " + std::to_string(e.to) +
+                                                                 ": its chi2 at the initial poses is not finite (a measurement, pose or information value too large)");
+    }
+  }
   return g;
 }
 
-PoseGraph PoseGraph::ReadG2o(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path, "", "cannot open file");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return ParseG2o(os.str(), path);
+PoseGraph PoseGraph::ReadG2o(const std::string& path, std::uint64_t max_bytes) {
+  return ParseG2o(ReadTextFile(path, max_bytes, "limits.max_document_mb " + std::to_string(max_bytes >> 20)), path);
 }
 
 std::string PoseGraph::ToG2o() const {

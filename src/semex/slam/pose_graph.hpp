@@ -9,6 +9,7 @@
 // The error of an edge i->j with measurement Z is g2o's: e = toVector(Z^-1 (X_i^-1 X_j)).
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,9 @@ void VisitConfig(OptimizerConfig& c, V&& v) {
 
 struct OptimizationReport {
   bool converged = false;
+  /// No estimate came out: the factorization failed or the result was not finite (the poses
+  /// are then left as they were, or as the last finite step left them).
+  bool failed = false;
   int iterations = 0;
   double chi2_initial = 0.0;
   double chi2_final = 0.0;
@@ -93,8 +97,11 @@ class PoseGraph {
 
   /// Reads g2o 2D (VERTEX_SE2, EDGE_SE2 with upper-triangular information, FIX). When the
   /// file has edges but no vertices, the initial guess composes the odometry edges (j = i + 1)
-  /// from the origin. Throws semex::Error naming the line on malformed input.
-  static PoseGraph ReadG2o(const std::string& path);
+  /// from the origin. Throws semex::Error naming the line on malformed input: a field that is
+  /// missing, not a number or not finite, anything after the last field, a NUL byte, an edge
+  /// whose error at the initial guess is not finite (a measurement too large to compute
+  /// with), and a file without vertices and edges. `max_bytes` bounds the file read.
+  static PoseGraph ReadG2o(const std::string& path, std::uint64_t max_bytes = std::uint64_t{64} << 20);
   static PoseGraph ParseG2o(const std::string& text, const std::string& name);
   std::string ToG2o() const;
   /// Relaxation only: each vertex's position covariance (Duckett's C_i), by vertex index.

@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "semex/base/error.hpp"
+#include "semex/base/text_file.hpp"
 #include "semex/world/load.hpp"
 #include "semex/world/semantics.hpp"
 
@@ -24,12 +25,14 @@ std::string LabelFromCategory(std::string c) {
 
 }  // namespace
 
-World LoadHouseExpo(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path, "", "cannot open file");
+World LoadHouseExpo(const std::string& path, const InputLimits& limits) {
+  return LoadHouseExpoText(ReadTextFile(path, limits.DocumentBytes(), LimitName("max_document_mb", limits.max_document_mb)), path, limits);
+}
+
+World LoadHouseExpoText(const std::string& text, const std::string& path, const InputLimits& limits) {
   nlohmann::json j;
   try {
-    in >> j;
+    j = nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {
     throw Error(path, "", std::string("not valid JSON: ") + e.what());
   }
@@ -44,6 +47,9 @@ World LoadHouseExpo(const std::string& path) {
     }
     outline.emplace_back(v[0].get<double>(), v[1].get<double>());
     if (!outline.back().allFinite()) throw Error(path, "verts[" + std::to_string(i) + "]", "not finite");
+    if (outline.back().cwiseAbs().maxCoeff() > limits.max_coordinate_m) {
+      throw Error(path, "verts[" + std::to_string(i) + "]", "lies farther from the origin than " + LimitName("max_coordinate_m", limits.max_coordinate_m) + " m");
+    }
   }
   struct Box {
     std::string label;
@@ -66,6 +72,11 @@ World LoadHouseExpo(const std::string& path) {
                          b[2].get<double>(), b[3].get<double>()});
         if (!(boxes.back().x1 > boxes.back().x0 && boxes.back().y1 > boxes.back().y0)) {
           throw Error(path, field, "max must exceed min");
+        }
+        for (const double x : {boxes.back().x0, boxes.back().y0, boxes.back().x1, boxes.back().y1}) {
+          if (!(std::abs(x) <= limits.max_coordinate_m)) {
+            throw Error(path, field, "lies farther from the origin than " + LimitName("max_coordinate_m", limits.max_coordinate_m) + " m");
+          }
         }
       }
     }
@@ -91,6 +102,16 @@ World LoadHouseExpo(const std::string& path) {
   }
   lo -= Eigen::Vector2d(margin, margin);
   hi += Eigen::Vector2d(margin, margin);
+  // Size checks before the grid is allocated.
+  const double side = std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  if (!(side <= limits.max_world_side_m)) {
+    throw Error(path, "verts", "the outline spans " + std::to_string(side) + " m, wider than " + LimitName("max_world_side_m", limits.max_world_side_m) + " m");
+  }
+  const double n_cells = std::ceil((hi.x() - lo.x()) / res) * std::ceil((hi.y() - lo.y()) / res);
+  if (n_cells > limits.max_grid_cells) {
+    throw Error(path, "verts", "the grid would have " + std::to_string(static_cast<long long>(n_cells)) + " cells, above " +
+                                   LimitName("max_grid_cells", limits.max_grid_cells));
+  }
   World world;
   world.name = std::filesystem::path(path).stem().string();
   world.source = path;

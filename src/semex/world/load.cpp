@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "semex/base/error.hpp"
+#include "semex/base/text_file.hpp"
 #include "semex/world/builtin_worlds.hpp"
 #include "semex/world/world_spec.hpp"
 
@@ -18,12 +19,8 @@ std::string Lower(std::string s) {
   return s;
 }
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error(path, "", "cannot open file");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return os.str();
+std::string ReadYamlText(const std::string& path, const InputLimits& limits) {
+  return ReadTextFile(path, limits.YamlBytes(), LimitName("max_yaml_kb", limits.max_yaml_kb));
 }
 
 }  // namespace
@@ -41,14 +38,14 @@ std::optional<std::string> BuiltinWorldYaml(const std::string& name) {
   return std::nullopt;
 }
 
-World LoadSemexWorldFile(const std::string& path) {
-  const WorldSpec spec = ParseWorldSpec(ReadText(path), path);
-  return RasterizeWorld(spec, path);
+World LoadSemexWorldFile(const std::string& path, const InputLimits& limits) {
+  const WorldSpec spec = ParseWorldSpec(ReadYamlText(path, limits), path, limits);
+  return RasterizeWorld(spec, path, limits);
 }
 
 World LoadWorld(const std::string& name_or_path, const LoadOptions& options) {
   if (const auto yaml = BuiltinWorldYaml(name_or_path)) {
-    return RasterizeWorld(ParseWorldSpec(*yaml, "builtin:" + name_or_path), "builtin:" + name_or_path);
+    return RasterizeWorld(ParseWorldSpec(*yaml, "builtin:" + name_or_path, options.limits), "builtin:" + name_or_path, options.limits);
   }
   const std::string& path = name_or_path;
   if (!fs::exists(path)) {
@@ -58,14 +55,17 @@ World LoadWorld(const std::string& name_or_path, const LoadOptions& options) {
   }
   if (fs::is_directory(path)) throw Error(path, "", "is a directory, not a world file");
   const std::string ext = Lower(fs::path(path).extension().string());
-  if (ext == ".json") return LoadHouseExpo(path);
+  const InputLimits& limits = options.limits;
+  if (ext == ".json") return LoadHouseExpo(path, limits);
   if (ext == ".yaml" || ext == ".yml") {
     // A semex world says so in its first key; anything else is read as a map_server YAML.
-    const std::string text = ReadText(path);
-    if (text.find("semex_world") != std::string::npos) return LoadSemexWorldFile(path);
-    if (text.find("image") != std::string::npos) return LoadRosMapYaml(path);
+    const std::string text = ReadYamlText(path, limits);
+    if (text.find("semex_world") != std::string::npos) {
+      return RasterizeWorld(ParseWorldSpec(text, path, limits), path, limits);
+    }
+    if (text.find("image") != std::string::npos) return LoadRosMapYamlText(text, path, limits);
     try {
-      return LoadRosMapYaml(path);
+      return LoadRosMapYamlText(text, path, limits);
     } catch (const Error& e) {
       // Neither kind says what it is: a world file that lost its 'semex_world' key would
       // otherwise be told about map_server's keys only.

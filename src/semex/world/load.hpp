@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "semex/base/limits.hpp"
 #include "semex/world/world.hpp"
 
 namespace semex::world {
@@ -16,6 +17,8 @@ struct LoadOptions {
   std::optional<double> resolution;  ///< overrides a bare image's 0.05 m/cell
   /// Overrides convention detection for bare images: "ros", "ipa-gt", "ipa-training".
   std::optional<std::string> convention;
+  /// Sizes a file may declare: grid cells, world extent, image pixels, file sizes.
+  InputLimits limits;
 };
 
 /// Throws semex::Error naming the file and field when the input is bad.
@@ -26,9 +29,13 @@ std::vector<std::string> BuiltinWorldNames();
 std::optional<std::string> BuiltinWorldYaml(const std::string& name);
 
 // The individual loaders (LoadWorld dispatches to them).
-World LoadSemexWorldFile(const std::string& path);
-World LoadRosMapYaml(const std::string& path);
+World LoadSemexWorldFile(const std::string& path, const InputLimits& limits = {});
+World LoadRosMapYaml(const std::string& path, const InputLimits& limits = {});
 World LoadMapImage(const std::string& path, const LoadOptions& options);
-World LoadHouseExpo(const std::string& path);
+World LoadHouseExpo(const std::string& path, const InputLimits& limits = {});
+/// The same from text already read (`source` names it in errors): for callers that hold the
+/// bytes, such as the fuzzing harnesses.
+World LoadHouseExpoText(const std::string& text, const std::string& source, const InputLimits& limits = {});
+World LoadRosMapYamlText(const std::string& text, const std::string& path, const InputLimits& limits = {});
 
 }  // namespace semex::world

@@ -9,6 +9,8 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
+#include "semex/base/image_size.hpp"
+#include "semex/base/text_file.hpp"
 #include "semex/base/yaml_util.hpp"
 #include "semex/world/load.hpp"
 #include "semex/world/semantics.hpp"
@@ -24,9 +26,31 @@ struct Thresholds {
   std::string mode = "trinary";
 };
 
+// Reads a map image after checking the size its header declares: the pixels against
+// max_image_pixels and, as one cell each, against max_grid_cells and (at `resolution`)
+// max_world_side_m, before the decoder allocates anything.
 cv::Mat ReadImage(const std::string& path, int flags, const std::string& source,
-                  const std::string& field) {
+                  const std::string& field, const InputLimits& limits, double resolution) {
   if (!fs::exists(path)) throw Error(source, field, "image file '" + path + "' does not exist");
+  if (fs::is_directory(path)) throw Error(source, field, "image '" + path + "' is a directory");
+  ImageSize size;
+  try {
+    size = ReadImageSize(path);
+  } catch (const Error& e) {
+    if (path == source) throw;
+    throw Error(source, field, std::string("cannot read image: ") + e.what());
+  }
+  CheckImageSize(size, path, limits, source, field);
+  const double cells = static_cast<double>(size.width) * static_cast<double>(size.height);
+  if (cells > limits.max_grid_cells) {
+    throw Error(source, field, "image '" + path + "' would make a grid of " + std::to_string(size.width) + " x " +
+                                   std::to_string(size.height) + " cells, above " + LimitName("max_grid_cells", limits.max_grid_cells));
+  }
+  const double side_m = static_cast<double>(std::max(size.width, size.height)) * resolution;
+  if (side_m > limits.max_world_side_m) {
+    throw Error(source, field, "image '" + path + "' at " + std::to_string(resolution) + " m per pixel spans " + std::to_string(side_m) +
+                                   " m, wider than " + LimitName("max_world_side_m", limits.max_world_side_m) + " m");
+  }
   cv::Mat img;
   try {
     img = cv::imread(path, flags);
@@ -144,8 +168,8 @@ void NameDoors(World* world) {
 
 // ipa `<name>_gt_segmentation.png`: regions by flood fill of the free (>250) pixels; doors
 // where the drawn black lines cut the free space of the original map `<name>.png`.
-World LoadIpaGroundTruth(const std::string& path, double resolution) {
-  const cv::Mat gt = ToGrey(ReadImage(path, cv::IMREAD_UNCHANGED, path, ""));
+World LoadIpaGroundTruth(const std::string& path, double resolution, const InputLimits& limits) {
+  const cv::Mat gt = ToGrey(ReadImage(path, cv::IMREAD_UNCHANGED, path, "", limits, resolution));
   std::string original = path.substr(0, path.size() - std::string("_gt_segmentation.png").size()) + ".png";
   World world;
   world.name = Stem(path).substr(0, Stem(path).size() - std::string("_gt_segmentation").size());
@@ -154,7 +178,7 @@ World LoadIpaGroundTruth(const std::string& path, double resolution) {
   gt.convertTo(gt8, CV_8U, gt.depth() == CV_16U ? 1.0 / 257 : 1.0);
   cv::Mat orig8;
   if (fs::exists(original)) {
-    const cv::Mat o = ToGrey(ReadImage(original, cv::IMREAD_UNCHANGED, path, "original map"));
+    const cv::Mat o = ToGrey(ReadImage(original, cv::IMREAD_UNCHANGED, path, "original map", limits, resolution));
     o.convertTo(orig8, CV_8U, o.depth() == CV_16U ? 1.0 / 257 : 1.0);
     if (orig8.size() != gt8.size()) {
       world.notes.push_back("original map " + original + " has another size; doors not inferred");
@@ -240,7 +264,7 @@ bool LooksLikeIpaTraining(const cv::Mat& grey8) {
 
 World LoadMapImage(const std::string& path, const LoadOptions& options) {
   const double resolution = options.resolution.value_or(0.05);
-  if (!(resolution > 0.0)) throw Error(path, "resolution", "must be positive");
+  if (!(resolution > 0.0) || !std::isfinite(resolution)) throw Error(path, "resolution", "must be positive");
   const std::string stem = Stem(path);
   std::string convention = options.convention.value_or("");
   if (convention.empty() && EndsWith(stem, "_gt_segmentation")) convention = "ipa-gt";
@@ -248,11 +272,11 @@ World LoadMapImage(const std::string& path, const LoadOptions& options) {
     if (!EndsWith(stem, "_gt_segmentation")) {
       throw Error(path, "convention", "ipa-gt needs a file named <map>_gt_segmentation.png");
     }
-    World w = LoadIpaGroundTruth(path, resolution);
+    World w = LoadIpaGroundTruth(path, resolution, options.limits);
     FinalizeWorld(&w);
     return w;
   }
-  const cv::Mat img = ToGrey(ReadImage(path, cv::IMREAD_UNCHANGED, path, ""));
+  const cv::Mat img = ToGrey(ReadImage(path, cv::IMREAD_UNCHANGED, path, "", options.limits, resolution));
   cv::Mat grey8;
   img.convertTo(grey8, CV_8U, img.depth() == CV_16U ? 1.0 / 257 : 1.0);
   if (convention.empty() && stem.rfind("training_", 0) == 0 && LooksLikeIpaTraining(grey8)) {
@@ -273,8 +297,12 @@ World LoadMapImage(const std::string& path, const LoadOptions& options) {
   return world;
 }
 
-World LoadRosMapYaml(const std::string& path) {
-  const YAML::Node root = yaml::LoadFile(path);
+World LoadRosMapYaml(const std::string& path, const InputLimits& limits) {
+  return LoadRosMapYamlText(ReadTextFile(path, limits.YamlBytes(), LimitName("max_yaml_kb", limits.max_yaml_kb)), path, limits);
+}
+
+World LoadRosMapYamlText(const std::string& text, const std::string& path, const InputLimits& limits) {
+  const YAML::Node root = yaml::LoadString(text, path);
   const yaml::Where w{path, ""};
   yaml::CheckKeys(root, {"image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh",
                          "mode", "semantics"}, w);
@@ -282,6 +310,9 @@ World LoadRosMapYaml(const std::string& path) {
   const double resolution = yaml::AsDouble(yaml::Required(root, "resolution", w), w / "resolution");
   if (!(resolution > 0.0)) (w / "resolution").Fail("must be positive");
   const std::vector<double> origin = yaml::AsDoubles(yaml::Required(root, "origin", w), w / "origin", 3);
+  if (std::abs(origin[0]) > limits.max_coordinate_m || std::abs(origin[1]) > limits.max_coordinate_m) {
+    (w / "origin").Fail("lies farther from (0, 0) than " + LimitName("max_coordinate_m", limits.max_coordinate_m) + " m");
+  }
   Thresholds t;
   if (root["negate"]) {
     const YAML::Node n = root["negate"];
@@ -302,7 +333,7 @@ World LoadRosMapYaml(const std::string& path) {
   }
   const fs::path dir = fs::path(path).parent_path();
   auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (dir / p).string(); };
-  const cv::Mat img = ToGrey(ReadImage(resolve(image), cv::IMREAD_UNCHANGED, path, "image"));
+  const cv::Mat img = ToGrey(ReadImage(resolve(image), cv::IMREAD_UNCHANGED, path, "image", limits, resolution));
   cv::Mat grey8;
   img.convertTo(grey8, CV_8U, img.depth() == CV_16U ? 1.0 / 257 : 1.0);
 
@@ -319,7 +350,7 @@ World LoadRosMapYaml(const std::string& path) {
     yaml::CheckKeys(sem, {"regions_image", "regions", "doors"}, ws);
     const std::string rimg = yaml::AsString(yaml::Required(sem, "regions_image", ws), ws / "regions_image");
     world.region_ids = RegionIdsFromImage(
-        ReadImage(resolve(rimg), cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH, path, "semantics.regions_image"),
+        ReadImage(resolve(rimg), cv::IMREAD_UNCHANGED | cv::IMREAD_ANYDEPTH, path, "semantics.regions_image", limits, resolution),
         world.grid, path);
     const YAML::Node regs = yaml::Required(sem, "regions", ws);
     if (!regs.IsSequence()) (ws / "regions").Fail("expected a list");

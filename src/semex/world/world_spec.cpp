@@ -61,6 +61,46 @@ Appearance ParseAppearance(const YAML::Node& n, const Where& w) {
   return a;
 }
 
+// Whether segments pq and rs share a point (touching and collinear overlap included).
+bool SegmentsMeet(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r, const Eigen::Vector2d& s) {
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  auto sign = [](double v) { return v > 0 ? 1 : (v < 0 ? -1 : 0); };
+  auto on = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {  // c on ab, given collinear
+    return c.x() >= std::min(a.x(), b.x()) && c.x() <= std::max(a.x(), b.x()) && c.y() >= std::min(a.y(), b.y()) &&
+           c.y() <= std::max(a.y(), b.y());
+  };
+  const int d1 = sign(cross(r, s, p)), d2 = sign(cross(r, s, q)), d3 = sign(cross(p, q, r)), d4 = sign(cross(p, q, s));
+  if (d1 * d2 < 0 && d3 * d4 < 0) return true;
+  return (d1 == 0 && on(r, s, p)) || (d2 == 0 && on(r, s, q)) || (d3 == 0 && on(p, q, r)) || (d4 == 0 && on(p, q, s));
+}
+
+// A region outline must be a simple polygon: two of its edges that are not neighbours never
+// meet (a figure eight fills as two rooms and leaves its walls crossing the floor).
+void CheckSimplePolygon(const Polygon2& poly, const Where& w) {
+  constexpr size_t kMaxPoints = 4096;  // the test below is quadratic
+  if (poly.size() > kMaxPoints) w.Fail("has " + std::to_string(poly.size()) + " points, more than " + std::to_string(kMaxPoints));
+  const size_t n = poly.size();
+  for (size_t i = 0; i < n; ++i) {
+    for (size_t j = i + 1; j < n; ++j) {
+      if (j == i + 1 || (i == 0 && j == n - 1)) continue;  // neighbours share a corner
+      if (SegmentsMeet(poly[i], poly[(i + 1) % n], poly[j], poly[(j + 1) % n])) {
+        w.Fail("crosses itself: edge " + std::to_string(i) + " meets edge " + std::to_string(j) + " (a region outline is a simple polygon)");
+      }
+    }
+  }
+}
+
+// Every point of a world file lies within max_coordinate_m of the origin.
+void CheckPoint(const Eigen::Vector2d& p, const Where& w, const InputLimits& limits) {
+  if (std::abs(p.x()) > limits.max_coordinate_m || std::abs(p.y()) > limits.max_coordinate_m) {
+    std::ostringstream os;
+    os << "point (" << p.x() << ", " << p.y() << ") lies farther from the origin than " << LimitName("max_coordinate_m", limits.max_coordinate_m) << " m";
+    w.Fail(os.str());
+  }
+}
+
 std::string Num(double v) {
   std::ostringstream os;
   os << std::setprecision(10) << v;
@@ -70,7 +110,7 @@ std::string Pt(const Eigen::Vector2d& p) { return "[" + Num(p.x()) + ", " + Num(
 
 }  // namespace
 
-WorldSpec ParseWorldSpec(const std::string& yaml_text, const std::string& source) {
+WorldSpec ParseWorldSpec(const std::string& yaml_text, const std::string& source, const InputLimits& limits) {
   const YAML::Node root = yaml::LoadString(yaml_text, source);
   const Where w{source, ""};
   if (!root.IsMap()) w.Fail("expected a semex world (a YAML map with 'semex_world: 1')");
@@ -85,6 +125,10 @@ WorldSpec ParseWorldSpec(const std::string& yaml_text, const std::string& source
   if (root["wall_thickness"]) spec.wall_thickness_m = yaml::AsDouble(root["wall_thickness"], w / "wall_thickness");
   if (!(spec.wall_thickness_m > 0)) (w / "wall_thickness").Fail("must be positive");
   if (root["margin"]) spec.margin_m = yaml::AsDouble(root["margin"], w / "margin");
+  if (!(spec.margin_m >= 0)) (w / "margin").Fail("must be >= 0 (unknown space around the building) [m]");
+  if (spec.wall_thickness_m > limits.max_world_side_m || spec.margin_m > limits.max_world_side_m) {
+    (w / (spec.margin_m > limits.max_world_side_m ? "margin" : "wall_thickness")).Fail("wider than " + LimitName("max_world_side_m", limits.max_world_side_m));
+  }
   const YAML::Node regions = yaml::Required(root, "regions", w);
   if (!regions.IsSequence() || regions.size() == 0) (w / "regions").Fail("expected a non-empty list");
   for (size_t i = 0; i < regions.size(); ++i) {
@@ -101,9 +145,12 @@ WorldSpec ParseWorldSpec(const std::string& yaml_text, const std::string& source
       const std::vector<double> v = yaml::AsDoubles(r["rect"], wi / "rect", 4);
       if (!(v[2] > v[0] && v[3] > v[1])) (wi / "rect").Fail("expected [xmin, ymin, xmax, ymax] with max > min");
       room.polygon = RectPolygon(v);
+      for (const Eigen::Vector2d& p : room.polygon) CheckPoint(p, wi / "rect", limits);
     } else if (r["polygon"]) {
       room.polygon = yaml::AsPoints(r["polygon"], wi / "polygon");
       if (room.polygon.size() < 3) (wi / "polygon").Fail("needs at least 3 points");
+      for (size_t k = 0; k < room.polygon.size(); ++k) CheckPoint(room.polygon[k], (wi / "polygon")[k], limits);
+      CheckSimplePolygon(room.polygon, wi / "polygon");
       if (std::abs(PolygonArea(room.polygon)) < 1e-6) (wi / "polygon").Fail("has zero area");
     } else {
       wi.Fail("needs a rect or a polygon");
@@ -125,6 +172,8 @@ WorldSpec ParseWorldSpec(const std::string& yaml_text, const std::string& source
         d.segment.a = yaml::AsPoint(yaml::Required(doors[i], "from", wi), wi / "from");
         d.segment.b = yaml::AsPoint(yaml::Required(doors[i], "to", wi), wi / "to");
       }
+      CheckPoint(d.segment.a, wi, limits);
+      CheckPoint(d.segment.b, wi, limits);
       if (d.segment.Length() < 0.2) wi.Fail("door is narrower than 0.2 m");
       spec.doors.push_back(d);
     }
@@ -134,6 +183,7 @@ WorldSpec ParseWorldSpec(const std::string& yaml_text, const std::string& source
     for (size_t i = 0; i < walls.size(); ++i) {
       const std::vector<Eigen::Vector2d> p = yaml::AsPoints(walls[i], (w / "walls")[i]);
       if (p.size() != 2) ((w / "walls")[i]).Fail("expected [[x1, y1], [x2, y2]]");
+      for (const Eigen::Vector2d& q : p) CheckPoint(q, (w / "walls")[i], limits);
       spec.walls.push_back({p[0], p[1]});
     }
   }
@@ -141,6 +191,8 @@ WorldSpec ParseWorldSpec(const std::string& yaml_text, const std::string& source
     if (!furniture.IsSequence()) (w / "furniture").Fail("expected a list");
     for (size_t i = 0; i < furniture.size(); ++i) {
       spec.furniture.push_back(ParseFurniture(furniture[i], (w / "furniture")[i]));
+      CheckPoint(spec.furniture.back().center, (w / "furniture")[i] / "center", limits);
+      CheckPoint(spec.furniture.back().size, (w / "furniture")[i] / "size", limits);
     }
   }
   if (root["appearance"]) spec.appearance = ParseAppearance(root["appearance"], w / "appearance");
@@ -207,9 +259,36 @@ std::vector<cv::Point> SegmentQuad(const OccupancyGrid& g, const Segment2& s, do
           ToFixed(g, b + half_width * n), ToFixed(g, a + half_width * n)};
 }
 
+// The cells a fixed-point polygon can touch, clipped to a w x h grid, and the points shifted
+// into that rectangle: filling there marks the same cells as filling the whole grid.
+struct PolygonRoi {
+  cv::Rect rect;
+  std::vector<cv::Point> pts;
+};
+PolygonRoi RoiOf(const std::vector<cv::Point>& pts, int w, int h) {
+  int x0 = w, y0 = h, x1 = -1, y1 = -1;
+  for (const cv::Point& p : pts) {
+    x0 = std::min(x0, (p.x >> 8) - 2);
+    y0 = std::min(y0, (p.y >> 8) - 2);
+    x1 = std::max(x1, (p.x >> 8) + 3);
+    y1 = std::max(y1, (p.y >> 8) + 3);
+  }
+  x0 = std::max(x0, 0);
+  y0 = std::max(y0, 0);
+  x1 = std::min(x1, w);
+  y1 = std::min(y1, h);
+  PolygonRoi roi;
+  roi.rect = cv::Rect(x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0));
+  for (const cv::Point& p : pts) roi.pts.emplace_back(p.x - x0 * 256, p.y - y0 * 256);
+  return roi;
+}
+
 }  // namespace
 
-World RasterizeWorld(const WorldSpec& spec, const std::string& source) {
+World RasterizeWorld(const WorldSpec& spec, const std::string& source, const InputLimits& limits) {
+  if (spec.rooms.empty()) throw Error(source, "regions", "no regions");
+  if (!(spec.resolution > 0.0) || !std::isfinite(spec.resolution)) throw Error(source, "resolution", "must be a positive number");
+  if (!(spec.margin_m >= 0.0) || !(spec.wall_thickness_m > 0.0)) throw Error(source, "margin", "margin must be >= 0 and wall_thickness > 0");
   Eigen::Vector2d lo(1e18, 1e18), hi(-1e18, -1e18);
   for (const RoomSpec& r : spec.rooms) {
     for (const Eigen::Vector2d& p : r.polygon) {
@@ -220,9 +299,24 @@ World RasterizeWorld(const WorldSpec& spec, const std::string& source) {
   const double m = spec.margin_m + spec.wall_thickness_m;
   lo -= Eigen::Vector2d(m, m);
   hi += Eigen::Vector2d(m, m);
-  const int w = static_cast<int>(std::ceil((hi.x() - lo.x()) / spec.resolution));
-  const int h = static_cast<int>(std::ceil((hi.y() - lo.y()) / spec.resolution));
-  if (static_cast<double>(w) * h > 4e8) throw Error(source, "regions", "the building is too large to rasterize");
+  // Size checks before anything is allocated (the extent as doubles: a far point would
+  // overflow an int cell count).
+  const double side = std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  if (!(side <= limits.max_world_side_m)) {
+    std::ostringstream os;
+    os << "the building with its margin spans " << side << " m, wider than " << LimitName("max_world_side_m", limits.max_world_side_m) << " m";
+    throw Error(source, "regions", os.str());
+  }
+  const double wd = std::ceil((hi.x() - lo.x()) / spec.resolution), hd = std::ceil((hi.y() - lo.y()) / spec.resolution);
+  if (!(wd * hd <= limits.max_grid_cells)) {
+    std::ostringstream os;
+    os.precision(3);
+    os << "the grid would have " << wd << " x " << hd << " = " << wd * hd << " cells at resolution " << spec.resolution
+       << " m, above " << LimitName("max_grid_cells", limits.max_grid_cells);
+    throw Error(source, "regions", os.str());
+  }
+  const int w = static_cast<int>(wd);
+  const int h = static_cast<int>(hd);
 
   World world;
   world.name = spec.name;
@@ -234,16 +328,56 @@ World RasterizeWorld(const WorldSpec& spec, const std::string& source) {
   cv::Mat ids(h, w, CV_16U, world.region_ids.data());
 
   std::set<int> seen;
+  // Cells claimed by two regions: along a shared wall the two outlines' rasters overlap by a
+  // cell or two; more than that is two rooms on one floor area, which is refused (the later
+  // one would silently take the cells of the earlier).
+  cv::Mat claimed = cv::Mat::zeros(h, w, CV_8U), twice = cv::Mat::zeros(h, w, CV_8U);
+  std::vector<size_t> room_of_id(65536, 0);
   for (size_t i = 0; i < spec.rooms.size(); ++i) {
     const RoomSpec& r = spec.rooms[i];
     if (r.id <= 0 || r.id > 65535) throw Error(source, "regions[" + std::to_string(i) + "].id", "must be in 1..65535");
     if (!seen.insert(r.id).second) throw Error(source, "regions[" + std::to_string(i) + "].id", "id " + std::to_string(r.id) + " is used twice");
+    room_of_id[static_cast<size_t>(r.id)] = i;
     std::vector<cv::Point> pts;
     for (const Eigen::Vector2d& p : r.polygon) pts.push_back(ToFixed(g, p));
     const std::vector<std::vector<cv::Point>> polys{pts};
+    const PolygonRoi roi = RoiOf(pts, w, h);
+    if (roi.rect.area() > 0) {
+      cv::Mat mine = cv::Mat::zeros(roi.rect.size(), CV_8U);
+      cv::fillPoly(mine, std::vector<std::vector<cv::Point>>{roi.pts}, cv::Scalar(1), cv::LINE_8, 8);
+      cv::Mat claimed_roi = claimed(roi.rect), twice_roi = twice(roi.rect);
+      twice_roi |= mine & claimed_roi;
+      claimed_roi |= mine;
+    }
     cv::fillPoly(cells, polys, cv::Scalar(static_cast<int>(Cell::kFree)), cv::LINE_8, 8);
     cv::fillPoly(ids, polys, cv::Scalar(r.id), cv::LINE_8, 8);
     world.regions.push_back({r.id, r.label, r.name});
+  }
+  {
+    // Erode away the thin bands along shared outlines (up to about 4 cells wide); what is
+    // left is floor inside two regions.
+    cv::Mat core;
+    cv::erode(twice, core, cv::Mat::ones(3, 3, CV_8U), cv::Point(-1, -1), 2);
+    std::vector<cv::Point> where;
+    cv::findNonZero(core, where);
+    if (!where.empty()) {
+      const cv::Point c = where.front();
+      const Eigen::Vector2d p = g.CellCenter(c.x, c.y);
+      // The region that holds the cell last and the first other region whose outline holds it.
+      const size_t later = room_of_id[ids.at<std::uint16_t>(c.y, c.x)];
+      size_t earlier = later;
+      for (size_t i = 0; i < spec.rooms.size(); ++i) {
+        if (i != later && PointInPolygon(p, spec.rooms[i].polygon)) {
+          earlier = i;
+          break;
+        }
+      }
+      std::ostringstream os;
+      os.precision(4);
+      os << "overlaps regions[" << earlier << "] (id " << spec.rooms[earlier].id << ") around (" << p.x() << ", " << p.y()
+         << "): regions may share walls, not floor";
+      throw Error(source, "regions[" + std::to_string(later) + "]", os.str());
+    }
   }
   const double half_t = 0.5 * spec.wall_thickness_m;
   auto draw_wall = [&](const Segment2& s) {
@@ -274,14 +408,18 @@ World RasterizeWorld(const WorldSpec& spec, const std::string& source) {
     if (door.region_a == 0 && door.region_b == 0) {
       throw Error(source, field, "door '" + door.name + "' does not lie on a wall between regions");
     }
-    cv::Mat carve = cv::Mat::zeros(h, w, CV_8U);
-    const std::vector<std::vector<cv::Point>> quad{SegmentQuad(g, d.segment, spec.wall_thickness_m, 0.0)};
-    cv::fillPoly(carve, quad, cv::Scalar(1), cv::LINE_8, 8);
+    // The opening's quad filled in its own rectangle of the grid (the same cells as a
+    // grid-sized mask, without one per door).
+    const PolygonRoi roi = RoiOf(SegmentQuad(g, d.segment, spec.wall_thickness_m, 0.0), w, h);
+    cv::Mat carve = cv::Mat::zeros(roi.rect.size(), CV_8U);
+    if (roi.rect.area() > 0) cv::fillPoly(carve, std::vector<std::vector<cv::Point>>{roi.pts}, cv::Scalar(1), cv::LINE_8, 8);
     int carved = 0;
-    for (int iy = 0; iy < h; ++iy) {
-      const std::uint8_t* row = carve.ptr<std::uint8_t>(iy);
-      for (int ix = 0; ix < w; ++ix) {
-        if (row[ix] == 0) continue;
+    for (int ry = 0; ry < roi.rect.height; ++ry) {
+      const int iy = roi.rect.y + ry;
+      const std::uint8_t* row = carve.ptr<std::uint8_t>(ry);
+      for (int rx = 0; rx < roi.rect.width; ++rx) {
+        const int ix = roi.rect.x + rx;
+        if (row[rx] == 0) continue;
         const size_t k = g.Index(ix, iy);
         if (world.grid.cells()[k] == static_cast<std::uint8_t>(Cell::kOccupied)) ++carved;
         world.grid.mutable_cells()[k] = static_cast<std::uint8_t>(Cell::kFree);

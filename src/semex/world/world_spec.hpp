@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "semex/base/limits.hpp"
 #include "semex/world/world.hpp"
 
 namespace semex::world {
@@ -34,11 +35,15 @@ struct WorldSpec {
   Appearance appearance;
 };
 
-/// Parses the YAML text of a semex world; `source` names it in errors.
-WorldSpec ParseWorldSpec(const std::string& yaml_text, const std::string& source);
+/// Parses the YAML text of a semex world; `source` names it in errors. A point beyond
+/// `limits.max_coordinate_m`, a self-intersecting region outline or a negative margin is
+/// refused naming the key.
+WorldSpec ParseWorldSpec(const std::string& yaml_text, const std::string& source, const InputLimits& limits = {});
 /// Writes a spec as semex YAML (ParseWorldSpec(WorldSpecToYaml(s)) == s up to rounding).
 std::string WorldSpecToYaml(const WorldSpec& spec);
 /// Rasterizes a spec into a world: rooms free, outlines and walls occupied, doors carved.
-World RasterizeWorld(const WorldSpec& spec, const std::string& source);
+/// Refuses, before allocating, a building wider than `limits.max_world_side_m` or a grid of
+/// more than `limits.max_grid_cells`, and regions whose insides overlap.
+World RasterizeWorld(const WorldSpec& spec, const std::string& source, const InputLimits& limits = {});
 
 }  // namespace semex::world
