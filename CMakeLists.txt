@@ -15,6 +15,7 @@ if(DEFINED ENV{CI} OR DEFINED ENV{SEMEX_WERROR})
 endif()
 option(SEMEX_WERROR "Treat warnings as errors" ${SEMEX_WERROR_DEFAULT})
 option(SEMEX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SEMEX_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang only; scripts/fuzz.sh runs them)" OFF)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   message(STATUS "semex: no CMAKE_BUILD_TYPE given, using Release")
@@ -33,6 +34,7 @@ include(SemexWarnings)
 
 add_subdirectory(src/semex)
 add_subdirectory(apps/semex)
+add_subdirectory(fuzz)
 include(SemexInstall)
 
 if(SEMEX_BUILD_TESTS)

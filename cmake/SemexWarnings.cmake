@@ -5,6 +5,18 @@ target_compile_options(semex_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshado
 if(SEMEX_WERROR)
   target_compile_options(semex_warnings INTERFACE -Werror)
 endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  target_compile_options(semex_warnings INTERFACE -Wno-unknown-warning-option)
+endif()
+if(SEMEX_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SEMEX_FUZZ needs clang (libFuzzer): cmake -DCMAKE_CXX_COMPILER=clang++ -DSEMEX_FUZZ=ON ...")
+  endif()
+  # Every library instrumented for coverage, ASan and UBSan (UB aborts, so the fuzzer sees it);
+  # only the harnesses link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(SEMEX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)

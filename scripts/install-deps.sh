@@ -9,6 +9,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
   chromium
+  clang libclang-rt-14-dev  # libFuzzer and the sanitizers' runtimes (scripts/fuzz.sh)
 )
 # Node.js for the report's browser test (tools/report-check); a node already installed
 # (e.g. from NodeSource, which bundles npm) is used as it is.

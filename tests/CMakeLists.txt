@@ -56,3 +56,7 @@ add_test(NAME install.AProjectFindsAndLinksTheInstalledPackage
          COMMAND ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR}/install_test)
 set_tests_properties(install.AProjectFindsAndLinksTheInstalledPackage PROPERTIES TIMEOUT 300)
+
+# The fuzzing corpus (seeds and every crash found, fixed) replayed through the fuzzing
+# targets by the normal build (fuzz/, scripts/fuzz.sh).
+semex_add_test(fuzz_corpus_tests SOURCES fuzz/corpus_replay_test.cpp DEPS semex_fuzz_targets)

@@ -26,11 +26,17 @@ struct Where {
   [[noreturn]] void Fail(const std::string& what) const { throw Error(file, path, what); }
 };
 
+/// A map key as text; a key that is a list or a map (YAML allows `? [a, b]: 1`) is an error.
+inline std::string KeyOf(const YAML::Node& key, const Where& where) {
+  if (!key.IsScalar()) where.Fail("a key must be a name, not a list or a map");
+  return key.Scalar();
+}
+
 inline void CheckKeys(const YAML::Node& node, std::initializer_list<const char*> allowed,
                       const Where& where) {
   if (!node.IsMap()) where.Fail("expected a map");
   for (const auto& kv : node) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = KeyOf(kv.first, where);
     bool ok = false;
     for (const char* a : allowed) ok = ok || key == a;
     if (!ok) {

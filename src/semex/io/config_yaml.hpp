@@ -13,6 +13,8 @@
 #include <vector>
 
 #include "semex/base/config.hpp"
+#include "semex/base/limits.hpp"
+#include "semex/base/text_file.hpp"
 #include "semex/base/yaml_util.hpp"
 
 namespace semex::io {
@@ -47,7 +49,7 @@ class ConfigReader {
   void Finish() const {
     if (!node_ || node_.IsNull()) return;
     for (const auto& kv : node_) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = yaml::KeyOf(kv.first, where_);
       if (known_.count(key) == 0) (where_ / key).Fail("unknown setting");
     }
   }
@@ -73,7 +75,7 @@ class ConfigReader {
     if (!v.IsMap()) w.Fail("expected a map of name: number");
     out->clear();
     for (const auto& kv : v) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = yaml::KeyOf(kv.first, w);
       (*out)[key] = yaml::AsDouble(kv.second, w / key);
     }
   }
@@ -139,13 +141,22 @@ class ConfigPrinter {
   std::ostringstream out_;
 };
 
-/// Loads `config` from a YAML file (missing keys keep their defaults).
+/// Loads `config` from the YAML text of a config (`source` names it in errors; missing keys
+/// keep their defaults).
 template <typename C>
-void LoadConfigFile(const std::string& path, C* config) {
-  const YAML::Node root = yaml::LoadFile(path);
-  ConfigReader reader(root, yaml::Where{path, ""});
+void LoadConfigText(const std::string& text, const std::string& source, C* config) {
+  const YAML::Node root = yaml::LoadString(text, source);
+  ConfigReader reader(root, yaml::Where{source, ""});
   VisitConfig(*config, reader);
   reader.Finish();
+}
+
+/// Loads `config` from a YAML file (missing keys keep their defaults), of at most the
+/// default limits.max_yaml_kb.
+template <typename C>
+void LoadConfigFile(const std::string& path, C* config) {
+  const InputLimits limits;
+  LoadConfigText(ReadTextFile(path, limits.YamlBytes(), LimitName("max_yaml_kb", limits.max_yaml_kb)), path, config);
 }
 
 template <typename C>

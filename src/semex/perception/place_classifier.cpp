@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -64,7 +65,9 @@ const char* BlobAt(std::string_view in, size_t* pos, size_t expected, const std:
   if (*pos + sizeof(bytes) > in.size()) throw Error(path, what, "truncated model file");
   std::memcpy(&bytes, in.data() + *pos, sizeof(bytes));
   *pos += sizeof(bytes);
-  if (bytes != expected * sizeof(T) || bytes > in.size() - *pos) {
+  // The header's count first against what is left (a count near 2^64 / sizeof(T) would wrap
+  // the product round to a size that matches).
+  if (expected > (in.size() - *pos) / sizeof(T) || bytes != expected * sizeof(T) || bytes > in.size() - *pos) {
     throw Error(path, what, "block size " + std::to_string(bytes) + " does not match the header");
   }
   const char* at = in.data() + *pos;
@@ -445,6 +448,8 @@ PlaceClassifier PlaceClassifier::Load(const std::string& path) {
   // second and 340 MB at every semex start.
   std::string data;
   {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw Error(path, "", "is a directory, not a model file");
     std::ifstream in(path, std::ios::binary | std::ios::ate);
     if (!in) throw Error(path, "", "cannot open model file");
     const std::streamoff end = in.tellg();
@@ -453,6 +458,10 @@ PlaceClassifier PlaceClassifier::Load(const std::string& path) {
     in.seekg(0);
     if (!in.read(data.data(), end)) throw Error(path, "", "cannot read model file");
   }
+  return Parse(data, path);
+}
+
+PlaceClassifier PlaceClassifier::Parse(const std::string& data, const std::string& path) {
   const size_t head = sizeof(kMagic) + 4 + 8 + 4;
   if (data.size() < head || std::memcmp(data.data(), kMagic, sizeof(kMagic)) != 0) {
     throw Error(path, "", "not a semex model file (bad magic)");

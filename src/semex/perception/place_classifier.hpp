@@ -112,6 +112,8 @@ class PlaceClassifier {
   void Save(const std::string& path) const;
   /// Reads a model; a missing, corrupt, truncated or wrong-version file is a semex::Error.
   static PlaceClassifier Load(const std::string& path);
+  /// The same from the bytes of a model file (`path` names it in errors).
+  static PlaceClassifier Parse(const std::string& data, const std::string& path);
 
   const std::vector<std::string>& classes() const;
   const ClassifierConfig& config() const;

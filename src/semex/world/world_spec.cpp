@@ -301,10 +301,10 @@ World RasterizeWorld(const WorldSpec& spec, const std::string& source, const Inp
   hi += Eigen::Vector2d(m, m);
   // Size checks before anything is allocated (the extent as doubles: a far point would
   // overflow an int cell count).
-  const double side = std::max(hi.x() - lo.x(), hi.y() - lo.y());
-  if (!(side <= limits.max_world_side_m)) {
+  const double span_m = std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  if (!(span_m <= limits.max_world_side_m)) {
     std::ostringstream os;
-    os << "the building with its margin spans " << side << " m, wider than " << LimitName("max_world_side_m", limits.max_world_side_m) << " m";
+    os << "the building with its margin spans " << span_m << " m, wider than " << LimitName("max_world_side_m", limits.max_world_side_m) << " m";
     throw Error(source, "regions", os.str());
   }
   const double wd = std::ceil((hi.x() - lo.x()) / spec.resolution), hd = std::ceil((hi.y() - lo.y()) / spec.resolution);

@@ -1,0 +1,7 @@
+// libFuzzer harness: semex::fuzz::MapImage (fuzz/targets.hpp).
+#include "fuzz/targets.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, size_t size) {
+  semex::fuzz::MapImage(data, size);
+  return 0;
+}
