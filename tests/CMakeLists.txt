@@ -60,3 +60,9 @@ set_tests_properties(install.AProjectFindsAndLinksTheInstalledPackage PROPERTIES
 # The fuzzing corpus (seeds and every crash found, fixed) replayed through the fuzzing
 # targets by the normal build (fuzz/, scripts/fuzz.sh).
 semex_add_test(fuzz_corpus_tests SOURCES fuzz/corpus_replay_test.cpp DEPS semex_fuzz_targets)
+
+# Faulty inputs through the binary (each exit 2 or 3, under a 2 GB address-space limit) and the
+# run folder killed at many moments of a rerun (tests/apps/reliability_test.cpp, run_folder_test.cpp).
+semex_add_test(reliability_tests SOURCES apps/reliability_test.cpp apps/run_folder_test.cpp DEPS semex::geometry nlohmann_json::nlohmann_json
+  PROPERTIES FIXTURES_REQUIRED default_model)
+add_dependencies(reliability_tests semex)

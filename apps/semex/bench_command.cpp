@@ -105,6 +105,22 @@ std::vector<BenchWorld> ResolveWorlds(const BenchArgs& a) {
       std::sort(maps.begin(), maps.end());
       for (const std::string& m : maps) add(m);
     }
+  } else if (set.rfind("generated:", 0) == 0) {
+    // A soak: N generated buildings from seed 1000 on (above the evaluation seeds 100-119,
+    // never used in training), or from seed S with generated:N@S; 4-12 rooms each.
+    const std::string spec = set.substr(std::string("generated:").size());
+    const size_t at = spec.find('@');
+    int n = 0, first = 1000;
+    try {
+      size_t used = 0;
+      n = std::stoi(spec.substr(0, at), &used);
+      if (used != (at == std::string::npos ? spec.size() : at)) throw std::invalid_argument(spec);
+      if (at != std::string::npos) first = std::stoi(spec.substr(at + 1));
+    } catch (const std::exception&) {
+      throw Error("", "--worlds", "'" + set + "' is not generated:N or generated:N@FIRST_SEED");
+    }
+    if (n < 1 || n > 100000 || first < 0) throw Error("", "--worlds", "generated:N needs 1 <= N <= 100000 and a seed >= 0, not '" + set + "'");
+    for (int k = 0; k < n; ++k) add(WriteGeneratedWorld(a.out, first + k));
   } else {
     std::stringstream ss(set);
     for (std::string item; std::getline(ss, item, ',');) {
@@ -113,6 +129,9 @@ std::vector<BenchWorld> ResolveWorlds(const BenchArgs& a) {
   }
   return out;
 }
+
+// A run that wrote its outputs: complete (0) or degraded (3: a budget or a stall ended it).
+bool RunFinished(int exit_code) { return exit_code == 0 || exit_code == 3; }
 
 struct Job {
   std::string world_id, world_path, method, dir;
@@ -242,7 +261,7 @@ Row ReadRow(const Job& j, const std::map<std::string, eval::ExplorationBound>& b
   const auto b = bounds.find(j.world_id);
   if (b != bounds.end()) r.bound95 = b->second.path_to_95_m;
   const std::string summary = j.dir + "/summary.json";
-  if (j.exit_code != 0 || !fs::exists(summary)) {
+  if (!RunFinished(j.exit_code) || !fs::exists(summary)) {
     r.status = "failed (exit " + std::to_string(j.exit_code) + ", see " + j.dir + ".log)";
     return r;
   }
@@ -633,7 +652,7 @@ nlohmann::json PaperTables(const BenchArgs& a, const std::string& self, const st
   const world::World w = world::LoadWorld("paper-floor");
   std::vector<nlohmann::json> runs;
   for (const Job& j : jobs) {
-    if (j.world_id != "paper-floor" || j.method != "semex" || j.exit_code != 0) continue;
+    if (j.world_id != "paper-floor" || j.method != "semex" || !RunFinished(j.exit_code)) continue;
     try {
       runs.push_back(nlohmann::json::parse(ReadAll(j.dir + "/summary.json")));
     } catch (const std::exception&) {
@@ -668,7 +687,7 @@ nlohmann::json PaperTables(const BenchArgs& a, const std::string& self, const st
 void AddBenchCommand(CLI::App& app) {
   auto a = std::make_shared<BenchArgs>();
   CLI::App* cmd = app.add_subcommand("bench", "Run semex and the baselines over worlds x seeds: results.csv, summary.json, plots, report.html");
-  cmd->add_option("--worlds", a->worlds, "default, quick, or a comma-separated list of built-in names / world files")->capture_default_str();
+  cmd->add_option("--worlds", a->worlds, "default, quick, generated:N[@SEED] (N generated buildings from seed 1000, or SEED), or a comma-separated list of built-in names / world files")->capture_default_str();
   cmd->add_option("--seeds", a->seeds, "seeds 1..N per world and method")->capture_default_str()->check(CLI::Range(1, 100));
   cmd->add_option("--jobs", a->jobs, "runs in parallel")->capture_default_str()->check(CLI::Range(1, 64));
   cmd->add_option("--out", a->out, "output directory")->capture_default_str();
@@ -736,14 +755,14 @@ void AddBenchCommand(CLI::App& app) {
         j.exit_code = RunChild(args, j.dir + ".log");
         j.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         // The image-only loop baselines on the same run's images (issue 8's second baseline).
-        if (j.method == "semex" && j.exit_code == 0) {
+        if (j.method == "semex" && RunFinished(j.exit_code)) {
           std::vector<std::string> loops = {self, "eval-loops", j.dir, "--json", j.dir + "/loops.json"};
           if (!a->config.empty()) loops.insert(loops.end(), {"--config", a->config});
           RunChild(loops, j.dir + ".loops.log");
         }
         const std::lock_guard<std::mutex> lock(print);
         std::fprintf(stderr, "\r  bench %3zu/%zu runs  %-28s seed %d %-8s %s (%.0f s)        ", ++done, jobs.size(), j.world_id.c_str(), j.seed,
-                     j.method.c_str(), j.exit_code == 0 ? "ok" : "FAILED", j.wall_s);
+                     j.method.c_str(), j.exit_code == 0 ? "ok" : (RunFinished(j.exit_code) ? "degraded" : "FAILED"), j.wall_s);
       }
     };
     std::vector<std::thread> pool;

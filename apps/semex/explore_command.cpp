@@ -12,6 +12,9 @@
 
 #include "apps/semex/cli_util.hpp"
 #include "apps/semex/commands.hpp"
+#include "apps/semex/config_check.hpp"
+#include "apps/semex/exit_status.hpp"
+#include "apps/semex/run_folder.hpp"
 #include "semex/eval/gap_eval.hpp"
 #include "semex/eval/place_eval.hpp"
 #include "semex/explore/explorer.hpp"
@@ -238,9 +241,22 @@ nlohmann::json RunFigures(const world::World& w, const sim::SimRobot& robot, con
   return s;
 }
 
-void WriteSummary(const nlohmann::json& s, const RunArgs& a) {
-  WriteJson(a.out + "/summary.json", s.dump(2));
-  if (!a.json.empty()) WriteJson(a.json, s.dump(2));
+// summary.json into the run folder `dir` (a name that is not UTF-8 is written with U+FFFD
+// rather than failing the run at its end).
+void WriteSummary(const nlohmann::json& s, const std::string& dir) {
+  WriteJson(dir + "/summary.json", s.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
+}
+
+// Everything a run checks before its long work: the settings (as `semex config --check`),
+// the --json path, the world (within the limits) and the run folder, staged beside --out.
+world::World PrepareRun(const RunArgs& a, AppConfig* config) {
+  *config = LoadAppConfig(a.config);
+  config->sim.seed = a.seed;
+  CheckAppConfig(*config, a.config);
+  if (!a.json.empty()) CheckWritableFile(a.json, "--json");
+  world::LoadOptions options;
+  options.limits = config->limits;
+  return world::LoadWorld(a.world, options);
 }
 
 }  // namespace
@@ -251,9 +267,9 @@ void AddExploreCommand(CLI::App& app) {
   AddRunOptions(cmd, a.get(), "YAML config");
   cmd->callback([a]() {
     const auto wall0 = std::chrono::steady_clock::now();
-    AppConfig config = LoadAppConfig(a->config);
-    config.sim.seed = a->seed;
-    const world::World w = world::LoadWorld(a->world);
+    AppConfig config;
+    const world::World w = PrepareRun(*a, &config);
+    RunFolder folder(a->out, "--out");
     std::string last_stage;
     int last_pct = -1;
     const perception::PlaceClassifier model =
@@ -274,13 +290,18 @@ void AddExploreCommand(CLI::App& app) {
       std::fprintf(stderr, "\r  %-14s nodes %3d  TRs %2d  sim %5.0f s  %-24s", p.construct.c_str(), p.nodes, p.trs, p.sim_time_s, p.activity.c_str());
     });
     std::fprintf(stderr, "\n");
-    io::SaveMap(r.map, a->out);
-    io::EnsureDirectory(a->out + "/images");
-    for (const auto& [path, image] : r.images) io::WritePng(a->out + "/" + path, image);
+    io::SaveMap(r.map, folder.path());
+    io::EnsureDirectory(folder.path() + "/images");
+    for (const auto& [path, image] : r.images) io::WritePng(folder.path() + "/" + path, image);
     // Score the TRs against the world's doors (ground truth, for the summary only).
     const TrScore score = ScoreTrs(r.map, robot, w);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    nlohmann::json s = RunFigures(w, robot, config, wall, a->out);
+    nlohmann::json s = RunFigures(w, robot, config, wall, folder.path());
+    // Exit 3 when the run did not explore its building (a budget, a stall): said on stderr and here.
+    const bool explored = explore::EndedExplored(r.terminated);
+    const std::string exit_reason =
+        explored ? "complete" : std::string("the exploration ended by ") + explore::ToString(r.terminated) + " before the building was explored";
+    s.update({{"exit_code", explored ? 0 : 3}, {"exit_reason", exit_reason}});
     s.update({{"method", "semex"}, {"world_source", std::filesystem::exists(a->world) ? std::filesystem::absolute(a->world).string() : a->world}, {"seed", a->seed}, {"trs_found", score.found.size()}, {"trs_true", w.doors.size()},
               {"false_gaps_rejected", r.false_gaps_rejected}, {"false_trs", score.false_trs}, {"nodes", r.map.nodes.size()},
               {"terminated", explore::ToString(r.terminated)}, {"loops_closed", r.loops_closed},
@@ -300,7 +321,9 @@ void AddExploreCommand(CLI::App& app) {
     s["construct_labels_scored"] = labels_scored;
     s["construct_labels_correct"] = labels_correct;
     s["log"] = r.log;
-    WriteSummary(s, *a);
+    WriteSummary(s, folder.path());
+    folder.Commit();
+    if (!a->json.empty()) WriteJson(a->json, s.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     std::printf("explored %s: %zu constructs, %zu nodes, TRs %zu/%zu, %d false gaps rejected, coverage %.1f%%, %.0f m, %.0f s sim in %.1f s, %d collisions, %s\n",
                 w.name.c_str(), r.map.constructs.size(), r.map.nodes.size(), score.found.size(), w.doors.size(), r.false_gaps_rejected,
                 100 * s["coverage"].get<double>(), robot.TruePathLength(), robot.Now(), wall, robot.Collisions(), explore::ToString(r.terminated));
@@ -309,6 +332,7 @@ void AddExploreCommand(CLI::App& app) {
                 s["false_loops"].get<int>(), s["ate_before_m"].get<double>(), s["ate_after_m"].get<double>(), r.image_comparisons,
                 r.image_comparisons_all_pairs);
     std::printf("wrote %s/ (map.json, map.png, summary.json, ...)\n", a->out.c_str());
+    if (!explored) throw Degraded(exit_reason);
   });
 
   // The frontier-exploration baseline on the same simulated robot (docs/baselines.md).
@@ -317,24 +341,28 @@ void AddExploreCommand(CLI::App& app) {
   AddRunOptions(fr, f.get(), "YAML config (frontier and sim sections)");
   fr->callback([f]() {
     const auto wall0 = std::chrono::steady_clock::now();
-    AppConfig config = LoadAppConfig(f->config);
-    config.sim.seed = f->seed;
-    const world::World w = world::LoadWorld(f->world);
+    AppConfig config;
+    const world::World w = PrepareRun(*f, &config);
+    RunFolder folder(f->out, "--out");
     sim::SimRobot robot(w, sim::DefaultStartPose(w), config.sim);
     slam::ScanMatchedRobot matched(robot, config.scan_matching);
     const explore::FrontierResult r = explore::ExploreFrontiers(matched, config.frontier, [&](int goals, double t) {
       std::fprintf(stderr, "\r  frontier goals %4d  sim %5.0f s", goals, t);
     });
     std::fprintf(stderr, "\n");
-    io::EnsureDirectory(f->out);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    nlohmann::json s = RunFigures(w, robot, config, wall, f->out);
+    nlohmann::json s = RunFigures(w, robot, config, wall, folder.path());
+    const bool explored = r.terminated == "no_frontiers";
+    const std::string exit_reason = explored ? "complete" : "frontier exploration ended by " + r.terminated + ", not by running out of frontiers";
     s.update({{"method", "frontier"}, {"seed", f->seed}, {"terminated", r.terminated}, {"goals", r.goals},
-              {"blacklisted", r.blacklisted}, {"log", r.log}});
-    WriteSummary(s, *f);
+              {"blacklisted", r.blacklisted}, {"log", r.log}, {"exit_code", explored ? 0 : 3}, {"exit_reason", exit_reason}});
+    WriteSummary(s, folder.path());
+    folder.Commit();
+    if (!f->json.empty()) WriteJson(f->json, s.dump(2, ' ', false, nlohmann::json::error_handler_t::replace));
     std::printf("frontier exploration of %s: coverage %.1f%%, %.0f m (95%% at %.0f m), %d goals, %d blacklisted, %.0f s sim in %.1f s, %d collisions, %s\n",
                 w.name.c_str(), 100 * s["coverage"].get<double>(), robot.TruePathLength(), s["path_to_95_m"].get<double>(), r.goals, r.blacklisted, robot.Now(), wall,
                 robot.Collisions(), r.terminated.c_str());
+    if (!explored) throw Degraded(exit_reason);
   });
 }
 

@@ -108,7 +108,7 @@ void RunPath(const GapsArgs& a, const AppConfig& config) {
 
 void RunCarmen(const GapsArgs& a, const AppConfig& config) {
   const auto t0 = std::chrono::steady_clock::now();
-  const io::CarmenLog log = io::ReadCarmenLog(a.carmen, a.max_range);
+  const io::CarmenLog log = io::ReadCarmenLog(a.carmen, a.max_range, config.limits);
   io::EnsureDirectory(a.out);
   std::string csv = "scan,line,stamp,x,y,yaw,beams,gaps,invalid_beams,no_return_beams,diagnostics\n";
   size_t total_gaps = 0, with_gaps = 0, written = 0;

@@ -9,6 +9,7 @@
 
 #include "apps/semex/cli_util.hpp"
 #include "apps/semex/commands.hpp"
+#include "apps/semex/config_check.hpp"
 #include "semex/base/error.hpp"
 #include "semex/io/config_yaml.hpp"
 #include "semex/io/files.hpp"
@@ -149,10 +150,19 @@ void AddSimCommands(CLI::App& app) {
 
 void AddConfigCommand(CLI::App& app) {
   auto path = std::make_shared<std::string>();
-  CLI::App* cmd = app.add_subcommand("config", "Print the full configuration (defaults, or a file merged over them)");
+  auto check = std::make_shared<std::string>();
+  CLI::App* cmd = app.add_subcommand("config", "Print the full configuration (defaults, or a file merged over them); --check a file");
   cmd->add_option("--config", *path, "YAML config to merge over the defaults");
-  cmd->callback([path]() {
+  cmd->add_option("--check", *check, "only check a YAML config as semex explore, frontier and localize do (exit 2 naming what they refuse)");
+  cmd->callback([path, check]() {
+    if (!check->empty()) {
+      CheckAppConfig(LoadAppConfig(*check), *check);
+      std::printf("%s: ok: every setting in its range and consistent with the others (as semex explore, frontier and localize check them)\n",
+                  check->c_str());
+      return;
+    }
     AppConfig config = LoadAppConfig(*path);
+    CheckAppConfig(config, *path);
     std::printf("# semex configuration: every key, its default and its unit\n%s", io::ConfigToYaml(config).c_str());
   });
 }

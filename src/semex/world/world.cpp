@@ -6,6 +6,7 @@
 #include <set>
 
 #include "semex/base/error.hpp"
+#include "semex/base/text_file.hpp"
 #include "semex/geometry/random.hpp"
 #include "semex/world/palette.hpp"
 
@@ -70,6 +71,17 @@ void RasterizeFurniture(World* world) {
 void FinalizeWorld(World* world) {
   const OccupancyGrid& g = world->grid;
   const std::string& src = world->source;
+  // Names travel into map.json and summary.json: they must be text JSON can hold.
+  auto utf8 = [&](const std::string& text, const std::string& field) {
+    if (!IsValidUtf8(text)) throw Error(src, field, "is not valid UTF-8 text");
+  };
+  utf8(world->name, "name");
+  for (size_t i = 0; i < world->regions.size(); ++i) {
+    utf8(world->regions[i].label, "regions[" + std::to_string(i) + "].label");
+    utf8(world->regions[i].name, "regions[" + std::to_string(i) + "].name");
+  }
+  for (size_t i = 0; i < world->doors.size(); ++i) utf8(world->doors[i].name, "doors[" + std::to_string(i) + "].name");
+  for (size_t i = 0; i < world->furniture.size(); ++i) utf8(world->furniture[i].kind, "furniture[" + std::to_string(i) + "].kind");
   if (g.width() <= 0 || g.height() <= 0) throw Error(src, "", "the map is empty");
   if (!(g.resolution() > 0.0) || !std::isfinite(g.resolution())) {
     throw Error(src, "resolution", "must be a positive number");
