@@ -66,3 +66,7 @@ semex_add_test(fuzz_corpus_tests SOURCES fuzz/corpus_replay_test.cpp DEPS semex_
 semex_add_test(reliability_tests SOURCES apps/reliability_test.cpp apps/run_folder_test.cpp DEPS semex::geometry nlohmann_json::nlohmann_json
   PROPERTIES FIXTURES_REQUIRED default_model)
 add_dependencies(reliability_tests semex)
+
+# Faults injected into the simulator, each explored through (sim::FaultConfig).
+semex_add_test(sim_fault_tests SOURCES sim/sim_faults_test.cpp DEPS semex::explore semex::eval semex::sim
+  PROPERTIES FIXTURES_REQUIRED default_model)

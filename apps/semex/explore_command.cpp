@@ -238,6 +238,8 @@ nlohmann::json RunFigures(const world::World& w, const sim::SimRobot& robot, con
                       {"wall_time_s", wall_s}, {"collisions", robot.Collisions()}};
   for (const auto& [path, c] : cov.curve) s["coverage_curve"].push_back({path, c});
   for (const auto& [t, p] : robot.CollisionLog()) s["collision_log"].push_back({{"t", t}, {"pose", {p.x(), p.y(), p.yaw()}}});
+  // Injected faults (sim.faults), as the simulator logged them.
+  for (const auto& [t, what] : robot.FaultLog()) s["faults"].push_back({{"t", t}, {"what", what}});
   return s;
 }
 

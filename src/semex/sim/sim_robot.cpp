@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <stdexcept>
+
+#include "semex/base/error.hpp"
 
 namespace semex::sim {
 
@@ -16,7 +20,8 @@ SimRobot::SimRobot(const world::World& world, const Pose2& start, const SimConfi
       camera_seed_(MixSeed(config.seed, 3)),
       T_world_robot_(start),
       T_odom_robot_(start),
-      T_world_odom_() {
+      T_world_odom_(),
+      fault_rng_(MixSeed(config.seed, 4)) {
   CheckConfig(config, "sim");  // every number in its range (SimConfig's VisitConfig)
   if (!(config.laser.range_min_m < config.laser.range_max_m)) {
     throw Error("", "sim.laser.range_min_m", "must be below range_max_m (" + std::to_string(config.laser.range_max_m) + "), not " +
@@ -36,7 +41,82 @@ SimRobot::SimRobot(const world::World& world, const Pose2& start, const SimConfi
     throw std::invalid_argument("start pose (" + std::to_string(start.x()) + ", " + std::to_string(start.y()) +
                                 ") is not free for a robot of radius " + std::to_string(config.radius_m) + " m");
   }
+  if (!config.faults.door_close.empty()) {
+    bool found = false;
+    std::string names;
+    for (const world::Door& d : world.doors) {
+      found = found || d.name == config.faults.door_close;
+      names += (names.empty() ? "" : ", ") + d.name;
+    }
+    if (!found) throw Error("", "sim.faults.door_close", "no door '" + config.faults.door_close + "' in " + world.name + " (doors: " + names + ")");
+  }
+  if (config.faults.dark_until_s < config.faults.dark_from_s) {
+    throw Error("", "sim.faults.dark_until_s", "must not be before dark_from_s");
+  }
   trajectory_.push_back({time_s_, T_world_robot_, T_odom_robot_});
+}
+
+bool SimRobot::InPeriodicWindow(double t, double period_s, double duration_s) {
+  if (!(period_s > 0.0) || t < period_s) return false;
+  return std::fmod(t, period_s) < duration_s;
+}
+
+void SimRobot::Note(const std::string& what) { fault_log_.emplace_back(time_s_, what); }
+
+void SimRobot::ApplyTimedFaults() {
+  const FaultConfig& f = config_.faults;
+  if (!f.door_close.empty() && !door_closed_ && time_s_ >= f.door_close_at_s) {
+    for (const world::Door& d : world_.doors) {
+      if (d.name != f.door_close || DistanceToSegment(T_world_robot_.translation(), d.segment) < 1.5) continue;
+      // The opening becomes wall: every cell within half a wall of the door's segment
+      // (and a little beyond its ends, to meet the jambs).
+      closed_world_ = std::make_unique<world::World>(world_);
+      world::OccupancyGrid& g = closed_world_->grid;
+      const Segment2 s{d.segment.a - 0.1 * d.segment.Direction(), d.segment.b + 0.1 * d.segment.Direction()};
+      for (int iy = 0; iy < g.height(); ++iy) {
+        for (int ix = 0; ix < g.width(); ++ix) {
+          if (DistanceToSegment(g.CellCenter(ix, iy), s) <= 0.1) g.set(ix, iy, world::Cell::kOccupied);
+        }
+      }
+      grid_ = RayGrid(*closed_world_);
+      door_closed_ = true;
+      Note("door " + d.name + " closed");
+    }
+  }
+  if (f.kidnap_at_s > 0 && !kidnapped_ && time_s_ >= f.kidnap_at_s) {
+    kidnapped_ = true;
+    // Carried as far as the floor allows: a jump into an obstacle is halved until it lands free.
+    for (double scale = 1.0; scale > 0.05; scale *= 0.5) {
+      const Pose2 to = T_world_robot_ * Pose2(scale * f.kidnap_dx_m, scale * f.kidnap_dy_m, scale * f.kidnap_dyaw_rad);
+      if (!grid_.DiscFree(to.translation(), config_.radius_m)) continue;
+      char buf[160];
+      std::snprintf(buf, sizeof(buf), "kidnapped: carried from (%.2f, %.2f, %.2f) to (%.2f, %.2f, %.2f) without odometry", T_world_robot_.x(),
+                    T_world_robot_.y(), T_world_robot_.yaw(), to.x(), to.y(), to.yaw());
+      T_world_robot_ = to;
+      Note(buf);
+      return;
+    }
+    Note("kidnapping skipped: no free floor within the jump");
+  }
+}
+
+void SimRobot::ApplyLaserFaults(robot::LaserScan* scan) {
+  const FaultConfig& f = config_.faults;
+  const bool dropout = InPeriodicWindow(time_s_, f.laser_dropout_period_s, f.laser_dropout_duration_s);
+  if (dropout != in_dropout_) Note(dropout ? "laser dropout began: every beam NaN" : "laser dropout ended");
+  in_dropout_ = dropout;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  if (dropout) {
+    std::fill(scan->ranges.begin(), scan->ranges.end(), nan);
+    return;
+  }
+  if (f.laser_nan_fraction > 0.0) {
+    if (!nan_noted_) Note("NaN beams: " + std::to_string(f.laser_nan_fraction) + " of every scan's beams read NaN");
+    nan_noted_ = true;
+    for (float& r : scan->ranges) {
+      if (fault_rng_.Uniform(0.0, 1.0) < f.laser_nan_fraction) r = nan;
+    }
+  }
 }
 
 robot::RobotInfo SimRobot::Info() const {
@@ -58,7 +138,9 @@ robot::Odometry SimRobot::GetOdometry() const { return {time_s_, T_odom_robot_};
 
 robot::LaserScan SimRobot::Scan() {
   const Pose2 T_world_laser = T_world_robot_ * Pose2(config_.laser_x_m, 0.0, 0.0);
-  return SimulateScan(grid_, T_world_laser, config_.laser, &laser_rng_, time_s_);
+  robot::LaserScan scan = SimulateScan(grid_, T_world_laser, config_.laser, &laser_rng_, time_s_);
+  if (config_.faults.Any()) ApplyLaserFaults(&scan);
+  return scan;
 }
 
 robot::Frame SimRobot::Sense() {
@@ -80,6 +162,15 @@ robot::Frame SimRobot::Sense() {
                      &view.image, &view.depth);
     frame.views.push_back(std::move(view));
   }
+  const bool dark = time_s_ >= config_.faults.dark_from_s && time_s_ < config_.faults.dark_until_s;
+  if (dark != dark_) Note(dark ? "camera dark: black images, no depth" : "camera light again");
+  dark_ = dark;
+  if (dark) {
+    for (robot::CameraView& view : frame.views) {
+      std::fill(view.image.rgb.begin(), view.image.rgb.end(), std::uint8_t{0});
+      std::fill(view.depth.depth_m.begin(), view.depth.depth_m.end(), 0.0f);
+    }
+  }
   ++frames_;
   return frame;
 }
@@ -97,8 +188,18 @@ Pose2 ArcStep(const Pose2& pose, double v, double w, double dt) {
 
 bool SimRobot::Step(double v, double w) {
   const double dt = config_.dt_s;
+  if (config_.faults.Any()) ApplyTimedFaults();
   const Pose2 prev = T_world_robot_;
   Pose2 next = ArcStep(prev, v, w, dt);
+  // Wheel slip: the wheels (and odometry) turn through the whole step, the robot moves less.
+  const bool slip = InPeriodicWindow(time_s_, config_.faults.wheel_slip_period_s, config_.faults.wheel_slip_duration_s);
+  if (slip != slipping_) Note(slip ? "wheels slipping" : "wheels gripping again");
+  slipping_ = slip;
+  const Pose2 wheels = next;
+  if (slip) {
+    const double keep = 1.0 - config_.faults.wheel_slip_loss;
+    next = Pose2(prev.translation() + keep * (next.translation() - prev.translation()), prev.yaw() + keep * NormalizeAngle(next.yaw() - prev.yaw()));
+  }
   time_s_ += dt;
   bool ok = true;
   if (!grid_.DiscFree(next.translation(), config_.radius_m)) {
@@ -114,7 +215,9 @@ bool SimRobot::Step(double v, double w) {
     in_contact_ = false;
   }
   true_path_m_ += (next.translation() - prev.translation()).norm();
-  T_odom_robot_ = T_odom_robot_ * NoisyOdometryIncrement(prev, next, config_.odometry, &odom_rng_);
+  // Odometry integrates what the wheels did (all of it, while slipping).
+  const Pose2 counted = slip && ok ? wheels : next;
+  T_odom_robot_ = T_odom_robot_ * NoisyOdometryIncrement(prev, counted, config_.odometry, &odom_rng_);
   T_world_robot_ = next;
   trajectory_.push_back({time_s_, T_world_robot_, T_odom_robot_});
   return ok;

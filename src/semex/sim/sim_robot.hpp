@@ -6,6 +6,9 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "semex/base/config.hpp"
@@ -13,6 +16,7 @@
 #include "semex/robot/robot.hpp"
 #include "semex/sim/camera.hpp"
 #include "semex/sim/controller.hpp"
+#include "semex/sim/faults.hpp"
 #include "semex/sim/laser.hpp"
 #include "semex/sim/odometry_model.hpp"
 #include "semex/sim/ray_grid.hpp"
@@ -34,6 +38,7 @@ struct SimConfig {
   /// What the simulated driver reports of its wheel odometry's drift (robot::RobotInfo); the
   /// defaults suit the default `odometry` noise (drift of about 2 % of the distance).
   robot::OdometryDrift odometry_drift;
+  FaultConfig faults;  ///< injected faults (off by default)
 };
 
 template <typename V>
@@ -49,6 +54,7 @@ void VisitConfig(SimConfig& c, V&& v) {
   v.Section("camera", c.camera);
   v.Section("controller", c.controller);
   v.Section("odometry_drift", c.odometry_drift);
+  v.Section("faults", c.faults);
 }
 
 /// One record of the ground-truth log.
@@ -87,6 +93,8 @@ class SimRobot : public robot::Robot {
   /// Every control cycle's laser scan and odometry while a motion runs (10 Hz).
   void SetScanListener(ScanListener listener) override { listener_ = std::move(listener); }
   void SetGoalFrame(GoalFrame frame) override { goal_frame_ = std::move(frame); }
+  /// The injected faults that fired, in order: (simulated time [s], what happened).
+  const std::vector<std::pair<double, std::string>>& FaultLog() const { return fault_log_; }
 
  private:
   /// Applies (v, w) for one period with collision checking; returns false on a bump.
@@ -99,6 +107,13 @@ class SimRobot : public robot::Robot {
   /// than its radius plus a small margin: the laser sees only the front half, and after a
   /// turn the wall beside the robot is known only from earlier scans.
   bool UnsafeStep(double v, double w) const;
+  /// The faults of config_.faults that act on time: a door closing, a kidnapping.
+  void ApplyTimedFaults();
+  /// Laser dropout and NaN beams on a scan just simulated.
+  void ApplyLaserFaults(robot::LaserScan* scan);
+  /// Whether `t` lies in one of the windows [k * period, k * period + duration), k >= 1.
+  static bool InPeriodicWindow(double t, double period_s, double duration_s);
+  void Note(const std::string& what);
 
   const world::World& world_;
   SimConfig config_;
@@ -121,6 +136,10 @@ class SimRobot : public robot::Robot {
   std::vector<TrajectorySample> trajectory_;
   ScanListener listener_;
   GoalFrame goal_frame_;
+  Rng fault_rng_;
+  std::unique_ptr<world::World> closed_world_;  ///< the world with the closed door, once closed
+  bool door_closed_ = false, kidnapped_ = false, in_dropout_ = false, slipping_ = false, dark_ = false, nan_noted_ = false;
+  std::vector<std::pair<double, std::string>> fault_log_;
 };
 
 }  // namespace semex::sim
