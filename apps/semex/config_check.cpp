@@ -37,7 +37,7 @@ void CheckReach(double range_m, double resolution_m, const char* key, const Inpu
   if (side * side > limits.max_grid_cells) {
     std::ostringstream os;
     os.precision(4);
-    os << "sim.laser.range_max_m " << range_m << " at " << key << " " << resolution_m << " m makes a grid of " << side << " x "
+    os << range_m << " m at " << key << " " << resolution_m << " m makes a grid of " << side << " x "
        << side << " cells around the robot, above " << LimitName("max_grid_cells", limits.max_grid_cells);
     throw Error("", "sim.laser.range_max_m", os.str());
   }
