@@ -81,6 +81,11 @@ World LoadHouseExpoText(const std::string& text, const std::string& path, const 
       }
     }
   }
+  // Region ids are 16-bit, and a plan has a room box per room: a few dozen.
+  constexpr size_t kMaxBoxes = 1000;
+  if (boxes.size() > kMaxBoxes) {
+    throw Error(path, "room_category", std::to_string(boxes.size()) + " room boxes, more than " + std::to_string(kMaxBoxes));
+  }
   // Same-box duplicates (e.g. Toilet and Bathroom with one box) become one region.
   std::vector<Box> unique;
   for (const Box& b : boxes) {
@@ -132,57 +137,108 @@ World LoadHouseExpoText(const std::string& text, const std::string& path, const 
   // a wall) are handed to the neighbouring region they touch most.
   world.region_ids.assign(g.cells().size(), 0);
   for (size_t k = 0; k < unique.size(); ++k) world.regions.push_back({static_cast<int>(k + 1), unique[k].label, ""});
-  for (int iy = 0; iy < g.height(); ++iy) {
-    for (int ix = 0; ix < g.width(); ++ix) {
-      if (g.at(ix, iy) != Cell::kFree) continue;
-      const Eigen::Vector2d c = g.CellCenter(ix, iy);
-      double best = 1e18;
-      int id = 0;
-      for (size_t k = 0; k < unique.size(); ++k) {
-        const Box& b = unique[k];
-        if (c.x() >= b.x0 && c.x() <= b.x1 && c.y() >= b.y0 && c.y() <= b.y1) {
-          const double area = (b.x1 - b.x0) * (b.y1 - b.y0);
-          if (area < best) {
-            best = area;
-            id = static_cast<int>(k + 1);
-          }
+  // Box by box over the cells it can hold (a box's cells, not the whole grid per box): a
+  // cell keeps the smallest box holding its centre, the first of equal ones. The boxes may
+  // cover the grid at most kMaxCover times over, which bounds the work.
+  constexpr double kMaxCover = 20.0;
+  std::vector<double> best(g.cells().size(), 1e18);
+  double covered = 0.0;
+  for (size_t k = 0; k < unique.size(); ++k) {
+    const Box& b = unique[k];
+    const int x0 = std::max(0, static_cast<int>(std::floor((b.x0 - g.origin().x()) / res - 0.5)));
+    const int y0 = std::max(0, static_cast<int>(std::floor((b.y0 - g.origin().y()) / res - 0.5)));
+    const int x1 = std::min(g.width() - 1, static_cast<int>(std::ceil((b.x1 - g.origin().x()) / res - 0.5)));
+    const int y1 = std::min(g.height() - 1, static_cast<int>(std::ceil((b.y1 - g.origin().y()) / res - 0.5)));
+    if (x1 < x0 || y1 < y0) continue;
+    covered += static_cast<double>(x1 - x0 + 1) * (y1 - y0 + 1);
+    if (covered > kMaxCover * static_cast<double>(g.cells().size())) {
+      throw Error(path, "room_category", "the room boxes cover the plan more than " + std::to_string(static_cast<int>(kMaxCover)) + " times over");
+    }
+    const double area = (b.x1 - b.x0) * (b.y1 - b.y0);
+    for (int iy = y0; iy <= y1; ++iy) {
+      for (int ix = x0; ix <= x1; ++ix) {
+        if (g.at(ix, iy) != Cell::kFree) continue;
+        const Eigen::Vector2d c = g.CellCenter(ix, iy);
+        if (!(c.x() >= b.x0 && c.x() <= b.x1 && c.y() >= b.y0 && c.y() <= b.y1)) continue;
+        const size_t i = g.Index(ix, iy);
+        if (area < best[i]) {
+          best[i] = area;
+          world.region_ids[i] = static_cast<std::uint16_t>(k + 1);
         }
       }
-      world.region_ids[g.Index(ix, iy)] = static_cast<std::uint16_t>(id);
     }
+  }
+  best = {};
+  // Each region's cells lie in a rectangle of the grid, kept up to date as strays move:
+  // the work per region is its rectangle, not the whole grid (a plan of many boxes on a big
+  // grid took minutes).
+  struct Rect {
+    int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+    void Add(int x, int y) {
+      x0 = std::min(x0, x);
+      y0 = std::min(y0, y);
+      x1 = std::max(x1, x);
+      y1 = std::max(y1, y);
+    }
+    bool Empty() const { return x1 < x0; }
+  };
+  std::vector<Rect> extent(unique.size() + 1);
+  for (int iy = 0; iy < g.height(); ++iy) {
+    for (int ix = 0; ix < g.width(); ++ix) extent[world.region_ids[g.Index(ix, iy)]].Add(ix, iy);
   }
   for (int pass = 0; pass < 3; ++pass) {
     for (const Region& r : world.regions) {
-      std::vector<std::uint8_t> mask(g.cells().size(), 0);
-      for (size_t i = 0; i < mask.size(); ++i) mask[i] = world.region_ids[i] == r.id;
+      const Rect box = extent[static_cast<size_t>(r.id)];
+      if (box.Empty()) continue;
+      const int bw = box.x1 - box.x0 + 1, bh = box.y1 - box.y0 + 1;
+      auto global = [&](int bx, int by) { return g.Index(box.x0 + bx, box.y0 + by); };
+      std::vector<std::uint8_t> mask(static_cast<size_t>(bw) * static_cast<size_t>(bh), 0);
+      for (int by = 0; by < bh; ++by) {
+        for (int bx = 0; bx < bw; ++bx) mask[static_cast<size_t>(by) * bw + bx] = world.region_ids[global(bx, by)] == r.id;
+      }
       int n = 0;
-      const std::vector<int> comp = ConnectedComponents(g.width(), g.height(), mask, &n);
+      const std::vector<int> comp = ConnectedComponents(bw, bh, mask, &n);
       if (n <= 1) continue;
       std::vector<int> size(static_cast<size_t>(n) + 1, 0);
       for (const int c : comp) ++size[static_cast<size_t>(c)];
       const int keep = static_cast<int>(std::max_element(size.begin() + 1, size.end()) - size.begin());
-      for (int c = 1; c <= n; ++c) {
-        if (c == keep) continue;
-        std::map<int, int> touch;
-        for (int iy = 0; iy < g.height(); ++iy) {
-          for (int ix = 0; ix < g.width(); ++ix) {
-            if (comp[g.Index(ix, iy)] != c) continue;
-            const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
-            for (int q = 0; q < 4; ++q) {
-              const int o = world.RegionAtCell(ix + dx[q], iy + dy[q]);
-              if (o != 0 && o != r.id) ++touch[o];
-            }
+      // The neighbours every stray piece touches, in one sweep (pieces of one region never
+      // touch each other, so handing one over changes no other's counts).
+      std::vector<std::map<int, int>> touch(static_cast<size_t>(n) + 1);
+      std::vector<Rect> piece(static_cast<size_t>(n) + 1);
+      for (int by = 0; by < bh; ++by) {
+        for (int bx = 0; bx < bw; ++bx) {
+          const int c = comp[static_cast<size_t>(by) * bw + bx];
+          if (c == 0 || c == keep) continue;
+          piece[static_cast<size_t>(c)].Add(box.x0 + bx, box.y0 + by);
+          const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
+          for (int q = 0; q < 4; ++q) {
+            const int o = world.RegionAtCell(box.x0 + bx + dx[q], box.y0 + by + dy[q]);
+            if (o != 0 && o != r.id) ++touch[static_cast<size_t>(c)][o];
           }
         }
+      }
+      std::vector<int> to_of(static_cast<size_t>(n) + 1, -1);
+      for (int c = 1; c <= n; ++c) {
+        if (c == keep) continue;
         int to = 0, most = 0;
-        for (const auto& [o, cnt] : touch) {
+        for (const auto& [o, cnt] : touch[static_cast<size_t>(c)]) {
           if (cnt > most) {
             most = cnt;
             to = o;
           }
         }
-        for (size_t i = 0; i < comp.size(); ++i) {
-          if (comp[i] == c) world.region_ids[i] = static_cast<std::uint16_t>(to);
+        to_of[static_cast<size_t>(c)] = to;
+        const Rect& p = piece[static_cast<size_t>(c)];
+        if (to != 0 && !p.Empty()) {
+          extent[static_cast<size_t>(to)].Add(p.x0, p.y0);
+          extent[static_cast<size_t>(to)].Add(p.x1, p.y1);
+        }
+      }
+      for (int by = 0; by < bh; ++by) {
+        for (int bx = 0; bx < bw; ++bx) {
+          const int c = comp[static_cast<size_t>(by) * bw + bx];
+          if (c != 0 && c != keep) world.region_ids[global(bx, by)] = static_cast<std::uint16_t>(to_of[static_cast<size_t>(c)]);
         }
       }
     }
