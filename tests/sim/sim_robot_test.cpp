@@ -129,12 +129,12 @@ TEST(SimRobot, LocalizationViewsLeaveTheClassifiedViewsAsTheyWere) {
   }
   SimConfig too_many;
   too_many.camera.localization_views = 14;
-  EXPECT_THROW(SimRobot(w, Pose2(1.5, 2.5, 0.0), too_many), std::invalid_argument);
+  EXPECT_THROW(SimRobot(w, Pose2(1.5, 2.5, 0.0), too_many), Error);
 }
 
 TEST(SimRobot, RejectsStartInsideAWall) {
   const world::World w = testing::BoxWorld();
-  EXPECT_THROW(SimRobot(w, Pose2(0.0, 3.0, 0.0), SimConfig{}), std::invalid_argument);
+  EXPECT_THROW(SimRobot(w, Pose2(0.0, 3.0, 0.0), SimConfig{}), Error);
 }
 
 }  // namespace

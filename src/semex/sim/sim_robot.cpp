@@ -34,11 +34,11 @@ SimRobot::SimRobot(const world::World& world, const Pose2& start, const SimConfi
                                          "), not " + std::to_string(config.laser_x_m));
   }
   if (config.camera.views + config.camera.localization_views > 16) {  // each is in its range already
-    throw std::invalid_argument("sim.camera.views and localization_views: at most 16 together (not " +
+    throw Error("", "sim.camera.views", "views and localization_views: at most 16 together (not " +
                                 std::to_string(config.camera.views) + " and " + std::to_string(config.camera.localization_views) + ")");
   }
   if (!grid_.DiscFree(start.translation(), config.radius_m)) {
-    throw std::invalid_argument("start pose (" + std::to_string(start.x()) + ", " + std::to_string(start.y()) +
+    throw Error(world.source, "start pose", "(" + std::to_string(start.x()) + ", " + std::to_string(start.y()) +
                                 ") is not free for a robot of radius " + std::to_string(config.radius_m) + " m");
   }
   if (!config.faults.door_close.empty()) {

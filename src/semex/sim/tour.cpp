@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "semex/base/error.hpp"
 #include "semex/world/grid_planning.hpp"
 
 namespace semex::sim {
@@ -50,7 +51,7 @@ Pose2 DefaultStartPose(const world::World& world) {
   }
   // No regions: the most open point anywhere (region id 0 = cells outside regions).
   if (const auto p = world::InteriorPoint(world, 0)) return Pose2(*p, 0.0);
-  throw std::invalid_argument("world '" + world.name + "' has no free space to start in");
+  throw Error(world.source, "", "world '" + world.name + "' has no free space to start in");
 }
 
 std::vector<Eigen::Vector2d> DefaultTour(const world::World& world, const Eigen::Vector2d& start, double radius_m) {
