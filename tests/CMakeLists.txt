@@ -56,3 +56,17 @@ add_test(NAME install.AProjectFindsAndLinksTheInstalledPackage
          COMMAND ${PROJECT_SOURCE_DIR}/tests/install/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  ${PROJECT_BINARY_DIR}/install_test)
 set_tests_properties(install.AProjectFindsAndLinksTheInstalledPackage PROPERTIES TIMEOUT 300)
+
+# The fuzzing corpus (seeds and every crash found, fixed) replayed through the fuzzing
+# targets by the normal build (fuzz/, scripts/fuzz.sh).
+semex_add_test(fuzz_corpus_tests SOURCES fuzz/corpus_replay_test.cpp DEPS semex_fuzz_targets)
+
+# Faulty inputs through the binary (each exit 2 or 3, under a 2 GB address-space limit) and the
+# run folder killed at many moments of a rerun (tests/apps/reliability_test.cpp, run_folder_test.cpp).
+semex_add_test(reliability_tests SOURCES apps/reliability_test.cpp apps/run_folder_test.cpp DEPS semex::geometry nlohmann_json::nlohmann_json
+  PROPERTIES FIXTURES_REQUIRED default_model)
+add_dependencies(reliability_tests semex)
+
+# Faults injected into the simulator, each explored through (sim::FaultConfig).
+semex_add_test(sim_fault_tests SOURCES sim/sim_faults_test.cpp DEPS semex::explore semex::eval semex::sim
+  PROPERTIES FIXTURES_REQUIRED default_model)
