@@ -5,12 +5,12 @@
 #   scripts/fuzz.sh [--seconds N] [--total N] [--out DIR] [--build DIR] [TARGET...]
 #   scripts/fuzz.sh --status [--out DIR]
 #
-#   --seconds N  one session of each harness lasts N seconds (default 600)
-#   --total N    repeat sessions until every harness has N seconds in all (default: one round)
+#   --seconds N  one run of each harness lasts N seconds (default 600)
+#   --total N    repeat runs until every harness has N seconds in all (default: one round)
 #   --out DIR    where the runs go (default /work/fuzz-runs): DIR/<target>/corpus (the corpus
 #                grown so far), DIR/<target>/crashes (inputs that crashed, hung or ran out of
-#                memory), DIR/<target>/session-*.log, and DIR/summary.tsv: one line per
-#                session (UTC end time, target, seconds, executions, crash files, exit code)
+#                memory), DIR/<target>/run-*.log, and DIR/summary.tsv: one line per
+#                run (UTC end time, target, seconds, executions, crash files, exit code)
 #   --build DIR  the clang build (default build-fuzz): configured with SEMEX_FUZZ=ON and
 #                built (-j1) if its harnesses are missing
 #   --status     prints seconds fuzzed and crash files per harness from DIR/summary.tsv
@@ -80,7 +80,7 @@ while true; do
     if [ "$total" -eq 0 ] && [ "$round" -gt 0 ]; then continue; fi
     ran=1
     mkdir -p "$out/$t/corpus" "$out/$t/crashes"
-    log="$out/$t/session-$(date -u +%Y%m%dT%H%M%S).log"
+    log="$out/$t/run-$(date -u +%Y%m%dT%H%M%S).log"
     start=$(date +%s)
     set +e
     # Each input gets 10 s and 2.5 GB (the readers' limits keep any input under 2 GB); the

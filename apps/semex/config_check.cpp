@@ -61,7 +61,7 @@ void CheckAppConfig(const AppConfig& config, const std::string& file) {
     CheckConfig(config.explore, "explore");
     CheckConfig(config.frontier, "frontier");
     CheckConfig(config.localize, "localize");
-    // The explorer's own cross-field checks (explore/session.cpp checks the same when a run
+    // The explorer's own cross-field checks (explore/context.cpp checks the same when a run
     // starts), the loop detector's and the mappers'.
     if (!(config.gaps.min_width_m <= config.gaps.max_width_m)) {
       throw Error("", "gaps.min_width_m", "must not exceed max_width_m (" + std::to_string(config.gaps.max_width_m) + "), not " +

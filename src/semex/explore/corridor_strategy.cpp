@@ -60,7 +60,7 @@ void CorridorStrategy::Explore(int construct, int* node) {
     const CorridorRun behind = CorridorRunAlong(g, T0.translation(), -axis, 0.3, reach);
     if (NearerEndBehind(ahead, behind)) {
       axis = -axis;
-      s_.Log("corridor: the nearer end first (" + Session::Fmt(behind.distance_m) + " m against " + (ahead.end_seen ? Session::Fmt(ahead.distance_m) + " m" : "not seen") + ")");
+      s_.Log("corridor: the nearer end first (" + Context::Fmt(behind.distance_m) + " m against " + (ahead.end_seen ? Context::Fmt(ahead.distance_m) + " m" : "not seen") + ")");
     }
   }
   ExploreFrom(construct, node, axis);
@@ -74,7 +74,7 @@ void CorridorStrategy::ExploreFrom(int construct, int* node, const Eigen::Vector
     const auto branch = Branch(tried);
     if (!branch) break;
     tried.push_back(branch->path.back());
-    s_.Log("corridor branch at (" + Session::Fmt(branch->path.back()) + ")");
+    s_.Log("corridor branch at (" + Context::Fmt(branch->path.back()) + ")");
     // Scanning on the way: the stretch of corridor between here and the branch is mapped and
     // searched for gaps like a leg is (the way back to its TRs is planned on that map).
     if (s_.FollowScanning(branch->path).status != robot::MotionStatus::kReached) continue;
@@ -89,7 +89,7 @@ bool CorridorStrategy::StopsLeg(const Eigen::Vector2d& a, const Eigen::Vector2d&
     const perception::Gap& g = s_.gaps.best(static_cast<size_t>(k));
     if (width < 0.0) width = s_.CorridorWidth((b - a).normalized());
     if (width <= 0.0 || g.width_m < s_.cfg.corridor.open_floor_fraction * width) return true;
-    s_.Log("gap at (" + Session::Fmt(g.midpoint) + ") spans the corridor (" + Session::Fmt(g.width_m) + " of " + Session::Fmt(width) + " m): open floor");
+    s_.Log("gap at (" + Context::Fmt(g.midpoint) + ") spans the corridor (" + Context::Fmt(g.width_m) + " of " + Context::Fmt(width) + " m): open floor");
     s_.gaps.SetOpenFloor(static_cast<size_t>(k));
     s_.nav.Invalidate();
   }
@@ -126,7 +126,7 @@ Eigen::Vector2d CorridorStrategy::DriveLeg(int construct, int* node, Eigen::Vect
       for (const size_t k : passing) {
         if (s_.Budget()) break;
         passed_.insert(static_cast<int>(k));
-        s_.Log("corridor: the gap at (" + Session::Fmt(s_.gaps.SeenHere(k, construct).midpoint) + ") measured in passing");
+        s_.Log("corridor: the gap at (" + Context::Fmt(s_.gaps.SeenHere(k, construct).midpoint) + ") measured in passing");
         verifier_.VerifyGap(construct, k);
         const Eigen::Vector2d here = s_.motion.Position();
         s_.motion.Drive(P.translation() + std::max(0.0, (here - P.translation()).dot(dir)) * dir);

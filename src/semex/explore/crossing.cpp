@@ -51,7 +51,7 @@ map::TransitionRegion* Crossing::ChooseNextToCross(const std::function<bool(cons
     if (t.visited || t.status != map::TrStatus::kVerified || (among && !among(t))) continue;
     const slam::TrLoopDetector::Estimate& o = s_.loops.estimate(t.id);
     candidates.push_back(&t);
-    from_here.push_back(by_path ? s_.nav.PathDistance(here, Session::ApproachPoint(o.midpoint, o.normal)) : (o.midpoint - here).norm());
+    from_here.push_back(by_path ? s_.nav.PathDistance(here, Context::ApproachPoint(o.midpoint, o.normal)) : (o.midpoint - here).norm());
   }
   if (candidates.empty()) return nullptr;
   const size_t n = candidates.size();
@@ -61,8 +61,8 @@ map::TransitionRegion* Crossing::ChooseNextToCross(const std::function<bool(cons
       const slam::TrLoopDetector::Estimate& a = s_.loops.estimate(candidates[i]->id);
       const slam::TrLoopDetector::Estimate& b = s_.loops.estimate(candidates[j]->id);
       between[i][j] = between[j][i] =
-          by_path ? s_.nav.ApproachDistance(candidates[i]->id, candidates[j]->id, Session::ApproachPoint(a.midpoint, a.normal),
-                                            Session::ApproachPoint(b.midpoint, b.normal))
+          by_path ? s_.nav.ApproachDistance(candidates[i]->id, candidates[j]->id, Context::ApproachPoint(a.midpoint, a.normal),
+                                            Context::ApproachPoint(b.midpoint, b.normal))
                   : (a.midpoint - b.midpoint).norm();
     }
   }
@@ -95,7 +95,7 @@ bool Crossing::NavigateTo(const Eigen::Vector2d& goal, int goal_construct) {
     const map::TransitionRegion& t = s_.result.map.trs[static_cast<size_t>(tr)];
     const Eigen::Vector2d n = t.construct_a == from ? o.normal : Eigen::Vector2d(-o.normal);
     s_.Log("route: through TR" + std::to_string(tr));
-    if (!s_.GoTo(Session::ApproachPoint(o.midpoint, n)) || !s_.ThroughDoor(o.midpoint, n)) return false;
+    if (!s_.GoTo(Context::ApproachPoint(o.midpoint, n)) || !s_.ThroughDoor(o.midpoint, n)) return false;
     s_.here_construct = t.construct_a == from ? t.construct_b : t.construct_a;
   }
   return s_.GoTo(goal);
@@ -105,8 +105,8 @@ bool Crossing::Cross(map::TransitionRegion* tr, int* construct, int* node) {
   const int tr_id = tr->id;
   const Eigen::Vector2d mid = s_.loops.estimate(tr_id).midpoint, n = s_.loops.estimate(tr_id).normal;
   s_.Report(s_.result.map.FindConstruct(*construct)->name, "crossing TR" + std::to_string(tr_id));
-  if (!NavigateTo(Session::ApproachPoint(mid, n), tr->construct_a)) {
-    s_.Log("TR" + std::to_string(tr_id) + ": no way to its approach point (" + Session::Fmt(Session::ApproachPoint(mid, n)) + ")");
+  if (!NavigateTo(Context::ApproachPoint(mid, n), tr->construct_a)) {
+    s_.Log("TR" + std::to_string(tr_id) + ": no way to its approach point (" + Context::Fmt(Context::ApproachPoint(mid, n)) + ")");
     return false;
   }
   perception::Gap near;

@@ -1,4 +1,4 @@
-// The explorer's entry point: the policy chosen by the configuration drives a Session.
+// The explorer's entry point: the policy chosen by the configuration drives a Context.
 
 #include "semex/explore/explorer.hpp"
 
@@ -10,12 +10,12 @@ namespace semex::explore {
 ExploreResult Explore(robot::Robot& robot, const perception::PlaceClassifier& classifier, const ExplorerConfig& config,
                       const perception::GapConfig& gap_config, const perception::GapTrackerConfig& tracker_config, bool keep_images,
                       const std::function<void(const ExploreProgress&)>& progress) {
-  internal::Session session(robot, classifier, config, gap_config, tracker_config, keep_images, progress);
+  internal::Context ctx(robot, classifier, config, gap_config, tracker_config, keep_images, progress);
   if (config.policy == Policy::kPaper) {
-    internal::PaperPolicy policy(session);
+    internal::PaperPolicy policy(ctx);
     return policy.Run();
   }
-  internal::V2Policy policy(session);
+  internal::V2Policy policy(ctx);
   return policy.Run();
 }
 

@@ -82,7 +82,7 @@ void GapVerifier::VerifyGap(int construct, size_t k) {
   int closest = -1;
   const int candidate = s_.loops.Candidate(*seen, construct, s_.result.map, s_.chain, &nis, &closest);
   if (candidate < 0 && closest >= 0 && (s_.loops.estimate(closest).midpoint - g.midpoint).norm() < 2 * s_.cfg.loops.tr_gate_m) {
-    s_.Log("gap at (" + Session::Fmt(g.midpoint) + ") NIS " + Session::Fmt(nis) + " to TR" + std::to_string(closest) + ": outside the loop gate");
+    s_.Log("gap at (" + Context::Fmt(g.midpoint) + ") NIS " + Context::Fmt(nis) + " to TR" + std::to_string(closest) + ": outside the loop gate");
   }
   // A gap first seen from another construct is that construct's, unless it may close a loop.
   if (!own && candidate < 0) return;
@@ -107,8 +107,8 @@ void GapVerifier::VerifyGap(int construct, size_t k) {
       // image, or (none taken yet) the view from its far side against its verification image.
       const std::vector<perception::ImageFeatures>* far = s_.loops.FarSideLook(candidate);
       const double sim = far != nullptr ? s_.loops.Similarity(s_.node_features(), *far) : loops_.SimilarityFromTheFarSide(candidate, *measured);
-      s_.Log("gap at (" + Session::Fmt(g.midpoint) + ") NIS " + Session::Fmt(nis) + " to TR" + std::to_string(candidate) + ", similarity " +
-             Session::Fmt(sim));
+      s_.Log("gap at (" + Context::Fmt(g.midpoint) + ") NIS " + Context::Fmt(nis) + " to TR" + std::to_string(candidate) + ", similarity " +
+             Context::Fmt(sim));
       if (sim >= s_.cfg.loops.similarity) {
         loops_.CloseLoop(candidate, construct, node, *measured, sim, static_cast<int>(k));
         return;
@@ -147,13 +147,13 @@ int GapVerifier::RecordTr(int construct, size_t k, const perception::Gap& g, con
   s_.loops.Add(id, {tr.midpoint, tr.normal, tr.covariance, measured ? node : g.node_id});
   s_.trs.AddTrack(id, static_cast<int>(k));
   if (s_.cfg.verify.far_side_on_demand && measured && tr.status == map::TrStatus::kVerified) s_.loops.SetNearLook(id, s_.node_features());
-  s_.Log("gap at (" + Session::Fmt(g.midpoint) + ") -> TR" + std::to_string(id) + " " + map::ToString(tr.status));
+  s_.Log("gap at (" + Context::Fmt(g.midpoint) + ") -> TR" + std::to_string(id) + " " + map::ToString(tr.status));
   return id;
 }
 
 void GapVerifier::Peek(int tr_id, const perception::Gap& g, int track) {
   s_.Report(s_.result.map.FindConstruct(s_.current_construct)->name, "far side of TR" + std::to_string(tr_id));
-  const Session::FarSideLook look = s_.LookFromTheFarSide(g);
+  const Context::FarSideLook look = s_.LookFromTheFarSide(g);
   if (look.status == robot::MotionStatus::kReached) {
     loops_.TakeFarSideImage(tr_id, look.frame);
     // The laser sees each side's opening in that side's wall face: the two are the wall's

@@ -12,12 +12,12 @@ namespace semex::explore::internal {
 
 double LoopCloser::SimilarityFromTheFarSide(int tr_id, const perception::Gap& g) {
   s_.Report(s_.result.map.FindConstruct(s_.current_construct)->name, "loop check from the far side of TR" + std::to_string(tr_id));
-  const Session::FarSideLook look = s_.LookFromTheFarSide(g);
+  const Context::FarSideLook look = s_.LookFromTheFarSide(g);
   double sim = 0.0;
   if (look.status == robot::MotionStatus::kReached) {
     s_.CountStoredImage();
     sim = s_.loops.Similarity(s_.ClassifiedFeatures(look.frame), *s_.loops.NearLook(tr_id));
-    s_.Log("TR" + std::to_string(tr_id) + " seen from its far side: similarity " + Session::Fmt(sim) + " with its verification node");
+    s_.Log("TR" + std::to_string(tr_id) + " seen from its far side: similarity " + Context::Fmt(sim) + " with its verification node");
     // Measured from this side and from the other (the wall between), seconds apart.
     if (sim >= s_.cfg.loops.similarity) s_.trs.SetDepth(tr_id, look.depth);
   } else {
@@ -54,7 +54,7 @@ void LoopCloser::CloseLoop(int tr_id, int construct, int node, const perception:
   s_.gaps.SetPassable(static_cast<size_t>(track), false);
   s_.trs.AddTrack(tr_id, track);
   ++s_.result.loops_closed;
-  s_.Log("loop closed at TR" + std::to_string(tr_id) + " (similarity " + Session::Fmt(similarity) + ")");
+  s_.Log("loop closed at TR" + std::to_string(tr_id) + " (similarity " + Context::Fmt(similarity) + ")");
   OptimizeMap();
 }
 
@@ -65,7 +65,7 @@ void LoopCloser::OptimizeMap() {
   slam::ApplyPoseGraph(graph, &s_.result.map);
   s_.result.optimizations.push_back(rep);
   s_.Log(s_.cfg.graph.optimizer.method + " over " + std::to_string(graph.vertices().size()) + " vertices, " +
-         std::to_string(graph.edges().size()) + " edges: chi2 " + Session::Fmt(rep.chi2_initial) + " -> " + Session::Fmt(rep.chi2_final));
+         std::to_string(graph.edges().size()) + " edges: chi2 " + Context::Fmt(rep.chi2_initial) + " -> " + Context::Fmt(rep.chi2_final));
 }
 
 }  // namespace semex::explore::internal

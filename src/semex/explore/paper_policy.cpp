@@ -123,7 +123,7 @@ bool PaperPolicy::ResumeAtFrontier(int* construct, int* node) {
   resume_tried_.push_back(f->path.back());
   const int c = frontiers_.ConstructOfSpace(f->path.back());
   const map::Construct& con = *s_.result.map.FindConstruct(c);
-  s_.Log("every TR visited, but a frontier at (" + Session::Fmt(f->edge) + ") is reachable: " + con.name + " explored on from there");
+  s_.Log("every TR visited, but a frontier at (" + Context::Fmt(f->edge) + ") is reachable: " + con.name + " explored on from there");
   // On the way the robot is still where it was: what it sees there is that construct's.
   const robot::MotionStatus arrived = s_.FollowScanning(f->path).status;
   s_.current_construct = s_.here_construct = *construct = c;
@@ -136,7 +136,7 @@ bool PaperPolicy::ResumeAtFrontier(int* construct, int* node) {
   {
     const world::OccupancyGrid g = s_.mapper.SeenGrid();
     if (FrontierSearch::CellsAlong(g, f->edge, f->dir, world::Cell::kFree) < 8 && !FrontierSearch::UnseenBehind(g, f->edge, f->dir, rc.min_unknown_m2)) {
-      s_.Log("the frontier at (" + Session::Fmt(f->edge) + ") seen from close by: nothing behind it");
+      s_.Log("the frontier at (" + Context::Fmt(f->edge) + ") seen from close by: nothing behind it");
       return true;
     }
   }

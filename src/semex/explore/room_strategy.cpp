@@ -139,7 +139,7 @@ void RoomStrategy::LookAtFrontiers(int construct) {
     if (!f) return;
     tried.push_back(f->edge);
     s_.Report(s_.result.map.FindConstruct(construct)->name, "looking behind furniture");
-    s_.Log("room: a frontier at (" + Session::Fmt(f->edge) + ") no node saw: looked at");
+    s_.Log("room: a frontier at (" + Context::Fmt(f->edge) + ") no node saw: looked at");
     if (s_.FollowScanning(f->path).status != robot::MotionStatus::kReached) continue;
     s_.motion.Face(s_.motion.Position() + f->dir);
     s_.ScanHere();

@@ -76,7 +76,7 @@ int FirstOfTour(const std::vector<Work>& work, const std::vector<double>& from_r
   return static_cast<int>(index[static_cast<size_t>(geometry::OpenTour(d).front())]);
 }
 
-V2Policy::V2Policy(Session& s)
+V2Policy::V2Policy(Context& s)
     : s_(s), loops_(s), verifier_(s, loops_), crossing_(s, loops_, explored_), frontiers_(s), corridor_(s, verifier_, frontiers_) {
   s_.OnNodeMade([this](int node, const robot::Frame& f) { DecideFromViews(node, f); });
   s_.gaps.SetRejectedTransparent(true);
@@ -167,7 +167,7 @@ bool V2Policy::Ended() {
       last_change_s_ = s_.robot.Now();
     } else if (s_.robot.Now() - last_change_s_ > s_.cfg.v2.stall_time_s) {
       ended_ = Termination::kStalled;
-      s_.Log("nothing new for " + Session::Fmt(s_.cfg.v2.stall_time_s) + " s: stalled");
+      s_.Log("nothing new for " + Context::Fmt(s_.cfg.v2.stall_time_s) + " s: stalled");
     }
   }
   return ended_.has_value();
@@ -235,7 +235,7 @@ void V2Policy::ExploreConstruct(int construct, int* node) {
       // Work to do, but where the robot stands is not free enough to plan from (just through a
       // door with a screen behind it, say; its laser sees the front half): it looks round in
       // quarter turns, as move_base's rotate recovery does, then edges out to where it is.
-      s_.Log("no plan from (" + Session::Fmt(s_.motion.Position()) + "): looking round");
+      s_.Log("no plan from (" + Context::Fmt(s_.motion.Position()) + "): looking round");
       for (int k = 0; k < 4; ++k) {
         s_.motion.Rotate(M_PI / 2);
         s_.ScanHere();
@@ -318,7 +318,7 @@ void V2Policy::Exits(std::vector<Eigen::Vector2d>* exits, std::vector<double>* f
   for (const map::TransitionRegion& t : s_.result.map.trs) {
     if (t.visited || t.status != map::TrStatus::kVerified) continue;
     const slam::TrLoopDetector::Estimate& e = s_.loops.estimate(t.id);
-    const Eigen::Vector2d p = Session::ApproachPoint(e.midpoint, e.normal);
+    const Eigen::Vector2d p = Context::ApproachPoint(e.midpoint, e.normal);
     const double planned = planner_->DistanceAt(field_, p);
     all.emplace_back(std::isfinite(planned) ? planned : 1.5 * (p - here).norm(), p);
   }
@@ -376,7 +376,7 @@ void V2Policy::EdgeOut(const std::vector<Work>& work) {
   }
   if (!best) return;
   const std::vector<Eigen::Vector2d> leg = SplitPolyline(*best, s_.cfg.v2.leg_m).front();
-  s_.Log("edging out towards (" + Session::Fmt(best->back()) + ")");
+  s_.Log("edging out towards (" + Context::Fmt(best->back()) + ")");
   s_.motion.Follow(std::vector<Eigen::Vector2d>(leg.begin() + 1, leg.end()));
   s_.ScanHere();
 }
@@ -397,7 +397,7 @@ bool V2Policy::Blacklisted(const Eigen::Vector2d& p) const {
 
 void V2Policy::GiveUp(const Eigen::Vector2d& p, const char* why) {
   blacklist_.push_back(p);
-  s_.Log(std::string("gave up the goal at (") + Session::Fmt(p) + "): " + why);
+  s_.Log(std::string("gave up the goal at (") + Context::Fmt(p) + "): " + why);
 }
 
 map::TransitionRegion* V2Policy::NextTr() {
@@ -416,7 +416,7 @@ map::TransitionRegion* V2Policy::NextTr() {
   if (next == nullptr) next = crossing_.ChooseNextToCross();
   if (next != nullptr) {
     std::string all;
-    for (const auto& [id, a] : unseen) all += " TR" + std::to_string(id) + " " + Session::Fmt(a);
+    for (const auto& [id, a] : unseen) all += " TR" + std::to_string(id) + " " + Context::Fmt(a);
     s_.Log("next TR" + std::to_string(next->id) + ", m^2 never seen behind:" + all);
   }
   return next;
@@ -476,7 +476,7 @@ bool V2Policy::ResumeAtFrontier(int* construct, int* node) {
   if (!f) return false;
   ++resumes_;
   resume_tried_.push_back(f->edge);
-  s_.Log("every TR visited, but a frontier at (" + Session::Fmt(f->edge) + ") is reachable: explored on from there");
+  s_.Log("every TR visited, but a frontier at (" + Context::Fmt(f->edge) + ") is reachable: explored on from there");
   streaming_ = false;  // on the way the robot passes other constructs
   const robot::MotionStatus arrived = s_.FollowScanning(f->path).status;
   streaming_ = true;

@@ -93,8 +93,8 @@ void V2Policy::DecideFromViews(int node, const robot::Frame& f) {
       const std::vector<GapBook::Sighting>& sightings = s_.gaps.sightings(k);
       if (!sightings.empty() && sightings.back().node == node) measured = sightings.back().gap;
       const perception::Classification c = ViewClassification(nv, classes);
-      s_.Log("gap at (" + Session::Fmt(g.midpoint) + ") in view " + std::to_string(j) + " of node " + std::to_string(node) + ", " +
-             Session::Fmt(v.distance_m) + " m away");
+      s_.Log("gap at (" + Context::Fmt(g.midpoint) + ") in view " + std::to_string(j) + " of node " + std::to_string(node) + ", " +
+             Context::Fmt(v.distance_m) + " m away");
       const int id = verifier_.RecordTr(construct, k, g, s_.gaps.tracks()[k].nodes, measured, node, status, corridor ? nullptr : &c, j);
       if (status == map::TrStatus::kVerified && s_.cfg.verify.far_side_on_demand) {
         // The node's views as the near look, turned so that the one facing the door comes
@@ -153,7 +153,7 @@ void V2Policy::AdoptSeenThrough(int construct) {
     for (int i = 0; i < steps && clear; ++i) clear = !seen_.Is(p + (m - p) * (static_cast<double>(i) / steps), world::Cell::kOccupied);
     if (!clear) continue;
     s_.gaps.Adopt(k, construct);
-    s_.Log("gap at (" + Session::Fmt(m) + "), seen through an opening before, is in view: " +
+    s_.Log("gap at (" + Context::Fmt(m) + "), seen through an opening before, is in view: " +
            s_.result.map.FindConstruct(construct)->name + "'s");
   }
 }
@@ -169,7 +169,7 @@ void V2Policy::StrikeOpenFloor(int construct) {
     // way, and one about as wide as the corridor is no opening in a wall.
     const double width = s_.CorridorWidth(g.normal.normalized());
     if (width <= 0.0 || g.width_m < s_.cfg.corridor.open_floor_fraction * width) continue;
-    s_.Log("gap at (" + Session::Fmt(g.midpoint) + ") spans the corridor (" + Session::Fmt(g.width_m) + " of " + Session::Fmt(width) +
+    s_.Log("gap at (" + Context::Fmt(g.midpoint) + ") spans the corridor (" + Context::Fmt(g.width_m) + " of " + Context::Fmt(width) +
            " m): open floor");
     s_.gaps.SetOpenFloor(k);
     s_.nav.Invalidate();

@@ -16,7 +16,7 @@ namespace semex::explore::internal {
 /// Rooms: our reading of ref. [14] (room_strategy.cpp; docs/exploration.md, step 3).
 class RoomStrategy {
  public:
-  RoomStrategy(Session& s, FrontierSearch& frontiers) : s_(s), frontiers_(frontiers) {}
+  RoomStrategy(Context& s, FrontierSearch& frontiers) : s_(s), frontiers_(frontiers) {}
   /// Local decisions towards the sector with the most unexplained far points, global ones to
   /// the node with the most left, until every node is saturated or the construct's node cap.
   void Explore(int construct, int* node);
@@ -41,7 +41,7 @@ class RoomStrategy {
   /// The node of `construct` nearest to `p` within `radius` (odometry frame), or -1.
   int NodeNear(int construct, const Eigen::Vector2d& p, double radius) const;
 
-  Session& s_;
+  Context& s_;
   FrontierSearch& frontiers_;
   std::map<int, std::vector<Eigen::Vector2d>> blocked_;  ///< by node: far points tried from it
   std::set<int> looked_behind_;  ///< constructs whose first node also scanned behind
@@ -51,7 +51,7 @@ class RoomStrategy {
 /// Corridors, paper Sec. IV (corridor_strategy.cpp; docs/exploration.md, step 4).
 class CorridorStrategy {
  public:
-  CorridorStrategy(Session& s, GapVerifier& verifier, FrontierSearch& frontiers) : s_(s), verifier_(verifier), frontiers_(frontiers) {}
+  CorridorStrategy(Context& s, GapVerifier& verifier, FrontierSearch& frontiers) : s_(s), verifier_(verifier), frontiers_(frontiers) {}
   /// Both ends along the axis (the nearer first with corridor.nearer_end_first), then every
   /// branch (an L-, T- or cross-shaped corridor) to its end.
   void Explore(int construct, int* node);
@@ -77,7 +77,7 @@ class CorridorStrategy {
   /// into by a way as wide as a corridor (FrontierSearch). `tried`: starts tried before.
   std::optional<FrontierSearch::Start> Branch(const std::vector<Eigen::Vector2d>& tried);
 
-  Session& s_;
+  Context& s_;
   GapVerifier& verifier_;
   FrontierSearch& frontiers_;
   std::set<int> passed_;  ///< gaps verified in passing (corridor.verify_in_passing), each once
@@ -85,7 +85,7 @@ class CorridorStrategy {
 
 class PaperPolicy {
  public:
-  explicit PaperPolicy(Session& s)
+  explicit PaperPolicy(Context& s)
       : s_(s), loops_(s), verifier_(s, loops_), crossing_(s, loops_, explored_), frontiers_(s), room_(s, frontiers_),
         corridor_(s, verifier_, frontiers_) {}
   /// The loop of docs/exploration.md: explore, verify, cross, until no TR is left to visit.
@@ -101,7 +101,7 @@ class PaperPolicy {
   /// last resort) searched for openings at corners. False when neither applies.
   bool RetryStart(int construct, int* node);
 
-  Session& s_;
+  Context& s_;
   LoopCloser loops_;
   GapVerifier verifier_;
   std::set<int> explored_;  ///< constructs explored (a re-entry does not explore again)

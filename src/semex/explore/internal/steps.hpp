@@ -1,5 +1,5 @@
 #pragma once
-// The exploration's steps over a Session (docs/exploration.md has each): loop detection at TRs
+// The exploration's steps over a Context (docs/exploration.md has each): loop detection at TRs
 // and its closure (paper Sec. III-D), gap verification (Sec. III-B), crossing to the next
 // construct (Sec. III-A), and the search for frontiers of the robot's grid that the robot can
 // reach and fit into (our extensions). The policies (paper_policy.hpp, v2_policy.hpp) call them.
@@ -9,14 +9,14 @@
 #include <set>
 #include <vector>
 
-#include "semex/explore/internal/session.hpp"
+#include "semex/explore/internal/context.hpp"
 
 namespace semex::explore::internal {
 
 /// Loop detection's image check and the loop's closure (loop_closure.cpp).
 class LoopCloser {
  public:
-  explicit LoopCloser(Session& s) : s_(s) {}
+  explicit LoopCloser(Context& s) : s_(s) {}
   /// The image check when the candidate TR has no far-side look (verify.far_side_on_demand):
   /// the robot, standing before the gap `g` it sees, goes through it, turns round, stands
   /// before it from the other side -- where the TR's verification image was taken, facing the
@@ -32,13 +32,13 @@ class LoopCloser {
   void OptimizeMap();
 
  private:
-  Session& s_;
+  Context& s_;
 };
 
 /// Gap verification (gap_verification.cpp).
 class GapVerifier {
  public:
-  GapVerifier(Session& s, LoopCloser& loops) : s_(s), loops_(loops) {}
+  GapVerifier(Context& s, LoopCloser& loops) : s_(s), loops_(loops) {}
   /// Every gap `construct` saw, nearest first (verify.nearest_first).
   void VerifyGaps(int construct);
   /// Gap verification of track k from `construct` (paper Sec. III-B): stand before it,
@@ -69,7 +69,7 @@ class GapVerifier {
   /// from the other side", then comes back; the TR stays unvisited.
   void Peek(int tr_id, const perception::Gap& g, int track);
 
-  Session& s_;
+  Context& s_;
   LoopCloser& loops_;
   int verifying_ = -1;
 };
@@ -78,7 +78,7 @@ class GapVerifier {
 class Crossing {
  public:
   /// `explored`: the constructs explored so far (a re-entry into one does not explore it again).
-  Crossing(Session& s, LoopCloser& loops, const std::set<int>& explored) : s_(s), loops_(loops), explored_(explored) {}
+  Crossing(Context& s, LoopCloser& loops, const std::set<int>& explored) : s_(s), loops_(loops), explored_(explored) {}
   /// The unvisited verified TR to cross next: the nearest (by planned path with
   /// cross.nearest_by_path), or with cross.by_tour the first of a short open tour from here
   /// over every unvisited verified TR. Null when none is left.
@@ -99,7 +99,7 @@ class Crossing {
   void SetKnownConstructRule(std::function<int(const Eigen::Vector2d&, int)> known) { known_ = std::move(known); }
 
  private:
-  Session& s_;
+  Context& s_;
   LoopCloser& loops_;
   const std::set<int>& explored_;
   std::function<int(const Eigen::Vector2d&, int)> known_;
@@ -108,7 +108,7 @@ class Crossing {
 /// Frontiers of the robot's grid that it can reach and fit into (frontier_search.cpp).
 class FrontierSearch {
  public:
-  explicit FrontierSearch(Session& s) : s_(s) {}
+  explicit FrontierSearch(Context& s) : s_(s) {}
   /// A frontier (free cells next to never seen ones, at least `min_m` of them) that the robot
   /// can reach without crossing a gap line (`confined`: nor a visited TR) and fit into, by a
   /// way at least `min_width_m` wide throughout (0: any way it fits), with at least
@@ -151,7 +151,7 @@ class FrontierSearch {
   static int CellsAlong(const world::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, world::Cell cell);
 
  private:
-  Session& s_;
+  Context& s_;
 };
 
 }  // namespace semex::explore::internal

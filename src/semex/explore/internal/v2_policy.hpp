@@ -41,7 +41,7 @@ int FirstOfTour(const std::vector<Work>& work, const std::vector<double>& from_r
 
 class V2Policy {
  public:
-  explicit V2Policy(Session& s);
+  explicit V2Policy(Context& s);
   ~V2Policy();
   V2Policy(const V2Policy&) = delete;
   V2Policy& operator=(const V2Policy&) = delete;
@@ -117,7 +117,7 @@ class V2Policy {
   /// The budget or the stall guard ends the run.
   bool Ended();
 
-  Session& s_;
+  Context& s_;
   LoopCloser loops_;
   GapVerifier verifier_;
   std::set<int> explored_;

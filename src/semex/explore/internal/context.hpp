@@ -5,7 +5,7 @@
 // TR loop detector and the TRs' own books. What every step shares is here too: sensing into
 // the grid and the gap book, making nodes, going somewhere, re-measuring a gap, and the moves
 // before and through a door. The steps (gap verification, loop closure, crossing, frontier
-// search) and the policies that call them are classes over a Session. Internal to the
+// search) and the policies that call them are classes over a Context. Internal to the
 // explore module: its interface is explorer.hpp.
 
 #include <Eigen/LU>
@@ -35,13 +35,13 @@ struct FarPoint {
 /// Whether a construct label is the corridor class (Sec. IV's strategy).
 bool IsCorridor(const std::string& label);
 
-class Session {
+class Context {
  public:
-  Session(robot::Robot& robot, const perception::PlaceClassifier& classifier, const ExplorerConfig& config,
+  Context(robot::Robot& robot, const perception::PlaceClassifier& classifier, const ExplorerConfig& config,
           const perception::GapConfig& gaps, const perception::GapTrackerConfig& tracker, bool keep_images,
           const std::function<void(const ExploreProgress&)>& progress);
-  Session(const Session&) = delete;
-  Session& operator=(const Session&) = delete;
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
 
   // ---- The components ----
   robot::Robot& robot;

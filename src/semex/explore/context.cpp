@@ -2,7 +2,7 @@
 // nodes, sensing into the robot's grid and the gap book, going somewhere, re-measuring a gap,
 // and the moves before and through a door.
 
-#include "semex/explore/internal/session.hpp"
+#include "semex/explore/internal/context.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -40,7 +40,7 @@ const ExplorerConfig& Checked(const ExplorerConfig& config, const perception::Ga
 
 }  // namespace
 
-Session::Session(robot::Robot& robot, const perception::PlaceClassifier& classifier, const ExplorerConfig& config,
+Context::Context(robot::Robot& robot, const perception::PlaceClassifier& classifier, const ExplorerConfig& config,
                  const perception::GapConfig& gaps, const perception::GapTrackerConfig& tracker, bool keep_images,
                  const std::function<void(const ExploreProgress&)>& progress)
     : robot(robot),
@@ -59,9 +59,9 @@ Session::Session(robot::Robot& robot, const perception::PlaceClassifier& classif
   result.map.classes = classifier.classes();
 }
 
-void Session::Log(const std::string& s) { result.log.push_back(std::to_string(static_cast<int>(robot.Now())) + " s: " + s); }
+void Context::Log(const std::string& s) { result.log.push_back(std::to_string(static_cast<int>(robot.Now())) + " s: " + s); }
 
-void Session::Report(const std::string& construct, const std::string& activity) {
+void Context::Report(const std::string& construct, const std::string& activity) {
   // What the path went to: "crossing TR3" and "node 12" count as "crossing" and "node".
   std::string kind = activity;
   const size_t digit = kind.find_first_of("0123456789");
@@ -76,16 +76,16 @@ void Session::Report(const std::string& construct, const std::string& activity) 
   progress_({construct, static_cast<int>(result.map.nodes.size()), static_cast<int>(result.map.trs.size()), robot.Now(), activity});
 }
 
-void Session::CloseActivity() {
+void Context::CloseActivity() {
   if (!activity_.empty()) result.path_by_activity_m[activity_] += motion.distance_m() - activity_from_m_;
   activity_from_m_ = motion.distance_m();
 }
 
-bool Session::Budget() const {
+bool Context::Budget() const {
   return (cfg.max_sim_time_s > 0.0 && robot.Now() > cfg.max_sim_time_s) || result.map.nodes.size() >= static_cast<size_t>(cfg.max_nodes);
 }
 
-std::string Session::PlaceLabel(const std::vector<std::vector<double>>& probs) const {
+std::string Context::PlaceLabel(const std::vector<std::vector<double>>& probs) const {
   const auto& classes = classifier.classes();
   std::vector<double> sum(classes.size(), 0.0);
   for (const auto& p : probs) {
@@ -101,7 +101,7 @@ std::string Session::PlaceLabel(const std::vector<std::vector<double>>& probs) c
   return l;
 }
 
-int Session::OpenConstruct(const std::vector<perception::ImageFeatures>& features, int via_tr) {
+int Context::OpenConstruct(const std::vector<perception::ImageFeatures>& features, int via_tr) {
   std::vector<std::vector<double>> probs;
   for (const perception::ImageFeatures& f : features) probs.push_back(classifier.ClassifyFeatures(f).probabilities);
   const std::string label = PlaceLabel(probs);
@@ -113,14 +113,14 @@ int Session::OpenConstruct(const std::vector<perception::ImageFeatures>& feature
   return id;
 }
 
-void Session::Integrate(const robot::LaserScan& scan, const Pose2& T_odom_robot, int node, bool at_node) {
+void Context::Integrate(const robot::LaserScan& scan, const Pose2& T_odom_robot, int node, bool at_node) {
   const Pose2 T_laser = T_odom_robot * Pose2(robot.Info().laser_x_m, 0, 0);
   mapper.Integrate(scan, T_laser);
   mapper.ClearFootprint(T_odom_robot.translation(), robot.Info().radius_m);
   TrackGaps(scan, T_odom_robot, node, at_node);
 }
 
-void Session::TrackGaps(const robot::LaserScan& scan, const Pose2& T_odom_robot, int node, bool at_node) {
+void Context::TrackGaps(const robot::LaserScan& scan, const Pose2& T_odom_robot, int node, bool at_node) {
   const perception::GapDetection det = perception::DetectGaps(scan, T_odom_robot, NodeCovariance(node), gap_cfg);
   for (const perception::Gap& g : gaps.Add(det.gaps, node, at_node, T_odom_robot.translation(), current_construct)) {
     for (const auto& [tr_id, depth] : trs.DepthFromTheFarSide(g, robot.Now())) {
@@ -130,7 +130,7 @@ void Session::TrackGaps(const robot::LaserScan& scan, const Pose2& T_odom_robot,
   nav.Invalidate();
 }
 
-int Session::MakeNode(int construct, const robot::Frame& f, std::vector<perception::ImageFeatures> features) {
+int Context::MakeNode(int construct, const robot::Frame& f, std::vector<perception::ImageFeatures> features) {
   current_construct = construct;
   const Pose2 T = f.odometry.T_odom_robot;
   slam::NodeChain::Link link;
@@ -194,7 +194,7 @@ int Session::MakeNode(int construct, const robot::Frame& f, std::vector<percepti
   return id;
 }
 
-std::vector<perception::ImageFeatures> Session::ClassifiedFeatures(const robot::Frame& f) const {
+std::vector<perception::ImageFeatures> Context::ClassifiedFeatures(const robot::Frame& f) const {
   std::vector<perception::ImageFeatures> out;
   for (const robot::CameraView& v : f.views) {
     if (!v.localization_only) out.push_back(perception::ExtractFeatures(v.image, classifier.config().features));
@@ -202,29 +202,29 @@ std::vector<perception::ImageFeatures> Session::ClassifiedFeatures(const robot::
   return out;
 }
 
-std::string Session::SaveImage(const robot::Image& im, const std::string& name) {
+std::string Context::SaveImage(const robot::Image& im, const std::string& name) {
   const std::string path = "images/" + name;
   if (keep_images_) result.images[path] = im;
   return path;
 }
 
-const std::vector<FarPoint>* Session::far_points(int node) const {
+const std::vector<FarPoint>* Context::far_points(int node) const {
   const auto it = far_.find(node);
   return it == far_.end() ? nullptr : &it->second;
 }
 
-Eigen::Matrix3d Session::NodeCovariance(int node) const {
+Eigen::Matrix3d Context::NodeCovariance(int node) const {
   const map::ImageNode* n = result.map.FindNode(node);
   return n ? n->covariance : Eigen::Matrix3d::Zero();
 }
 
-void Session::RejectTrack(size_t track) {
+void Context::RejectTrack(size_t track) {
   ++result.false_gaps_rejected;
   gaps.Reject(track);
   nav.Invalidate();
 }
 
-bool Session::GoTo(const Eigen::Vector2d& goal) {
+bool Context::GoTo(const Eigen::Vector2d& goal) {
   const Eigen::Vector2d here = motion.Position();
   auto path = nav.Plan(here, goal);
   if (!path && !nav.Planner().Admissible(here)) {
@@ -245,7 +245,7 @@ bool Session::GoTo(const Eigen::Vector2d& goal) {
   return r.status == robot::MotionStatus::kReached;
 }
 
-robot::MotionResult Session::FollowScanning(const std::vector<Eigen::Vector2d>& path) {
+robot::MotionResult Context::FollowScanning(const std::vector<Eigen::Vector2d>& path) {
   robot::MotionResult r;
   for (const std::vector<Eigen::Vector2d>& piece : SplitPolyline(path, cfg.corridor.scan_spacing_m)) {
     r = motion.Follow(piece);
@@ -255,7 +255,7 @@ robot::MotionResult Session::FollowScanning(const std::vector<Eigen::Vector2d>& 
   return r;
 }
 
-std::optional<perception::Gap> Session::Remeasure(const Eigen::Vector2d& expected) {
+std::optional<perception::Gap> Context::Remeasure(const Eigen::Vector2d& expected) {
   const Pose2 T = motion.Pose();
   const perception::GapDetection det = perception::DetectGaps(robot.Scan(), T, Eigen::Matrix3d::Zero(), gap_cfg);
   std::optional<perception::Gap> best;
@@ -271,7 +271,7 @@ std::optional<perception::Gap> Session::Remeasure(const Eigen::Vector2d& expecte
   return best;
 }
 
-perception::Gap Session::StandBefore(const perception::Gap& g) {
+perception::Gap Context::StandBefore(const perception::Gap& g) {
   motion.Face(g.midpoint);
   perception::Gap measured = g;
   if (const auto again = Remeasure(g.midpoint)) {
@@ -283,7 +283,7 @@ perception::Gap Session::StandBefore(const perception::Gap& g) {
   return measured;
 }
 
-Session::FarSideLook Session::LookFromTheFarSide(const perception::Gap& g) {
+Context::FarSideLook Context::LookFromTheFarSide(const perception::Gap& g) {
   FarSideLook look;
   look.status = motion.Drive(g.midpoint + cfg.verify.distance_m * g.normal).status;
   motion.MarkLastStepCrossing();
@@ -296,7 +296,7 @@ Session::FarSideLook Session::LookFromTheFarSide(const perception::Gap& g) {
   return look;
 }
 
-bool Session::ThroughDoor(const Eigen::Vector2d& mid, const Eigen::Vector2d& n, perception::Gap* seen) {
+bool Context::ThroughDoor(const Eigen::Vector2d& mid, const Eigen::Vector2d& n, perception::Gap* seen) {
   motion.Face(mid);
   // Through the opening the laser sees now, where it sees it: a stale estimate (drift) would
   // drive the robot into the wall beside it.
@@ -331,7 +331,7 @@ bool Session::ThroughDoor(const Eigen::Vector2d& mid, const Eigen::Vector2d& n, 
   return false;
 }
 
-bool Session::WallsBeside(const Eigen::Vector2d& dir, double* left_out, double* right_out) {
+bool Context::WallsBeside(const Eigen::Vector2d& dir, double* left_out, double* right_out) {
   const Pose2 T = motion.Pose();
   const perception::GapDetection det = perception::DetectGaps(robot.Scan(), T, Eigen::Matrix3d::Zero(), gap_cfg);
   const Eigen::Vector2d n(-dir.y(), dir.x());  // left of the way ahead
@@ -348,9 +348,9 @@ bool Session::WallsBeside(const Eigen::Vector2d& dir, double* left_out, double* 
   return left <= 5.0 && right <= 5.0;
 }
 
-map::TrObservation Session::Observe(int node, const perception::Gap& g) const { return trs.Observe(node, g); }
+map::TrObservation Context::Observe(int node, const perception::Gap& g) const { return trs.Observe(node, g); }
 
-void Session::LogTracks() {
+void Context::LogTracks() {
   for (size_t k = 0; k < gaps.size(); ++k) {
     const perception::Gap& g = gaps.best(k);
     Log("track " + std::to_string(k) + " construct " + std::to_string(gaps.owner(k)) + " at (" + Fmt(g.midpoint) + "), " +
@@ -360,13 +360,13 @@ void Session::LogTracks() {
   }
 }
 
-std::string Session::Fmt(double v) {
+std::string Context::Fmt(double v) {
   char b[32];
   std::snprintf(b, sizeof(b), "%.3g", v);
   return b;
 }
 
-std::string Session::Fmt(const Eigen::Vector2d& p) {
+std::string Context::Fmt(const Eigen::Vector2d& p) {
   char b[48];
   std::snprintf(b, sizeof(b), "%.2f, %.2f", p.x(), p.y());
   return b;
