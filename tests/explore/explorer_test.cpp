@@ -74,7 +74,7 @@ TEST(Explorer, TwoRoomsEndToEnd) {
   sc.seed = 2;
   sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
   const ExploreResult r = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, true);
-  EXPECT_EQ(r.terminated, Termination::kAllTrsVisited);
+  EXPECT_TRUE(EndedExplored(r.terminated));
   EXPECT_EQ(robot.Collisions(), 0);
   EXPECT_EQ(r.map.Validate(), std::vector<std::string>{});
   ASSERT_GE(r.map.constructs.size(), 2u);
@@ -141,6 +141,14 @@ int VisitedTrsAt(const ExploreResult& r, const Eigen::Vector2d& door, double wit
   return visited;
 }
 
+// The paper's policy (explore.policy: paper): the tests of its room and corridor strategies,
+// verification, crossing and resume steps.
+ExplorerConfig Paper() {
+  ExplorerConfig c;
+  c.policy = Policy::kPaper;
+  return c;
+}
+
 // One run of the explorer on `w` from `start` (noise seed 1), which must not touch anything;
 // the robot's true trajectory goes to `trajectory` when given.
 ExploreResult RunFrom(const world::World& w, const Pose2& start, const perception::PlaceClassifier& model, const ExplorerConfig& ec,
@@ -198,7 +206,7 @@ TEST(Explorer, FollowsTheBranchOfAnLShapedCorridor) {
   const ExploreResult& r = run.result;
   ASSERT_GE(r.map.constructs.size(), 1u);
   EXPECT_EQ(r.map.constructs[0].label, "corridor");
-  EXPECT_EQ(r.terminated, Termination::kAllTrsVisited);
+  EXPECT_TRUE(EndedExplored(r.terminated));
   EXPECT_EQ(run.collisions, 0);
   EXPECT_TRUE(run.FoundTheDoor());
   EXPECT_GE(r.map.constructs.size(), 2u);
@@ -210,7 +218,7 @@ TEST(Explorer, FollowsTheBranchOfAnLShapedCorridor) {
 // frontier resume) stays in the first arm and finds no door; explored again as a corridor,
 // its branch and the door are found.
 TEST(Explorer, ExploresAStartWithoutATrAgainTheOtherWay) {
-  ExplorerConfig ec;
+  ExplorerConfig ec = Paper();
   ec.room.max_nodes_per_construct = 3;
   ec.resume.enabled = false;
   const LCorridorRun run = ExploreLCorridor(SmallModel(true), ec);
@@ -246,11 +254,11 @@ furniture:
     sim::SimConfig sc;
     sc.seed = 5;
     sim::SimRobot robot(w, Pose2(4.0, -2.0, M_PI / 2), sc);
-    ExplorerConfig ec;
+    ExplorerConfig ec = Paper();
     ec.corridor.nearer_end_first = nearer_first;
     runs.push_back(Explore(robot, model, ec, perception::GapConfig{}, false));
     EXPECT_EQ(robot.Collisions(), 0);
-    EXPECT_EQ(runs.back().terminated, Termination::kAllTrsVisited);
+    EXPECT_TRUE(EndedExplored(runs.back().terminated));
     paths.push_back(robot.TruePathLength());
   }
   EXPECT_TRUE(Logged(runs[0], "the nearer end first"));
@@ -294,11 +302,11 @@ furniture:
     sim::SimConfig sc;
     sc.seed = 1;
     sim::SimRobot robot(w, Pose2(1.5, 1.1, 0.0), sc);
-    ExplorerConfig ec;
+    ExplorerConfig ec = Paper();
     ec.corridor.verify_in_passing = in_passing;
     runs.push_back(Explore(robot, model, ec, perception::GapConfig{}, false));
     EXPECT_EQ(robot.Collisions(), 0);
-    EXPECT_EQ(runs.back().terminated, Termination::kAllTrsVisited);
+    EXPECT_TRUE(EndedExplored(runs.back().terminated));
     // Every door a TR crossed once (within the drift along the corridor: 0.6 m).
     for (const world::Door& d : w.doors) EXPECT_EQ(VisitedTrsAt(runs.back(), d.segment.Midpoint(), 0.6), 1) << d.name << (in_passing ? ", in passing" : "");
     // When the corridor's last door was verified: the last "verified" before the first crossing.
@@ -340,7 +348,7 @@ furniture:
     sc.seed = 5;
     sim::SimRobot sim(w, Pose2(4.0, -2.0, M_PI / 2), sc);
     slam::ScanMatchedRobot robot(sim, slam::ScanMatcherConfig{});
-    ExplorerConfig ec;
+    ExplorerConfig ec = Paper();
     ec.graph.reported_drift = reported;
     const ExploreResult r = Explore(robot, model, ec, perception::GapConfig{}, false);
     const map::Construct* corridor = CorridorOf(r);
@@ -386,8 +394,8 @@ furniture:
   sim::SimConfig sc;
   sc.seed = 1;
   sim::SimRobot robot(w, Pose2(10.0, 0.95, M_PI), sc);
-  const ExploreResult r = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, false);
-  EXPECT_EQ(r.terminated, Termination::kAllTrsVisited);
+  const ExploreResult r = Explore(robot, model, Paper(), perception::GapConfig{}, false);
+  EXPECT_TRUE(EndedExplored(r.terminated));
   EXPECT_EQ(robot.Collisions(), 0);
   for (const world::Door& d : w.doors) {
     int found = 0;
@@ -426,12 +434,12 @@ furniture:
     sim::SimConfig sc;
     sc.seed = 1;
     sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
-    ExplorerConfig ec;
+    ExplorerConfig ec = Paper();
     ec.verify.peek_far_side = !on_demand;
     ec.verify.far_side_on_demand = on_demand;
     runs.push_back(Explore(robot, model, ec, perception::GapConfig{}, false));
     EXPECT_EQ(robot.Collisions(), 0);
-    EXPECT_EQ(runs.back().terminated, Termination::kAllTrsVisited);
+    EXPECT_TRUE(EndedExplored(runs.back().terminated));
     paths.push_back(robot.TruePathLength());
   }
   const ExploreResult& r = runs[0];
@@ -471,9 +479,9 @@ furniture:
   sim::SimConfig sc;
   sc.seed = 1;
   sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
-  const ExploreResult r = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, false);
+  const ExploreResult r = Explore(robot, model, Paper(), perception::GapConfig{}, false);
   EXPECT_EQ(robot.Collisions(), 0);
-  EXPECT_EQ(r.terminated, Termination::kAllTrsVisited);
+  EXPECT_TRUE(EndedExplored(r.terminated));
   EXPECT_TRUE(Logged(r, "m beyond it"));
   ASSERT_EQ(r.map.constructs.size(), 2u);
   EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
@@ -488,7 +496,7 @@ TEST(Explorer, ARoomStepEndingInFurnitureEndsWhereTheRobotFits) {
   const perception::PlaceClassifier model = SmallModel();
   const world::World w = world::LoadWorld("small-house");
   auto doors_visited = [&](bool step_to_admissible) {
-    ExplorerConfig ec;
+    ExplorerConfig ec = Paper();
     ec.room.step_to_admissible = step_to_admissible;
     const ExploreResult r = RunFrom(w, sim::DefaultStartPose(w), model, ec);
     int visited = 0;
@@ -517,7 +525,7 @@ furniture:
   - {kind: desk, center: [5.0, 0.6], size: [1.4, 0.7], yaw: 0, height: 0.75}
 )");
   auto run = [&](bool last_resort) {
-    ExplorerConfig ec;
+    ExplorerConfig ec = Paper();
     ec.verify.corner_gaps_last_resort = last_resort;
     return RunFrom(w, Pose2(3.5, 2.0, 0.0), model, ec);
   };
@@ -528,7 +536,7 @@ furniture:
 
   const ExploreResult with = run(true);
   EXPECT_TRUE(Logged(with, "openings at corners"));
-  EXPECT_EQ(with.terminated, Termination::kAllTrsVisited);
+  EXPECT_TRUE(EndedExplored(with.terminated));
   EXPECT_GE(with.map.constructs.size(), 2u);
   EXPECT_EQ(VisitedTrsAt(with, w.doors[0].segment.Midpoint()), 1);
 }
@@ -555,7 +563,7 @@ furniture:
   - {kind: shelf, center: [10.0, 7.6], size: [1.6, 0.5], yaw: 0, height: 1.8}
 )");
   auto crossed_depth = [&](double window_s) {
-    ExplorerConfig ec;
+    ExplorerConfig ec = Paper();
     ec.graph.depth_window_s = window_s;
     const ExploreResult r = RunFrom(w, Pose2(2.5, 2.5, 0.0), model, ec);
     EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
@@ -592,7 +600,7 @@ furniture:
   const Eigen::Vector2d door = w.doors[0].segment.Midpoint();
   // The observations of the crossed TR made from the first node of the construct it leads to.
   auto from_the_first_node_beyond = [&](bool on) {
-    ExplorerConfig ec;
+    ExplorerConfig ec = Paper();
     ec.graph.crossing_observation = on;
     const ExploreResult r = RunFrom(w, Pose2(2.5, 2.5, 0.0), model, ec);
     EXPECT_EQ(VisitedTrsAt(r, door), 1);
@@ -636,13 +644,13 @@ furniture:
 )");
   auto run = [&](bool resume, double node_distance_m = ExplorerConfig{}.resume.min_node_distance_m,
                  bool node_must_have_seen = ExplorerConfig{}.resume.node_must_have_seen) {
-    ExplorerConfig ec;
+    ExplorerConfig ec = Paper();
     ec.room.max_nodes_per_construct = 2;
     ec.resume.enabled = resume;
     ec.resume.min_node_distance_m = node_distance_m;
     ec.resume.node_must_have_seen = node_must_have_seen;
     const ExploreResult r = RunFrom(w, Pose2(2.5, 2.5, 0.0), model, ec);
-    EXPECT_EQ(r.terminated, Termination::kAllTrsVisited);
+    EXPECT_TRUE(EndedExplored(r.terminated));
     EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
     EXPECT_EQ(r.map.constructs.size(), 2u);
     return r;
@@ -689,11 +697,11 @@ furniture:
   const sim::RayGrid grid(w);
   const Eigen::Vector2d behind(4.0, 5.4);  // the middle of the strip behind the desk
   auto run = [&](bool room_frontiers, bool* saw_behind) {
-    ExplorerConfig ec;
+    ExplorerConfig ec = Paper();
     ec.room.frontiers = room_frontiers;
     std::vector<sim::TrajectorySample> trajectory;
     const ExploreResult r = RunFrom(w, Pose2(2.0, 1.5, 0.0), model, ec, &trajectory);
-    EXPECT_EQ(r.terminated, Termination::kAllTrsVisited);
+    EXPECT_TRUE(EndedExplored(r.terminated));
     EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
     // Whether the robot ever stood in plain view of the strip, within the laser's range.
     *saw_behind = false;
@@ -717,7 +725,7 @@ TEST(Explorer, RefusesANegativeRoomFrontierSetting) {
   const perception::PlaceClassifier model;  // refused before anything is classified
   const world::World w = world::LoadWorld("two-rooms");
   sim::SimRobot robot(w, sim::DefaultStartPose(w), sim::SimConfig{});
-  ExplorerConfig ec;
+  ExplorerConfig ec = Paper();
   ec.room.frontier_max_path_m = -1.0;
   try {
     Explore(robot, model, ec, perception::GapConfig{}, false);
@@ -746,8 +754,8 @@ furniture:
   - {kind: desk, center: [1.0, 5.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
   - {kind: shelf, center: [7.5, 4.0], size: [0.5, 1.6], yaw: 0, height: 1.8}
 )");
-  const ExploreResult r = RunFrom(w, Pose2(11.0, 1.0, M_PI), model, ExplorerConfig{});
-  EXPECT_EQ(r.terminated, Termination::kAllTrsVisited);
+  const ExploreResult r = RunFrom(w, Pose2(11.0, 1.0, M_PI), model, Paper());
+  EXPECT_TRUE(EndedExplored(r.terminated));
   EXPECT_FALSE(Logged(r, "back in"));
   EXPECT_EQ(r.map.constructs.size(), 3u);
   for (const world::Door& d : w.doors) EXPECT_EQ(VisitedTrsAt(r, d.segment.Midpoint()), 1) << d.name;
@@ -771,7 +779,7 @@ TEST(Explorer, CrossesADoorNotSeenAgainByItsEstimate) {
     sc.seed = 1;
     sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
     slam::ScanMatchedRobot matched(robot, slam::ScanMatcherConfig{});
-    ExplorerConfig ec;
+    ExplorerConfig ec = Paper();
     ec.cross.by_estimate = by_estimate;
     ec.room.step_to_admissible = false;
     ec.resume.enabled = false;
@@ -902,6 +910,54 @@ TEST(CorridorStrategy, RunsAlongTheGridAndGoesToTheNearerEndFirst) {
   const CorridorRun capped = CorridorRunAlong(g, at, {1, 0}, 0.3, 2.0);
   EXPECT_NEAR(capped.distance_m, 2.0, 1e-9);
   EXPECT_FALSE(capped.end_seen);
+}
+
+// v2 (the default policy): a lab opens onto a long second one through a 4 m wide opening,
+// wider than any gap (gaps.max_width_m 2 m): no TR describes the far lab, so no rule of
+// "every TR visited" can tell that it is left. v2 is complete only when no reachable frontier
+// has never-seen space behind it: it drives on until it has seen the far lab's end.
+TEST(ExplorerV2, ExploresARoomBehindAnOpeningNoGapDescribes) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = WorldFromYaml(R"(
+semex_world: 1
+name: wide-opening
+regions:
+  - {id: 1, label: lab, name: A, rect: [0, 0, 6, 5]}
+  - {id: 2, label: lab, name: B, rect: [6, 0, 32, 5]}
+doors:
+  - {name: O, from: [6, 0.5], to: [6, 4.5]}
+furniture:
+  - {kind: shelf, center: [13.0, 4.6], size: [1.6, 0.5], yaw: 0, height: 1.8}
+  - {kind: desk, center: [1.0, 4.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
+)");
+  std::vector<sim::TrajectorySample> path;
+  const ExploreResult r = RunFrom(w, Pose2(2.5, 2.5, 0.0), model, ExplorerConfig{}, &path);
+  EXPECT_EQ(r.terminated, Termination::kComplete);
+  double farthest = 0.0;
+  for (const sim::TrajectorySample& t : path) farthest = std::max(farthest, t.T_world_robot.x());
+  // The far wall (x = 32) is out of the laser's 10 m reach from anywhere west of x = 22.
+  EXPECT_GT(farthest, 22.0);
+  for (const map::TransitionRegion& t : r.map.trs) EXPECT_NE(t.status, map::TrStatus::kVerified);
+}
+
+// v2 verifies a gap from a node's view that already shows it near, centred and square, with
+// no stop before it; the paper verifies every gap standing before it.
+TEST(ExplorerV2, VerifiesAGapFromAViewWithoutAStop) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = world::LoadWorld("two-rooms");
+  ExplorerConfig paper;
+  paper.policy = Policy::kPaper;
+  const ExploreResult p = RunFrom(w, sim::DefaultStartPose(w), model, paper);
+  const ExploreResult r = RunFrom(w, sim::DefaultStartPose(w), model, ExplorerConfig{});
+  EXPECT_FALSE(Logged(p, "in view"));
+  EXPECT_TRUE(Logged(r, "in view"));
+  EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
+  EXPECT_TRUE(EndedExplored(r.terminated));
+  const auto stand = [](const ExploreResult& x) {
+    const auto it = x.path_by_activity_m.find("verifying a gap");
+    return it == x.path_by_activity_m.end() ? 0.0 : it->second;
+  };
+  EXPECT_LT(stand(r), stand(p));
 }
 
 }  // namespace

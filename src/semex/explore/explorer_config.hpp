@@ -200,8 +200,9 @@ void VisitConfig(GraphConfig& c, V&& v) {
 /// v2: one planner of pending work over the hybrid map (docs/exploration.md, "v2").
 struct V2Config {
   double leg_m = 1.0;                    ///< drive at most this far before reading the map again and replanning [m]
-  double frontier_min_m = 0.8;           ///< a frontier of the robot's grid shorter than this is no work [m]
-  double frontier_min_unknown_m2 = 0.5;  ///< ...nor one with less never-seen space behind it [m^2]
+  double frontier_min_m = 1.0;           ///< a frontier of the robot's grid shorter than this is no work [m]
+  double frontier_min_unknown_m2 = 2.0;  ///< ...nor one with less never-seen space behind it [m^2]
+  double switch_margin_m = 2.0;          ///< the work driven to stays the goal unless the tour's first is this much nearer [m]
   double room_node_spacing_m = 1.8;      ///< rooms: a node where no node of the construct is this near [m] (corridors: corridor.node_spacing_m)
   double scan_every_m = 0.3;             ///< while driving, a scan joins the grid and the gap book after this much travel [m]
   double scan_every_rad = 0.5;           ///< ...or this much turning [rad]
@@ -212,7 +213,7 @@ struct V2Config {
   double stall_time_s = 600.0;           ///< nothing new seen and nothing decided for this long ends the run, stalled [s]
   double progress_timeout_s = 30.0;      ///< no progress towards a goal for this long: give it up [s]
   double blacklist_radius_m = 0.5;       ///< a goal this near a given-up one is given up too [m]
-  bool unseen_first = true;              ///< the next TR: the tour over those with space never seen behind them first
+  bool unseen_first = false;             ///< the next TR: the tour over those with space never seen behind them first
   double unseen_min_m2 = 1.5;            ///< ...at least this much, in line of sight from 1 m beyond the door [m^2]
   double unseen_fraction = 0.5;          ///< ...and at least this fraction of the most behind any TR
   double unseen_radius_m = 5.0;          ///< ...within this of that point [m]
@@ -223,6 +224,7 @@ void VisitConfig(V2Config& c, V&& v) {
   v("leg_m", c.leg_m, "drive at most this far before reading the map again and replanning [m]", Between(0.2, 10));
   v("frontier_min_m", c.frontier_min_m, "a frontier of the robot's grid shorter than this is no work [m]", NonNegative());
   v("frontier_min_unknown_m2", c.frontier_min_unknown_m2, "...nor one with less never-seen space behind it [m^2]", NonNegative());
+  v("switch_margin_m", c.switch_margin_m, "the work driven to stays the goal while pending unless the tour's first is this much nearer [m]", NonNegative());
   v("room_node_spacing_m", c.room_node_spacing_m, "rooms: a node where no node of the construct is this near [m]", Positive());
   v("scan_every_m", c.scan_every_m, "while driving, a scan joins the grid and the gap book after this much travel [m]", AtLeast(0.05));
   v("scan_every_rad", c.scan_every_rad, "...or this much turning [rad]", AtLeast(0.05));
@@ -240,9 +242,9 @@ void VisitConfig(V2Config& c, V&& v) {
 }
 
 struct ExplorerConfig {
-  Policy policy = Policy::kPaper;
+  Policy policy = Policy::kV2;
   int max_nodes = 400;               ///< node budget of the whole exploration
-  double max_sim_time_s = 3000.0;    ///< time budget of the whole exploration (0: none) [s]
+  double max_sim_time_s = 0.0;       ///< time budget of the whole exploration (0: none) [s]
   RoomConfig room;
   CorridorConfig corridor;
   VerifyConfig verify;

@@ -76,6 +76,18 @@ int FirstOfTour(const std::vector<Work>& work, const std::vector<double>& from_r
   return static_cast<int>(index[static_cast<size_t>(geometry::OpenTour(d).front())]);
 }
 
+int KeepCommitted(const std::vector<Work>& work, const std::vector<double>& from_robot, int first, const std::optional<Work>& committed,
+                  double same_frontier_m, double switch_margin_m) {
+  if (first < 0 || !committed) return first;
+  for (size_t i = 0; i < work.size(); ++i) {
+    const Work& w = work[i];
+    if (w.kind != committed->kind || !std::isfinite(from_robot[i])) continue;
+    const bool same = w.kind == WorkKind::kFrontier ? (w.goal - committed->goal).norm() < same_frontier_m : w.track == committed->track;
+    if (same) return from_robot[i] <= from_robot[static_cast<size_t>(first)] + switch_margin_m ? static_cast<int>(i) : first;
+  }
+  return first;
+}
+
 V2Policy::V2Policy(Context& s)
     : s_(s), loops_(s), verifier_(s, loops_), crossing_(s, loops_, explored_), frontiers_(s), corridor_(s, verifier_, frontiers_) {
   s_.OnNodeMade([this](int node, const robot::Frame& f) { DecideFromViews(node, f); });
@@ -215,6 +227,7 @@ bool V2Policy::Inside(const Eigen::Vector2d& p) const {
 
 void V2Policy::ExploreConstruct(int construct, int* node) {
   s_.current_construct = s_.here_construct = construct;
+  committed_.reset();
   // A corridor is driven along its axis to both ends first (paper Sec. IV), its doors
   // measured in passing: a frontier explorer sees a corridor's far end, and the doors along
   // it, from its middle, and sees those only edge-on, too obliquely to find them as gaps.
@@ -223,14 +236,23 @@ void V2Policy::ExploreConstruct(int construct, int* node) {
     RefreshGrid();
     AdoptSeenThrough(construct);
     StrikeOpenFloor(construct);
+    const size_t decided = decided_.size() + checked_open_floor_.size();
     VerifyFromHere(construct, node);
+    // A gap rejected or struck off just now is no wall any more: the space behind it is the
+    // construct's to explore (a door the classifier missed), and may be all that is left.
+    if (decided_.size() + checked_open_floor_.size() != decided) RefreshGrid();
     const std::vector<Work> work = ConstructWork(construct);
     std::vector<double> from_robot;
     for (const Work& w : work) from_robot.push_back(planner_->DistanceAt(field_, w.goal));
     std::vector<Eigen::Vector2d> exits;
     std::vector<double> exit_from_robot;
     Exits(&exits, &exit_from_robot);
-    const int first = FirstOfTour(work, from_robot, exits, exit_from_robot);
+    // A tour planned again after every leg can flip between two stops whose order depends on
+    // where the robot stands (planned distances from it, straight lines between stops): the
+    // work it drives to stays the goal unless another is much nearer (KeepCommitted).
+    const int first = KeepCommitted(work, from_robot, FirstOfTour(work, from_robot, exits, exit_from_robot), committed_,
+                                    s_.cfg.v2.leg_m, s_.cfg.v2.switch_margin_m);
+    if (first >= 0) committed_ = work[static_cast<size_t>(first)];
     if (first < 0 && !work.empty() && !planner_->Admissible(s_.motion.Position()) && recoveries_++ < 3) {
       // Work to do, but where the robot stands is not free enough to plan from (just through a
       // door with a screen behind it, say; its laser sees the front half): it looks round in
@@ -468,12 +490,17 @@ int V2Policy::KnownSpaceAt(const Eigen::Vector2d& p, int except) {
 }
 
 bool V2Policy::ResumeAtFrontier(int* construct, int* node) {
-  if (resumes_ >= s_.cfg.v2.max_frontier_resumes) return false;
   FrontierSearch::Query q;
   q.min_m = s_.cfg.v2.frontier_min_m;
   q.min_unknown_m2 = s_.cfg.v2.complete_min_unknown_m2;
   const std::optional<FrontierSearch::Start> f = frontiers_.Reachable(resume_tried_, q);
   if (!f) return false;
+  if (resumes_ >= s_.cfg.v2.max_frontier_resumes) {
+    // Unseen space is still reachable: the run is not complete, it ran out of resumes.
+    s_.Log("a frontier at (" + Context::Fmt(f->edge) + ") is reachable, but " + std::to_string(resumes_) + " resumes are used up: stalled");
+    ended_ = Termination::kStalled;
+    return true;
+  }
   ++resumes_;
   resume_tried_.push_back(f->edge);
   s_.Log("every TR visited, but a frontier at (" + Context::Fmt(f->edge) + ") is reachable: explored on from there");

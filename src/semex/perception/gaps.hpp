@@ -46,7 +46,7 @@ struct GapConfig {
                                          ///< obliquely they cover depth / tan(incidence) of the
                                          ///< opening, which is skipped too [m]
   double min_checked_width_m = 0.3;      ///< less than this left to check: not visible [m]
-  double min_depth_behind_m = 0.0;       ///< some beam through the opening must reach this far
+  double min_depth_behind_m = 1.0;       ///< some beam through the opening must reach this far
                                          ///< behind its line, across it (0 = off): a niche
                                          ///< between furniture against a wall is shallower [m]
   double range_stddev_m = 0.01;          ///< laser range noise, for the covariance [m]

@@ -12,6 +12,7 @@
 // frontier of the robot's grid has more than a set area never seen behind it.
 
 #include <memory>
+#include <optional>
 #include <set>
 #include <vector>
 
@@ -38,6 +39,13 @@ struct Work {
 /// and is done in an order that ends near a way out. -1 when no work is reachable.
 int FirstOfTour(const std::vector<Work>& work, const std::vector<double>& from_robot, const std::vector<Eigen::Vector2d>& exits = {},
                 const std::vector<double>& exit_from_robot = {});
+
+/// The work to do next: `first` (FirstOfTour's choice; -1: none), or else the work the robot
+/// is driving to (`committed`) while it is still pending -- a frontier whose goal moved less
+/// than `same_frontier_m`, the same gap's track -- reachable, and at most `switch_margin_m`
+/// farther from the robot than `first`.
+int KeepCommitted(const std::vector<Work>& work, const std::vector<double>& from_robot, int first, const std::optional<Work>& committed,
+                  double same_frontier_m, double switch_margin_m);
 
 class V2Policy {
  public:
@@ -108,7 +116,8 @@ class V2Policy {
   /// infinite when that point itself was never seen.
   double UnseenBehind(const map::TransitionRegion& t) const;
   /// Every TR visited: a reachable frontier of the grid with unseen space behind it, driven
-  /// to; its space is explored on as the construct it lies in. False when there is none.
+  /// to; its space is explored on as the construct it lies in. False when there is none; one
+  /// left after v2.max_frontier_resumes ends the run stalled, not complete.
   bool ResumeAtFrontier(int* construct, int* node);
   /// The explored construct (not `except`) whose space `p` is in: one with a node in plain
   /// view within cross.reenter_radius_m (Crossing::KnownConstructAt), else one whose nodes the
@@ -140,6 +149,7 @@ class V2Policy {
   std::set<std::pair<int, size_t>> stand_;
   std::set<size_t> checked_open_floor_;
   std::vector<Eigen::Vector2d> blacklist_;
+  std::optional<Work> committed_;  ///< the work driven to (Committed)
   Eigen::Vector2d goal_ = Eigen::Vector2d::Constant(1e9);  ///< the goal driven to
   double best_remaining_ = 0.0, last_progress_s_ = 0.0;
   bool reached_once_ = false;

@@ -96,7 +96,7 @@ gaps:
   visibility_end_margin_m: 0.08  # samples this close to the endpoints are skipped [m] (>= 0)
   jamb_depth_m: 0.2  # depth of door jambs behind the wall line, skipped when seen obliquely [m] (>= 0)
   min_checked_width_m: 0.3  # less than this left to check: not visible [m] (>= 0)
-  min_depth_behind_m: 0  # some beam through the opening must reach this far behind its line, measured across it; 0 = off [m] (>= 0)
+  min_depth_behind_m: 1  # some beam through the opening must reach this far behind its line, measured across it; 0 = off [m] (>= 0)
   range_stddev_m: 0.01  # laser range noise for the covariance [m] (>= 0)
   bearing_stddev_rad: 0.002  # laser bearing noise for the covariance [rad] (>= 0)
 gap_tracker:
