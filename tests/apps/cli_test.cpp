@@ -258,7 +258,7 @@ TEST(Cli, ExploreWritesTheMapAndSummary) {
                         "path_length_m", "coverage", "sim_time_s", "wall_time_s", "terminated", "collisions"}) {
     EXPECT_TRUE(s.contains(k)) << k;
   }
-  EXPECT_EQ(s["terminated"], "all_trs_visited");
+  EXPECT_EQ(s["terminated"], "complete");
   EXPECT_EQ(s["collisions"], 0);
   EXPECT_GT(s["coverage"].get<double>(), 0.9);
   const CliResult show = Semex("map show " + (dir / "map.json") + " --out " + (dir / "again.png"));
@@ -368,13 +368,13 @@ TEST(Cli, BenchReportsAFailedRunAndGoesOn) {
   EXPECT_NE(text.find("two-rooms,1,semex,ok"), std::string::npos) << text;
 }
 
-// The paper's experiment (Sec. IV) end to end, with a fixed seed and the default laser front
-// end (scan matching): Lab-1, the corridor and Lab-2; TR1-TR3 found and visited; the loop at
+// The paper's experiment (Sec. IV) end to end with the paper's policy (data/configs/paper.yaml),
+// a fixed seed and the default laser front end (scan matching): Lab-1, the corridor and Lab-2; TR1-TR3 found and visited; the loop at
 // TR1 detected and closed (no false loop); far fewer image comparisons than the all-images
 // alternative.
 TEST(Cli, ExplorePaperFloorMeetsThePapersFigures) {
   semex::testing::TempDir dir;
-  const CliResult r = Semex("explore paper-floor --seed 8 --out " + dir.str());
+  const CliResult r = Semex("explore paper-floor --seed 8 --config " + std::string(SEMEX_SOURCE_DIR) + "/data/configs/paper.yaml --out " + dir.str());
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream in(dir / "summary.json");
   const nlohmann::json s = nlohmann::json::parse(in);
@@ -410,14 +410,35 @@ TEST(Cli, ExplorePaperFloorMeetsThePapersFigures) {
   EXPECT_EQ(Semex("map show " + (dir / "map.json") + " --out " + (dir / "again.png")).code, 0);
 }
 
-// The paper's robot: wheel odometry only (no scan matching). The loop closed at a TR and the
-// graph optimised take out more than half the drift. Over seeds 1-10 (twelfth session) the
-// ATE after / before has median 0.44 (0.36-0.77, below 0.5 in 7); this seed gives 0.36.
+// The same experiment with the default policy (v2): the same three constructs, doors and
+// loop, complete by its own rule (nothing reachable left unseen), on a shorter path (the
+// paper's policy drives about 120 m on this seed).
+TEST(Cli, ExplorePaperFloorByDefault) {
+  semex::testing::TempDir dir;
+  const CliResult r = Semex("explore paper-floor --seed 8 --out " + dir.str());
+  ASSERT_EQ(r.code, 0) << r.out;
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(in);
+  EXPECT_EQ(s["terminated"], "complete");
+  EXPECT_EQ(s["exit_code"], 0);
+  EXPECT_EQ(s["trs_found"], 3);
+  EXPECT_EQ(s["construct_labels_scored"], 3);
+  EXPECT_EQ(s["construct_labels_correct"], 3);
+  EXPECT_EQ(s["loops_closed"], 1);
+  EXPECT_EQ(s["false_loops"], 0);
+  EXPECT_EQ(s["collisions"], 0);
+  EXPECT_GE(s["coverage"].get<double>(), 0.95);
+  EXPECT_LT(s["path_length_m"].get<double>(), 95.0);
+}
+
+// The paper's robot and policy: wheel odometry only (no scan matching). The loop closed at a
+// TR and the graph optimised take out more than half the drift. Over seeds 1-10 the ATE
+// after / before has median 0.44 (0.36-0.77, below 0.5 in 7); this seed gives 0.36.
 TEST(Cli, ExplorePaperFloorOnOdometryClosesTheLoop) {
   semex::testing::TempDir dir;
   {
     std::ofstream cfg(dir / "odometry.yaml");
-    cfg << "scan_matching:\n  enabled: false\n";
+    cfg << "scan_matching:\n  enabled: false\ngaps:\n  min_depth_behind_m: 0\nexplore:\n  policy: paper\n  max_sim_time_s: 3000\n";
   }
   const CliResult r = Semex("explore paper-floor --seed 3 --config " + (dir / "odometry.yaml") + " --out " + dir.str());
   ASSERT_EQ(r.code, 0) << r.out;
@@ -581,7 +602,7 @@ TEST(Cli, ConfigPrintsEverySection) {
   const CliResult r = Semex("config");
   EXPECT_EQ(r.code, 0);
   for (const char* key : {"laser:", "odometry:", "camera:", "controller:", "alpha1", "range_max_m", "explore:", "loops:", "similarity",
-                          "optimizer:", "policy: \"paper\"  # which explorer drives"}) {
+                          "optimizer:", "policy: \"v2\"  # which explorer drives"}) {
     EXPECT_NE(r.out.find(key), std::string::npos) << key;
   }
 }

@@ -12,6 +12,7 @@ TEST(GapEval, PaperFloorDetectsEveryDoorInEveryRun) {
   const world::World w = world::LoadWorld("paper-floor");
   GapEvalConfig c;
   c.runs = 5;
+  c.gaps.min_depth_behind_m = 0.0;  // the paper's detector (Table II), no depth check behind openings
   const GapEvalReport r = EvaluateGaps(w, c);
   ASSERT_EQ(r.constructs.size(), 3u);
   for (const ConstructGapResult& k : r.constructs) {
@@ -31,6 +32,13 @@ TEST(GapEval, PaperFloorDetectsEveryDoorInEveryRun) {
     }
   }
   EXPECT_GT(lab_false, 0);
+  // The default detector's depth check (docs/gaps.md, 6b) drops the furniture's false gaps
+  // and keeps every door.
+  GapEvalConfig d;
+  d.runs = 2;
+  const GapEvalReport deep = EvaluateGaps(w, d);
+  EXPECT_DOUBLE_EQ(deep.recall, 1.0);
+  for (const ConstructGapResult& k : deep.constructs) EXPECT_EQ(k.false_gaps, 0) << k.name;
 }
 
 }  // namespace

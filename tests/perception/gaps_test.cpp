@@ -130,11 +130,14 @@ TEST(DetectGaps, PartlyOccludedDoorIsNotAccepted) {
 
 TEST(DetectGaps, FurnitureInARowMakesAFalseGap) {
   // Two cabinets against the south wall with a 1 m space between: collinear fronts with the
-  // wall visible behind -- a gap the laser cannot tell from a door (image verification can).
+  // wall visible behind -- a gap the laser cannot tell from a door without the depth check
+  // behind the opening (off here, as in the paper; image verification can tell them).
   const world::World w = DoorWorld(5.0, 1.0, {{"cabinet", {2.9, 0.45}, {2.2, 0.6}, 0.0, 1.0},
                                               {"cabinet", {6.1, 0.45}, {2.2, 0.6}, 0.0, 1.0}});
   const Pose2 pose(4.5, 3.5, -M_PI / 2);
-  const GapDetection det = DetectGaps(ScanFrom(w, pose), pose, Eigen::Matrix3d::Zero(), GapConfig{});
+  GapConfig no_depth_check;
+  no_depth_check.min_depth_behind_m = 0.0;
+  const GapDetection det = DetectGaps(ScanFrom(w, pose), pose, Eigen::Matrix3d::Zero(), no_depth_check);
   ASSERT_EQ(det.gaps.size(), 1u);
   EXPECT_NEAR(det.gaps[0].midpoint.x(), 4.5, 0.1);
   EXPECT_NEAR(det.gaps[0].midpoint.y(), 0.75, 0.06);
@@ -146,11 +149,13 @@ TEST(DetectGaps, FurnitureInARowMakesAFalseGap) {
 TEST(DetectGaps, TheDepthCheckDropsANicheBetweenCabinetsAndKeepsTheDoor) {
   const world::World w = DoorWorld(5.0, 1.0, {{"cabinet", {2.9, 0.45}, {2.2, 0.6}, 0.0, 1.0},
                                               {"cabinet", {6.1, 0.45}, {2.2, 0.6}, 0.0, 1.0}});
-  GapConfig deep;
-  deep.min_depth_behind_m = 1.0;
+  const GapConfig deep;  // the default: 1 m
+  EXPECT_EQ(deep.min_depth_behind_m, 1.0);
+  GapConfig no_depth_check;
+  no_depth_check.min_depth_behind_m = 0.0;
   for (const Pose2& pose : {Pose2(4.5, 3.5, -M_PI / 2), Pose2(7.5, 3.0, -2.2), Pose2(2.5, 3.0, -1.0)}) {
     const robot::LaserScan scan = ScanFrom(w, pose);
-    const GapDetection off = DetectGaps(scan, pose, Eigen::Matrix3d::Zero(), GapConfig{});
+    const GapDetection off = DetectGaps(scan, pose, Eigen::Matrix3d::Zero(), no_depth_check);
     ASSERT_EQ(off.gaps.size(), 1u) << "pose " << pose.x() << ", " << pose.y();
     const GapDetection on = DetectGaps(scan, pose, Eigen::Matrix3d::Zero(), deep);
     EXPECT_TRUE(on.gaps.empty()) << "pose " << pose.x() << ", " << pose.y();
@@ -195,7 +200,8 @@ TEST(DetectGaps, VisibilityAcceptsAndRejectsHandMadeScans) {
     }
     return s;
   };
-  const GapConfig c;
+  GapConfig c;
+  c.min_depth_behind_m = 0.0;  // the paper's visibility check alone first
   EXPECT_EQ(DetectGaps(make(1.0), Pose2(), Eigen::Matrix3d::Zero(), c).gaps.size(), 1u);
   EXPECT_EQ(DetectGaps(make(0.5), Pose2(), Eigen::Matrix3d::Zero(), c).gaps.size(), 1u);
   // A recess shallower than the margin is not a gap (visibility fails at every sample).
