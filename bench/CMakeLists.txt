@@ -4,7 +4,7 @@ target_link_libraries(sim_bench PRIVATE semex::sim semex::slam semex::world benc
 add_executable(perception_bench perception_bench.cpp)
 target_link_libraries(perception_bench PRIVATE semex::perception semex::eval semex::sim benchmark::benchmark semex_warnings)
 add_executable(slam_bench slam_bench.cpp)
-target_link_libraries(slam_bench PRIVATE semex::slam benchmark::benchmark semex_warnings)
+target_link_libraries(slam_bench PRIVATE semex::slam semex::io benchmark::benchmark semex_warnings)
 target_compile_definitions(slam_bench PRIVATE SEMEX_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 add_executable(localize_bench localize_bench.cpp)
 target_link_libraries(localize_bench PRIVATE semex::localize semex::eval semex::sim semex::world benchmark::benchmark semex_warnings)

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 
+#include "semex/io/g2o.hpp"
 #include "semex/slam/pose_graph.hpp"
 
 namespace {
@@ -20,7 +21,7 @@ void BM_Optimize(benchmark::State& state, const char* file, const char* method) 
     state.SkipWithError("shared data not available");
     return;
   }
-  const semex::slam::PoseGraph graph = semex::slam::PoseGraph::ReadG2o(path);
+  const semex::slam::PoseGraph graph = semex::io::ReadG2o(path);
   semex::slam::OptimizerConfig c;
   c.method = method;
   double chi2 = 0.0;

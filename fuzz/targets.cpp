@@ -16,6 +16,7 @@
 #include "semex/base/error.hpp"
 #include "semex/io/carmen.hpp"
 #include "semex/io/config_yaml.hpp"
+#include "semex/io/g2o.hpp"
 #include "semex/io/map_io.hpp"
 #include "semex/perception/place_classifier.hpp"
 #include "semex/slam/pose_graph.hpp"
@@ -116,7 +117,7 @@ void Carmen(const std::uint8_t* data, size_t size) {
 void G2o(const std::uint8_t* data, size_t size) {
   slam::PoseGraph g;
   try {
-    g = slam::PoseGraph::ParseG2o(Text(data, size), "fuzz.g2o");
+    g = io::ParseG2o(Text(data, size), "fuzz.g2o");
   } catch (const Error&) {
     return;
   }

@@ -32,9 +32,9 @@ semex_add_test(eval_tests SOURCES perception/gap_eval_test.cpp perception/place_
 semex_add_test(map_tests SOURCES map/hybrid_map_test.cpp map/occupancy_mapper_test.cpp DEPS semex::map semex::io semex::sim)
 semex_add_test(explore_tests SOURCES explore/explorer_test.cpp explore/frontier_explorer_test.cpp DEPS semex::explore semex::eval semex::io)
 semex_add_test(slam_tests SOURCES slam/pose_graph_test.cpp slam/scan_matcher_test.cpp slam/map_pose_graph_test.cpp slam/node_chain_test.cpp
-          slam/tr_loop_detector_test.cpp DEPS semex::slam semex::sim)
+          slam/tr_loop_detector_test.cpp DEPS semex::slam semex::sim semex::io)
 semex_add_test(io_tests
-  SOURCES io/trajectory_io_test.cpp io/scan_io_test.cpp io/config_yaml_test.cpp io/files_test.cpp io/world_draw_test.cpp io/carmen_test.cpp
+  SOURCES io/trajectory_io_test.cpp io/scan_io_test.cpp io/config_yaml_test.cpp io/files_test.cpp io/world_draw_test.cpp io/carmen_test.cpp io/g2o_test.cpp
   DEPS semex::io semex::sim semex::perception ZLIB::ZLIB)
 # The CLI's commands use the default place model, trained into the user's cache on first use.
 # On a cold cache every test process would train it at once (and time out): one setup test

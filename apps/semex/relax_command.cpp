@@ -10,6 +10,7 @@
 #include "semex/base/error.hpp"
 #include "semex/base/limits.hpp"
 #include "semex/io/files.hpp"
+#include "semex/io/g2o.hpp"
 #include "semex/slam/pose_graph.hpp"
 
 namespace semex::app {
@@ -41,7 +42,7 @@ void AddRelaxCommand(CLI::App& app) {
     }
     if (!a->out.empty()) CheckWritableFile(a->out, "--out");
     if (!a->json.empty()) CheckWritableFile(a->json, "--json");
-    slam::PoseGraph g = slam::PoseGraph::ReadG2o(a->in, a->limits.DocumentBytes());
+    slam::PoseGraph g = io::ReadG2o(a->in, a->limits.DocumentBytes());
     // A vertex no edge touches has no estimate to compute (its pose is whatever the file
     // said): the file is wrong, unless the vertex is held fixed.
     {
@@ -78,7 +79,7 @@ void AddRelaxCommand(CLI::App& app) {
     if (!singular.empty()) degraded += (degraded.empty() ? "" : "; ") + singular;
     // A failed optimisation leaves no graph worth writing (and a non-finite one could not be
     // read back): --out is written only for an estimate.
-    if (!a->out.empty() && !r.failed) io::WriteFileAtomic(a->out, g.ToG2o());
+    if (!a->out.empty() && !r.failed) io::WriteFileAtomic(a->out, io::ToG2o(g));
     if (!a->json.empty()) {
       auto finite_or_null = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
       const nlohmann::json j = {{"file", a->in}, {"method", a->config.method}, {"vertices", g.vertices().size()},

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "semex/base/error.hpp"
+#include "semex/io/g2o.hpp"
 #include "semex/geometry/random.hpp"
 #include "support/eigen_testing.hpp"
 
@@ -161,64 +162,6 @@ TEST(PoseGraph, RelaxationClosesASyntheticLoopInPosition) {
   EXPECT_GT(g.position_covariances()[10].trace(), g.position_covariances()[1].trace());  // farther from the fixed node
 }
 
-TEST(PoseGraph, G2oRoundTripAndOdometryInitialGuess) {
-  PoseGraph g = Square(0.2, 9);
-  g.SetFixed(0, true);
-  const PoseGraph back = PoseGraph::ParseG2o(g.ToG2o(), "square.g2o");
-  ASSERT_EQ(back.vertices().size(), 4u);
-  ASSERT_EQ(back.edges().size(), 4u);
-  EXPECT_TRUE(back.vertices()[0].fixed);
-  EXPECT_NEAR(back.Chi2(), g.Chi2(), 1e-6 * g.Chi2());
-  EXPECT_EIGEN_NEAR(back.edges()[2].information, g.edges()[2].information, 1e-9);
-  // Edges only: the initial guess composes the odometry chain.
-  const PoseGraph chain = PoseGraph::ParseG2o(
-      "EDGE_SE2 0 1 1 0 1.5707963 1 0 0 1 0 1\nEDGE_SE2 1 2 1 0 0 1 0 0 1 0 1\n", "chain.g2o");
-  ASSERT_EQ(chain.vertices().size(), 3u);
-  EXPECT_EIGEN_NEAR(chain.Pose(2).Vector(), Eigen::Vector3d(1, 1, 1.5707963), 1e-6);
-}
-
-TEST(PoseGraph, MalformedG2oNamesTheLine) {
-  const std::vector<std::pair<std::string, std::string>> bad = {
-      {"VERTEX_SE2 0 0 0\n", "line 1"},
-      {"VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0\n", "line 2"},
-      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 0 1 0 0\n", "defined twice"},
-      {"VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 7 1 0 0 1 0 0 1 0 1\n", "undefined vertex"},
-      {"VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n", "unsupported"},
-      {"VERTEX_SE2 0 nan 0 0\n", "line 1: VERTEX_SE2 x is not finite"},
-      {"VERTEX_SE2 0 1 0 0\nVERTEX_SE2 1 0 y 0\n", "line 2: VERTEX_SE2 y is not a number: 'y'"},
-      {"VERTEX_SE2 0.5 0 0 0\n", "id is not a vertex id"},
-      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 inf\n", "line 3: EDGE_SE2 I33 is not finite"},
-      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 0 0 0 0 0 0\n", "line 3: EDGE_SE2 information matrix is zero"},
-      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 -1 0 0 1 0 1\n", "not positive semi-definite"},
-      {"VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 0 1 0 0 1 0 0 1 0 1\n", "to itself"},
-      {"EDGE_SE2 0 2 1 0 0 1 0 0 1 0 1\n", "no odometry edge"},
-      {"EDGE_SE2 0 50000000 1 0 0 1 0 0 1 0 1\n", "no odometry edge reaches vertex 50000000"},
-      {"VERTEX_SE2 0 0 0 0 7\n", "line 1: VERTEX_SE2 has a field too many: '7'"},
-      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1 x\n", "line 3: EDGE_SE2 has a field too many"},
-      {"VERTEX_SE2 0 0 0 0\nFIX 0 a\n", "line 2: FIX id is not a number: 'a'"},
-      {std::string("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n\0\0", 40), "line 3: holds a NUL byte"},
-      {"", "no VERTEX_SE2 or EDGE_SE2 lines"},
-      {"# only a comment\n", "no VERTEX_SE2 or EDGE_SE2 lines"},
-      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1e308 0 0 1 0 0 1 0 1\n", "line 3: EDGE_SE2 0 -> 1: its chi2 at the initial poses is not finite"},
-  };
-  for (const auto& [text, needle] : bad) {
-    try {
-      PoseGraph::ParseG2o(text, "bad.g2o");
-      FAIL() << text;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("bad.g2o"), std::string::npos);
-    }
-  }
-  EXPECT_THROW(PoseGraph::ReadG2o("/nonexistent.g2o"), Error);
-  try {
-    PoseGraph::ReadG2o("/tmp");
-    FAIL() << "a directory was read as a graph";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
-  }
-}
-
 // A result that is not finite is no estimate: the report says the optimisation failed and the
 // poses stay as they were. A graph built in code can hold a pose the reader refuses (NaN); an
 // information of 1e308 on poses off by 0.5 m passes the reader (chi2 5e307) and sums past the
@@ -240,7 +183,7 @@ TEST(PoseGraph, ANonFiniteResultIsAFailureAndLeavesThePoses) {
     EXPECT_NE(r.message.find("not finite"), std::string::npos) << method << ": " << r.message;
     EXPECT_EIGEN_NEAR(nan.Pose(2).Vector(), Eigen::Vector3d(2, 0, 0), 0.0);
 
-    PoseGraph huge = PoseGraph::ParseG2o(
+    PoseGraph huge = io::ParseG2o(
         "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1.5 0 0\nVERTEX_SE2 2 2 0 0\n"
         "EDGE_SE2 0 1 1 0 0 1e308 0 0 1e308 0 1e308\nEDGE_SE2 1 2 1 0 0 1e308 0 0 1e308 0 1e308\n",
         "huge.g2o");
@@ -253,7 +196,7 @@ TEST(PoseGraph, ANonFiniteResultIsAFailureAndLeavesThePoses) {
     }
   }
   // A factorization that fails (a component not tied to a fixed vertex) is a failure too.
-  PoseGraph split = PoseGraph::ParseG2o(
+  PoseGraph split = io::ParseG2o(
       "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 1 0 0\nVERTEX_SE2 3 1 0 0\n"
       "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 2 3 1 0 0 1 0 0 1 0 1\n",
       "split.g2o");
@@ -282,7 +225,7 @@ TEST(PoseGraph, RealGraphsReachTheReferenceOptima) {
   SKIP_IF_NO_SHARED(dir);
   for (const char* method : {"gn", "lm"}) {
     for (const Reference& r : refs) {
-      PoseGraph g = PoseGraph::ReadG2o(dir + "/" + r.file);
+      PoseGraph g = io::ReadG2o(dir + "/" + r.file);
       OptimizerConfig config;
       config.method = method;
       const OptimizationReport rep = g.Optimize(config);

@@ -14,6 +14,7 @@
 #include "semex/base/text_file.hpp"
 #include "semex/geometry/gaussian.hpp"
 #include "semex/io/files.hpp"
+#include "semex/io/g2o.hpp"
 #include "semex/io/image_io.hpp"
 #include "semex/io/world_draw.hpp"
 #include "semex/slam/map_pose_graph.hpp"
@@ -339,7 +340,7 @@ map::HybridMap LoadMap(const std::string& path, const InputLimits& limits) {
   return MapFromJson(ReadTextFile(path, limits.DocumentBytes(), LimitName("max_document_mb", limits.max_document_mb)), path, limits);
 }
 
-std::string MapToG2o(const map::HybridMap& m) { return slam::MapPoseGraph(m).ToG2o(); }
+std::string MapToG2o(const map::HybridMap& m) { return ToG2o(slam::MapPoseGraph(m)); }
 
 std::string SemanticDot(const map::HybridMap& m) {
   std::ostringstream os;

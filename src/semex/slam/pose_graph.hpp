@@ -1,15 +1,14 @@
 #pragma once
-// A 2D pose graph (SE(2) vertices, relative-pose edges with information matrices), its
-// g2o text format, and two ways to optimise it:
+// A 2D pose graph (SE(2) vertices, relative-pose edges with information matrices) and two
+// ways to optimise it (its g2o text format: io/g2o.hpp):
 //  - full SE(2) Gauss-Newton / Levenberg-Marquardt over all poses with sparse Cholesky
-//    (CHOLMOD), correcting orientation too (the direction of the paper's ref. [17]);
+//    (an AMD-ordered simplicial LLT), correcting orientation too (the direction of the paper's ref. [17]);
 //  - relaxation after Duckett, Marsland & Shapiro 2002 (the paper's ref. [13]): positions
 //    re-estimated node by node from their neighbours with full 2x2 covariances, the
 //    orientations kept as they are (the paper's mode: "corrects only displacement error").
 // The error of an edge i->j with measurement Z is g2o's: e = toVector(Z^-1 (X_i^-1 X_j)).
 
 #include <Eigen/Core>
-#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -95,15 +94,6 @@ class PoseGraph {
   /// Optimises in place. At least one vertex is held fixed (the first, when none is).
   OptimizationReport Optimize(const OptimizerConfig& config);
 
-  /// Reads g2o 2D (VERTEX_SE2, EDGE_SE2 with upper-triangular information, FIX). When the
-  /// file has edges but no vertices, the initial guess composes the odometry edges (j = i + 1)
-  /// from the origin. Throws semex::Error naming the line on malformed input: a field that is
-  /// missing, not a number or not finite, anything after the last field, a NUL byte, an edge
-  /// whose error at the initial guess is not finite (a measurement too large to compute
-  /// with), and a file without vertices and edges. `max_bytes` bounds the file read.
-  static PoseGraph ReadG2o(const std::string& path, std::uint64_t max_bytes = std::uint64_t{64} << 20);
-  static PoseGraph ParseG2o(const std::string& text, const std::string& name);
-  std::string ToG2o() const;
   /// Relaxation only: each vertex's position covariance (Duckett's C_i), by vertex index.
   const std::vector<Eigen::Matrix2d>& position_covariances() const { return position_covariances_; }
 
