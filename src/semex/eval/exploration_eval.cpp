@@ -1,0 +1,179 @@
+#include "semex/eval/exploration_eval.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cmath>
+#include <cstdint>
+#include <optional>
+
+#include "semex/eval/gap_eval.hpp"
+#include "semex/eval/place_dataset.hpp"
+
+namespace semex::eval {
+namespace {
+
+robot::Image CoveragePicture(const world::World& w, const std::vector<std::uint8_t>& reach, const std::vector<std::uint8_t>& seen) {
+  const world::OccupancyGrid& g = w.grid;
+  robot::Image im;
+  im.width = g.width();
+  im.height = g.height();
+  im.rgb.resize(3 * static_cast<size_t>(im.width) * static_cast<size_t>(im.height));
+  for (int y = 0; y < g.height(); ++y) {
+    for (int x = 0; x < g.width(); ++x) {
+      const size_t i = g.Index(x, y);
+      std::array<std::uint8_t, 3> c{160, 160, 160};
+      if (g.at(x, y) == world::Cell::kOccupied) c = {0, 0, 0};
+      else if (w.furniture_ids[i] != 0) c = {150, 100, 60};
+      else if (reach[i] != 0) c = seen[i] != 0 ? std::array<std::uint8_t, 3>{255, 255, 255} : std::array<std::uint8_t, 3>{230, 30, 30};
+      const size_t o = 3 * (static_cast<size_t>(g.height() - 1 - y) * static_cast<size_t>(g.width()) + static_cast<size_t>(x));
+      std::copy(c.begin(), c.end(), im.rgb.begin() + static_cast<std::ptrdiff_t>(o));
+    }
+  }
+  return im;
+}
+
+// The world door an observation of a TR is at, placed with the true pose of the node it was
+// made from ("" when none is within the radius).
+std::string DoorAt(const map::HybridMap& m, const std::vector<sim::TrajectorySample>& truth, const world::World& w,
+                   const map::TrObservation& o, double radius_m) {
+  const world::Door* d = MatchDoor(w, TruePoseAt(truth, m.FindNode(o.node)->stamp_s) * o.T_node_tr.translation(), radius_m);
+  return d ? d->name : "";
+}
+
+// The world door a TR is at: by its first observation, or (never measured up close: a
+// corridor TR with peeks off, a TR never reached) by its sighted midpoint; "" when none.
+std::string DoorOfTr(const map::HybridMap& m, const std::vector<sim::TrajectorySample>& truth, const world::World& w,
+                     const map::TransitionRegion& t, double radius_m) {
+  if (!t.observations.empty()) return DoorAt(m, truth, w, t.observations.front(), radius_m);
+  const world::Door* d = MatchDoor(w, t.midpoint, radius_m);
+  return d ? d->name : "";
+}
+
+}  // namespace
+
+CoverageFigures Coverage(const world::World& w, const sim::RayGrid& grid, const std::vector<sim::TrajectorySample>& traj, double range) {
+  CoverageFigures f;
+  if (traj.empty()) return f;
+  const std::vector<std::uint8_t> reach = world::ReachableMask(w, traj.front().T_world_robot.translation(), 1e-3);
+  size_t total = 0, covered = 0;
+  for (const std::uint8_t r : reach) total += r != 0;
+  if (total == 0) return f;
+  std::vector<std::uint8_t> seen(reach.size(), 0);
+  const world::OccupancyGrid& g = w.grid;
+  double path = 0.0;
+  std::optional<Eigen::Vector2d> last_cast;
+  for (size_t k = 0; k < traj.size(); ++k) {
+    if (k > 0) path += (traj[k].T_world_robot.translation() - traj[k - 1].T_world_robot.translation()).norm();
+    if (k % 5 != 0 && k + 1 != traj.size()) continue;
+    const Eigen::Vector2d o = traj[k].T_world_robot.translation();
+    // The rays go all round, so a robot that has only turned (or stood) since the last cast
+    // sees exactly the cells it saw then: nothing to cast. Robots stand a lot (images at
+    // every node, looks round at doors).
+    const bool moved = !last_cast || *last_cast != o;
+    last_cast = o;
+    for (int b = 0; moved && b < 180; ++b) {
+      const double a = b * M_PI / 90;
+      const Eigen::Vector2d d(std::cos(a), std::sin(a));
+      const sim::RayHit h = grid.Cast(o, d, range);
+      for (double t = 0; t < h.range_m; t += 0.5 * g.resolution()) {
+        const Eigen::Vector2i c = g.WorldToCell(o + t * d);
+        if (!g.InBounds(c.x(), c.y())) continue;
+        const size_t i = g.Index(c.x(), c.y());
+        if (seen[i]) continue;
+        seen[i] = 1;
+        covered += reach[i] != 0;
+      }
+    }
+    const double cov = static_cast<double>(covered) / static_cast<double>(total);
+    if (f.curve.empty() || path >= f.curve.back().first + 1.0 || k + 1 == traj.size()) f.curve.emplace_back(path, cov);
+    if (f.path_to_90_m < 0 && cov >= 0.90) f.path_to_90_m = path;
+    if (f.path_to_95_m < 0 && cov >= 0.95) f.path_to_95_m = path;
+  }
+  f.coverage = static_cast<double>(covered) / static_cast<double>(total);
+  f.picture = CoveragePicture(w, reach, seen);
+  return f;
+}
+
+Pose2 TruePoseAt(const std::vector<sim::TrajectorySample>& traj, double stamp) {
+  const auto it = std::upper_bound(traj.begin(), traj.end(), stamp + 1e-6, [](double t, const sim::TrajectorySample& s) { return t < s.stamp_s; });
+  return (it == traj.begin() ? traj.front() : *(it - 1)).T_world_robot;
+}
+
+double Ate(const map::HybridMap& m, const std::vector<sim::TrajectorySample>& truth, bool optimised) {
+  double sum = 0.0;
+  for (const map::ImageNode& n : m.nodes) {
+    const Pose2& est = optimised ? n.T_map_node : n.T_odom_node;
+    sum += (est.translation() - TruePoseAt(truth, n.stamp_s).translation()).squaredNorm();
+  }
+  return m.nodes.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(m.nodes.size()));
+}
+
+TrScore ScoreTrs(const map::HybridMap& m, const std::vector<sim::TrajectorySample>& truth, const world::World& w, double radius_m) {
+  TrScore s;
+  std::map<std::string, int> trs_at;
+  std::map<std::string, std::string> last_status;  // door -> status of the last other TR at it
+  for (const map::TransitionRegion& t : m.trs) {
+    const std::string door = DoorOfTr(m, truth, w, t, radius_m);
+    if (t.status != map::TrStatus::kVerified) {
+      if (!door.empty()) last_status[door] = map::ToString(t.status);
+      continue;
+    }
+    if (door.empty()) {
+      ++s.false_trs;
+      continue;
+    }
+    s.found.insert(door);
+    ++trs_at[door];
+    if (t.loop_closed) {
+      std::set<std::string> sides;
+      for (const map::TrObservation& o : t.observations) sides.insert(DoorAt(m, truth, w, o, radius_m));
+      s.false_loops += sides.size() != 1 || sides.count("");
+    }
+  }
+  for (const auto& [door, n] : trs_at) s.missed_loops += n - 1;
+  for (const world::Door& d : w.doors) {
+    if (s.found.count(d.name)) continue;
+    const auto it = last_status.find(d.name);
+    s.missed[d.name] = it == last_status.end() ? "not_seen" : it->second;
+  }
+  return s;
+}
+
+std::string TrueConstructLabel(const map::HybridMap& m, const map::Construct& c, const std::vector<sim::TrajectorySample>& truth,
+                               const world::World& w) {
+  const PlaceDatasetConfig dc;
+  std::map<std::string, int> votes;
+  for (const int id : c.nodes) {
+    const map::ImageNode* n = m.FindNode(id);
+    if (n == nullptr) continue;
+    const world::Region* r = w.FindRegion(w.RegionAt(TruePoseAt(truth, n->stamp_s).translation()));
+    if (r == nullptr) continue;
+    const auto it = dc.class_of_label.find(r->label);
+    std::string cls = it == dc.class_of_label.end() ? dc.default_class : it->second;
+    std::transform(cls.begin(), cls.end(), cls.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    ++votes[cls];
+  }
+  std::string best;
+  int most = 0;
+  for (const auto& [cls, n] : votes) {
+    if (n > most) {
+      most = n;
+      best = cls;
+    }
+  }
+  return best;
+}
+
+LabelScore ScoreConstructLabels(const map::HybridMap& m, const std::vector<sim::TrajectorySample>& truth, const world::World& w) {
+  LabelScore s;
+  for (const map::Construct& c : m.constructs) {
+    s.true_labels.push_back(TrueConstructLabel(m, c, truth, w));
+    if (s.true_labels.back().empty()) continue;
+    ++s.scored;
+    s.correct += s.true_labels.back() == c.label;
+  }
+  return s;
+}
+
+}  // namespace semex::eval
