@@ -12,7 +12,7 @@
 #include "semex/sim/camera.hpp"
 #include "semex/sim/laser.hpp"
 #include "semex/sim/sim_robot.hpp"
-#include "semex/sim/tour.hpp"
+#include "semex/sim/visiting_route.hpp"
 #include "semex/world/generator.hpp"
 #include "semex/world/world_spec.hpp"
 

@@ -28,7 +28,7 @@
 #include "semex/eval/exploration_bound.hpp"
 #include "semex/io/files.hpp"
 #include "semex/io/svg_plot.hpp"
-#include "semex/sim/tour.hpp"
+#include "semex/sim/visiting_route.hpp"
 #include "semex/world/generator.hpp"
 #include "semex/world/load.hpp"
 #include "semex/world/world_spec.hpp"

@@ -18,7 +18,7 @@
 #include "semex/io/map_io.hpp"
 #include "semex/io/trajectory_io.hpp"
 #include "semex/sim/sim_robot.hpp"
-#include "semex/sim/tour.hpp"
+#include "semex/sim/visiting_route.hpp"
 #include "semex/world/load.hpp"
 
 namespace semex::app {

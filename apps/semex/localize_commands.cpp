@@ -13,7 +13,7 @@
 #include "semex/io/image_io.hpp"
 #include "semex/io/map_io.hpp"
 #include "semex/io/trajectory_io.hpp"
-#include "semex/sim/tour.hpp"
+#include "semex/sim/visiting_route.hpp"
 #include "semex/world/load.hpp"
 
 namespace semex::app {

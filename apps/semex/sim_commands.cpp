@@ -17,7 +17,7 @@
 #include "semex/io/scan_io.hpp"
 #include "semex/io/trajectory_io.hpp"
 #include "semex/sim/sim_robot.hpp"
-#include "semex/sim/tour.hpp"
+#include "semex/sim/visiting_route.hpp"
 #include "semex/world/grid_planning.hpp"
 #include "semex/world/load.hpp"
 
@@ -45,7 +45,7 @@ void RunSimulate(const SimulateArgs& args) {
   sim::SimRobot robot(w, start, config.sim);
   robot.SetControlOnGroundTruth(true);
   std::vector<Eigen::Vector2d> route =
-      args.path.empty() ? sim::DefaultTour(w, start.translation(), config.sim.radius_m) : ReadWaypoints(args.path);
+      args.path.empty() ? sim::RegionVisitingRoute(w, start.translation(), config.sim.radius_m) : ReadWaypoints(args.path);
   if (!args.path.empty()) route.insert(route.begin(), start.translation());
   const std::vector<Eigen::Vector2d> stops = Densify(route, args.stop_spacing_m);
 

@@ -7,7 +7,7 @@
 #include <set>
 
 #include "semex/geometry/random.hpp"
-#include "semex/sim/tour.hpp"
+#include "semex/sim/visiting_route.hpp"
 #include "semex/world/grid_planning.hpp"
 
 namespace semex::eval {

@@ -1,25 +1,3 @@
 #pragma once
-// Scripted tours for the `simulate` command and for tests (they use ground truth; the
-// explorer never does): a default start pose and a path that visits every region.
-
-#include <Eigen/Core>
-#include <vector>
-
-#include "semex/geometry/pose2.hpp"
-#include "semex/world/world.hpp"
-
-namespace semex::sim {
-
-/// The most interior point of the first region (lowest id), facing +x; for worlds without
-/// regions, the most open free point of the map.
-Pose2 DefaultStartPose(const world::World& world);
-
-/// Waypoints (world frame) from `start` through the interior point of every reachable region,
-/// nearest unvisited region first, planned for a disc of `radius_m`. Regions that cannot be
-/// reached are skipped.
-std::vector<Eigen::Vector2d> DefaultTour(const world::World& world, const Eigen::Vector2d& start, double radius_m);
-
-/// The world's obstacles (walls, unknown and furniture) as one occupancy grid.
-world::OccupancyGrid ObstacleGrid(const world::World& world);
-
-}  // namespace semex::sim
+// Renamed: sim/visiting_route.hpp. Kept for the explorer's tests until their includes move.
+#include "semex/sim/visiting_route.hpp"

@@ -1,4 +1,4 @@
-#include "semex/sim/tour.hpp"
+#include "semex/sim/visiting_route.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -54,7 +54,7 @@ Pose2 DefaultStartPose(const world::World& world) {
   throw Error(world.source, "", "world '" + world.name + "' has no free space to start in");
 }
 
-std::vector<Eigen::Vector2d> DefaultTour(const world::World& world, const Eigen::Vector2d& start, double radius_m) {
+std::vector<Eigen::Vector2d> RegionVisitingRoute(const world::World& world, const Eigen::Vector2d& start, double radius_m) {
   world::PlannerConfig pc;
   pc.robot_radius_m = radius_m + 0.05;
   const world::GridPlanner planner(ObstacleGrid(world), pc);
