@@ -4,6 +4,7 @@
 
 #include <Eigen/Cholesky>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -32,6 +33,15 @@ robot::LaserScan ScanFrom(const world::World& w, const Pose2& pose, double range
   sim::LaserConfig c;
   c.range_max_m = range_max;
   return sim::SimulateScan(grid, pose, c, rng);
+}
+
+// The candidate whose midpoint (robot frame, seen from `pose`) lies within 0.3 m of
+// `world_point`, or nullptr.
+const GapCandidate* CandidateAt(const GapDetection& det, const Pose2& pose, const Eigen::Vector2d& world_point) {
+  for (const GapCandidate& c : det.candidates) {
+    if ((pose * c.segment.Midpoint() - world_point).norm() < 0.3) return &c;
+  }
+  return nullptr;
 }
 
 TEST(DetectGaps, FindsADoorAheadWithItsWidthAndNormal) {
@@ -114,6 +124,15 @@ TEST(DetectGaps, DoorFullyBlockedByFurnitureIsRejectedByVisibility) {
   const Pose2 pose(5.0, 3.0, M_PI / 2);
   const GapDetection det = DetectGaps(ScanFrom(w, pose), pose, Eigen::Matrix3d::Zero(), GapConfig{});
   EXPECT_TRUE(det.gaps.empty());
+  // The opening (between the wall ends beside the cabinet's shadow, so wider than the door)
+  // spans the door, has a door's width and fails the visibility check.
+  const GapCandidate* door = CandidateAt(det, pose, {5.0, 8.0});
+  ASSERT_NE(door, nullptr) << "no candidate at the door: the test would pass without visibility";
+  const Eigen::Vector2d a = pose * door->segment.a, b = pose * door->segment.b;
+  EXPECT_LE(std::min(a.x(), b.x()), 4.5);
+  EXPECT_GE(std::max(a.x(), b.x()), 5.5);
+  EXPECT_TRUE(door->width_ok) << door->width_m;
+  EXPECT_FALSE(door->visible);
 }
 
 TEST(DetectGaps, PartlyOccludedDoorIsNotAccepted) {
@@ -170,11 +189,19 @@ TEST(DetectGaps, TheDepthCheckDropsANicheBetweenCabinetsAndKeepsTheDoor) {
   }
 }
 
-TEST(DetectGaps, WidthOutsideTheDoorRangeIsNoCandidate) {
-  const world::World narrow = DoorWorld(5.0, 0.4), wide = DoorWorld(5.0, 2.6);
+// An opening narrower than min_width_m or wider than max_width_m is measured as a candidate
+// and refused by its width alone: the view through it is clear.
+TEST(DetectGaps, WidthOutsideTheDoorRangeIsNoGap) {
   const Pose2 pose(5.0, 4.0, M_PI / 2);
-  EXPECT_TRUE(DetectGaps(ScanFrom(narrow, pose), pose, Eigen::Matrix3d::Zero(), GapConfig{}).gaps.empty());
-  EXPECT_TRUE(DetectGaps(ScanFrom(wide, pose), pose, Eigen::Matrix3d::Zero(), GapConfig{}).gaps.empty());
+  for (const double width : {0.4, 2.6}) {
+    const world::World w = DoorWorld(5.0, width);
+    const GapDetection det = DetectGaps(ScanFrom(w, pose), pose, Eigen::Matrix3d::Zero(), GapConfig{});
+    EXPECT_TRUE(det.gaps.empty()) << width;
+    const GapCandidate* door = CandidateAt(det, pose, {5.0, 8.0});
+    ASSERT_NE(door, nullptr) << width << " m: no candidate at the door: the test would pass without the width check";
+    EXPECT_NEAR(door->width_m, width, 0.15);
+    EXPECT_FALSE(door->width_ok) << width;
+  }
 }
 
 TEST(DetectGaps, VisibilityAcceptsAndRejectsHandMadeScans) {
