@@ -20,6 +20,9 @@
 
 #include "semex/base/config.hpp"
 #include "semex/geometry/pose2.hpp"
+#include "semex/localize/camera_geometry.hpp"
+#include "semex/localize/planar_pnp.hpp"
+#include "semex/localize/point_map.hpp"
 #include "semex/map/hybrid_map.hpp"
 #include "semex/perception/features.hpp"
 #include "semex/perception/image_index.hpp"
@@ -156,26 +159,6 @@ void VisitConfig(LocalizerConfig& c, V&& v) {
   v.Section("matching", c.matching);
 }
 
-/// The walls the laser saw: every node's scan drawn at the node's map pose into a grid of hit
-/// cells (consecutive hits closer than 0.2 m joined, so a ray cannot slip between them).
-struct WallGrid {
-  double resolution_m = 0.05;
-  Eigen::Vector2d origin = Eigen::Vector2d::Zero();
-  int width = 0, height = 0;
-  std::vector<std::uint8_t> hit;
-  /// Distance along the unit direction `dir` from `from` to the first hit cell at least
-  /// `start_m` away; -1 when none within `max_m`.
-  double Cast(const Eigen::Vector2d& from, const Eigen::Vector2d& dir, double max_m, double start_m = 0.0) const;
-  /// The cell holding `p` as an index into `hit`; -1 outside the grid.
-  std::ptrdiff_t Index(const Eigen::Vector2d& p) const;
-};
-WallGrid BuildWallGrid(const map::HybridMap& map, double resolution_m);
-/// The ceiling's height from a map's 3D points: where the points above the camera thin out
-/// (walls hold points at every height up to it; wrong depths above it are sparse). The top of
-/// the last 10 cm band, going up from the camera, holding at least a quarter of the median
-/// band count of the 1.5 m above the camera; 0 (unknown) with fewer than 200 points above it.
-double EstimateCeiling(const std::vector<cv::Point3d>& points, double camera_height_m);
-
 /// One stored view of a node with its features.
 struct MapImage {
   int node = -1;
@@ -200,93 +183,8 @@ struct Localization {
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
 };
 
-/// Camera projection P = K [R | t] for a level camera at `T_map_camera` (x forward along its
-/// yaw, image x right, image y down), `height_m` above the floor; OpenCV pixel convention.
-cv::Matx34d ProjectionMatrix(const Pose2& T_map_camera, double height_m, const map::CameraModel& camera);
-/// The same camera's extrinsics (map -> camera): x_camera = R x_map + t.
-void LevelCameraExtrinsics(const Pose2& T_map_camera, double height_m, cv::Matx33d* R, cv::Vec3d* t);
-cv::Matx33d CameraMatrix(const map::CameraModel& camera);
-/// The planar pose, height and tilt of a camera from OpenCV's rvec / tvec (world -> camera).
-void CameraFromPnp(const cv::Vec3d& rvec, const cv::Vec3d& tvec, Pose2* T_map_camera, double* height_m, double* tilt_rad);
-
-/// Triangulates matched pixels of two views; keeps points in front of both cameras whose
-/// reprojection error in both is below `max_error_px`. `kept` (may be null) gets, per returned
-/// point, the index of its match in `matches`.
-std::vector<cv::Point3d> Triangulate(const cv::Matx34d& Pa, const cv::Matx34d& Pb, const std::vector<cv::Point2f>& pa,
-                                     const std::vector<cv::Point2f>& pb, double max_error_px, std::vector<int>* kept);
-
-/// One point seen in several views (linear least squares over all of them, then the
-/// reprojection check in each): false when it is behind a camera or reprojects farther than
-/// `max_error_px` in any view.
-bool TriangulateViews(const std::vector<cv::Matx34d>& P, const std::vector<cv::Point2f>& pixels, double max_error_px, cv::Point3d* X);
-
-/// Gauss-Newton over a level camera's planar pose (x, y, yaw) at the camera height, on the
-/// correspondences that reproject within `inlier_px` (re-selected every iteration). `inliers`,
-/// `JtJ` (of the last iteration, px^2 per unit^2) and `rmse_px` may be null.
-Pose2 RefinePlanarPose(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const Pose2& T0,
-                       const map::CameraModel& camera, double inlier_px, std::vector<int>* inliers, Eigen::Matrix3d* JtJ = nullptr,
-                       double* rmse_px = nullptr);
-/// The correspondences that reproject within `inlier_px` of a level camera at `T`.
-std::vector<int> PlanarInliers(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const Pose2& T,
-                               const map::CameraModel& camera, double inlier_px);
-/// The same, counted once per query keypoint (`keypoint[i]` is correspondence i's; a keypoint
-/// may have a correspondence in each of several views): the first inlier of each keypoint.
-std::vector<int> KeypointInliers(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const std::vector<int>& keypoint,
-                                 const Pose2& T, const map::CameraModel& camera, double inlier_px);
-
-/// PnP-RANSAC on 2D-3D correspondences, giving a planar pose of a level camera refined on the
-/// RANSAC inliers with a narrowing threshold (3, 2, 1 x `threshold_px`). `solver` "planar2":
-/// two-point samples of a level camera at the camera height (PlanarPoseFromTwoPoints), scored
-/// by the planar reprojection error; "ap3p": OpenCV's solvePnPRansac with AP3P, its 6-DoF
-/// solution made level. `found` is false when RANSAC finds no solution. RANSAC's random draws
-/// come from OpenCV's RNG (cv::setRNGSeed).
-struct RansacPlanarPose {
-  bool found = false;
-  Pose2 T_map_camera;
-  double height_m = 0.0;              ///< of RANSAC's 6-DoF solution
-  std::vector<cv::Point3d> object;    ///< RANSAC's inliers
-  std::vector<cv::Point2d> image;
-};
-RansacPlanarPose PlanarPoseByRansac(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const map::CameraModel& camera,
-                                    double threshold_px, int iterations, const std::string& solver = "planar2");
-
-/// The minimal solver of "planar2": a level camera at the known height sees a point of known
-/// height at image row v at the distance fy (h - Z) / (v - cy) along its optical axis, and
-/// its column then gives the point's offset to the side: one correspondence places the point
-/// in the camera's horizontal frame, and two fix (x, y, yaw) as a 2D rigid motion. False when
-/// either point is too near the horizon row (`min_row_offset_px`) to give a distance, or the
-/// two distances disagree with the points' spacing by more than the error `threshold_px`
-/// pixels would make.
-bool PlanarPoseFromTwoPoints(const cv::Point3d& X1, const cv::Point2d& x1, const cv::Point3d& X2, const cv::Point2d& x2,
-                             const map::CameraModel& camera, double threshold_px, Pose2* T_map_camera, double min_row_offset_px = 4.0);
-
 /// Throws std::invalid_argument naming the first field of `config` that cannot work.
 void CheckLocalizerConfig(const LocalizerConfig& config);
-
-/// A planar pose and its support (correspondences within the threshold).
-struct PoseHypothesis {
-  Pose2 T_map_camera;
-  int support = 0;
-  bool found = false;
-};
-/// The runner-up to a pose: PnP-RANSAC on the correspondences whose query keypoint
-/// (`keypoint[i]`) is not one of `first_inliers`' keypoints, refined as a planar pose, its
-/// support counted over all of them (KeypointInliers). Not found when RANSAC keeps fewer than
-/// `min_inliers` or the camera is not at the camera height (`solver` as PlanarPoseByRansac's).
-PoseHypothesis SecondHypothesis(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const std::vector<int>& keypoint,
-                                const std::vector<int>& first_inliers, const map::CameraModel& camera, double threshold_px, int iterations,
-                                int min_inliers, double max_height_error_m, const std::string& solver = "planar2");
-
-/// The fundamental matrix two projection matrices imply: x_b^T F x_a = 0.
-cv::Matx33d FundamentalFromProjections(const cv::Matx34d& Pa, const cv::Matx34d& Pb);
-
-/// Matches guided by known geometry: a keypoint of `a` matches its nearest descriptor in `b`
-/// when that one lies within `tolerance_px` of its epipolar line (F from the two views' map
-/// poses) and passes the ratio test against the next candidate on that line, both ways
-/// (mutual). Repeated textures defeat a ratio test over the whole image; on the epipolar
-/// line few of the repeats remain.
-std::vector<cv::DMatch> EpipolarMatches(const perception::ImageFeatures& a, const perception::ImageFeatures& b, const cv::Matx33d& F,
-                                        double tolerance_px, double ratio);
 
 /// A verified map view: the query's matches with it and its index into the map's images.
 using VerifiedView = std::pair<std::vector<cv::DMatch>, int>;
