@@ -44,7 +44,8 @@ set_tests_properties(DefaultModel.TrainedIntoTheCache PROPERTIES FIXTURES_SETUP 
 semex_add_test(cli_tests SOURCES apps/cli_test.cpp DEPS semex::world semex::io nlohmann_json::nlohmann_json
   PROPERTIES FIXTURES_REQUIRED default_model)
 add_dependencies(cli_tests semex)
-semex_add_test(localize_tests SOURCES localize/localizer_test.cpp DEPS semex::localize semex::sim opencv_calib3d)
+semex_add_test(localize_tests SOURCES localize/localizer_test.cpp localize/camera_geometry_test.cpp localize/planar_pnp_test.cpp
+          localize/point_map_test.cpp DEPS semex::localize semex::sim opencv_calib3d)
 
 # semex bench's report page in headless Chromium (skipped, exit 77, without Chromium/playwright).
 add_test(NAME cli.ReportInChromium COMMAND ${PROJECT_SOURCE_DIR}/tests/apps/report_in_chromium.sh $<TARGET_FILE:semex>)
