@@ -411,7 +411,7 @@ TEST(Cli, ExplorePaperFloorMeetsThePapersFigures) {
 }
 
 // The paper's robot: wheel odometry only (no scan matching). The loop closed at a TR and the
-// graph optimised take out more than half the drift. Over seeds 1-10 (twelfth session) the
+// graph optimised take out more than half the drift. Over seeds 1-10 (measured 2026-12-17) the
 // ATE after / before has median 0.44 (0.36-0.77, below 0.5 in 7); this seed gives 0.36.
 TEST(Cli, ExplorePaperFloorOnOdometryClosesTheLoop) {
   semex::testing::TempDir dir;
