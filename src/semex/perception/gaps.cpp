@@ -145,30 +145,42 @@ std::vector<LineSegment> FitSegments(const std::vector<Eigen::Vector2d>& points,
   return out;
 }
 
-GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, const Eigen::Matrix3d& pose_cov,
-                        const GapConfig& config) {
-  // A bad setting is the caller's error, not the scan's: NaN would reject every opening.
-  if (!(config.min_depth_behind_m >= 0.0 && std::isfinite(config.min_depth_behind_m))) {
-    throw std::invalid_argument("gaps.min_depth_behind_m: must be a finite number of metres >= 0 (0 = off), not " +
-                                std::to_string(config.min_depth_behind_m));
-  }
-  GapDetection det;
+namespace {
+
+// What the steps after the segments share: the scan, the pose it was taken from, and the
+// detection they add to.
+struct Scene {
+  const robot::LaserScan& scan;
+  const Pose2& T_map_robot;
+  const Eigen::Matrix3d& pose_cov;
+  const GapConfig& config;
+  Eigen::Vector2d laser;   ///< the laser's origin, robot frame
+  Eigen::Matrix2d R;       ///< robot -> map rotation
+  double sphi = 0.0;       ///< bearing standard deviation, quantisation included [rad]
+  GapDetection& det;
+};
+
+// The diagnostics of a scan no gap can come from; false when there is one.
+bool CheckScan(const robot::LaserScan& scan, GapDetection& det) {
   const size_t n = scan.ranges.size();
   if (n < 2) {
     det.diagnostics.push_back("empty scan (" + std::to_string(n) + " beams)");
-    return det;
+    return false;
   }
   if (!std::isfinite(scan.angle_min) || !std::isfinite(scan.angle_increment) || scan.angle_increment <= 0.0) {
     det.diagnostics.push_back("bad scan geometry: angle_min / angle_increment not finite or increment <= 0");
-    return det;
+    return false;
   }
   if (!(scan.range_max > 0.0) || !std::isfinite(scan.range_max)) {
     det.diagnostics.push_back("bad scan geometry: range_max must be a positive finite number");
-    return det;
+    return false;
   }
-  // 1. Readings -> points (robot frame); invalid readings break clusters.
-  std::vector<int> point_of_beam(n, -1);
-  const Eigen::Vector2d laser(config.laser_x_m, 0.0);
+  return true;
+}
+
+// 1. Readings -> points (robot frame); invalid readings break clusters.
+void ScanPoints(const robot::LaserScan& scan, const Eigen::Vector2d& laser, GapDetection& det) {
+  const size_t n = scan.ranges.size();
   for (size_t i = 0; i < n; ++i) {
     const float r = scan.ranges[i];
     if (std::isnan(r) || r <= 0.0f || r < scan.range_min) {
@@ -180,18 +192,16 @@ GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, 
       continue;
     }
     const double a = scan.AngleOf(i);
-    point_of_beam[i] = static_cast<int>(det.points.size());
     det.points.push_back(laser + static_cast<double>(r) * Eigen::Vector2d(std::cos(a), std::sin(a)));
     det.beam_of_point.push_back(static_cast<int>(i));
   }
   if (det.invalid_beams > 0) {
     det.diagnostics.push_back(std::to_string(det.invalid_beams) + " invalid readings (NaN, zero, negative or below range_min) ignored");
   }
-  if (det.points.empty()) {
-    det.diagnostics.push_back("no valid readings (all beams without return or invalid): no gaps");
-    return det;
-  }
-  // 2. Clusters: consecutive beams whose points are closer than the range-adaptive breakpoint.
+}
+
+// 2. Clusters: consecutive beams whose points are closer than the range-adaptive breakpoint.
+std::vector<std::pair<int, int>> Clusters(const Eigen::Vector2d& laser, const GapConfig& config, GapDetection& det) {
   det.cluster_of_point.assign(det.points.size(), -1);
   std::vector<std::pair<int, int>> clusters;
   int start = 0;
@@ -210,7 +220,11 @@ GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, 
     }
   }
   det.clusters = static_cast<int>(clusters.size());
-  // 3. Line segments per cluster.
+  return clusters;
+}
+
+// 3. Line segments per cluster.
+void Segments(const std::vector<std::pair<int, int>>& clusters, const GapConfig& config, GapDetection& det) {
   for (size_t c = 0; c < clusters.size(); ++c) {
     for (int p = clusters[c].first; p <= clusters[c].second; ++p) det.cluster_of_point[static_cast<size_t>(p)] = static_cast<int>(c);
     for (LineSegment s : FitSegments(det.points, clusters[c].first, clusters[c].second, config)) {
@@ -218,7 +232,10 @@ GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, 
       det.segments.push_back(s);
     }
   }
-  // 4. Group segments of similar slope and near-collinear offset (union-find).
+}
+
+// 4. Group segments of similar slope and near-collinear offset (union-find).
+void GroupSegments(const GapConfig& config, GapDetection& det) {
   const int m = static_cast<int>(det.segments.size());
   std::vector<int> parent(static_cast<size_t>(m));
   std::iota(parent.begin(), parent.end(), 0);
@@ -242,104 +259,117 @@ GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, 
     if (group_id[static_cast<size_t>(root)] < 0) group_id[static_cast<size_t>(root)] = det.groups++;
     det.segments[static_cast<size_t>(i)].group = group_id[static_cast<size_t>(root)];
   }
-  // 5. Connecting segments between adjacent members of each group.
-  const double cos_t = std::cos(T_map_robot.yaw()), sin_t = std::sin(T_map_robot.yaw());
-  Eigen::Matrix2d R;
-  R << cos_t, -sin_t, sin_t, cos_t;
-  const double sphi = std::sqrt(config.bearing_stddev_rad * config.bearing_stddev_rad +
-                                scan.angle_increment * scan.angle_increment / 12.0);
-  // Width, visibility check (step 6) and the gap of one candidate: `dir` is the wall line the
-  // opening lies in, beam_a / beam_b the readings at its ends (for the covariance).
-  const auto consider = [&](GapCandidate cand, const Eigen::Vector2d& dir, int beam_a, int beam_b) {
-    cand.width_m = cand.segment.Length();
-    cand.width_ok = cand.width_m >= config.min_width_m && cand.width_m <= config.max_width_m;
-    if (cand.width_ok) {
-      // 6. Visibility check: every sample must lie in front of the actual reading. Next to
-      // an end the opening is bounded by the jamb, whose face a ray can meet behind the
-      // wall line; that end zone is not checked.
-      const Eigen::Vector2d w_dir = (cand.segment.b - cand.segment.a) / cand.width_m;
-      auto end_zone = [&](const Eigen::Vector2d& e) {
-        const Eigen::Vector2d u = (e - laser).normalized();
-        const double sin_inc = std::abs(u.x() * w_dir.y() - u.y() * w_dir.x());
-        const double cos_inc = std::abs(u.dot(w_dir));
-        return config.visibility_end_margin_m + config.jamb_depth_m * cos_inc / std::max(sin_inc, 0.15);
-      };
-      // A jamb turns its face to the robot when the laser stands on the opening's side of
-      // that end (both ends when seen head-on, only the far end when seen obliquely).
-      const bool face_a = (laser - cand.segment.a).dot(w_dir) > 0.0;
-      const bool face_b = (laser - cand.segment.b).dot(-w_dir) > 0.0;
-      const double z0 = face_a ? end_zone(cand.segment.a) : config.visibility_end_margin_m;
-      const double z1 = face_b ? end_zone(cand.segment.b) : config.visibility_end_margin_m;
-      const double usable = cand.width_m - z0 - z1;
-      cand.visible = usable >= config.min_checked_width_m;
-      // How far behind the opening the beams through it reach, across its line: the space
-      // behind a door is a room or a corridor, behind a gap between two cabinets against a
-      // wall it is the wall a few decimetres back (our addition, `min_depth_behind_m`).
-      const Eigen::Vector2d across(-dir.y(), dir.x());
-      cand.depth_behind_m = 0.0;
-      const int ns = static_cast<int>(std::floor(cand.width_m / config.visibility_spacing_m)) + 1;
-      for (int q = 0; q < ns; ++q) {
-        const double along = ns == 1 ? 0.5 * cand.width_m : cand.width_m * q / (ns - 1);
-        const Eigen::Vector2d p = cand.segment.a + along * w_dir;
-        if (along < z0 || along > cand.width_m - z1) {
-          cand.skipped.push_back(p);
-          continue;
-        }
-        const Eigen::Vector2d pl = p - laser;
-        const double r = pl.norm(), theta = std::atan2(pl.y(), pl.x());
-        const double fi = (theta - scan.angle_min) / scan.angle_increment;
-        const long beam = std::lround(fi);
-        bool ok = false;
-        if (beam >= 0 && beam < static_cast<long>(n)) {
-          const float rr = scan.ranges[static_cast<size_t>(beam)];
-          if (std::isinf(rr) || (!std::isnan(rr) && rr >= scan.range_max)) {  // nothing up to max range
-            ok = true;
-            cand.depth_behind_m = std::numeric_limits<double>::infinity();
-          } else if (!std::isnan(rr) && rr >= scan.range_min) {
-            ok = rr - r > config.visibility_margin_m;
-            cand.depth_behind_m = std::max(cand.depth_behind_m, (rr - r) * std::abs(pl.dot(across)) / r);
-          }
-        }
-        cand.samples.push_back(p);
-        cand.sample_visible.push_back(ok);
-        cand.visible = cand.visible && ok;
+}
+
+// Width, visibility check (step 6) and the gap of one candidate: `dir` is the wall line the
+// opening lies in, beam_a / beam_b the readings at its ends (for the covariance).
+void Consider(const Scene& sc, GapCandidate cand, const Eigen::Vector2d& dir, int beam_a, int beam_b) {
+  const robot::LaserScan& scan = sc.scan;
+  const Pose2& T_map_robot = sc.T_map_robot;
+  const Eigen::Matrix3d& pose_cov = sc.pose_cov;
+  const GapConfig& config = sc.config;
+  const Eigen::Vector2d& laser = sc.laser;
+  const Eigen::Matrix2d& R = sc.R;
+  const double sphi = sc.sphi;
+  const size_t n = scan.ranges.size();
+  GapDetection& det = sc.det;
+  cand.width_m = cand.segment.Length();
+  cand.width_ok = cand.width_m >= config.min_width_m && cand.width_m <= config.max_width_m;
+  if (cand.width_ok) {
+    // 6. Visibility check: every sample must lie in front of the actual reading. Next to
+    // an end the opening is bounded by the jamb, whose face a ray can meet behind the
+    // wall line; that end zone is not checked.
+    const Eigen::Vector2d w_dir = (cand.segment.b - cand.segment.a) / cand.width_m;
+    auto end_zone = [&](const Eigen::Vector2d& e) {
+      const Eigen::Vector2d u = (e - laser).normalized();
+      const double sin_inc = std::abs(u.x() * w_dir.y() - u.y() * w_dir.x());
+      const double cos_inc = std::abs(u.dot(w_dir));
+      return config.visibility_end_margin_m + config.jamb_depth_m * cos_inc / std::max(sin_inc, 0.15);
+    };
+    // A jamb turns its face to the robot when the laser stands on the opening's side of
+    // that end (both ends when seen head-on, only the far end when seen obliquely).
+    const bool face_a = (laser - cand.segment.a).dot(w_dir) > 0.0;
+    const bool face_b = (laser - cand.segment.b).dot(-w_dir) > 0.0;
+    const double z0 = face_a ? end_zone(cand.segment.a) : config.visibility_end_margin_m;
+    const double z1 = face_b ? end_zone(cand.segment.b) : config.visibility_end_margin_m;
+    const double usable = cand.width_m - z0 - z1;
+    cand.visible = usable >= config.min_checked_width_m;
+    // How far behind the opening the beams through it reach, across its line: the space
+    // behind a door is a room or a corridor, behind a gap between two cabinets against a
+    // wall it is the wall a few decimetres back (our addition, `min_depth_behind_m`).
+    const Eigen::Vector2d across(-dir.y(), dir.x());
+    cand.depth_behind_m = 0.0;
+    const int ns = static_cast<int>(std::floor(cand.width_m / config.visibility_spacing_m)) + 1;
+    for (int q = 0; q < ns; ++q) {
+      const double along = ns == 1 ? 0.5 * cand.width_m : cand.width_m * q / (ns - 1);
+      const Eigen::Vector2d p = cand.segment.a + along * w_dir;
+      if (along < z0 || along > cand.width_m - z1) {
+        cand.skipped.push_back(p);
+        continue;
       }
+      const Eigen::Vector2d pl = p - laser;
+      const double r = pl.norm(), theta = std::atan2(pl.y(), pl.x());
+      const double fi = (theta - scan.angle_min) / scan.angle_increment;
+      const long beam = std::lround(fi);
+      bool ok = false;
+      if (beam >= 0 && beam < static_cast<long>(n)) {
+        const float rr = scan.ranges[static_cast<size_t>(beam)];
+        if (std::isinf(rr) || (!std::isnan(rr) && rr >= scan.range_max)) {  // nothing up to max range
+          ok = true;
+          cand.depth_behind_m = std::numeric_limits<double>::infinity();
+        } else if (!std::isnan(rr) && rr >= scan.range_min) {
+          ok = rr - r > config.visibility_margin_m;
+          cand.depth_behind_m = std::max(cand.depth_behind_m, (rr - r) * std::abs(pl.dot(across)) / r);
+        }
+      }
+      cand.samples.push_back(p);
+      cand.sample_visible.push_back(ok);
+      cand.visible = cand.visible && ok;
     }
-    cand.deep = cand.depth_behind_m >= config.min_depth_behind_m;
-    if (cand.width_ok && cand.visible && cand.deep) {
-      Gap gap;
-      const Eigen::Vector2d mid_r = cand.segment.Midpoint();
-      gap.midpoint = T_map_robot * mid_r;
-      gap.endpoints = {T_map_robot * cand.segment.a, T_map_robot * cand.segment.b};
-      gap.width_m = cand.width_m;
-      // The normal of the wall line the opening lies in (fitted over all its segments), not
-      // of the two end points: seen at an angle, one end is the jamb's far corner.
-      Eigen::Vector2d nr(-dir.y(), dir.x());
-      if (nr.dot(mid_r) < 0) nr = -nr;  // points away from the robot, through the gap
-      gap.normal = R * nr;
-      gap.T_map_robot = T_map_robot;
-      gap.range_m = mid_r.norm();
-      // Covariance: the endpoints' range/bearing noise, then the pose.
-      const auto endpoint_cov = [&](int beam) {
-        const double rr = scan.ranges[static_cast<size_t>(beam)];
-        return PointCovariance(rr, scan.AngleOf(static_cast<size_t>(beam)), config.range_stddev_m, sphi);
-      };
-      const Eigen::Matrix2d cov_r = 0.25 * (endpoint_cov(beam_a) + endpoint_cov(beam_b));
-      Eigen::Matrix<double, 2, 3> Jp;
-      const Eigen::Vector2d rot_mid = R * mid_r;
-      Jp << 1, 0, -rot_mid.y(), 0, 1, rot_mid.x();
-      gap.covariance = Jp * pose_cov * Jp.transpose() + R * cov_r * R.transpose();
-      det.gaps.push_back(gap);
-    }
-    det.candidates.push_back(std::move(cand));
-  };
-  // The last wall hits lie up to one beam spacing outside an opening: each end `e` moves in
-  // along the wall (`along`) by half the spacing of the beams on the wall there.
-  const auto half_spacing = [&](const Eigen::Vector2d& e, const Eigen::Vector2d& along) {
-    const Eigen::Vector2d u = (e - laser).normalized();
-    const double sin_inc = std::max(0.2, std::abs(u.x() * along.y() - u.y() * along.x()));
-    return std::min(0.1, 0.5 * (e - laser).norm() * scan.angle_increment / sin_inc);
-  };
+  }
+  cand.deep = cand.depth_behind_m >= config.min_depth_behind_m;
+  if (cand.width_ok && cand.visible && cand.deep) {
+    Gap gap;
+    const Eigen::Vector2d mid_r = cand.segment.Midpoint();
+    gap.midpoint = T_map_robot * mid_r;
+    gap.endpoints = {T_map_robot * cand.segment.a, T_map_robot * cand.segment.b};
+    gap.width_m = cand.width_m;
+    // The normal of the wall line the opening lies in (fitted over all its segments), not
+    // of the two end points: seen at an angle, one end is the jamb's far corner.
+    Eigen::Vector2d nr(-dir.y(), dir.x());
+    if (nr.dot(mid_r) < 0) nr = -nr;  // points away from the robot, through the gap
+    gap.normal = R * nr;
+    gap.T_map_robot = T_map_robot;
+    gap.range_m = mid_r.norm();
+    // Covariance: the endpoints' range/bearing noise, then the pose.
+    const auto endpoint_cov = [&](int beam) {
+      const double rr = scan.ranges[static_cast<size_t>(beam)];
+      return PointCovariance(rr, scan.AngleOf(static_cast<size_t>(beam)), config.range_stddev_m, sphi);
+    };
+    const Eigen::Matrix2d cov_r = 0.25 * (endpoint_cov(beam_a) + endpoint_cov(beam_b));
+    Eigen::Matrix<double, 2, 3> Jp;
+    const Eigen::Vector2d rot_mid = R * mid_r;
+    Jp << 1, 0, -rot_mid.y(), 0, 1, rot_mid.x();
+    gap.covariance = Jp * pose_cov * Jp.transpose() + R * cov_r * R.transpose();
+    det.gaps.push_back(gap);
+  }
+  det.candidates.push_back(std::move(cand));
+}
+
+// The last wall hits lie up to one beam spacing outside an opening: each end `e` moves in
+// along the wall (`along`) by half the spacing of the beams on the wall there.
+double HalfSpacing(const Scene& sc, const Eigen::Vector2d& e, const Eigen::Vector2d& along) {
+  const Eigen::Vector2d& laser = sc.laser;
+  const robot::LaserScan& scan = sc.scan;
+  const Eigen::Vector2d u = (e - laser).normalized();
+  const double sin_inc = std::max(0.2, std::abs(u.x() * along.y() - u.y() * along.x()));
+  return std::min(0.1, 0.5 * (e - laser).norm() * scan.angle_increment / sin_inc);
+}
+
+// 5. Connecting segments between adjacent members of each group.
+void GroupGaps(const Scene& sc) {
+  GapDetection& det = sc.det;
+  const int m = static_cast<int>(det.segments.size());
   for (int g = 0; g < det.groups; ++g) {
     std::vector<int> members;
     Eigen::Vector2d dir = Eigen::Vector2d::Zero();
@@ -375,64 +405,99 @@ GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, 
       GapCandidate cand;
       const Eigen::Vector2d gap_dir = (b.p_lo - a.p_hi).normalized();
       const double open = (b.p_lo - a.p_hi).norm();
-      const double ca = std::min(half_spacing(a.p_hi, gap_dir), 0.25 * open), cb = std::min(half_spacing(b.p_lo, gap_dir), 0.25 * open);
+      const double ca = std::min(HalfSpacing(sc, a.p_hi, gap_dir), 0.25 * open), cb = std::min(HalfSpacing(sc, b.p_lo, gap_dir), 0.25 * open);
       cand.segment = {a.p_hi + ca * gap_dir, b.p_lo - cb * gap_dir};
       cand.segment_a = a.seg;
       cand.segment_b = b.seg;
-      consider(std::move(cand), dir, a.beam_hi, b.beam_lo);
+      Consider(sc, std::move(cand), dir, a.beam_hi, b.beam_lo);
     }
   }
-  // 5b. Openings at a corner (our extension, docs/gaps.md): a door next to a room's corner has
-  // the side wall for one jamb, not a piece of its own wall line, so step 5 pairs nothing.
-  // From a segment's end the opening runs on along its line to where a segment across it
-  // (within corner_min_angle_rad of perpendicular) ends on that line, reaching from there
-  // into the robot's side; the nearest such end, with no piece of the wall's own group
-  // between (that opening is step 5's).
-  if (config.corner_gaps) {
-    for (int i = 0; i < m; ++i) {
-      const LineSegment& s = det.segments[static_cast<size_t>(i)];
-      for (const bool at_b : {false, true}) {
-        const Eigen::Vector2d e = at_b ? s.segment.b : s.segment.a;
-        const Eigen::Vector2d u = (e - (at_b ? s.segment.a : s.segment.b)).normalized();  // beyond the end
-        const Eigen::Vector2d across(-u.y(), u.x());
-        const double robot_side = (laser - e).dot(across);
-        if (std::abs(robot_side) < config.min_width_m) continue;  // seen edge-on
-        int best = -1;
-        bool best_at_b = false;
-        double best_along = config.max_width_m;
-        for (int j = 0; j < m; ++j) {
-          const LineSegment& t = det.segments[static_cast<size_t>(j)];
-          if (j == i || std::abs(t.direction.dot(s.direction)) > std::cos(config.corner_min_angle_rad)) continue;
-          const double da = (t.segment.a - e).dot(across), db = (t.segment.b - e).dot(across);
-          const bool near_b = std::abs(db) < std::abs(da);
-          const double off = near_b ? db : da, reach = near_b ? da : db;
-          if (std::abs(off) > config.corner_max_offset_m || reach * robot_side <= 0.0) continue;
-          const double along = ((near_b ? t.segment.b : t.segment.a) - e).dot(u);
-          if (along < config.min_width_m || along > best_along) continue;
-          best = j;
-          best_at_b = near_b;
-          best_along = along;
-        }
-        if (best < 0) continue;
-        bool own_wall_between = false;
-        for (int k = 0; k < m && !own_wall_between; ++k) {
-          const LineSegment& w = det.segments[static_cast<size_t>(k)];
-          if (k == i || w.group != s.group) continue;
-          const double ta = (w.segment.a - e).dot(u), tb = (w.segment.b - e).dot(u);
-          own_wall_between = std::max(ta, tb) > 0.0 && std::min(ta, tb) < best_along;
-        }
-        if (own_wall_between) continue;
-        const LineSegment& t = det.segments[static_cast<size_t>(best)];
-        const double in = std::min(half_spacing(e, u), 0.25 * best_along);
-        GapCandidate cand;
-        cand.segment = {e + in * u, e + best_along * u};
-        cand.segment_a = i;
-        cand.segment_b = best;
-        consider(std::move(cand), u, det.beam_of_point[static_cast<size_t>(at_b ? s.last_point : s.first_point)],
-                 det.beam_of_point[static_cast<size_t>(best_at_b ? t.last_point : t.first_point)]);
+}
+
+// 5b. Openings at a corner (our extension, docs/gaps.md): a door next to a room's corner has
+// the side wall for one jamb, not a piece of its own wall line, so step 5 pairs nothing.
+// From a segment's end the opening runs on along its line to where a segment across it
+// (within corner_min_angle_rad of perpendicular) ends on that line, reaching from there
+// into the robot's side; the nearest such end, with no piece of the wall's own group
+// between (that opening is step 5's).
+void CornerGaps(const Scene& sc) {
+  const GapDetection& det = sc.det;
+  const GapConfig& config = sc.config;
+  const Eigen::Vector2d& laser = sc.laser;
+  const int m = static_cast<int>(det.segments.size());
+  if (!config.corner_gaps) return;
+  for (int i = 0; i < m; ++i) {
+    const LineSegment& s = det.segments[static_cast<size_t>(i)];
+    for (const bool at_b : {false, true}) {
+      const Eigen::Vector2d e = at_b ? s.segment.b : s.segment.a;
+      const Eigen::Vector2d u = (e - (at_b ? s.segment.a : s.segment.b)).normalized();  // beyond the end
+      const Eigen::Vector2d across(-u.y(), u.x());
+      const double robot_side = (laser - e).dot(across);
+      if (std::abs(robot_side) < config.min_width_m) continue;  // seen edge-on
+      int best = -1;
+      bool best_at_b = false;
+      double best_along = config.max_width_m;
+      for (int j = 0; j < m; ++j) {
+        const LineSegment& t = det.segments[static_cast<size_t>(j)];
+        if (j == i || std::abs(t.direction.dot(s.direction)) > std::cos(config.corner_min_angle_rad)) continue;
+        const double da = (t.segment.a - e).dot(across), db = (t.segment.b - e).dot(across);
+        const bool near_b = std::abs(db) < std::abs(da);
+        const double off = near_b ? db : da, reach = near_b ? da : db;
+        if (std::abs(off) > config.corner_max_offset_m || reach * robot_side <= 0.0) continue;
+        const double along = ((near_b ? t.segment.b : t.segment.a) - e).dot(u);
+        if (along < config.min_width_m || along > best_along) continue;
+        best = j;
+        best_at_b = near_b;
+        best_along = along;
       }
+      if (best < 0) continue;
+      bool own_wall_between = false;
+      for (int k = 0; k < m && !own_wall_between; ++k) {
+        const LineSegment& w = det.segments[static_cast<size_t>(k)];
+        if (k == i || w.group != s.group) continue;
+        const double ta = (w.segment.a - e).dot(u), tb = (w.segment.b - e).dot(u);
+        own_wall_between = std::max(ta, tb) > 0.0 && std::min(ta, tb) < best_along;
+      }
+      if (own_wall_between) continue;
+      const LineSegment& t = det.segments[static_cast<size_t>(best)];
+      const double in = std::min(HalfSpacing(sc, e, u), 0.25 * best_along);
+      GapCandidate cand;
+      cand.segment = {e + in * u, e + best_along * u};
+      cand.segment_a = i;
+      cand.segment_b = best;
+      Consider(sc, std::move(cand), u, det.beam_of_point[static_cast<size_t>(at_b ? s.last_point : s.first_point)],
+               det.beam_of_point[static_cast<size_t>(best_at_b ? t.last_point : t.first_point)]);
     }
   }
+}
+
+}  // namespace
+
+GapDetection DetectGaps(const robot::LaserScan& scan, const Pose2& T_map_robot, const Eigen::Matrix3d& pose_cov,
+                        const GapConfig& config) {
+  // A bad setting is the caller's error, not the scan's: NaN would reject every opening.
+  if (!(config.min_depth_behind_m >= 0.0 && std::isfinite(config.min_depth_behind_m))) {
+    throw std::invalid_argument("gaps.min_depth_behind_m: must be a finite number of metres >= 0 (0 = off), not " +
+                                std::to_string(config.min_depth_behind_m));
+  }
+  GapDetection det;
+  if (!CheckScan(scan, det)) return det;
+  const Eigen::Vector2d laser(config.laser_x_m, 0.0);
+  ScanPoints(scan, laser, det);
+  if (det.points.empty()) {
+    det.diagnostics.push_back("no valid readings (all beams without return or invalid): no gaps");
+    return det;
+  }
+  Segments(Clusters(laser, config, det), config, det);
+  GroupSegments(config, det);
+  const double cos_t = std::cos(T_map_robot.yaw()), sin_t = std::sin(T_map_robot.yaw());
+  Eigen::Matrix2d R;
+  R << cos_t, -sin_t, sin_t, cos_t;
+  const double sphi = std::sqrt(config.bearing_stddev_rad * config.bearing_stddev_rad +
+                                scan.angle_increment * scan.angle_increment / 12.0);
+  const Scene scene{scan, T_map_robot, pose_cov, config, laser, R, sphi, det};
+  GroupGaps(scene);
+  CornerGaps(scene);
   return det;
 }
 
