@@ -23,7 +23,10 @@ void BM_Optimize(benchmark::State& state, const char* file, const char* method) 
   }
   const semex::slam::PoseGraph graph = semex::io::ReadG2o(path);
   semex::slam::OptimizerConfig c;
-  c.method = method;
+  if (!semex::EnumFromName(method, &c.method)) {
+    state.SkipWithError("unknown method");
+    return;
+  }
   double chi2 = 0.0;
   for (auto _ : state) {
     state.PauseTiming();

@@ -122,10 +122,10 @@ void G2o(const std::uint8_t* data, size_t size) {
     return;
   }
   if (g.vertices().size() > 300 || g.edges().size() > 1000) return;
-  for (const char* method : {"gn", "lm", "relaxation"}) {
+  for (const auto& [method_value, method] : EnumNames(slam::OptimizerMethod{})) {
     slam::PoseGraph h = g;
     slam::OptimizerConfig config;
-    config.method = method;
+    config.method = method_value;
     config.max_iterations = 10;
     config.relaxation_max_sweeps = 50;
     const slam::OptimizationReport r = h.Optimize(config);

@@ -72,10 +72,6 @@ void CheckAppConfig(const AppConfig& config, const std::string& file) {
     } catch (const std::invalid_argument& e) {
       throw Error("", "explore.graph.optimizer", e.what());
     }
-    if (config.explore.graph.optimizer.method != "gn" && config.explore.graph.optimizer.method != "lm" &&
-        config.explore.graph.optimizer.method != "relaxation") {
-      throw Error("", "explore.graph.optimizer.method", "must be gn, lm or relaxation, not '" + config.explore.graph.optimizer.method + "'");
-    }
     slam::CheckTrLoopConfig(config.explore.loops, "explore.loops");
     try {
       const map::OccupancyMapper frontier_mapper(config.frontier.mapper);

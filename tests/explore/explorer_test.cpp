@@ -12,7 +12,7 @@
 #include "semex/io/map_io.hpp"
 #include "semex/sim/ray_grid.hpp"
 #include "semex/sim/sim_robot.hpp"
-#include "semex/sim/tour.hpp"
+#include "semex/sim/visiting_route.hpp"
 #include "semex/slam/scan_matcher.hpp"
 #include "semex/world/load.hpp"
 #include "semex/world/world_spec.hpp"

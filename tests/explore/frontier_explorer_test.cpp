@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "semex/sim/sim_robot.hpp"
-#include "semex/sim/tour.hpp"
+#include "semex/sim/visiting_route.hpp"
 #include "semex/world/load.hpp"
 
 namespace semex::explore {

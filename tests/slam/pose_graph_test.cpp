@@ -34,6 +34,30 @@ PoseGraph Square(double noise, std::uint64_t seed) {
   return g;
 }
 
+// A method or kernel by the name the config and the command line give it.
+OptimizerMethod Method(const std::string& name) {
+  OptimizerMethod m{};
+  if (!EnumFromName(name, &m)) throw std::invalid_argument("no method " + name);
+  return m;
+}
+RobustKernel Kernel(const std::string& name) {
+  RobustKernel k{};
+  if (!EnumFromName(name, &k)) throw std::invalid_argument("no kernel " + name);
+  return k;
+}
+
+TEST(OptimizerConfig, MethodsAndKernelsGoByTheirNames) {
+  EXPECT_EQ(Method("gn"), OptimizerMethod::kGaussNewton);
+  EXPECT_EQ(Method("lm"), OptimizerMethod::kLevenbergMarquardt);
+  EXPECT_EQ(Method("relaxation"), OptimizerMethod::kRelaxation);
+  EXPECT_STREQ(EnumName(OptimizerConfig{}.method), "gn");
+  EXPECT_STREQ(EnumName(OptimizerConfig{}.robust_kernel), "none");
+  EXPECT_EQ(EnumChoices(RobustKernel{}), "none, huber or cauchy");
+  RobustKernel k = RobustKernel::kHuber;
+  EXPECT_FALSE(EnumFromName("tukey", &k));
+  EXPECT_EQ(k, RobustKernel::kHuber);
+}
+
 TEST(PoseGraph, EdgeErrorIsZeroForAConsistentMeasurement) {
   const Pose2 a(1, 2, 0.3), b(-1, 4, 2.0);
   EXPECT_EIGEN_NEAR(EdgeError(a, b, a.Between(b)), Eigen::Vector3d::Zero(), 1e-12);
@@ -47,7 +71,7 @@ class Methods : public ::testing::TestWithParam<std::string> {};
 TEST_P(Methods, RecoverTheAnalyticOptimumOfASquare) {
   PoseGraph g = Square(0.3, 4);
   OptimizerConfig c;
-  c.method = GetParam();
+  c.method = Method(GetParam());
   const OptimizationReport r = g.Optimize(c);
   EXPECT_GT(r.chi2_initial, 1.0);
   EXPECT_TRUE(r.converged);
@@ -78,21 +102,19 @@ TEST(RobustKernel, CostAndWeight) {
   EXPECT_EQ(Robust(c, 9.0).rho, 9.0);
   EXPECT_EQ(Robust(c, 9.0).weight, 1.0);
   c.robust_delta = 2.0;
-  c.robust_kernel = "huber";
+  c.robust_kernel = Kernel("huber");
   EXPECT_EQ(Robust(c, 3.0).rho, 3.0);
   EXPECT_EQ(Robust(c, 3.0).weight, 1.0);
   EXPECT_DOUBLE_EQ(Robust(c, 16.0).rho, 2 * 2 * 4 - 4);  // 2 delta sqrt(s) - delta^2
   EXPECT_DOUBLE_EQ(Robust(c, 16.0).weight, 0.5);         // delta / sqrt(s)
-  c.robust_kernel = "cauchy";
+  c.robust_kernel = Kernel("cauchy");
   EXPECT_DOUBLE_EQ(Robust(c, 4.0).rho, 4.0 * std::log(2.0));
   EXPECT_DOUBLE_EQ(Robust(c, 4.0).weight, 0.5);
-  c.robust_kernel = "tukey";
+  c.robust_kernel = RobustKernel::kHuber;
+  c.robust_delta = 0.0;
   EXPECT_THROW(Robust(c, 1.0), std::invalid_argument);
   PoseGraph g = Square(0.0, 1);
   EXPECT_THROW(g.Optimize(c), std::invalid_argument);
-  c.robust_kernel = "huber";
-  c.robust_delta = 0.0;
-  EXPECT_THROW(Robust(c, 1.0), std::invalid_argument);
 }
 
 // A chain of 6 poses 1 m apart along x, with exact odometry (sigma 1 cm), and one wrong
@@ -115,7 +137,7 @@ TEST(RobustKernel, AnOutlierEdgeBendsTheChainLessThanInLeastSquares) {
   };
   for (const char* kernel : {"huber", "cauchy"}) {
     OptimizerConfig plain, robust;
-    robust.robust_kernel = kernel;
+    robust.robust_kernel = Kernel(kernel);
     PoseGraph a = chain(true), b = chain(true);
     a.Optimize(plain);
     const OptimizationReport rb = b.Optimize(robust);
@@ -151,7 +173,7 @@ TEST(PoseGraph, RelaxationClosesASyntheticLoopInPosition) {
   double before = 0.0, after = 0.0;
   for (int i = 0; i < 20; ++i) before = std::max(before, (g.Pose(i).translation() - truth[static_cast<size_t>(i)].translation()).norm());
   OptimizerConfig c;
-  c.method = "relaxation";
+  c.method = Method("relaxation");
   const OptimizationReport r = g.Optimize(c);
   EXPECT_TRUE(r.converged);
   for (int i = 0; i < 20; ++i) after = std::max(after, (g.Pose(i).translation() - truth[static_cast<size_t>(i)].translation()).norm());
@@ -170,7 +192,7 @@ TEST(PoseGraph, RelaxationClosesASyntheticLoopInPosition) {
 TEST(PoseGraph, ANonFiniteResultIsAFailureAndLeavesThePoses) {
   for (const char* method : {"gn", "lm", "relaxation"}) {
     OptimizerConfig config;
-    config.method = method;
+    config.method = Method(method);
     PoseGraph nan;
     nan.AddVertex(0, Pose2(0, 0, 0), true);
     nan.AddVertex(1, Pose2(std::nan(""), 0, 0));
@@ -201,7 +223,7 @@ TEST(PoseGraph, ANonFiniteResultIsAFailureAndLeavesThePoses) {
       "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 2 3 1 0 0 1 0 0 1 0 1\n",
       "split.g2o");
   OptimizerConfig gn;
-  gn.method = "gn";
+  gn.method = Method("gn");
   const OptimizationReport r = split.Optimize(gn);
   EXPECT_TRUE(r.failed);
   EXPECT_FALSE(r.converged);
@@ -227,7 +249,7 @@ TEST(PoseGraph, RealGraphsReachTheReferenceOptima) {
     for (const Reference& r : refs) {
       PoseGraph g = io::ReadG2o(dir + "/" + r.file);
       OptimizerConfig config;
-      config.method = method;
+      config.method = Method(method);
       const OptimizationReport rep = g.Optimize(config);
       const double reference = std::string(method) == "lm" && std::string(r.file) == "dpgo/MITb.g2o" ? 526.334 : r.chi2;
       EXPECT_NEAR(rep.chi2_final, reference, 0.005 * reference) << method << " " << r.file;

@@ -104,6 +104,14 @@ std::string EnumChoices(E e) {
   return out;
 }
 
+/// The names an enum setting may take, in order (for a command line's choices).
+template <typename E, typename = std::enable_if_t<std::is_enum_v<E>>>
+std::vector<std::string> EnumNameList(E e) {
+  std::vector<std::string> out;
+  for (const auto& [value, name] : EnumNames(e)) out.push_back(name);
+  return out;
+}
+
 namespace config_detail {
 
 template <typename E, typename = std::enable_if_t<std::is_enum_v<E>>>

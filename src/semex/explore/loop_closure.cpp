@@ -64,7 +64,7 @@ void LoopCloser::OptimizeMap() {
   const slam::OptimizationReport rep = graph.Optimize(s_.cfg.graph.optimizer);
   slam::ApplyPoseGraph(graph, &s_.result.map);
   s_.result.optimizations.push_back(rep);
-  s_.Log(s_.cfg.graph.optimizer.method + " over " + std::to_string(graph.vertices().size()) + " vertices, " +
+  s_.Log(std::string(EnumName(s_.cfg.graph.optimizer.method)) + " over " + std::to_string(graph.vertices().size()) + " vertices, " +
          std::to_string(graph.edges().size()) + " edges: chi2 " + Context::Fmt(rep.chi2_initial) + " -> " + Context::Fmt(rep.chi2_final));
 }
 

@@ -83,12 +83,11 @@ OptimizationReport PoseGraph::Optimize(const OptimizerConfig& config) {
   if (std::none_of(vertices_.begin(), vertices_.end(), [](const PoseGraphVertex& v) { return v.fixed; })) {
     vertices_.front().fixed = true;  // the gauge
   }
-  if (config.method != "gn" && config.method != "lm" && config.method != "relaxation") {
-    throw std::invalid_argument("method '" + config.method + "' is not one of gn, lm, relaxation");
-  }
   std::vector<Pose2> before(vertices_.size());
   for (size_t i = 0; i < vertices_.size(); ++i) before[i] = vertices_[i].pose;
-  OptimizationReport r = config.method == "relaxation" ? Relax(config) : OptimizeGaussNewton(config, config.method == "lm");
+  OptimizationReport r = config.method == OptimizerMethod::kRelaxation
+                             ? Relax(config)
+                             : OptimizeGaussNewton(config, config.method == OptimizerMethod::kLevenbergMarquardt);
   // A result that is not finite (a step that overflowed, a singular system solved into NaN)
   // is no estimate: the poses go back to where they were and the report says it failed.
   const bool finite = std::isfinite(r.chi2_final) &&
@@ -105,22 +104,21 @@ OptimizationReport PoseGraph::Optimize(const OptimizerConfig& config) {
 }
 
 RobustCost Robust(const OptimizerConfig& c, double s) {
-  if (c.robust_kernel == "none") return {s, 1.0};
+  if (c.robust_kernel == RobustKernel::kNone) return {s, 1.0};
   if (!(c.robust_delta > 0.0)) throw std::invalid_argument("robust_delta must be > 0");
   const double d2 = c.robust_delta * c.robust_delta;
-  if (c.robust_kernel == "huber") {
+  if (c.robust_kernel == RobustKernel::kHuber) {
     if (s <= d2) return {s, 1.0};
     const double r = std::sqrt(s);
     return {2.0 * c.robust_delta * r - d2, c.robust_delta / r};
   }
-  if (c.robust_kernel == "cauchy") return {d2 * std::log1p(s / d2), 1.0 / (1.0 + s / d2)};
-  throw std::invalid_argument("robust_kernel '" + c.robust_kernel + "' is not one of none, huber, cauchy");
+  return {d2 * std::log1p(s / d2), 1.0 / (1.0 + s / d2)};  // cauchy
 }
 
 OptimizationReport PoseGraph::OptimizeGaussNewton(const OptimizerConfig& config, bool levenberg) {
   const auto t0 = Clock::now();
-  Robust(config, 0.0);  // an unknown kernel is an error before any work
-  const bool robust = config.robust_kernel != "none";
+  Robust(config, 0.0);  // a kernel without a width is an error before any work
+  const bool robust = config.robust_kernel != RobustKernel::kNone;
   OptimizationReport rep;
   // Variables: the free vertices, 3 each.
   std::vector<int> var(vertices_.size(), -1);

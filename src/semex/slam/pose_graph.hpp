@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "semex/base/config.hpp"
@@ -29,23 +30,40 @@ struct PoseGraphEdge {
   Eigen::Matrix3d information = Eigen::Matrix3d::Identity();
 };
 
+/// Gauss-Newton, Levenberg-Marquardt (g2o's damping schedule) or Duckett's relaxation.
+enum class OptimizerMethod { kGaussNewton, kLevenbergMarquardt, kRelaxation };
+inline const std::vector<std::pair<OptimizerMethod, const char*>>& EnumNames(OptimizerMethod) {
+  static const std::vector<std::pair<OptimizerMethod, const char*>> names = {
+      {OptimizerMethod::kGaussNewton, "gn"}, {OptimizerMethod::kLevenbergMarquardt, "lm"}, {OptimizerMethod::kRelaxation, "relaxation"}};
+  return names;
+}
+
+/// GN / LM: none (least squares, g2o's default), huber or cauchy. Each edge's chi2
+/// s = e^T Omega e enters as rho(s) and the normal equations are reweighted by rho'(s) every
+/// iteration (IRLS, as g2o's robust kernels do).
+enum class RobustKernel { kNone, kHuber, kCauchy };
+inline const std::vector<std::pair<RobustKernel, const char*>>& EnumNames(RobustKernel) {
+  static const std::vector<std::pair<RobustKernel, const char*>> names = {
+      {RobustKernel::kNone, "none"}, {RobustKernel::kHuber, "huber"}, {RobustKernel::kCauchy, "cauchy"}};
+  return names;
+}
+
+/// The settings are described once, in VisitConfig below (read by `semex config` and the
+/// YAML reader). LM needs 90 iterations on MITb, GN at most 19.
 struct OptimizerConfig {
-  std::string method = "gn";       ///< gn, lm or relaxation
-  int max_iterations = 100;  ///< LM needs 90 on MITb (g2o's damping schedule), GN at most 19
-  double relative_tolerance = 1e-6;///< stop when chi2 improves by less than this fraction
-  double absolute_tolerance = 1e-12; ///< or when chi2 falls below this
-  double relaxation_tolerance_m = 1e-4;  ///< relaxation: stop when no position moves more [m]
+  OptimizerMethod method = OptimizerMethod::kGaussNewton;
+  int max_iterations = 100;
+  double relative_tolerance = 1e-6;
+  double absolute_tolerance = 1e-12;
+  double relaxation_tolerance_m = 1e-4;
   int relaxation_max_sweeps = 5000;
-  double relaxation_omega = 1.6;   ///< successive over-relaxation factor, in (0, 2); 1 = Gauss-Seidel
-  /// GN / LM: "none" (least squares, g2o's default), "huber" or "cauchy": each edge's
-  /// chi2 s = e^T Omega e enters as rho(s) and the normal equations are reweighted by rho'(s)
-  /// every iteration (IRLS, as g2o's robust kernels do)
-  std::string robust_kernel = "none";
-  double robust_delta = 3.0;       ///< the kernel's width, in sqrt(chi2) (Mahalanobis) units
+  double relaxation_omega = 1.6;
+  RobustKernel robust_kernel = RobustKernel::kNone;
+  double robust_delta = 3.0;
 };
 
 /// The robust kernel of `config` at an edge's chi2 `s`: rho(s) and its weight rho'(s).
-/// "none": s and 1. Throws std::invalid_argument for an unknown kernel or delta <= 0.
+/// kNone: s and 1. Throws std::invalid_argument for delta <= 0 with a kernel.
 struct RobustCost {
   double rho = 0.0, weight = 1.0;
 };
@@ -53,14 +71,14 @@ RobustCost Robust(const OptimizerConfig& config, double s);
 
 template <typename V>
 void VisitConfig(OptimizerConfig& c, V&& v) {
-  v("method", c.method, "gn, lm or relaxation");
+  v("method", c.method, "Gauss-Newton, Levenberg-Marquardt or Duckett relaxation");
   v("max_iterations", c.max_iterations, "Gauss-Newton / LM iterations at most", NonNegative());
   v("relative_tolerance", c.relative_tolerance, "stop when chi2 improves by less than this fraction", NonNegative());
   v("absolute_tolerance", c.absolute_tolerance, "or when chi2 falls below this", NonNegative());
   v("relaxation_tolerance_m", c.relaxation_tolerance_m, "relaxation: stop when no position moves more [m]", NonNegative());
   v("relaxation_max_sweeps", c.relaxation_max_sweeps, "relaxation: sweeps at most", NonNegative());
-  v("relaxation_omega", c.relaxation_omega, "relaxation: over-relaxation factor in (0, 2)", Range{0.0, 2.0, true, true});
-  v("robust_kernel", c.robust_kernel, "gn/lm: none, huber or cauchy (IRLS)");
+  v("relaxation_omega", c.relaxation_omega, "relaxation: successive over-relaxation factor (1 = Gauss-Seidel)", Range{0.0, 2.0, true, true});
+  v("robust_kernel", c.robust_kernel, "gn/lm: robust kernel, by IRLS");
   v("robust_delta", c.robust_delta, "gn/lm: robust kernel width in sqrt(chi2) units", Positive());
 }
 
