@@ -16,6 +16,7 @@
 #include "semex/base/error.hpp"
 #include "semex/io/carmen.hpp"
 #include "semex/io/config_yaml.hpp"
+#include "semex/io/g2o.hpp"
 #include "semex/io/map_io.hpp"
 #include "semex/perception/place_classifier.hpp"
 #include "semex/slam/pose_graph.hpp"
@@ -116,15 +117,15 @@ void Carmen(const std::uint8_t* data, size_t size) {
 void G2o(const std::uint8_t* data, size_t size) {
   slam::PoseGraph g;
   try {
-    g = slam::PoseGraph::ParseG2o(Text(data, size), "fuzz.g2o");
+    g = io::ParseG2o(Text(data, size), "fuzz.g2o");
   } catch (const Error&) {
     return;
   }
   if (g.vertices().size() > 300 || g.edges().size() > 1000) return;
-  for (const char* method : {"gn", "lm", "relaxation"}) {
+  for (const auto& [method_value, method] : EnumNames(slam::OptimizerMethod{})) {
     slam::PoseGraph h = g;
     slam::OptimizerConfig config;
-    config.method = method;
+    config.method = method_value;
     config.max_iterations = 10;
     config.relaxation_max_sweeps = 50;
     const slam::OptimizationReport r = h.Optimize(config);

@@ -28,13 +28,13 @@ semex_add_test(sim_tests
 semex_add_test(perception_tests
   SOURCES perception/gaps_test.cpp perception/descriptor_distances_test.cpp perception/image_matching_test.cpp perception/image_index_test.cpp perception/vocabulary_tree_test.cpp perception/histogram_kernels_test.cpp
   DEPS semex::perception semex::sim)
-semex_add_test(eval_tests SOURCES perception/gap_eval_test.cpp perception/place_classifier_test.cpp eval/exploration_bound_test.cpp eval/loop_baselines_test.cpp eval/similarity_eval_test.cpp DEPS semex::eval)
+semex_add_test(eval_tests SOURCES eval/gap_eval_test.cpp perception/place_classifier_test.cpp eval/exploration_bound_test.cpp eval/loop_baselines_test.cpp eval/similarity_eval_test.cpp eval/exploration_eval_test.cpp DEPS semex::eval)
 semex_add_test(map_tests SOURCES map/hybrid_map_test.cpp map/occupancy_mapper_test.cpp DEPS semex::map semex::io semex::sim)
 semex_add_test(explore_tests SOURCES explore/explorer_test.cpp explore/frontier_explorer_test.cpp explore/view_check_test.cpp explore/v2_work_test.cpp DEPS semex::explore semex::eval semex::io)
 semex_add_test(slam_tests SOURCES slam/pose_graph_test.cpp slam/scan_matcher_test.cpp slam/map_pose_graph_test.cpp slam/node_chain_test.cpp
-          slam/tr_loop_detector_test.cpp DEPS semex::slam semex::sim)
+          slam/tr_loop_detector_test.cpp DEPS semex::slam semex::sim semex::io)
 semex_add_test(io_tests
-  SOURCES io/trajectory_io_test.cpp io/scan_io_test.cpp io/config_yaml_test.cpp io/files_test.cpp io/world_draw_test.cpp io/carmen_test.cpp
+  SOURCES io/trajectory_io_test.cpp io/scan_io_test.cpp io/config_yaml_test.cpp io/files_test.cpp io/world_draw_test.cpp io/carmen_test.cpp io/g2o_test.cpp
   DEPS semex::io semex::sim semex::perception ZLIB::ZLIB)
 # The CLI's commands use the default place model, trained into the user's cache on first use.
 # On a cold cache every test process would train it at once (and time out): one setup test
@@ -44,7 +44,8 @@ set_tests_properties(DefaultModel.TrainedIntoTheCache PROPERTIES FIXTURES_SETUP 
 semex_add_test(cli_tests SOURCES apps/cli_test.cpp DEPS semex::world semex::io nlohmann_json::nlohmann_json
   PROPERTIES FIXTURES_REQUIRED default_model)
 add_dependencies(cli_tests semex)
-semex_add_test(localize_tests SOURCES localize/localizer_test.cpp DEPS semex::localize semex::sim opencv_calib3d)
+semex_add_test(localize_tests SOURCES localize/localizer_test.cpp localize/camera_geometry_test.cpp localize/planar_pnp_test.cpp
+          localize/point_map_test.cpp DEPS semex::localize semex::sim opencv_calib3d)
 
 # semex bench's report page in headless Chromium (skipped, exit 77, without Chromium/playwright).
 add_test(NAME cli.ReportInChromium COMMAND ${PROJECT_SOURCE_DIR}/tests/apps/report_in_chromium.sh $<TARGET_FILE:semex>)

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "semex/base/error.hpp"
+#include "semex/io/g2o.hpp"
 #include "semex/geometry/random.hpp"
 #include "support/eigen_testing.hpp"
 
@@ -33,6 +34,30 @@ PoseGraph Square(double noise, std::uint64_t seed) {
   return g;
 }
 
+// A method or kernel by the name the config and the command line give it.
+OptimizerMethod Method(const std::string& name) {
+  OptimizerMethod m{};
+  if (!EnumFromName(name, &m)) throw std::invalid_argument("no method " + name);
+  return m;
+}
+RobustKernel Kernel(const std::string& name) {
+  RobustKernel k{};
+  if (!EnumFromName(name, &k)) throw std::invalid_argument("no kernel " + name);
+  return k;
+}
+
+TEST(OptimizerConfig, MethodsAndKernelsGoByTheirNames) {
+  EXPECT_EQ(Method("gn"), OptimizerMethod::kGaussNewton);
+  EXPECT_EQ(Method("lm"), OptimizerMethod::kLevenbergMarquardt);
+  EXPECT_EQ(Method("relaxation"), OptimizerMethod::kRelaxation);
+  EXPECT_STREQ(EnumName(OptimizerConfig{}.method), "gn");
+  EXPECT_STREQ(EnumName(OptimizerConfig{}.robust_kernel), "none");
+  EXPECT_EQ(EnumChoices(RobustKernel{}), "none, huber or cauchy");
+  RobustKernel k = RobustKernel::kHuber;
+  EXPECT_FALSE(EnumFromName("tukey", &k));
+  EXPECT_EQ(k, RobustKernel::kHuber);
+}
+
 TEST(PoseGraph, EdgeErrorIsZeroForAConsistentMeasurement) {
   const Pose2 a(1, 2, 0.3), b(-1, 4, 2.0);
   EXPECT_EIGEN_NEAR(EdgeError(a, b, a.Between(b)), Eigen::Vector3d::Zero(), 1e-12);
@@ -46,7 +71,7 @@ class Methods : public ::testing::TestWithParam<std::string> {};
 TEST_P(Methods, RecoverTheAnalyticOptimumOfASquare) {
   PoseGraph g = Square(0.3, 4);
   OptimizerConfig c;
-  c.method = GetParam();
+  c.method = Method(GetParam());
   const OptimizationReport r = g.Optimize(c);
   EXPECT_GT(r.chi2_initial, 1.0);
   EXPECT_TRUE(r.converged);
@@ -77,21 +102,19 @@ TEST(RobustKernel, CostAndWeight) {
   EXPECT_EQ(Robust(c, 9.0).rho, 9.0);
   EXPECT_EQ(Robust(c, 9.0).weight, 1.0);
   c.robust_delta = 2.0;
-  c.robust_kernel = "huber";
+  c.robust_kernel = Kernel("huber");
   EXPECT_EQ(Robust(c, 3.0).rho, 3.0);
   EXPECT_EQ(Robust(c, 3.0).weight, 1.0);
   EXPECT_DOUBLE_EQ(Robust(c, 16.0).rho, 2 * 2 * 4 - 4);  // 2 delta sqrt(s) - delta^2
   EXPECT_DOUBLE_EQ(Robust(c, 16.0).weight, 0.5);         // delta / sqrt(s)
-  c.robust_kernel = "cauchy";
+  c.robust_kernel = Kernel("cauchy");
   EXPECT_DOUBLE_EQ(Robust(c, 4.0).rho, 4.0 * std::log(2.0));
   EXPECT_DOUBLE_EQ(Robust(c, 4.0).weight, 0.5);
-  c.robust_kernel = "tukey";
+  c.robust_kernel = RobustKernel::kHuber;
+  c.robust_delta = 0.0;
   EXPECT_THROW(Robust(c, 1.0), std::invalid_argument);
   PoseGraph g = Square(0.0, 1);
   EXPECT_THROW(g.Optimize(c), std::invalid_argument);
-  c.robust_kernel = "huber";
-  c.robust_delta = 0.0;
-  EXPECT_THROW(Robust(c, 1.0), std::invalid_argument);
 }
 
 // A chain of 6 poses 1 m apart along x, with exact odometry (sigma 1 cm), and one wrong
@@ -114,7 +137,7 @@ TEST(RobustKernel, AnOutlierEdgeBendsTheChainLessThanInLeastSquares) {
   };
   for (const char* kernel : {"huber", "cauchy"}) {
     OptimizerConfig plain, robust;
-    robust.robust_kernel = kernel;
+    robust.robust_kernel = Kernel(kernel);
     PoseGraph a = chain(true), b = chain(true);
     a.Optimize(plain);
     const OptimizationReport rb = b.Optimize(robust);
@@ -150,7 +173,7 @@ TEST(PoseGraph, RelaxationClosesASyntheticLoopInPosition) {
   double before = 0.0, after = 0.0;
   for (int i = 0; i < 20; ++i) before = std::max(before, (g.Pose(i).translation() - truth[static_cast<size_t>(i)].translation()).norm());
   OptimizerConfig c;
-  c.method = "relaxation";
+  c.method = Method("relaxation");
   const OptimizationReport r = g.Optimize(c);
   EXPECT_TRUE(r.converged);
   for (int i = 0; i < 20; ++i) after = std::max(after, (g.Pose(i).translation() - truth[static_cast<size_t>(i)].translation()).norm());
@@ -161,64 +184,6 @@ TEST(PoseGraph, RelaxationClosesASyntheticLoopInPosition) {
   EXPECT_GT(g.position_covariances()[10].trace(), g.position_covariances()[1].trace());  // farther from the fixed node
 }
 
-TEST(PoseGraph, G2oRoundTripAndOdometryInitialGuess) {
-  PoseGraph g = Square(0.2, 9);
-  g.SetFixed(0, true);
-  const PoseGraph back = PoseGraph::ParseG2o(g.ToG2o(), "square.g2o");
-  ASSERT_EQ(back.vertices().size(), 4u);
-  ASSERT_EQ(back.edges().size(), 4u);
-  EXPECT_TRUE(back.vertices()[0].fixed);
-  EXPECT_NEAR(back.Chi2(), g.Chi2(), 1e-6 * g.Chi2());
-  EXPECT_EIGEN_NEAR(back.edges()[2].information, g.edges()[2].information, 1e-9);
-  // Edges only: the initial guess composes the odometry chain.
-  const PoseGraph chain = PoseGraph::ParseG2o(
-      "EDGE_SE2 0 1 1 0 1.5707963 1 0 0 1 0 1\nEDGE_SE2 1 2 1 0 0 1 0 0 1 0 1\n", "chain.g2o");
-  ASSERT_EQ(chain.vertices().size(), 3u);
-  EXPECT_EIGEN_NEAR(chain.Pose(2).Vector(), Eigen::Vector3d(1, 1, 1.5707963), 1e-6);
-}
-
-TEST(PoseGraph, MalformedG2oNamesTheLine) {
-  const std::vector<std::pair<std::string, std::string>> bad = {
-      {"VERTEX_SE2 0 0 0\n", "line 1"},
-      {"VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0\n", "line 2"},
-      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 0 1 0 0\n", "defined twice"},
-      {"VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 7 1 0 0 1 0 0 1 0 1\n", "undefined vertex"},
-      {"VERTEX_SE3:QUAT 0 0 0 0 0 0 0 1\n", "unsupported"},
-      {"VERTEX_SE2 0 nan 0 0\n", "line 1: VERTEX_SE2 x is not finite"},
-      {"VERTEX_SE2 0 1 0 0\nVERTEX_SE2 1 0 y 0\n", "line 2: VERTEX_SE2 y is not a number: 'y'"},
-      {"VERTEX_SE2 0.5 0 0 0\n", "id is not a vertex id"},
-      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 inf\n", "line 3: EDGE_SE2 I33 is not finite"},
-      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 0 0 0 0 0 0\n", "line 3: EDGE_SE2 information matrix is zero"},
-      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 -1 0 0 1 0 1\n", "not positive semi-definite"},
-      {"VERTEX_SE2 0 0 0 0\nEDGE_SE2 0 0 1 0 0 1 0 0 1 0 1\n", "to itself"},
-      {"EDGE_SE2 0 2 1 0 0 1 0 0 1 0 1\n", "no odometry edge"},
-      {"EDGE_SE2 0 50000000 1 0 0 1 0 0 1 0 1\n", "no odometry edge reaches vertex 50000000"},
-      {"VERTEX_SE2 0 0 0 0 7\n", "line 1: VERTEX_SE2 has a field too many: '7'"},
-      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1 0 0 1 0 0 1 0 1 x\n", "line 3: EDGE_SE2 has a field too many"},
-      {"VERTEX_SE2 0 0 0 0\nFIX 0 a\n", "line 2: FIX id is not a number: 'a'"},
-      {std::string("VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\n\0\0", 40), "line 3: holds a NUL byte"},
-      {"", "no VERTEX_SE2 or EDGE_SE2 lines"},
-      {"# only a comment\n", "no VERTEX_SE2 or EDGE_SE2 lines"},
-      {"VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nEDGE_SE2 0 1 1e308 0 0 1 0 0 1 0 1\n", "line 3: EDGE_SE2 0 -> 1: its chi2 at the initial poses is not finite"},
-  };
-  for (const auto& [text, needle] : bad) {
-    try {
-      PoseGraph::ParseG2o(text, "bad.g2o");
-      FAIL() << text;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find("bad.g2o"), std::string::npos);
-    }
-  }
-  EXPECT_THROW(PoseGraph::ReadG2o("/nonexistent.g2o"), Error);
-  try {
-    PoseGraph::ReadG2o("/tmp");
-    FAIL() << "a directory was read as a graph";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
-  }
-}
-
 // A result that is not finite is no estimate: the report says the optimisation failed and the
 // poses stay as they were. A graph built in code can hold a pose the reader refuses (NaN); an
 // information of 1e308 on poses off by 0.5 m passes the reader (chi2 5e307) and sums past the
@@ -227,7 +192,7 @@ TEST(PoseGraph, MalformedG2oNamesTheLine) {
 TEST(PoseGraph, ANonFiniteResultIsAFailureAndLeavesThePoses) {
   for (const char* method : {"gn", "lm", "relaxation"}) {
     OptimizerConfig config;
-    config.method = method;
+    config.method = Method(method);
     PoseGraph nan;
     nan.AddVertex(0, Pose2(0, 0, 0), true);
     nan.AddVertex(1, Pose2(std::nan(""), 0, 0));
@@ -240,7 +205,7 @@ TEST(PoseGraph, ANonFiniteResultIsAFailureAndLeavesThePoses) {
     EXPECT_NE(r.message.find("not finite"), std::string::npos) << method << ": " << r.message;
     EXPECT_EIGEN_NEAR(nan.Pose(2).Vector(), Eigen::Vector3d(2, 0, 0), 0.0);
 
-    PoseGraph huge = PoseGraph::ParseG2o(
+    PoseGraph huge = io::ParseG2o(
         "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1.5 0 0\nVERTEX_SE2 2 2 0 0\n"
         "EDGE_SE2 0 1 1 0 0 1e308 0 0 1e308 0 1e308\nEDGE_SE2 1 2 1 0 0 1e308 0 0 1e308 0 1e308\n",
         "huge.g2o");
@@ -253,12 +218,12 @@ TEST(PoseGraph, ANonFiniteResultIsAFailureAndLeavesThePoses) {
     }
   }
   // A factorization that fails (a component not tied to a fixed vertex) is a failure too.
-  PoseGraph split = PoseGraph::ParseG2o(
+  PoseGraph split = io::ParseG2o(
       "VERTEX_SE2 0 0 0 0\nVERTEX_SE2 1 1 0 0\nVERTEX_SE2 2 1 0 0\nVERTEX_SE2 3 1 0 0\n"
       "EDGE_SE2 0 1 1 0 0 1 0 0 1 0 1\nEDGE_SE2 2 3 1 0 0 1 0 0 1 0 1\n",
       "split.g2o");
   OptimizerConfig gn;
-  gn.method = "gn";
+  gn.method = Method("gn");
   const OptimizationReport r = split.Optimize(gn);
   EXPECT_TRUE(r.failed);
   EXPECT_FALSE(r.converged);
@@ -282,9 +247,9 @@ TEST(PoseGraph, RealGraphsReachTheReferenceOptima) {
   SKIP_IF_NO_SHARED(dir);
   for (const char* method : {"gn", "lm"}) {
     for (const Reference& r : refs) {
-      PoseGraph g = PoseGraph::ReadG2o(dir + "/" + r.file);
+      PoseGraph g = io::ReadG2o(dir + "/" + r.file);
       OptimizerConfig config;
-      config.method = method;
+      config.method = Method(method);
       const OptimizationReport rep = g.Optimize(config);
       const double reference = std::string(method) == "lm" && std::string(r.file) == "dpgo/MITb.g2o" ? 526.334 : r.chi2;
       EXPECT_NEAR(rep.chi2_final, reference, 0.005 * reference) << method << " " << r.file;

@@ -1,6 +1,7 @@
 #pragma once
-// Scripted tours for the `simulate` command and for tests (they use ground truth; the
-// explorer never does): a default start pose and a path that visits every region.
+// Ground-truth routes for the `simulate` command, the evaluations and tests (they read the
+// world; the explorer never does): where a run starts, and a route that visits every region.
+// (geometry/tour.hpp is the open-tour solver over a distance matrix.)
 
 #include <Eigen/Core>
 #include <vector>
@@ -17,7 +18,7 @@ Pose2 DefaultStartPose(const world::World& world);
 /// Waypoints (world frame) from `start` through the interior point of every reachable region,
 /// nearest unvisited region first, planned for a disc of `radius_m`. Regions that cannot be
 /// reached are skipped.
-std::vector<Eigen::Vector2d> DefaultTour(const world::World& world, const Eigen::Vector2d& start, double radius_m);
+std::vector<Eigen::Vector2d> RegionVisitingRoute(const world::World& world, const Eigen::Vector2d& start, double radius_m);
 
 /// The world's obstacles (walls, unknown and furniture) as one occupancy grid.
 world::OccupancyGrid ObstacleGrid(const world::World& world);
