@@ -763,12 +763,9 @@ furniture:
 
 // ipa office_e (real floor plan; skipped without ../shared/data): a door the laser does not see
 // again from its approach point. Crossing by the laser alone gives up on it ("not through the
-// opening", the TR unreachable); crossed by its estimate, the robot gets through. (Until the
-// eighteenth session this was lab_intel's first two doors; the rotate recovery and footprint
-// clearing changed how the robot stands before them, and it now sees them again. Since the
-// twenty-first session the room strategy's steps end where the robot fits, which takes it to
-// office_e's doors along other ways too: the test keeps the older steps, whose way there makes
-// the situation it is about.)
+// opening", the TR unreachable); crossed by its estimate, the robot gets through. The test
+// keeps the paper policy's older room steps (room.step_to_admissible off), whose way to the
+// door makes the situation it is about.
 TEST(Explorer, CrossesADoorNotSeenAgainByItsEstimate) {
   const std::string path = semex::testing::SharedData("ipa_room_segmentation/test_maps/office_e_gt_segmentation.png");
   SKIP_IF_NO_SHARED(path);
