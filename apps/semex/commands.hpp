@@ -16,5 +16,6 @@ void AddLocalizeCommands(CLI::App& app);
 void AddSimilarityCommand(CLI::App& app);
 void AddLoopsCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
+void AddLabelCommands(CLI::App& app);
 
 }  // namespace semex::app

@@ -15,6 +15,7 @@
 #include "apps/semex/config_check.hpp"
 #include "apps/semex/exit_status.hpp"
 #include "apps/semex/run_folder.hpp"
+#include "semex/eval/construct_eval.hpp"
 #include "semex/eval/gap_eval.hpp"
 #include "semex/eval/place_eval.hpp"
 #include "semex/explore/explorer.hpp"
@@ -211,6 +212,24 @@ std::string TrueConstructLabel(const map::HybridMap& m, const map::Construct& c,
   return best;
 }
 
+// The true region most of construct c's nodes stand in ("" when none): duplicates are
+// scored from it (eval::ScoreConstructRegions).
+std::string TrueConstructRegion(const map::HybridMap& m, const map::Construct& c, const sim::SimRobot& robot, const world::World& w) {
+  std::map<int, int> votes;
+  for (const int id : c.nodes) {
+    if (const map::ImageNode* n = m.FindNode(id)) ++votes[w.RegionAt(TruePoseAt(robot, n->stamp_s).translation())];
+  }
+  int best = -1, most = 0;
+  for (const auto& [region, n] : votes) {
+    if (region > 0 && n > most) {
+      most = n;
+      best = region;
+    }
+  }
+  const world::Region* r = w.FindRegion(best);
+  return r == nullptr ? "" : std::to_string(r->id) + ":" + r->name;
+}
+
 struct RunArgs {
   std::string world = "paper-floor", out = "explore_out", config, json;
   std::uint64_t seed = 1;
@@ -313,15 +332,21 @@ void AddExploreCommand(CLI::App& app) {
               {"doors_missed", score.missed},
               {"scan_matches_accepted", matched.matches_accepted()}, {"scan_matches_refused", matched.matches_refused()}});
     int labels_scored = 0, labels_correct = 0;
+    std::vector<std::string> regions;
     for (const map::Construct& c : r.map.constructs) {
       const std::string true_label = TrueConstructLabel(r.map, c, robot, w);
-      s["constructs"].push_back({{"name", c.name}, {"label", c.label}, {"true_label", true_label}, {"nodes", c.nodes.size()}});
+      regions.push_back(TrueConstructRegion(r.map, c, robot, w));
+      s["constructs"].push_back({{"name", c.name}, {"label", c.label}, {"true_label", true_label}, {"true_region", regions.back()},
+                                 {"nodes", c.nodes.size()}, {"label_revisions", c.label_history.size()}});
       if (true_label.empty()) continue;
       ++labels_scored;
       labels_correct += true_label == c.label;
     }
     s["construct_labels_scored"] = labels_scored;
     s["construct_labels_correct"] = labels_correct;
+    const eval::ConstructRegionScore dup = eval::ScoreConstructRegions(regions);
+    s["duplicate_constructs"] = dup.duplicates;
+    s["duplicated_regions"] = dup.duplicated;
     s["path_by_activity_m"] = r.path_by_activity_m;
     for (const explore::ExploreResult::ActivityChange& c : r.activity_timeline) {
       s["activity_timeline"].push_back({c.at_m, c.activity, c.position.x(), c.position.y()});
@@ -333,7 +358,8 @@ void AddExploreCommand(CLI::App& app) {
     std::printf("explored %s: %zu constructs, %zu nodes, TRs %zu/%zu, %d false gaps rejected, coverage %.1f%%, %.0f m, %.0f s sim in %.1f s, %d collisions, %s\n",
                 w.name.c_str(), r.map.constructs.size(), r.map.nodes.size(), score.found.size(), w.doors.size(), r.false_gaps_rejected,
                 100 * s["coverage"].get<double>(), robot.TruePathLength(), robot.Now(), wall, robot.Collisions(), explore::ToString(r.terminated));
-    std::printf("construct labels %d/%d correct, path to 95%% coverage %.0f m\n", labels_correct, labels_scored, s["path_to_95_m"].get<double>());
+    std::printf("construct labels %d/%d correct, %d duplicate constructs, path to 95%% coverage %.0f m\n", labels_correct, labels_scored,
+                dup.duplicates, s["path_to_95_m"].get<double>());
     std::printf("loops closed %d (false %d), ATE %.2f m -> %.2f m, image comparisons %d (all-pairs: %lld)\n", r.loops_closed,
                 s["false_loops"].get<int>(), s["ate_before_m"].get<double>(), s["ate_after_m"].get<double>(), r.image_comparisons,
                 r.image_comparisons_all_pairs);

@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
   semex::app::AddSimilarityCommand(app);
   semex::app::AddLoopsCommand(app);
   semex::app::AddBenchCommand(app);
+  semex::app::AddLabelCommands(app);
   semex::app::AddConfigCommand(app);
   using semex::app::ExitCode;
   try {

@@ -93,7 +93,7 @@ TEST(HybridMap, ValidateCatchesBrokenInvariants) {
   EXPECT_FALSE(broken([](HybridMap& m) { m.constructs[1].nodes.push_back(0); }).empty());  // node in two constructs
   EXPECT_FALSE(broken([](HybridMap& m) { m.edges[0].to = 99; }).empty());
   EXPECT_FALSE(broken([](HybridMap& m) { m.trs[0].construct_a = m.trs[0].construct_b = -1; }).empty());
-  EXPECT_FALSE(broken([](HybridMap& m) { m.trs[0].construct_b = m.trs[0].construct_a; }).empty());
+  EXPECT_TRUE(broken([](HybridMap& m) { m.trs[0].construct_b = m.trs[0].construct_a; }).empty());  // a demoted TR is valid
   EXPECT_FALSE(broken([](HybridMap& m) { m.trs[0].seen_from.push_back(42); }).empty());
   EXPECT_FALSE(broken([](HybridMap& m) { m.nodes[1].probabilities = {0.5, 0.5, 0.5, 0.5}; }).empty());
   EXPECT_FALSE(broken([](HybridMap& m) { m.nodes[1].probabilities = {1.0}; }).empty());
@@ -217,6 +217,62 @@ TEST(MapIo, NodesWithoutAScanHaveAnEmptyOne) {
   const std::string text = io::MapToJson(a);
   ASSERT_EQ(text.find("\"scan\""), std::string::npos);
   EXPECT_TRUE(io::MapFromJson(text, "old.json").nodes[1].scan.empty());
+}
+
+// The label history travels in map.json; a map written before it loads with none.
+TEST(MapIo, LabelHistoryRoundTripsAndOlderMapsLoadWithout) {
+  HybridMap a = Example();
+  LabelRevision h;
+  h.node = 0;
+  h.label = "corridor";
+  h.p_corridor = 0.8;
+  h.views = 3;
+  h.views_log_odds = 1.25;
+  h.space = {true, 24.5, 4.2, 1.9, 0.93, 3};
+  a.FindConstruct(0)->label_history.push_back(h);
+  h.node = 1;
+  h.label = "lab";
+  h.p_corridor = 0.2;
+  a.FindConstruct(0)->label_history.push_back(h);
+  const std::string text = io::MapToJson(a);
+  const HybridMap b = io::MapFromJson(text, "map.json");
+  EXPECT_EQ(io::MapToJson(b), text);
+  const std::vector<LabelRevision>& got = b.FindConstruct(0)->label_history;
+  ASSERT_EQ(got.size(), 2u);
+  EXPECT_EQ(got[0].label, "corridor");
+  EXPECT_EQ(got[1].node, 1);
+  EXPECT_DOUBLE_EQ(got[1].p_corridor, 0.2);
+  EXPECT_DOUBLE_EQ(got[0].space.elongation, 4.2);
+  EXPECT_EQ(got[0].space.openings, 3);
+  // An older map: the same without the key (the history emptied, then its key removed).
+  const std::string old = std::regex_replace(io::MapToJson(Example()), std::regex(",\\s*\"label_history\": \\[\\]"), "");
+  ASSERT_EQ(old.find("label_history"), std::string::npos);
+  EXPECT_TRUE(io::MapFromJson(old, "old.json").FindConstruct(0)->label_history.empty());
+  std::string bad = text;
+  const std::string p08 = "\"p_corridor\": 0.8";
+  ASSERT_NE(bad.find(p08), std::string::npos);
+  bad.replace(bad.find(p08), p08.size(), "\"p_corridor\": 1.8");
+  try {
+    io::MapFromJson(bad, "bad.json");
+    FAIL() << "p_corridor 1.8 loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("constructs[0].label_history[0].p_corridor"), std::string::npos) << e.what();
+  }
+}
+
+// A TR with the same construct on both sides stays in the map, marked demoted, and is no
+// semantic edge.
+TEST(MapIo, ADemotedTrIsKeptAndMarkedButNoSemanticEdge) {
+  HybridMap m = Example();
+  m.trs[0].construct_b = m.trs[0].construct_a;
+  EXPECT_TRUE(m.trs[0].Demoted());
+  EXPECT_FALSE(Example().trs[0].Demoted());
+  EXPECT_EQ(m.Validate(), std::vector<std::string>{});
+  const std::string text = io::MapToJson(m);
+  EXPECT_NE(text.find("\"demoted\": true"), std::string::npos);
+  EXPECT_EQ(io::MapFromJson(text, "map.json").trs.size(), 2u);
+  EXPECT_EQ(io::SemanticDot(m).find("TR0"), std::string::npos) << io::SemanticDot(m);
+  EXPECT_NE(io::SemanticDot(Example()).find("TR0"), std::string::npos);
 }
 
 }  // namespace

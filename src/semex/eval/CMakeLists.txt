@@ -1,4 +1,4 @@
 semex_add_module(eval
-  SOURCES gap_eval.cpp place_dataset.cpp place_eval.cpp localize_eval.cpp similarity_eval.cpp exploration_bound.cpp loop_baselines.cpp
+  SOURCES gap_eval.cpp place_dataset.cpp place_eval.cpp localize_eval.cpp similarity_eval.cpp exploration_bound.cpp loop_baselines.cpp construct_eval.cpp
   DEPS semex::sim semex::perception semex::localize
   PRIVATE_DEPS TBB::tbb)

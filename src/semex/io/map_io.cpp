@@ -45,6 +45,13 @@ json MatJson(const Eigen::Matrix<double, R, C>& m) {
   return a;
 }
 
+json RevisionJson(const map::LabelRevision& h) {
+  const perception::SpaceCues& s = h.space;
+  return {{"node", h.node}, {"label", h.label}, {"p_corridor", h.p_corridor}, {"views", h.views}, {"views_log_odds", h.views_log_odds},
+          {"space", {{"valid", s.valid}, {"area_m2", s.area_m2}, {"elongation", s.elongation}, {"mean_width_m", s.mean_width_m},
+                     {"straightness", s.straightness}, {"openings", s.openings}}}};
+}
+
 struct Reader {
   const std::string& source;
   const InputLimits& limits;
@@ -82,6 +89,26 @@ struct Reader {
   double Num(const json& j, const std::string& where) const {
     if (!j.is_number()) Fail(where, "expected a number");
     return j.get<double>();
+  }
+  map::LabelRevision RevisionOf(const json& j, const std::string& w) const {
+    map::LabelRevision h;
+    h.node = Int(At(j, "node", w), w + ".node");
+    h.label = Str(At(j, "label", w), w + ".label");
+    h.p_corridor = Num(At(j, "p_corridor", w), w + ".p_corridor");
+    if (!(h.p_corridor >= 0.0 && h.p_corridor <= 1.0)) Fail(w + ".p_corridor", "must lie in [0, 1]");
+    h.views = Int(At(j, "views", w), w + ".views");
+    h.views_log_odds = Num(At(j, "views_log_odds", w), w + ".views_log_odds");
+    const json& s = At(j, "space", w);
+    const std::string ws = w + ".space";
+    const json& valid = At(s, "valid", ws);
+    if (!valid.is_boolean()) Fail(ws + ".valid", "expected true or false");
+    h.space.valid = valid.get<bool>();
+    h.space.area_m2 = Num(At(s, "area_m2", ws), ws + ".area_m2");
+    h.space.elongation = Num(At(s, "elongation", ws), ws + ".elongation");
+    h.space.mean_width_m = Num(At(s, "mean_width_m", ws), ws + ".mean_width_m");
+    h.space.straightness = Num(At(s, "straightness", ws), ws + ".straightness");
+    h.space.openings = Int(At(s, "openings", ws), ws + ".openings");
+    return h;
   }
   int Int(const json& j, const std::string& where) const {
     if (!j.is_number_integer()) Fail(where, "expected an integer");
@@ -153,7 +180,10 @@ std::string MapToJson(const map::HybridMap& m) {
                  {"cx", m.camera.cx}, {"cy", m.camera.cy}, {"height_m", m.camera.height_m}};
   j["constructs"] = json::array();
   for (const map::Construct& c : m.constructs) {
-    j["constructs"].push_back({{"id", c.id}, {"label", c.label}, {"name", c.name}, {"probabilities", c.probabilities}, {"nodes", c.nodes}});
+    json history = json::array();
+    for (const map::LabelRevision& h : c.label_history) history.push_back(RevisionJson(h));
+    j["constructs"].push_back({{"id", c.id}, {"label", c.label}, {"name", c.name}, {"probabilities", c.probabilities}, {"nodes", c.nodes},
+                               {"label_history", history}});
   }
   j["nodes"] = json::array();
   for (const map::ImageNode& n : m.nodes) {
@@ -186,7 +216,8 @@ std::string MapToJson(const map::HybridMap& m) {
                         {"closest_node", t.closest_node}, {"status", map::ToString(t.status)}, {"visited", t.visited},
                         {"far_side_image", t.far_side_image}, {"verification_image", t.verification_image},
                         {"verification_probabilities", t.verification_probabilities},
-                        {"observations", observations}, {"depth", t.depth_m}, {"loop_closed", t.loop_closed}, {"loop_similarity", t.loop_similarity}});
+                        {"observations", observations}, {"depth", t.depth_m}, {"loop_closed", t.loop_closed}, {"loop_similarity", t.loop_similarity},
+                        {"demoted", t.Demoted()}});
   }
   return j.dump(1);
 }
@@ -243,6 +274,11 @@ map::HybridMap MapFromJson(const std::string& text, const std::string& source, c
     c.name = r.Str(r.At(cs[i], "name", w), w + ".name");
     c.probabilities = r.Nums(r.At(cs[i], "probabilities", w), 0, w + ".probabilities");
     c.nodes = r.Ints(r.At(cs[i], "nodes", w), w + ".nodes");
+    if (cs[i].contains("label_history")) {  // optional: older maps have none
+      const json& hs = cs[i]["label_history"];
+      if (!hs.is_array()) r.Fail(w + ".label_history", "expected a list");
+      for (size_t k = 0; k < hs.size(); ++k) c.label_history.push_back(r.RevisionOf(hs[k], w + ".label_history[" + std::to_string(k) + "]"));
+    }
     m.constructs.push_back(c);
   }
   const json& ns = list("nodes");
@@ -349,7 +385,7 @@ std::string SemanticDot(const map::HybridMap& m) {
   }
   os << "  unexplored [shape=plaintext, label=\"unexplored\"];\n";
   for (const map::TransitionRegion& t : m.trs) {
-    if (t.status == map::TrStatus::kRejected) continue;
+    if (t.status == map::TrStatus::kRejected || t.Demoted()) continue;  // a demoted TR is no semantic edge
     const std::string a = t.construct_a >= 0 ? "c" + std::to_string(t.construct_a) : "unexplored";
     const std::string b = t.construct_b >= 0 ? "c" + std::to_string(t.construct_b) : "unexplored";
     os << "  " << a << " -- " << b << " [label=\"TR" << t.id << (t.visited ? "" : " (unvisited)") << "\"];\n";

@@ -161,7 +161,6 @@ std::vector<std::string> HybridMap::Validate() const {
     for (const int c : {t.construct_a, t.construct_b}) {
       if (c >= 0 && construct_ids.count(c) == 0) out.push_back(w + ": construct " + std::to_string(c) + " does not exist");
     }
-    if (t.construct_a >= 0 && t.construct_a == t.construct_b) out.push_back(w + ": joins a construct to itself");
     for (const int n : t.seen_from) {
       if (node_ids.count(n) == 0) out.push_back(w + ": seen from missing node " + std::to_string(n));
     }

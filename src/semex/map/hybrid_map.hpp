@@ -12,6 +12,7 @@
 
 #include "semex/geometry/pose2.hpp"
 #include "semex/geometry/segment2.hpp"
+#include "semex/perception/space_cues.hpp"
 #include "semex/robot/sensor_data.hpp"
 
 namespace semex::map {
@@ -75,12 +76,24 @@ struct MapEdge {
   EdgeKind kind = EdgeKind::kOdometry;
 };
 
+/// A construct's label as revised when node `node` was made (perception/construct_label.hpp):
+/// the label held from then on, the posterior and the evidence it came from.
+struct LabelRevision {
+  int node = -1;
+  std::string label;
+  double p_corridor = 0.5;
+  int views = 0;                     ///< classified views counted
+  double views_log_odds = 0.0;       ///< their mean log-odds corridor vs room (clipped)
+  perception::SpaceCues space;       ///< the geometry of its explored space then
+};
+
 struct Construct {
   int id = 0;
   std::string label;                 ///< the winning class of its images (lab, corridor, ...)
   std::string name;                  ///< e.g. "Lab-1"
   std::vector<double> probabilities; ///< accumulated over its images
   std::vector<int> nodes;
+  std::vector<LabelRevision> label_history;  ///< every revision, oldest first (empty in older maps)
 };
 
 enum class TrStatus { kCandidate, kVerified, kRejected, kUnreachable };
@@ -115,6 +128,8 @@ struct TransitionRegion {
   double depth_m = 0.0;                    ///< wall thickness at the opening, measured from both sides
   bool loop_closed = false;                ///< visited by loop detection, not by crossing
   double loop_similarity = 0.0;            ///< image similarity that confirmed the loop
+  /// The same construct on both sides: not a semantic edge, kept with its evidence.
+  bool Demoted() const { return construct_a >= 0 && construct_a == construct_b; }
 };
 
 /// The camera the node views were taken with (pinhole; pixel centres at integer + 0.5, so
@@ -147,7 +162,8 @@ class HybridMap {
 
   /// Every broken invariant, in words; empty when the map is consistent: unique ids, every
   /// node in exactly one construct (and listed there), edges join existing nodes, TRs join
-  /// one or two existing constructs (or "unexplored"), TR nodes exist, probability vectors
+  /// one or two existing constructs (or "unexplored"; the same one twice is a
+  /// demoted TR), TR nodes exist, probability vectors
   /// sized like `classes` and summing to 1, finite poses and positive semi-definite covariances.
   std::vector<std::string> Validate() const;
 };
