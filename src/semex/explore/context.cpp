@@ -11,6 +11,8 @@
 #include <stdexcept>
 
 #include "semex/geometry/segment2.hpp"
+#include "semex/map/construct_labels.hpp"
+#include "semex/map/space_geometry.hpp"
 
 namespace semex::explore::internal {
 
@@ -113,6 +115,24 @@ int Context::OpenConstruct(const std::vector<perception::ImageFeatures>& feature
   return id;
 }
 
+void Context::ReviseLabel(int construct, int node) {
+  map::Construct& c = *result.map.FindConstruct(construct);
+  std::vector<Eigen::Vector2d> seeds;
+  for (const int id : c.nodes) seeds.push_back(OdomPose(id).translation());
+  const world::OccupancyGrid confined = gaps.WithLines(mapper.SeenGrid(), true, motion.trail());
+  std::vector<Segment2> openings;
+  for (size_t k = 0; k < gaps.size(); ++k) {
+    if (!gaps.rejected(k) && !gaps.open_floor(k)) openings.push_back(gaps.best(k).endpoints);
+  }
+  const perception::SpaceCues space = map::MeasureSpace(confined, map::ConnectedFree(confined, seeds), openings);
+  const std::string before = c.name;
+  if (!map::ReviseConstructLabel(&result.map, construct, node, space, cfg.labels)) return;
+  c.name = c.label;
+  c.name[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(c.name[0])));
+  c.name += "-" + std::to_string(++label_count_[c.label]);
+  Log("construct " + before + " is " + c.label + " (P(corridor) " + Fmt(c.label_history.back().p_corridor) + "): " + c.name);
+}
+
 void Context::Integrate(const robot::LaserScan& scan, const Pose2& T_odom_robot, int node, bool at_node) {
   const Pose2 T_laser = T_odom_robot * Pose2(robot.Info().laser_x_m, 0, 0);
   mapper.Integrate(scan, T_laser);
@@ -189,6 +209,7 @@ int Context::MakeNode(int construct, const robot::Frame& f, std::vector<percepti
   // The laser sees the front half; no half turn at every node: each turn adds rotation
   // drift (odometry's systematic turn error), and the robot keeps moving on anyway.
   Integrate(f.scan, T, id, true);
+  if (cfg.labels.revise) ReviseLabel(construct, id);
   Report(c.name, "node " + std::to_string(id));
   if (node_made_) node_made_(id, f);
   return id;

@@ -7,6 +7,7 @@
 
 #include "semex/base/config.hpp"
 #include "semex/explore/view_check.hpp"
+#include "semex/perception/construct_label.hpp"
 #include "semex/slam/pose_graph.hpp"
 #include "semex/slam/tr_loop_detector.hpp"
 
@@ -251,6 +252,7 @@ struct ExplorerConfig {
   slam::TrLoopConfig loops;          ///< loop detection at TRs (paper Sec. III-D)
   GraphConfig graph;
   V2Config v2;
+  perception::ConstructLabelConfig labels;  ///< a construct's label from all its evidence
 };
 
 template <typename V>
@@ -266,6 +268,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v.Section("loops", c.loops);
   v.Section("graph", c.graph);
   v.Section("v2", c.v2);
+  v.Section("labels", c.labels);
 }
 
 }  // namespace semex::explore

@@ -218,8 +218,9 @@ void V2Policy::ExploreConstruct(int construct, int* node) {
   // A corridor is driven along its axis to both ends first (paper Sec. IV), its doors
   // measured in passing: a frontier explorer sees a corridor's far end, and the doors along
   // it, from its middle, and sees those only edge-on, too obliquely to find them as gaps.
-  if (!explored_.count(construct) && IsCorridor(s_.result.map.FindConstruct(construct)->label)) corridor_.Explore(construct, node);
   while (!Ended()) {
+    // A corridor (its label revised to one included) is driven along its axis once.
+    if (IsCorridor(s_.result.map.FindConstruct(construct)->label) && corridor_driven_.insert(construct).second) corridor_.Explore(construct, node);
     RefreshGrid();
     AdoptSeenThrough(construct);
     StrikeOpenFloor(construct);

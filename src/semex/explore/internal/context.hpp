@@ -76,6 +76,10 @@ class Context {
   int OpenConstruct(const std::vector<perception::ImageFeatures>& features, int via_tr);
   /// The construct's label from its images: the most probable place class, TR and HTC aside.
   std::string PlaceLabel(const std::vector<std::vector<double>>& probs) const;
+  /// The construct's label revised at node `node` from every classified view of its nodes and
+  /// the geometry of its space on the confined grid (map::ReviseConstructLabel); a construct
+  /// whose label changes is renamed after it.
+  void ReviseLabel(int construct, int node);
 
   /// A scan into the grid and the gap book. `at_node`: taken at node `node`'s pose, so its
   /// gaps are sightings from it.

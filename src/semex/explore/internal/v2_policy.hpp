@@ -121,6 +121,7 @@ class V2Policy {
   LoopCloser loops_;
   GapVerifier verifier_;
   std::set<int> explored_;
+  std::set<int> corridor_driven_;  ///< constructs driven along their axis (a label revised to corridor is, from then on)
   Crossing crossing_;
   FrontierSearch frontiers_;
   CorridorStrategy corridor_;   ///< corridors first go along their axis to both ends (paper Sec. IV)
