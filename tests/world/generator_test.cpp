@@ -55,6 +55,47 @@ TEST_P(GeneratorInvariants, AllRoomsReachableWithDoorsAndALoop) {
 
 INSTANTIATE_TEST_SUITE_P(Seeds, GeneratorInvariants, ::testing::Range(1, 31));
 
+// The varied style: every room reachable by the robot, as in the offices; over 20 seeds it
+// makes labs of bench or shelf rows, long narrow rooms (aspect >= 3), halls and alcoves.
+TEST(Generator, VariedBuildingsAreReachableAndHaveTheirLayouts) {
+  int narrow = 0, rows = 0, halls = 0, wide_or_alcoves = 0;
+  for (int seed = 200; seed < 220; ++seed) {
+    GeneratorConfig c;
+    c.seed = static_cast<std::uint64_t>(seed);
+    c.rooms = 4 + seed % 9;
+    c.style = GeneratorStyle::kVaried;
+    const WorldSpec spec = GenerateOfficeWorld(c);
+    EXPECT_EQ(WorldSpecToYaml(spec), WorldSpecToYaml(GenerateOfficeWorld(c)));
+    const World w = RasterizeWorld(spec, "varied");
+    const auto corridor = InteriorPoint(w, 1);
+    ASSERT_TRUE(corridor.has_value());
+    const std::vector<std::uint8_t> reach = ReachableMask(w, *corridor, 0.25);
+    std::set<int> reached;
+    for (size_t i = 0; i < reach.size(); ++i) {
+      if (reach[i]) reached.insert(w.region_ids[i]);
+    }
+    for (const Region& r : w.regions) EXPECT_TRUE(reached.count(r.id)) << "unreachable: " << r.name << " seed " << seed;
+    for (const RoomSpec& r : spec.rooms) {
+      if (r.polygon.size() != 4 || r.id == 1) continue;
+      const Eigen::Vector2d ext = r.polygon[2] - r.polygon[0];
+      narrow += std::max(ext.x(), ext.y()) >= 3.0 * std::min(ext.x(), ext.y());
+      halls += r.label == "hall";
+    }
+    wide_or_alcoves += spec.rooms[0].polygon.size() > 4 && spec.rooms[0].polygon.size() != 6;
+    int benches = 0;
+    for (const Furniture& f : spec.furniture) benches += f.kind == "counter" || f.kind == "shelf";
+    rows += benches >= 8;
+  }
+  EXPECT_GE(narrow, 5);
+  EXPECT_GE(rows, 5);
+  EXPECT_GE(halls, 3);
+  EXPECT_GE(wide_or_alcoves, 5);
+  GeneratorStyle s = GeneratorStyle::kOffice;
+  EXPECT_TRUE(ParseGeneratorStyle(ToString(GeneratorStyle::kVaried), &s));
+  EXPECT_EQ(s, GeneratorStyle::kVaried);
+  EXPECT_FALSE(ParseGeneratorStyle("castle", &s));
+}
+
 TEST(Generator, RejectsBadRoomCount) {
   GeneratorConfig c;
   c.rooms = 0;
