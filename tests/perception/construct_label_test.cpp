@@ -62,6 +62,15 @@ TEST(ConstructLabel, EvenlySplitViewsAreDecidedByTheGeometry) {
   e.space = Room();
   EXPECT_EQ(LabelFeatures(e, kClasses, no_width)[3], 0.0);
   EXPECT_EQ(ConstructLabel(e, kClasses, no_width).label, "corridor");
+  // Before any geometry is measured the views decide alone, without the model's bias.
+  ConstructEvidence early;
+  early.views = {kLabView, kCorridorView, kLabView};
+  ConstructLabelConfig biased = GeometryModel();
+  biased.bias = 10.0;
+  EXPECT_EQ(ConstructLabel(early, kClasses, biased).label, "lab");
+  early.space = Room();
+  early.space.area_m2 = 2.0;
+  EXPECT_EQ(ConstructLabel(early, kClasses, biased).label, "lab");
   // A space still too small to tell counts nothing.
   e.space.area_m2 = 2.0;
   const std::vector<double> f = LabelFeatures(e, kClasses, GeometryModel());
@@ -92,11 +101,12 @@ TEST(ConstructLabel, ARoomWhoseFirstNodeLooksLikeACorridorEndsLabelledLab) {
 
 // The label held changes only when the other side wins by the margin.
 TEST(ConstructLabel, TheLabelHeldChangesOnlyBeyondTheMargin) {
-  ConstructLabelConfig c;
+  ConstructLabelConfig c = ViewsOnly();
   c.views_weight = 0.0;
   c.switch_margin = 0.1;
   ConstructEvidence e;
   e.views = {kLabView};
+  e.space = Room();  // measured: the model (here its bias alone) decides
   c.bias = std::log(0.45 / 0.55);  // P(corridor) 0.45
   EXPECT_EQ(ConstructLabel(e, kClasses, c, "corridor").label, "corridor");
   EXPECT_EQ(ConstructLabel(e, kClasses, c).label, "lab");

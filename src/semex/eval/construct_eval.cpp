@@ -30,9 +30,14 @@ std::vector<perception::LabelSample> LabelSamples(const map::HybridMap& m, const
   for (const map::Construct& c : m.constructs) {
     const auto it = true_label_of_name.find(c.name);
     if (it == true_label_of_name.end() || it->second.empty() || c.label_history.empty()) continue;
-    const size_t n = c.label_history.size();
+    // The model weighs the geometry: revisions before any was measured are not its samples.
+    std::vector<const map::LabelRevision*> measured;
+    for (const map::LabelRevision& h : c.label_history) {
+      if (h.space.valid && h.space.area_m2 >= config.min_area_m2) measured.push_back(&h);
+    }
+    const size_t n = measured.size();
     for (size_t k = 0; k < n; ++k) {
-      const map::LabelRevision& h = c.label_history[k];
+      const map::LabelRevision& h = *measured[k];
       perception::LabelSample s;
       s.features = perception::LabelFeatures(h.views_log_odds, h.space, config);
       s.corridor = it->second == corridor;

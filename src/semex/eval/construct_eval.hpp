@@ -21,8 +21,8 @@ struct ConstructRegionScore {
 };
 ConstructRegionScore ScoreConstructRegions(const std::vector<std::string>& true_region_of_construct);
 
-/// The label model's training samples from one run: every revision of each construct whose
-/// true label (by construct name) is known, corridor or not; a construct's final revision
+/// The label model's training samples from one run: every revision with its space measured
+/// (at least `min_area_m2`) of each construct whose true label (by construct name) is known; a construct's final revision
 /// weighs one half, its earlier ones share the other half (all of it when it has one).
 std::vector<perception::LabelSample> LabelSamples(const map::HybridMap& m, const std::map<std::string, std::string>& true_label_of_name,
                                                   const perception::ConstructLabelConfig& config);

@@ -98,7 +98,11 @@ LabelPosterior ConstructLabel(const ConstructEvidence& e, const std::vector<std:
     if (room < 0 || sum[k] > sum[static_cast<size_t>(room)]) room = static_cast<int>(k);
   }
   out.room_class = Lower(room >= 0 ? classes[static_cast<size_t>(room)] : "LAB");
-  out.p_corridor = CorridorProbability(LabelFeatures(e, classes, config), config);
+  const std::vector<double> f = LabelFeatures(e, classes, config);
+  // The model is fitted on revisions whose space was measured; before that (a first node
+  // in a pocket, or geometry switched off by every cue) the views decide alone, unbiased.
+  const bool geometry = std::any_of(f.begin() + 1, f.end(), [](double x) { return x != 0.0; });
+  out.p_corridor = geometry ? CorridorProbability(f, config) : Sigmoid(config.views_weight * f[0]);
   if (IndexOf(classes, config.corridor_class) < 0) out.p_corridor = 0.0;  // no corridor class: every construct is a room
   const std::string corridor = Lower(config.corridor_class);
   const bool was_corridor = previous == corridor;

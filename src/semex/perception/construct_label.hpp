@@ -17,24 +17,26 @@
 namespace semex::perception {
 
 /// The model and which of its cues count. Each weight multiplies its feature in the units
-/// given; z = bias + sum of weight x feature, P(corridor) = 1 / (1 + exp(-z)).
+/// given; z = bias + sum of weight x feature, P(corridor) = 1 / (1 + exp(-z)). The default
+/// weights are fitted (`semex fit-labels`, L2 1) on v2 explorations of the generated worlds
+/// 20-39 (office) and 40-59 (varied style), seed 1: docs/classifier.md, "Construct labels".
 struct ConstructLabelConfig {
   bool revise = true;                    ///< revise the label at every node (false: the first node's views decide, as the paper)
   std::string corridor_class = "CORRIDOR";  ///< the classifier's corridor class; every other place class is a room
   double switch_margin = 0.1;            ///< the label changes only when the other side's probability exceeds 0.5 by this
-  double bias = 0.0;
+  double bias = -6.215239776;            ///< log-odds of corridor with every feature 0
   bool views = true;                     ///< every classified view of every node counts
-  double views_weight = 2.0;             ///< per unit of the views' mean log-odds, corridor vs room (clipped to +-4)
+  double views_weight = 2.537126283;  ///< per unit of the views' mean log-odds, corridor vs room (clipped to +-4)
   bool area = true;
-  double area_weight = 0.0;              ///< per unit of ln(area / 1 m^2)
+  double area_weight = 0.9431260929;  ///< per unit of ln(area / 1 m^2)
   bool elongation = true;
-  double elongation_weight = 0.0;        ///< per unit of ln(elongation)
+  double elongation_weight = 0.2001972697;  ///< per unit of ln(elongation)
   bool width = true;
-  double width_weight = 0.0;             ///< per metre of mean free width
+  double width_weight = 0.4643042673;  ///< per metre of mean free width
   bool straightness = true;
-  double straightness_weight = 0.0;      ///< per unit of straightness (0..1)
+  double straightness_weight = 3.379417128;  ///< per unit of straightness (0..1)
   bool openings = true;
-  double openings_weight = 0.0;          ///< per unit of ln(1 + openings)
+  double openings_weight = -1.475107273;  ///< per unit of ln(1 + openings)
   double min_area_m2 = 4.0;              ///< geometry counts once the space measured is at least this large [m^2]
 };
 
@@ -82,7 +84,8 @@ struct LabelPosterior {
   std::string label;        ///< the winning class, lower case (lab, corridor, ...)
 };
 
-/// The posterior from the evidence. `previous`: the label held so far ("" for none), kept
+/// The posterior from the evidence (while no geometry counts, the views alone:
+/// P = 1 / (1 + exp(-views_weight x views))). `previous`: the label held so far ("" for none), kept
 /// unless the other side is more probable by `switch_margin`. Throws std::invalid_argument
 /// when a view's probabilities are not sized like `classes`.
 LabelPosterior ConstructLabel(const ConstructEvidence& e, const std::vector<std::string>& classes, const ConstructLabelConfig& config,
