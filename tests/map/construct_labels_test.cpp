@@ -45,5 +45,29 @@ TEST(ConstructLabels, ARevisedRoomKeepsItsHistory) {
   EXPECT_THROW(ReviseConstructLabel(&m, 7, n, space, model), std::invalid_argument);
 }
 
+// An opening wider than any door crossed from a corridor leads into the corridor still; a
+// door of 1 m, or a wide opening crossed from a room, leads into a new construct.
+TEST(ConstructLabels, AnOpeningWiderThanADoorFromACorridorStaysInIt) {
+  HybridMap m;
+  m.classes = {"LAB", "CORRIDOR", "TR", "HTC"};
+  const int corridor = m.AddConstruct("corridor", "Corridor-1"), lab = m.AddConstruct("lab", "Lab-1");
+  TransitionRegion wide, door, from_lab;
+  wide.width_m = 1.9;
+  wide.construct_a = corridor;
+  door.width_m = 1.0;
+  door.construct_a = corridor;
+  from_lab.width_m = 1.9;
+  from_lab.construct_a = lab;
+  const int w = m.AddTr(wide), d = m.AddTr(door), l = m.AddTr(from_lab);
+  const perception::ConstructLabelConfig config;
+  EXPECT_EQ(ConstructBeyond(m, w, config), corridor);
+  EXPECT_EQ(ConstructBeyond(m, d, config), -1);
+  EXPECT_EQ(ConstructBeyond(m, l, config), -1);
+  EXPECT_EQ(ConstructBeyond(m, -1, config), -1);
+  perception::ConstructLabelConfig never = config;
+  never.rejoin_wider_than_m = 0.0;
+  EXPECT_EQ(ConstructBeyond(m, w, never), -1);
+}
+
 }  // namespace
 }  // namespace semex::map

@@ -2,6 +2,8 @@
 
 #include "semex/map/construct_labels.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <stdexcept>
 
 namespace semex::map {
@@ -43,6 +45,16 @@ bool ReviseConstructLabel(HybridMap* m, int construct, int node, const perceptio
   const bool changed = c->label != p.label;
   c->label = p.label;
   return changed;
+}
+
+int ConstructBeyond(const HybridMap& m, int via_tr, const perception::ConstructLabelConfig& config) {
+  if (config.rejoin_wider_than_m <= 0.0 || via_tr < 0 || static_cast<size_t>(via_tr) >= m.trs.size()) return -1;
+  const TransitionRegion& t = m.trs[static_cast<size_t>(via_tr)];
+  const Construct* from = m.FindConstruct(t.construct_a);
+  if (from == nullptr || t.width_m <= config.rejoin_wider_than_m) return -1;
+  std::string corridor = config.corridor_class;
+  std::transform(corridor.begin(), corridor.end(), corridor.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+  return from->label == corridor ? from->id : -1;
 }
 
 }  // namespace semex::map

@@ -18,4 +18,11 @@ perception::ConstructEvidence EvidenceOf(const HybridMap& m, int construct, cons
 bool ReviseConstructLabel(HybridMap* m, int construct, int node, const perception::SpaceCues& space,
                           const perception::ConstructLabelConfig& config);
 
+/// One construct per space: the construct the robot stays in when it crosses TR `via_tr`,
+/// -1 when it enters a new one. An opening wider than any door (`rejoin_wider_than_m`) crossed
+/// from a corridor is no transition between places but an alcove, a wide end or a hall open to
+/// the corridor: the space behind it is the corridor's, and the TR, with the corridor on both
+/// sides, is demoted (TransitionRegion::Demoted).
+int ConstructBeyond(const HybridMap& m, int via_tr, const perception::ConstructLabelConfig& config);
+
 }  // namespace semex::map

@@ -38,6 +38,7 @@ struct ConstructLabelConfig {
   bool openings = true;
   double openings_weight = -1.475107273;  ///< per unit of ln(1 + openings)
   double min_area_m2 = 4.0;              ///< geometry counts once the space measured is at least this large [m^2]
+  double rejoin_wider_than_m = 1.4;      ///< an opening wider than this crossed from a corridor leads into the corridor still (0: never) [m]
 };
 
 template <typename V>
@@ -59,6 +60,9 @@ void VisitConfig(ConstructLabelConfig& c, V&& v) {
   v("openings", c.openings, "the number of gap lines bordering it counts");
   v("openings_weight", c.openings_weight, "weight per unit of ln(1 + openings)");
   v("min_area_m2", c.min_area_m2, "geometry counts once the space measured is at least this large [m^2]", NonNegative());
+  v("rejoin_wider_than_m", c.rejoin_wider_than_m,
+    "an opening wider than any door crossed from a corridor (an alcove, a wide end, an open hall) leads into the corridor still, its TR demoted (0: never) [m]",
+    NonNegative());
 }
 
 /// What is known of a construct: the probabilities of every classified view of its nodes
