@@ -104,6 +104,11 @@ std::string Context::PlaceLabel(const std::vector<std::vector<double>>& probs) c
 }
 
 int Context::OpenConstruct(const std::vector<perception::ImageFeatures>& features, int via_tr) {
+  const int same = map::ConstructBeyond(result.map, via_tr, cfg.labels);  // one construct per space
+  if (same >= 0) {
+    Log("TR" + std::to_string(via_tr) + " is wider than a door from " + result.map.FindConstruct(same)->name + ": still in it (TR demoted)");
+    return same;
+  }
   std::vector<std::vector<double>> probs;
   for (const perception::ImageFeatures& f : features) probs.push_back(classifier.ClassifyFeatures(f).probabilities);
   const std::string label = PlaceLabel(probs);

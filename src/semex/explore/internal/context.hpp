@@ -72,7 +72,9 @@ class Context {
   /// The node or time budget is used up.
   bool Budget() const;
 
-  /// A construct from the first frame's classified views' features, entered through `via_tr` (-1: the start).
+  /// A construct from the first frame's classified views' features, entered through `via_tr`
+  /// (-1: the start); the corridor it was entered from when `via_tr` is wider than a door
+  /// (map::ConstructBeyond).
   int OpenConstruct(const std::vector<perception::ImageFeatures>& features, int via_tr);
   /// The construct's label from its images: the most probable place class, TR and HTC aside.
   std::string PlaceLabel(const std::vector<std::vector<double>>& probs) const;
