@@ -10,6 +10,7 @@
 #include "apps/semex/config_check.hpp"
 #include "apps/semex/exit_status.hpp"
 #include "apps/semex/run_folder.hpp"
+#include "semex/eval/construct_eval.hpp"
 #include "semex/eval/exploration_eval.hpp"
 #include "semex/eval/place_eval.hpp"
 #include "semex/explore/explorer.hpp"
@@ -128,10 +129,14 @@ void AddExploreCommand(CLI::App& app) {
     const eval::LabelScore labels = eval::ScoreConstructLabels(r.map, robot.Trajectory(), w);
     for (size_t i = 0; i < r.map.constructs.size(); ++i) {
       const map::Construct& c = r.map.constructs[i];
-      s["constructs"].push_back({{"name", c.name}, {"label", c.label}, {"true_label", labels.true_labels[i]}, {"nodes", c.nodes.size()}});
+      s["constructs"].push_back({{"name", c.name}, {"label", c.label}, {"true_label", labels.true_labels[i]}, {"true_region", labels.true_regions[i]},
+                                 {"nodes", c.nodes.size()}, {"label_revisions", c.label_history.size()}});
     }
     s["construct_labels_scored"] = labels.scored;
     s["construct_labels_correct"] = labels.correct;
+    const eval::ConstructRegionScore dup = eval::ScoreConstructRegions(labels.true_regions);
+    s["duplicate_constructs"] = dup.duplicates;
+    s["duplicated_regions"] = dup.duplicated;
     s["path_by_activity_m"] = r.path_by_activity_m;
     for (const explore::ExploreResult::ActivityChange& c : r.activity_timeline) {
       s["activity_timeline"].push_back({c.at_m, c.activity, c.position.x(), c.position.y()});
@@ -143,7 +148,8 @@ void AddExploreCommand(CLI::App& app) {
     std::printf("explored %s: %zu constructs, %zu nodes, TRs %zu/%zu, %d false gaps rejected, coverage %.1f%%, %.0f m, %.0f s sim in %.1f s, %d collisions, %s\n",
                 w.name.c_str(), r.map.constructs.size(), r.map.nodes.size(), score.found.size(), w.doors.size(), r.false_gaps_rejected,
                 100 * s["coverage"].get<double>(), robot.TruePathLength(), robot.Now(), wall, robot.Collisions(), explore::ToString(r.terminated));
-    std::printf("construct labels %d/%d correct, path to 95%% coverage %.0f m\n", labels.correct, labels.scored, s["path_to_95_m"].get<double>());
+    std::printf("construct labels %d/%d correct, %d duplicate constructs, path to 95%% coverage %.0f m\n", labels.correct, labels.scored,
+                dup.duplicates, s["path_to_95_m"].get<double>());
     std::printf("loops closed %d (false %d), ATE %.2f m -> %.2f m, image comparisons %d (all-pairs: %lld)\n", r.loops_closed,
                 s["false_loops"].get<int>(), s["ate_before_m"].get<double>(), s["ate_after_m"].get<double>(), r.image_comparisons,
                 r.image_comparisons_all_pairs);

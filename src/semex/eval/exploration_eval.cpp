@@ -140,6 +140,23 @@ TrScore ScoreTrs(const map::HybridMap& m, const std::vector<sim::TrajectorySampl
   return s;
 }
 
+std::string TrueConstructRegion(const map::HybridMap& m, const map::Construct& c, const std::vector<sim::TrajectorySample>& truth,
+                                const world::World& w) {
+  std::map<int, int> votes;
+  for (const int id : c.nodes) {
+    if (const map::ImageNode* n = m.FindNode(id)) ++votes[w.RegionAt(TruePoseAt(truth, n->stamp_s).translation())];
+  }
+  int best = -1, most = 0;
+  for (const auto& [region, n] : votes) {
+    if (region > 0 && n > most) {
+      most = n;
+      best = region;
+    }
+  }
+  const world::Region* r = w.FindRegion(best);
+  return r == nullptr ? "" : std::to_string(r->id) + ":" + r->name;
+}
+
 std::string TrueConstructLabel(const map::HybridMap& m, const map::Construct& c, const std::vector<sim::TrajectorySample>& truth,
                                const world::World& w) {
   const PlaceDatasetConfig dc;
@@ -169,6 +186,7 @@ LabelScore ScoreConstructLabels(const map::HybridMap& m, const std::vector<sim::
   LabelScore s;
   for (const map::Construct& c : m.constructs) {
     s.true_labels.push_back(TrueConstructLabel(m, c, truth, w));
+    s.true_regions.push_back(TrueConstructRegion(m, c, truth, w));
     if (s.true_labels.back().empty()) continue;
     ++s.scored;
     s.correct += s.true_labels.back() == c.label;

@@ -68,10 +68,16 @@ TrScore ScoreTrs(const map::HybridMap& map, const std::vector<sim::TrajectorySam
 std::string TrueConstructLabel(const map::HybridMap& map, const map::Construct& construct,
                                const std::vector<sim::TrajectorySample>& truth, const world::World& world);
 
+/// The true region most of a construct's nodes stand in, as "id:name" ("" when none of them
+/// is in a region): duplicate constructs are scored from it (ScoreConstructRegions).
+std::string TrueConstructRegion(const map::HybridMap& map, const map::Construct& construct,
+                                const std::vector<sim::TrajectorySample>& truth, const world::World& world);
+
 /// Every construct's true label (TrueConstructLabel, in the map's order) and how many of
 /// those with one the map labelled the same.
 struct LabelScore {
   std::vector<std::string> true_labels;
+  std::vector<std::string> true_regions;  ///< TrueConstructRegion, in the map's order
   int scored = 0;   ///< constructs with a true label
   int correct = 0;  ///< of those, labelled as their true class
 };
