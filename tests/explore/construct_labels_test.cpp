@@ -7,7 +7,7 @@
 #include "semex/eval/place_eval.hpp"
 #include "semex/explore/explorer.hpp"
 #include "semex/sim/sim_robot.hpp"
-#include "semex/sim/tour.hpp"
+#include "semex/sim/visiting_route.hpp"
 #include "semex/world/load.hpp"
 #include "semex/world/world_spec.hpp"
 

@@ -150,6 +150,15 @@ ExploreResult V2Policy::Run() {
       continue;
     }
     if (ResumeAtFrontier(&construct, &node)) continue;
+    // A verified TR the robot found no way to leaves its far side unexplored: the run did not
+    // see everything it knows of, and says so (stalled) rather than complete.
+    const auto unreachable = std::count_if(s_.result.map.trs.begin(), s_.result.map.trs.end(),
+                                           [](const map::TransitionRegion& t) { return t.status == map::TrStatus::kUnreachable; });
+    if (unreachable > 0) {
+      s_.Log(std::to_string(unreachable) + " TRs unreachable: the run ends stalled, not complete");
+      ended_ = Termination::kStalled;
+      break;
+    }
     ended_ = Termination::kComplete;
   }
   streaming_ = false;
