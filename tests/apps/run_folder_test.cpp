@@ -111,7 +111,9 @@ TEST(RunFolder, AKilledRerunLeavesTheOldRunOrTheNewOne) {
   const double run_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   int old_seen = 0, new_seen = 0;
   for (int k = 0; k < 12; ++k) {
-    const double at_s = run_s * (0.05 + 1.1 * k / 11.0);  // from the start to past the end
+    // From the start to past the end; the last one well past it, as a rerun next to other
+    // work may take longer than the timed one.
+    const double at_s = k == 11 ? 3.0 * run_s : run_s * (0.05 + 1.1 * k / 11.0);
     const pid_t pid = Start({"explore", "two-rooms", "--seed", "2", "--config", dir / "three.yaml", "--out", out}, dir / "kill.log");
     std::this_thread::sleep_for(std::chrono::duration<double>(at_s));
     kill(pid, SIGKILL);
