@@ -10,21 +10,12 @@
 #include "semex/sim/visiting_route.hpp"
 #include "semex/world/load.hpp"
 #include "semex/world/world_spec.hpp"
+#include "support/small_place_model.hpp"
 
 namespace semex::explore {
 namespace {
 
-perception::PlaceClassifier SmallModel() {
-  const world::World a = world::LoadWorld("l-office"), b = world::LoadWorld("small-house");
-  eval::PlaceDatasetConfig dc;
-  dc.views_per_world = 150;
-  dc.seed = 3;
-  perception::ClassifierConfig cc;
-  cc.vocabulary.words = 300;
-  cc.c_grid = {10.0};
-  cc.gamma_grid = {1.0};
-  return eval::TrainOnViews(eval::GeneratePlaceDataset({&a, &b}, dc), dc, cc);
-}
+perception::PlaceClassifier SmallModel(bool swap_lab_and_corridor = false) { return testing::SmallPlaceModel(swap_lab_and_corridor); }
 
 // A lab with two doors to the corridor, 8 m apart, and an office with one.
 constexpr const char* kTwoDoorRoom = R"(semex_world: 1

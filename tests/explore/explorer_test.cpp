@@ -16,27 +16,14 @@
 #include "semex/slam/scan_matcher.hpp"
 #include "semex/world/load.hpp"
 #include "semex/world/world_spec.hpp"
+#include "support/small_place_model.hpp"
 #include "support/eigen_testing.hpp"
 #include "support/line_distances.hpp"
 
 namespace semex::explore {
 namespace {
 
-perception::PlaceClassifier SmallModel(bool swap_lab_and_corridor = false) {
-  const world::World a = world::LoadWorld("l-office"), b = world::LoadWorld("small-house");
-  eval::PlaceDatasetConfig dc;
-  if (swap_lab_and_corridor) {  // a model that takes corridors for labs and labs for corridors
-    for (auto& [label, cls] : dc.class_of_label) cls = "LAB";
-    dc.default_class = "CORRIDOR";
-  }
-  dc.views_per_world = 150;
-  dc.seed = 3;
-  perception::ClassifierConfig cc;
-  cc.vocabulary.words = 300;
-  cc.c_grid = {10.0};
-  cc.gamma_grid = {1.0};
-  return eval::TrainOnViews(eval::GeneratePlaceDataset({&a, &b}, dc), dc, cc);
-}
+perception::PlaceClassifier SmallModel(bool swap_lab_and_corridor = false) { return testing::SmallPlaceModel(swap_lab_and_corridor); }
 
 // The localization views are stored and nothing else: with or without them the explorer
 // drives, classifies and maps the same (the classified views are the same images).
