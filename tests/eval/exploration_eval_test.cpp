@@ -98,7 +98,9 @@ TEST(Coverage, OneRoomSeenFromInsideIsAboutHalfAndAWalkThroughBothIsNearlyAll) {
   ASSERT_FALSE(both.curve.empty());
   for (size_t i = 1; i < both.curve.size(); ++i) {
     // A point every metre of path, and the last sample's.
-    if (i + 1 < both.curve.size()) EXPECT_GE(both.curve[i].first, both.curve[i - 1].first + 1.0);
+    if (i + 1 < both.curve.size()) {
+      EXPECT_GE(both.curve[i].first, both.curve[i - 1].first + 1.0);
+    }
     EXPECT_GE(both.curve[i].second, both.curve[i - 1].second);
   }
   EXPECT_NEAR(both.curve.back().first, path, 1e-9);
@@ -164,9 +166,9 @@ TEST(ScoreConstructLabels, TheTrueLabelIsTheClassOfTheRegionMostNodesStandIn) {
   m.nodes.push_back(Node(1, 0, 1.0, Pose2(), Pose2()));   // in the lab
   m.nodes.push_back(Node(2, 0, 12.0, Pose2(), Pose2()));  // in the office
   m.nodes.push_back(Node(3, 1, 13.0, Pose2(), Pose2()));  // in the office
-  m.constructs.push_back({0, "lab", "A", {}, {0, 1, 2}});
-  m.constructs.push_back({1, "corridor", "B", {}, {3}});
-  m.constructs.push_back({2, "lab", "C", {}, {}});  // no nodes: no true label
+  m.constructs.push_back({0, "lab", "A", {}, {0, 1, 2}, {}});
+  m.constructs.push_back({1, "corridor", "B", {}, {3}, {}});
+  m.constructs.push_back({2, "lab", "C", {}, {}, {}});  // no nodes: no true label
   const LabelScore s = ScoreConstructLabels(m, truth, w);
   ASSERT_EQ(s.true_labels.size(), 3u);
   EXPECT_EQ(s.true_labels[0], "lab");
