@@ -7,6 +7,7 @@
 
 #include "semex/base/config.hpp"
 #include "semex/explore/view_check.hpp"
+#include "semex/map/grid_openings.hpp"
 #include "semex/perception/construct_label.hpp"
 #include "semex/slam/pose_graph.hpp"
 #include "semex/slam/tr_loop_detector.hpp"
@@ -218,6 +219,10 @@ struct V2Config {
   double unseen_min_m2 = 1.5;            ///< ...at least this much, in line of sight from 1 m beyond the door [m^2]
   double unseen_fraction = 0.5;          ///< ...and at least this fraction of the most behind any TR
   double unseen_radius_m = 5.0;          ///< ...within this of that point [m]
+  bool grid_openings = false;            ///< door-like openings of the robot's grid join the gap book as gaps (docs/gaps.md 7)
+  double grid_openings_radius_m = 4.0;   ///< ...searched for within this of the robot, in its line of sight [m]
+  double grid_openings_max_width_m = 1.3;///< ...no wider than this (nor gaps.max_width_m): doors, not gaps between furniture [m]
+  map::GridOpeningConfig openings;       ///< ...found so (narrowest: gaps.min_width_m)
 };
 
 template <typename V>
@@ -240,6 +245,10 @@ void VisitConfig(V2Config& c, V&& v) {
   v("unseen_min_m2", c.unseen_min_m2, "...at least this much, in line of sight from 1 m beyond the door [m^2]", NonNegative());
   v("unseen_fraction", c.unseen_fraction, "...and at least this fraction of the most behind any TR", Fraction());
   v("unseen_radius_m", c.unseen_radius_m, "...within this of that point [m]", Positive());
+  v("grid_openings", c.grid_openings, "door-like openings of the robot's grid join the gap book as gaps (what no single scan shows as one)");
+  v("grid_openings_radius_m", c.grid_openings_radius_m, "...searched for within this of the robot, in its line of sight [m]", Positive());
+  v("grid_openings_max_width_m", c.grid_openings_max_width_m, "...no wider than this (nor gaps.max_width_m) [m]", Positive());
+  v.Section("openings", c.openings);
 }
 
 struct ExplorerConfig {

@@ -196,6 +196,7 @@ bool V2Policy::Ended() {
 
 void V2Policy::RefreshGrid() {
   seen_ = s_.mapper.SeenGrid();
+  AddGridOpenings();
   grid_ = s_.gaps.WithLines(seen_, true, s_.motion.trail());
   // The robot drives through the TRs it has visited (a room's work may be best reached round
   // through the corridor, and a robot stopped on a door line must be able to plan off it);

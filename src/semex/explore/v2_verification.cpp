@@ -38,6 +38,17 @@ double TrProbability(const map::NodeView& v, const std::vector<std::string>& cla
   return 0.0;
 }
 
+// No occupied cell of `g` on the straight line a -> b (stopping `short_m` before b).
+bool ClearOnGrid(const world::OccupancyGrid& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b, double short_m = 0.0) {
+  const double length = std::max(0.0, (b - a).norm() - short_m);
+  const int steps = static_cast<int>(std::ceil(length / (0.5 * g.resolution()))) + 1;
+  const Eigen::Vector2d d = (b - a).normalized();
+  for (int i = 0; i < steps; ++i) {
+    if (g.Is(a + d * (length * i / steps), world::Cell::kOccupied)) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 std::vector<size_t> V2Policy::Undecided(int construct) {
@@ -148,14 +159,51 @@ void V2Policy::AdoptSeenThrough(int construct) {
     if (s_.gaps.owner(k) != GapBook::kSeenThrough || s_.gaps.rejected(k) || s_.gaps.open_floor(k)) continue;
     const Eigen::Vector2d m = s_.gaps.best(k).midpoint;
     if ((m - p).norm() > 6.0 || s_.gaps.SeenThrough(p, m, static_cast<int>(k))) continue;
-    const int steps = static_cast<int>(std::ceil((m - p).norm() / (0.5 * seen_.resolution()))) + 1;
-    bool clear = true;
-    for (int i = 0; i < steps && clear; ++i) clear = !seen_.Is(p + (m - p) * (static_cast<double>(i) / steps), world::Cell::kOccupied);
-    if (!clear) continue;
+    if (!ClearOnGrid(seen_, p, m)) continue;
     s_.gaps.Adopt(k, construct);
     s_.Log("gap at (" + Context::Fmt(m) + "), seen through an opening before, is in view: " +
            s_.result.map.FindConstruct(construct)->name + "'s");
   }
+}
+
+void V2Policy::AddGridOpenings() {
+  const V2Config& c = s_.cfg.v2;
+  const Pose2 T = s_.motion.Pose();
+  const Eigen::Vector2d here = T.translation();
+  if (!c.grid_openings || (have_opened_ && (here - opened_at_).norm() < 0.5 * c.leg_m)) return;
+  have_opened_ = true;
+  opened_at_ = here;
+  map::GridOpeningConfig oc = c.openings;
+  oc.min_width_m = s_.gap_cfg.min_width_m;
+  oc.max_width_m = std::min(s_.gap_cfg.max_width_m, c.grid_openings_max_width_m);
+  const Eigen::Matrix3d P = s_.last_node >= 0 ? s_.NodeCovariance(s_.last_node) : Eigen::Matrix3d::Zero();
+  std::vector<perception::Gap> gaps;
+  for (const map::GridOpening& o : map::FindGridOpenings(seen_, here, c.grid_openings_radius_m, oc)) {
+    const Eigen::Vector2d to = o.middle - here;
+    const double along = to.dot(o.normal);
+    // Standing on its line the robot is in the doorway: no side to see it from. Out of sight
+    // (a door of the room behind a wall, seen earlier from there) it is not this place's.
+    if (std::abs(along) < 0.3 || !ClearOnGrid(seen_, here, o.middle, 0.1)) continue;
+    perception::Gap g;
+    g.endpoints = o.line;
+    g.midpoint = o.middle;
+    g.width_m = o.width_m;
+    g.normal = along > 0.0 ? o.normal : Eigen::Vector2d(-o.normal);
+    g.T_map_robot = T;
+    g.range_m = to.norm();
+    // The robot's position and heading uncertainty carried to the middle, and a cell's size.
+    const double r2 = seen_.resolution() * seen_.resolution() / 3.0;
+    g.covariance = P.topLeftCorner<2, 2>() + (to.squaredNorm() * P(2, 2) + r2) * Eigen::Matrix2d::Identity();
+    gaps.push_back(g);
+  }
+  if (gaps.empty()) return;
+  const size_t before = s_.gaps.size();
+  s_.gaps.Add(gaps, s_.last_node, false, here, s_.current_construct);
+  for (size_t k = before; k < s_.gaps.size(); ++k) {
+    s_.Log("opening of the grid at (" + Context::Fmt(s_.gaps.best(k).midpoint) + "), " + Context::Fmt(s_.gaps.best(k).width_m) +
+           " m wide: a gap");
+  }
+  if (s_.gaps.size() != before) s_.nav.Invalidate();
 }
 
 void V2Policy::StrikeOpenFloor(int construct) {

@@ -100,6 +100,10 @@ class V2Policy {
   /// the construct's: they lie in its space (a line between a jamb and a cupboard seen through
   /// the door from outside, say), and left to nobody they would stay walls for good.
   void AdoptSeenThrough(int construct);
+  /// The door-like openings of seen_ near the robot, in its line of sight, join the gap book
+  /// as gaps seen from here (v2.grid_openings; map/grid_openings.hpp): doors that no single
+  /// scan shows as a gap, two side by side, say. Once per half leg of travel.
+  void AddGridOpenings();
   /// Corridors: a gap across the way about as wide as the corridor is open floor (the wall
   /// ends of two doors facing each other), struck off once, when seen from nearby.
   void StrikeOpenFloor(int construct);
@@ -158,6 +162,8 @@ class V2Policy {
   std::vector<Eigen::Vector2d> resume_tried_;
   int resumes_ = 0;
 
+  bool have_opened_ = false;    ///< AddGridOpenings has run, last at opened_at_
+  Eigen::Vector2d opened_at_ = Eigen::Vector2d::Zero();
   bool streaming_ = true;       ///< scans streamed while driving join the grid and the gap book
   bool have_streamed_ = false;
   Pose2 last_streamed_;
