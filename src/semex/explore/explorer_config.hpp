@@ -201,6 +201,7 @@ void VisitConfig(GraphConfig& c, V&& v) {
 
 /// v2: one planner of pending work over the hybrid map (docs/exploration.md, "v2").
 struct V2Config {
+  bool corridor_ends = true;             ///< a corridor first goes to both ends (paper Sec. III-A); false: its work is its frontiers and gaps, as a room's
   double leg_m = 1.0;                    ///< drive at most this far before reading the map again and replanning [m]
   double frontier_min_m = 1.0;           ///< a frontier of the robot's grid shorter than this is no work [m]
   double frontier_min_unknown_m2 = 2.0;  ///< ...nor one with less never-seen space behind it [m^2]
@@ -210,7 +211,7 @@ struct V2Config {
   double scan_every_rad = 0.5;           ///< ...or this much turning [rad]
   ViewCheckConfig view;                  ///< a view that shows a gap this well verifies it without a stop
   double reject_below = 0.25;            ///< such a view with P(TR) below this rejects the gap; between this and a TR label: stand before it
-  double complete_min_unknown_m2 = 4.0;  ///< complete when no reachable frontier has this much never-seen space behind it [m^2]
+  double complete_min_unknown_m2 = 4.0;  ///< complete when no reachable frontier, nor unreachable TR, has this much never-seen space behind it [m^2]
   int max_frontier_resumes = 50;         ///< every TR visited: explore on from a reachable frontier at most this many times
   double stall_time_s = 600.0;           ///< nothing new seen and nothing decided for this long ends the run, stalled [s]
   double progress_timeout_s = 30.0;      ///< no progress towards a goal for this long: give it up [s]
@@ -227,6 +228,7 @@ struct V2Config {
 
 template <typename V>
 void VisitConfig(V2Config& c, V&& v) {
+  v("corridor_ends", c.corridor_ends, "a corridor first goes to both ends along its axis (paper Sec. III-A); false: its work is its frontiers and gaps, as a room's");
   v("leg_m", c.leg_m, "drive at most this far before reading the map again and replanning [m]", Between(0.2, 10));
   v("frontier_min_m", c.frontier_min_m, "a frontier of the robot's grid shorter than this is no work [m]", NonNegative());
   v("frontier_min_unknown_m2", c.frontier_min_unknown_m2, "...nor one with less never-seen space behind it [m^2]", NonNegative());
@@ -236,7 +238,7 @@ void VisitConfig(V2Config& c, V&& v) {
   v("scan_every_rad", c.scan_every_rad, "...or this much turning [rad]", AtLeast(0.05));
   v.Section("view", c.view);
   v("reject_below", c.reject_below, "a view showing a gap with P(TR) below this rejects it; up to a TR label: stand before it", Fraction());
-  v("complete_min_unknown_m2", c.complete_min_unknown_m2, "complete when no reachable frontier has this much never-seen space behind it [m^2]", NonNegative());
+  v("complete_min_unknown_m2", c.complete_min_unknown_m2, "complete when no reachable frontier, nor unreachable TR, has this much never-seen space behind it [m^2]", NonNegative());
   v("max_frontier_resumes", c.max_frontier_resumes, "every TR visited: explore on from a reachable frontier at most this many times", NonNegative());
   v("stall_time_s", c.stall_time_s, "nothing new seen and nothing decided for this long ends the run as stalled [s]", Positive());
   v("progress_timeout_s", c.progress_timeout_s, "no progress towards a goal for this long: give it up [s]", Positive());

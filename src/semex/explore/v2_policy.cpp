@@ -150,12 +150,16 @@ ExploreResult V2Policy::Run() {
       continue;
     }
     if (ResumeAtFrontier(&construct, &node)) continue;
-    // A verified TR the robot found no way to leaves its far side unexplored: the run did not
-    // see everything it knows of, and says so (stalled) rather than complete.
-    const auto unreachable = std::count_if(s_.result.map.trs.begin(), s_.result.map.trs.end(),
-                                           [](const map::TransitionRegion& t) { return t.status == map::TrStatus::kUnreachable; });
-    if (unreachable > 0) {
-      s_.Log(std::to_string(unreachable) + " TRs unreachable: the run ends stalled, not complete");
+    // A verified TR the robot found no way to, with space never seen behind it, leaves that
+    // space unexplored: the run did not see everything it knows of, and says so (stalled)
+    // rather than complete. One whose far side the laser has already seen hides nothing (a
+    // door into a room seen whole through another, a false TR before a cupboard).
+    RefreshGrid();
+    const auto unexplored = std::count_if(s_.result.map.trs.begin(), s_.result.map.trs.end(), [this](const map::TransitionRegion& t) {
+      return t.status == map::TrStatus::kUnreachable && UnseenBehind(t) >= s_.cfg.v2.complete_min_unknown_m2;
+    });
+    if (unexplored > 0) {
+      s_.Log(std::to_string(unexplored) + " unreachable TRs with space never seen behind them: the run ends stalled, not complete");
       ended_ = Termination::kStalled;
       break;
     }
@@ -243,7 +247,9 @@ void V2Policy::ExploreConstruct(int construct, int* node) {
   // it, from its middle, and sees those only edge-on, too obliquely to find them as gaps.
   while (!Ended()) {
     // A corridor (its label revised to one included) is driven along its axis once.
-    if (IsCorridor(s_.result.map.FindConstruct(construct)->label) && corridor_driven_.insert(construct).second) corridor_.Explore(construct, node);
+    if (s_.cfg.v2.corridor_ends && IsCorridor(s_.result.map.FindConstruct(construct)->label) && corridor_driven_.insert(construct).second) {
+      corridor_.Explore(construct, node);
+    }
     RefreshGrid();
     AdoptSeenThrough(construct);
     StrikeOpenFloor(construct);
