@@ -4,11 +4,11 @@
 #include <benchmark/benchmark.h>
 
 #include "semex/geometry/random.hpp"
+#include "semex/grid/grid_planning.hpp"
 #include "semex/sim/camera.hpp"
 #include "semex/sim/laser.hpp"
 #include "semex/sim/sim_robot.hpp"
 #include "semex/slam/scan_matcher.hpp"
-#include "semex/world/grid_planning.hpp"
 #include "semex/world/load.hpp"
 
 namespace {
@@ -105,8 +105,8 @@ BENCHMARK(BM_LikelihoodFieldInsertScan)->Unit(benchmark::kMicrosecond);
 // reachable from the start (1.4 M) before it fails; the flood from the goal ends it after
 // the pocket's cells. The reachable plan beside it, around a 40 m wall, for scale.
 void BM_PlanToAPocket(benchmark::State& state) {
-  using semex::world::Cell;
-  semex::world::OccupancyGrid g(1200, 1200, 0.05, {0, 0}, Cell::kUnknown);
+  using semex::grid::Cell;
+  semex::grid::OccupancyGrid g(1200, 1200, 0.05, {0, 0}, Cell::kUnknown);
   for (int i = 0; i < 40; ++i) {
     g.set(800 + i, 800, Cell::kOccupied);
     g.set(800 + i, 839, Cell::kOccupied);
@@ -114,10 +114,10 @@ void BM_PlanToAPocket(benchmark::State& state) {
     g.set(839, 800 + i, Cell::kOccupied);
   }
   for (int i = 100; i < 900; ++i) g.set(400, i, Cell::kOccupied);
-  semex::world::PlannerConfig pc;
+  semex::grid::PlannerConfig pc;
   pc.unknown_is_free = true;
-  const semex::world::GridPlanner planner(g, pc);
-  semex::world::PlanWorkspace workspace;
+  const semex::grid::GridPlanner planner(g, pc);
+  semex::grid::PlanWorkspace workspace;
   const bool reachable = state.range(0) != 0;
   const Eigen::Vector2d start(2, 30), goal = reachable ? Eigen::Vector2d(30, 30) : Eigen::Vector2d(41, 41);
   for (auto _ : state) {

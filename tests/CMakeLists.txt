@@ -17,9 +17,10 @@ endfunction()
 semex_add_test(geometry_tests
   SOURCES geometry/pose2_test.cpp geometry/segment2_test.cpp geometry/gaussian_test.cpp geometry/random_test.cpp geometry/tour_test.cpp
   DEPS semex::geometry)
+semex_add_test(grid_tests SOURCES grid/grid_planning_test.cpp DEPS semex::grid)
 semex_add_test(world_tests
   SOURCES world/world_spec_test.cpp world/ros_map_test.cpp world/houseexpo_test.cpp world/generator_test.cpp
-          world/grid_planning_test.cpp world/shared_data_test.cpp world/builtin_worlds_test.cpp
+          world/shared_data_test.cpp world/builtin_worlds_test.cpp
   DEPS semex::world opencv_core opencv_imgcodecs)
 semex_add_test(sim_tests
   SOURCES sim/ray_grid_test.cpp sim/laser_test.cpp sim/odometry_model_test.cpp sim/controller_test.cpp

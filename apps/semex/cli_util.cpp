@@ -60,7 +60,7 @@ std::string WhereBlocked(const world::World& world, const Pose2& pose) {
   if (!world.grid.InBounds(c.x(), c.y())) return "outside the map of";
   if (!world.IsBlockedCell(c.x(), c.y())) return "";
   if (world.furniture_ids[world.grid.Index(c.x(), c.y())] != 0) return "in furniture of";
-  return world.grid.at(c.x(), c.y()) == world::Cell::kOccupied ? "in a wall of" : "in unknown space of";
+  return world.grid.at(c.x(), c.y()) == grid::Cell::kOccupied ? "in a wall of" : "in unknown space of";
 }
 
 void WarnIfBlocked(const world::World& world, const Pose2& pose, const std::string& what) {

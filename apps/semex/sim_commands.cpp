@@ -11,6 +11,7 @@
 #include "apps/semex/commands.hpp"
 #include "apps/semex/config_check.hpp"
 #include "semex/base/error.hpp"
+#include "semex/grid/grid_planning.hpp"
 #include "semex/io/config_yaml.hpp"
 #include "semex/io/files.hpp"
 #include "semex/io/image_io.hpp"
@@ -18,7 +19,6 @@
 #include "semex/io/trajectory_io.hpp"
 #include "semex/sim/sim_robot.hpp"
 #include "semex/sim/visiting_route.hpp"
-#include "semex/world/grid_planning.hpp"
 #include "semex/world/load.hpp"
 
 namespace semex::app {
@@ -54,7 +54,7 @@ void RunSimulate(const SimulateArgs& args) {
   std::string scans = "# semex scan log: SCAN stamp odom_x odom_y odom_yaw angle_min angle_increment range_min range_max n r_1..r_n\n";
   std::string stops_csv = "stop,stamp_s,true_x,true_y,true_yaw,odom_x,odom_y,odom_yaw,status,images\n";
   std::fprintf(stderr, "simulate %s: %zu stops along %.1f m\n", w.name.c_str(), stops.size(),
-               world::GridPlanner::PathLength(route));
+               grid::GridPlanner::PathLength(route));
   int failed = 0;
   for (size_t i = 0; i < stops.size(); ++i) {
     robot::MotionStatus status = robot::MotionStatus::kReached;

@@ -1,5 +1,6 @@
 add_subdirectory(base)
 add_subdirectory(geometry)
+add_subdirectory(grid)
 add_subdirectory(world)
 add_subdirectory(robot)
 add_subdirectory(sim)

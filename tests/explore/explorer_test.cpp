@@ -863,8 +863,8 @@ TEST(Remeasure, ANeighbouringOpeningInTheSameWallIsAnotherGap) {
 // A corridor 20 m long (x from 0 to 20, y from 0 to 2), seen by the laser up to 6 m from x = 4:
 // the west end wall is in view, the east end is not; a door jamb beside the robot.
 TEST(CorridorStrategy, RunsAlongTheGridAndGoesToTheNearerEndFirst) {
-  world::OccupancyGrid g(440, 60, 0.05, {-1.0, -0.5}, world::Cell::kUnknown);
-  auto fill = [&](double x0, double y0, double x1, double y1, world::Cell c) {
+  grid::OccupancyGrid g(440, 60, 0.05, {-1.0, -0.5}, grid::Cell::kUnknown);
+  auto fill = [&](double x0, double y0, double x1, double y1, grid::Cell c) {
     for (double x = x0; x < x1; x += 0.025) {
       for (double y = y0; y < y1; y += 0.025) {
         const Eigen::Vector2i i = g.WorldToCell({x, y});
@@ -872,9 +872,9 @@ TEST(CorridorStrategy, RunsAlongTheGridAndGoesToTheNearerEndFirst) {
       }
     }
   };
-  fill(0.0, 0.0, 10.0, 2.0, world::Cell::kFree);     // seen: x from 0 to 10
-  fill(-0.1, 0.0, 0.0, 2.0, world::Cell::kOccupied);  // the west end wall
-  fill(3.9, 1.05, 4.1, 1.15, world::Cell::kOccupied); // a jamb on the robot's own line, 0.1 m west
+  fill(0.0, 0.0, 10.0, 2.0, grid::Cell::kFree);     // seen: x from 0 to 10
+  fill(-0.1, 0.0, 0.0, 2.0, grid::Cell::kOccupied);  // the west end wall
+  fill(3.9, 1.05, 4.1, 1.15, grid::Cell::kOccupied); // a jamb on the robot's own line, 0.1 m west
   const Eigen::Vector2d at(4.2, 1.1);
   const CorridorRun east = CorridorRunAlong(g, at, {1, 0}, 0.3, 20.0);
   const CorridorRun west = CorridorRunAlong(g, at, {-1, 0}, 0.3, 20.0);

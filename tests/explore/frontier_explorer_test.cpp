@@ -12,11 +12,11 @@ namespace {
 // A 20 x 10 grid: free on the left half, unknown on the right, a wall row splitting the
 // boundary into two frontiers of 4 and 5 cells.
 TEST(Frontiers, ClustersFreeCellsNextToUnknown) {
-  world::OccupancyGrid g(20, 10, 0.1, Eigen::Vector2d(0, 0), world::Cell::kUnknown);
+  grid::OccupancyGrid g(20, 10, 0.1, Eigen::Vector2d(0, 0), grid::Cell::kUnknown);
   for (int y = 0; y < 10; ++y) {
-    for (int x = 0; x < 10; ++x) g.set(x, y, world::Cell::kFree);
+    for (int x = 0; x < 10; ++x) g.set(x, y, grid::Cell::kFree);
   }
-  for (int x = 0; x < 12; ++x) g.set(x, 4, world::Cell::kOccupied);
+  for (int x = 0; x < 12; ++x) g.set(x, 4, grid::Cell::kOccupied);
   const std::vector<Frontier> f = FindFrontiers(g, Eigen::Vector2d(0.05, 0.05), 1);
   ASSERT_EQ(f.size(), 2u);
   int total = 0;
@@ -31,7 +31,7 @@ TEST(Frontiers, ClustersFreeCellsNextToUnknown) {
   EXPECT_NEAR(f.front().nearest.y(), 0.05, 1e-9);
   // A size filter drops the smaller one; a fully known grid has none.
   EXPECT_EQ(FindFrontiers(g, Eigen::Vector2d(0.05, 0.05), 5).size(), 1u);
-  world::OccupancyGrid known(5, 5, 0.1, Eigen::Vector2d(0, 0), world::Cell::kFree);
+  grid::OccupancyGrid known(5, 5, 0.1, Eigen::Vector2d(0, 0), grid::Cell::kFree);
   EXPECT_TRUE(FindFrontiers(known, Eigen::Vector2d(0, 0), 1).empty());
 }
 
@@ -53,8 +53,8 @@ TEST(FrontierExplorer, ExploresTwoRoomsWithoutCollisions) {
   EXPECT_LE(robot.Now(), c.max_sim_time_s + 60.0);
   // The robot's map holds most of the world's free area.
   size_t free_world = 0, free_map = 0;
-  for (const std::uint8_t v : w.grid.cells()) free_world += v == static_cast<std::uint8_t>(world::Cell::kFree);
-  for (const std::uint8_t v : r.grid.cells()) free_map += v == static_cast<std::uint8_t>(world::Cell::kFree);
+  for (const std::uint8_t v : w.grid.cells()) free_world += v == static_cast<std::uint8_t>(grid::Cell::kFree);
+  for (const std::uint8_t v : r.grid.cells()) free_map += v == static_cast<std::uint8_t>(grid::Cell::kFree);
   const double area_world = free_world * w.grid.resolution() * w.grid.resolution();
   const double area_map = free_map * r.grid.resolution() * r.grid.resolution();
   EXPECT_GT(area_map, 0.8 * area_world) << area_map << " of " << area_world << " m^2";

@@ -12,8 +12,8 @@
 namespace semex::map {
 namespace {
 
-using world::Cell;
-using world::OccupancyGrid;
+using grid::Cell;
+using grid::OccupancyGrid;
 
 constexpr double kRes = 0.05;
 

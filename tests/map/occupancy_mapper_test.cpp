@@ -28,17 +28,17 @@ TEST(OccupancyMapper, ScansFromAFewPosesMapTheRoom) {
                          Pose2(5, 5, -M_PI / 2), Pose2(5, 1, -M_PI / 2), Pose2(5, 5, M_PI / 2)}) {
     mapper.Integrate(sim::SimulateScan(grid, p, sim::LaserConfig{}, nullptr), p);
   }
-  const world::OccupancyGrid g = mapper.Grid();
+  const grid::OccupancyGrid g = mapper.Grid();
   auto cell = [&](double x, double y) {
     const Eigen::Vector2i c = g.WorldToCell({x, y});
-    return g.InBounds(c.x(), c.y()) ? g.at(c.x(), c.y()) : world::Cell::kUnknown;
+    return g.InBounds(c.x(), c.y()) ? g.at(c.x(), c.y()) : grid::Cell::kUnknown;
   };
-  EXPECT_EQ(cell(2, 3), world::Cell::kFree);
-  EXPECT_EQ(cell(8.5, 1.5), world::Cell::kFree);
-  EXPECT_EQ(cell(9.98, 3), world::Cell::kOccupied);   // east wall face
-  EXPECT_EQ(cell(4.52, 3), world::Cell::kOccupied);   // cabinet face
-  EXPECT_EQ(cell(5.0, 3.0), world::Cell::kUnknown);   // inside the cabinet: never seen
-  EXPECT_EQ(cell(12, 3), world::Cell::kUnknown);      // outside the building
+  EXPECT_EQ(cell(2, 3), grid::Cell::kFree);
+  EXPECT_EQ(cell(8.5, 1.5), grid::Cell::kFree);
+  EXPECT_EQ(cell(9.98, 3), grid::Cell::kOccupied);   // east wall face
+  EXPECT_EQ(cell(4.52, 3), grid::Cell::kOccupied);   // cabinet face
+  EXPECT_EQ(cell(5.0, 3.0), grid::Cell::kUnknown);   // inside the cabinet: never seen
+  EXPECT_EQ(cell(12, 3), grid::Cell::kUnknown);      // outside the building
   // Free area close to the room's free area (60 m^2 minus walls and the cabinet).
   EXPECT_GT(mapper.FreeArea(), 45.0);
   EXPECT_LT(mapper.FreeArea(), 59.0);
@@ -56,19 +56,19 @@ TEST(OccupancyMapper, TheRobotsFootprintIsFree) {
     const Pose2 laser = Pose2(robot.x(), robot.y(), yaw) * Pose2(0.1, 0.0, 0.0);
     mapper.Integrate(sim::SimulateScan(grid, laser, sim::LaserConfig{}, nullptr), laser);
   }
-  auto cell = [&](const world::OccupancyGrid& g, double x, double y) {
+  auto cell = [&](const grid::OccupancyGrid& g, double x, double y) {
     const Eigen::Vector2i c = g.WorldToCell({x, y});
-    return g.InBounds(c.x(), c.y()) ? g.at(c.x(), c.y()) : world::Cell::kUnknown;
+    return g.InBounds(c.x(), c.y()) ? g.at(c.x(), c.y()) : grid::Cell::kUnknown;
   };
-  const world::OccupancyGrid before = mapper.Grid();
+  const grid::OccupancyGrid before = mapper.Grid();
   int unknown_under = 0;
-  for (double y = 2.8; y <= 3.2; y += 0.05) unknown_under += cell(before, 2.5, y) == world::Cell::kUnknown;
+  for (double y = 2.8; y <= 3.2; y += 0.05) unknown_under += cell(before, 2.5, y) == grid::Cell::kUnknown;
   EXPECT_GT(unknown_under, 3);
   mapper.ClearFootprint(robot.translation(), 0.25);
-  const world::OccupancyGrid after = mapper.Grid();
-  for (double y = 2.8; y <= 3.2; y += 0.05) EXPECT_EQ(cell(after, 2.5, y), world::Cell::kFree) << y;
+  const grid::OccupancyGrid after = mapper.Grid();
+  for (double y = 2.8; y <= 3.2; y += 0.05) EXPECT_EQ(cell(after, 2.5, y), grid::Cell::kFree) << y;
   EXPECT_EQ(cell(after, 2.5, 3.6), cell(before, 2.5, 3.6));  // outside the disc: as it was
-  EXPECT_EQ(cell(after, 0.07, 3.0), world::Cell::kOccupied);  // west wall face
+  EXPECT_EQ(cell(after, 0.07, 3.0), grid::Cell::kOccupied);  // west wall face
 }
 
 TEST(OccupancyMapper, BeamsWithoutReturnClearAndTheGridGrows) {
@@ -94,7 +94,7 @@ TEST(OccupancyMapper, TheGridGrowsWhereTheRobotGoes) {
   s.ranges.assign(361, 5.0f);
   OccupancyMapper mapper;
   for (double x = 0; x <= 100.0; x += 1.0) mapper.Integrate(s, Pose2(x, 0, 0));
-  const world::OccupancyGrid g = mapper.Grid();
+  const grid::OccupancyGrid g = mapper.Grid();
   const double width_m = g.width() * g.resolution(), height_m = g.height() * g.resolution();
   EXPECT_GT(width_m, 120.0);   // 100 m driven and 10 m of reach either end
   EXPECT_LT(width_m, 1.5 * 120.0);

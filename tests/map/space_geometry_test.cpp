@@ -7,8 +7,8 @@
 namespace semex::map {
 namespace {
 
-using world::Cell;
-using world::OccupancyGrid;
+using grid::Cell;
+using grid::OccupancyGrid;
 
 // A grid of walls with the free rectangles given (in cells) carved out, 0.1 m cells.
 OccupancyGrid Carved(int w, int h, const std::vector<Eigen::Vector4i>& free_boxes) {

@@ -36,10 +36,10 @@ TEST(RosMap, LoadsTrinaryWithOriginAndFlip) {
   EXPECT_EQ(w.grid.height(), 20);
   EXPECT_NEAR(w.grid.resolution(), 0.1, 1e-12);
   EXPECT_EIGEN_NEAR(w.grid.origin(), Eigen::Vector2d(-1.0, -2.0), 1e-12);
-  EXPECT_EQ(w.grid.at(0, 0), Cell::kOccupied);
-  EXPECT_EQ(w.grid.at(5, 5), Cell::kFree);
+  EXPECT_EQ(w.grid.at(0, 0), grid::Cell::kOccupied);
+  EXPECT_EQ(w.grid.at(5, 5), grid::Cell::kFree);
   // Image row 5, col 5 is grid row 20 - 1 - 5 = 14.
-  EXPECT_EQ(w.grid.at(5, 14), Cell::kUnknown);
+  EXPECT_EQ(w.grid.at(5, 14), grid::Cell::kUnknown);
 }
 
 TEST(RosMap, NegateInvertsMeaning) {
@@ -48,8 +48,8 @@ TEST(RosMap, NegateInvertsMeaning) {
   cv::imwrite(dir / "n.png", img);
   WriteText(dir / "n.yaml", "image: n.png\nresolution: 0.05\norigin: [0, 0, 0]\nnegate: 1\n");
   const World w = LoadWorld(dir / "n.yaml");
-  EXPECT_EQ(w.grid.at(0, 0), Cell::kOccupied);
-  EXPECT_EQ(w.grid.at(5, 5), Cell::kFree);
+  EXPECT_EQ(w.grid.at(0, 0), grid::Cell::kOccupied);
+  EXPECT_EQ(w.grid.at(5, 5), grid::Cell::kFree);
 }
 
 TEST(RosMap, SemanticsWithInferredDoor) {
@@ -127,7 +127,7 @@ TEST(MapImage, BareImageUsesRosThresholds) {
   opts.resolution = 0.1;
   const World w = LoadWorld(dir / "plain.png", opts);
   EXPECT_NEAR(w.grid.resolution(), 0.1, 1e-12);
-  EXPECT_EQ(w.grid.at(5, 5), Cell::kFree);
+  EXPECT_EQ(w.grid.at(5, 5), grid::Cell::kFree);
   EXPECT_TRUE(w.regions.empty());
 }
 

@@ -68,8 +68,8 @@ TEST(SharedData, WillowGarageOccupancyOnly) {
   EXPECT_EQ(w.grid.height(), 945);
   size_t free = 0, unknown = 0;
   for (const auto c : w.grid.cells()) {
-    free += c == static_cast<std::uint8_t>(Cell::kFree);
-    unknown += c == static_cast<std::uint8_t>(Cell::kUnknown);
+    free += c == static_cast<std::uint8_t>(grid::Cell::kFree);
+    unknown += c == static_cast<std::uint8_t>(grid::Cell::kUnknown);
   }
   EXPECT_NEAR(static_cast<double>(free) / w.grid.cells().size(), 0.47, 0.03);
   // The README's 52 % counts grey 205 alone; ROS thresholds also leave a few edited greys unknown.

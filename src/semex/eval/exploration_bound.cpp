@@ -23,7 +23,7 @@ struct Lattice {
   int Index(int i, int j) const { return j * width + i; }
 };
 
-Lattice MakeLattice(const world::OccupancyGrid& g, double cell_m) {
+Lattice MakeLattice(const grid::OccupancyGrid& g, double cell_m) {
   Lattice l;
   l.factor = std::max(1, static_cast<int>(std::lround(cell_m / g.resolution())));
   l.width = (g.width() + l.factor - 1) / l.factor;
@@ -72,7 +72,7 @@ int CountNew(const Bits& seen, const Bits& covered) {
 }  // namespace
 
 ExplorationBound ComputeExplorationBound(const world::World& w, const Eigen::Vector2d& start, const ExplorationBoundConfig& c) {
-  const world::OccupancyGrid& g = w.grid;
+  const grid::OccupancyGrid& g = w.grid;
   const std::vector<std::uint8_t> target = world::ReachableMask(w, start, 1e-3);
   const std::vector<std::uint8_t> fits = world::ReachableMask(w, start, c.robot_radius_m);
   if (std::none_of(fits.begin(), fits.end(), [](std::uint8_t v) { return v != 0; })) {

@@ -14,7 +14,7 @@ namespace semex::eval {
 namespace {
 
 robot::Image CoveragePicture(const world::World& w, const std::vector<std::uint8_t>& reach, const std::vector<std::uint8_t>& seen) {
-  const world::OccupancyGrid& g = w.grid;
+  const grid::OccupancyGrid& g = w.grid;
   robot::Image im;
   im.width = g.width();
   im.height = g.height();
@@ -23,7 +23,7 @@ robot::Image CoveragePicture(const world::World& w, const std::vector<std::uint8
     for (int x = 0; x < g.width(); ++x) {
       const size_t i = g.Index(x, y);
       std::array<std::uint8_t, 3> c{160, 160, 160};
-      if (g.at(x, y) == world::Cell::kOccupied) c = {0, 0, 0};
+      if (g.at(x, y) == grid::Cell::kOccupied) c = {0, 0, 0};
       else if (w.furniture_ids[i] != 0) c = {150, 100, 60};
       else if (reach[i] != 0) c = seen[i] != 0 ? std::array<std::uint8_t, 3>{255, 255, 255} : std::array<std::uint8_t, 3>{230, 30, 30};
       const size_t o = 3 * (static_cast<size_t>(g.height() - 1 - y) * static_cast<size_t>(g.width()) + static_cast<size_t>(x));
@@ -60,7 +60,7 @@ CoverageFigures Coverage(const world::World& w, const sim::RayGrid& grid, const 
   for (const std::uint8_t r : reach) total += r != 0;
   if (total == 0) return f;
   std::vector<std::uint8_t> seen(reach.size(), 0);
-  const world::OccupancyGrid& g = w.grid;
+  const grid::OccupancyGrid& g = w.grid;
   double path = 0.0;
   std::optional<Eigen::Vector2d> last_cast;
   for (size_t k = 0; k < traj.size(); ++k) {

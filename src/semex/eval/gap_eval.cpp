@@ -7,25 +7,25 @@
 #include <set>
 
 #include "semex/geometry/random.hpp"
+#include "semex/grid/grid_planning.hpp"
 #include "semex/sim/visiting_route.hpp"
-#include "semex/world/grid_planning.hpp"
 
 namespace semex::eval {
 namespace {
 
 // Obstacles plus everything outside the region: the drive stays in its construct.
-world::OccupancyGrid RegionGrid(const world::World& w, int region_id) {
-  world::OccupancyGrid g = sim::ObstacleGrid(w);
+grid::OccupancyGrid RegionGrid(const world::World& w, int region_id) {
+  grid::OccupancyGrid g = sim::ObstacleGrid(w);
   for (int iy = 0; iy < g.height(); ++iy) {
     for (int ix = 0; ix < g.width(); ++ix) {
-      if (w.RegionAtCell(ix, iy) != region_id && g.at(ix, iy) == world::Cell::kFree) g.set(ix, iy, world::Cell::kOccupied);
+      if (w.RegionAtCell(ix, iy) != region_id && g.at(ix, iy) == grid::Cell::kFree) g.set(ix, iy, grid::Cell::kOccupied);
     }
   }
   return g;
 }
 
 GapRunResult RunOnce(const world::World& w, const world::Region& region, int run, const GapEvalConfig& config,
-                     const world::GridPlanner& planner, const std::vector<Eigen::Vector2d>& grid_points) {
+                     const grid::GridPlanner& planner, const std::vector<Eigen::Vector2d>& grid_points) {
   GapRunResult res;
   res.region_id = region.id;
   res.run = run;
@@ -45,7 +45,7 @@ GapRunResult RunOnce(const world::World& w, const world::Region& region, int run
   std::vector<Eigen::Vector2d> route{start};
   std::vector<bool> is_target{true};  // look around (turn once) at every grid target
   Eigen::Vector2d here = start;
-  world::PlanWorkspace workspace;
+  grid::PlanWorkspace workspace;
   while (!todo.empty()) {
     size_t best = 0;
     for (size_t i = 1; i < todo.size(); ++i) {
@@ -145,12 +145,12 @@ GapEvalReport EvaluateGaps(const world::World& world, const GapEvalConfig& confi
     c.label = region.label;
     c.region_id = region.id;
     c.true_trs = static_cast<int>(world.DoorsOf(region.id).size());
-    world::PlannerConfig pc;
+    grid::PlannerConfig pc;
     pc.robot_radius_m = config.sim.radius_m + 0.1;
-    const world::GridPlanner planner(RegionGrid(world, region.id), pc);
+    const grid::GridPlanner planner(RegionGrid(world, region.id), pc);
     // Drive targets: in every block of spacing x spacing, the region's most open cell.
     std::vector<Eigen::Vector2d> points;
-    const world::OccupancyGrid& g = world.grid;
+    const grid::OccupancyGrid& g = world.grid;
     const int step = std::max(1, static_cast<int>(std::lround(config.waypoint_spacing_m / g.resolution())));
     for (int by = 0; by < g.height(); by += step) {
       for (int bx = 0; bx < g.width(); bx += step) {

@@ -77,7 +77,7 @@ std::vector<LabeledView> GeneratePlaceDataset(const std::vector<const world::Wor
     Rng rng(MixSeed(c.seed, wi + 1));
     // Cells per region that admit a camera.
     std::map<int, std::vector<Eigen::Vector2d>> cells;
-    const world::OccupancyGrid& g = w.grid;
+    const grid::OccupancyGrid& g = w.grid;
     for (int iy = 0; iy < g.height(); iy += 2) {
       for (int ix = 0; ix < g.width(); ix += 2) {
         const int r = w.RegionAtCell(ix, iy);

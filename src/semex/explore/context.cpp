@@ -124,7 +124,7 @@ void Context::ReviseLabel(int construct, int node) {
   map::Construct& c = *result.map.FindConstruct(construct);
   std::vector<Eigen::Vector2d> seeds;
   for (const int id : c.nodes) seeds.push_back(OdomPose(id).translation());
-  const world::OccupancyGrid confined = gaps.WithLines(mapper.SeenGrid(), true, motion.trail());
+  const grid::OccupancyGrid confined = gaps.WithLines(mapper.SeenGrid(), true, motion.trail());
   std::vector<Segment2> openings;
   for (size_t k = 0; k < gaps.size(); ++k) {
     if (!gaps.rejected(k) && !gaps.open_floor(k)) openings.push_back(gaps.best(k).endpoints);

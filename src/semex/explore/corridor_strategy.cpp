@@ -7,7 +7,7 @@
 #include <cmath>
 
 namespace semex::explore {
-CorridorRun CorridorRunAlong(const world::OccupancyGrid& grid, const Eigen::Vector2d& from, const Eigen::Vector2d& dir,
+CorridorRun CorridorRunAlong(const grid::OccupancyGrid& grid, const Eigen::Vector2d& from, const Eigen::Vector2d& dir,
                              double lateral_m, double max_m) {
   const Eigen::Vector2d u = dir.normalized();
   const Eigen::Vector2d side(-u.y(), u.x());
@@ -17,9 +17,9 @@ CorridorRun CorridorRunAlong(const world::OccupancyGrid& grid, const Eigen::Vect
     CorridorRun run{max_m, false};
     for (double t = 0.0; t < max_m; t += step) {
       const Eigen::Vector2i c = grid.WorldToCell(from + offset * side + t * u);
-      const world::Cell cell = grid.InBounds(c.x(), c.y()) ? grid.at(c.x(), c.y()) : world::Cell::kUnknown;
-      if (cell == world::Cell::kFree) continue;
-      run = {t, cell == world::Cell::kOccupied};
+      const grid::Cell cell = grid.InBounds(c.x(), c.y()) ? grid.at(c.x(), c.y()) : grid::Cell::kUnknown;
+      if (cell == grid::Cell::kFree) continue;
+      run = {t, cell == grid::Cell::kOccupied};
       break;
     }
     if (run.distance_m > best.distance_m) best = run;
@@ -54,7 +54,7 @@ void CorridorStrategy::Explore(int construct, int* node) {
   const Pose2 T0 = s_.motion.Pose();
   Eigen::Vector2d axis = Axis({std::cos(T0.yaw()), std::sin(T0.yaw())}, true);
   if (s_.cfg.corridor.nearer_end_first) {
-    const world::OccupancyGrid g = s_.mapper.SeenGrid();
+    const grid::OccupancyGrid g = s_.mapper.SeenGrid();
     const double reach = 2.0 * s_.robot.Info().laser_range_max_m;
     const CorridorRun ahead = CorridorRunAlong(g, T0.translation(), axis, 0.3, reach);
     const CorridorRun behind = CorridorRunAlong(g, T0.translation(), -axis, 0.3, reach);

@@ -14,10 +14,10 @@ namespace semex::explore {
 namespace {
 
 // Whether the straight line a -> b crosses no occupied cell of `g` (unknown cells pass).
-bool NoWallBetween(const world::OccupancyGrid& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+bool NoWallBetween(const grid::OccupancyGrid& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const int n = static_cast<int>(std::ceil((b - a).norm() / (0.5 * g.resolution()))) + 1;
   for (int i = 0; i <= n; ++i) {
-    if (g.Is(a + (b - a) * (static_cast<double>(i) / n), world::Cell::kOccupied)) return false;
+    if (g.Is(a + (b - a) * (static_cast<double>(i) / n), grid::Cell::kOccupied)) return false;
   }
   return true;
 }
@@ -162,7 +162,7 @@ bool Crossing::Cross(map::TransitionRegion* tr, int* construct, int* node) {
 int Crossing::KnownConstructAt(const Eigen::Vector2d& p, int except) const {
   int best = -1;
   double best_d = s_.cfg.cross.reenter_radius_m;
-  std::optional<world::OccupancyGrid> seen;  // only when a node is near
+  std::optional<grid::OccupancyGrid> seen;  // only when a node is near
   for (const map::ImageNode& n : s_.result.map.nodes) {
     if (n.construct == except || !explored_.count(n.construct)) continue;
     const double d = (n.T_odom_node.translation() - p).norm();

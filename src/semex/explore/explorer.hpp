@@ -13,12 +13,12 @@
 
 #include "semex/base/config.hpp"
 #include "semex/explore/explorer_config.hpp"
+#include "semex/grid/occupancy_grid.hpp"
 #include "semex/map/hybrid_map.hpp"
 #include "semex/perception/gaps.hpp"
 #include "semex/perception/place_classifier.hpp"
 #include "semex/robot/robot.hpp"
 #include "semex/slam/pose_graph.hpp"
-#include "semex/world/occupancy_grid.hpp"
 
 namespace semex::explore {
 
@@ -88,7 +88,7 @@ struct CorridorRun {
   double distance_m = 0.0;
   bool end_seen = false;
 };
-CorridorRun CorridorRunAlong(const world::OccupancyGrid& grid, const Eigen::Vector2d& from, const Eigen::Vector2d& dir,
+CorridorRun CorridorRunAlong(const grid::OccupancyGrid& grid, const Eigen::Vector2d& from, const Eigen::Vector2d& dir,
                              double lateral_m, double max_m);
 /// Whether the corridor strategy's first leg should go along -dir rather than +dir: covering
 /// a corridor from a point inside it costs 2 x near + far going to the nearer end first and

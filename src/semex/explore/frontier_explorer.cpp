@@ -6,16 +6,16 @@
 #include <optional>
 #include <string>
 
-#include "semex/world/grid_planning.hpp"
+#include "semex/grid/grid_planning.hpp"
 
 namespace semex::explore {
 namespace {
 
-bool IsFrontierCell(const world::OccupancyGrid& g, int x, int y) {
-  if (g.at(x, y) != world::Cell::kFree) return false;
+bool IsFrontierCell(const grid::OccupancyGrid& g, int x, int y) {
+  if (g.at(x, y) != grid::Cell::kFree) return false;
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
-      if ((dx || dy) && g.InBounds(x + dx, y + dy) && g.at(x + dx, y + dy) == world::Cell::kUnknown) return true;
+      if ((dx || dy) && g.InBounds(x + dx, y + dy) && g.at(x + dx, y + dy) == grid::Cell::kUnknown) return true;
     }
   }
   return false;
@@ -45,7 +45,7 @@ std::pair<std::vector<Eigen::Vector2d>, std::vector<Eigen::Vector2d>> Split(cons
 
 }  // namespace
 
-std::vector<Frontier> FindFrontiers(const world::OccupancyGrid& g, const Eigen::Vector2d& robot, int min_cells) {
+std::vector<Frontier> FindFrontiers(const grid::OccupancyGrid& g, const Eigen::Vector2d& robot, int min_cells) {
   std::vector<Frontier> out;
   std::vector<std::uint8_t> seen(static_cast<size_t>(g.width()) * static_cast<size_t>(g.height()), 0);
   std::vector<Eigen::Vector2i> stack, cells;
@@ -115,16 +115,16 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
   drive(robot.Turn(M_PI));
   drive(robot.Turn(M_PI));
 
-  world::PlannerConfig pc;
+  grid::PlannerConfig pc;
   pc.robot_radius_m = info.radius_m + config.robot_margin_m;
   pc.unknown_is_free = config.plan_through_unknown;
   // Clearance only matters up to the preferred clearance: with that limit the planner is
   // updated around what the last leg's scans changed instead of rebuilt over the whole map
   // (explore_lite's costmap is updated the same way), which was most of this baseline's time.
   pc.max_clearance_m = pc.PlanningClearance();
-  std::optional<world::GridPlanner> planner;
+  std::optional<grid::GridPlanner> planner;
   const int min_cells = static_cast<int>(std::ceil(config.min_frontier_size_m / config.mapper.resolution));
-  world::PlanWorkspace workspace;
+  grid::PlanWorkspace workspace;
   std::vector<Eigen::Vector2d> rest;  ///< the path to the current goal beyond the last leg
   std::vector<Eigen::Vector2d> blacklist;
   auto add_to_blacklist = [&](const Eigen::Vector2d& p, const std::string& why) {
@@ -166,7 +166,7 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
       break;
     }
     const Eigen::Vector2d here = robot.GetOdometry().T_odom_robot.translation();
-    const world::OccupancyGrid grid = mapper.SeenGrid();
+    const grid::OccupancyGrid grid = mapper.SeenGrid();
     std::vector<Frontier> frontiers = FindFrontiers(grid, here, min_cells);
     if (planner) {
       planner->Update(grid);
@@ -235,7 +235,7 @@ FrontierResult ExploreFrontiers(robot::Robot& robot, const FrontierConfig& confi
                            " at t " + std::to_string(robot.Now()));
       if (progress) progress(result.goals, robot.Now());
     }
-    const double remaining = world::GridPlanner::PathLength(*path);
+    const double remaining = grid::GridPlanner::PathLength(*path);
     if (remaining < best_distance - 0.1) {
       best_distance = remaining;
       last_progress_s = robot.Now();

@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "semex/base/config.hpp"
+#include "semex/grid/occupancy_grid.hpp"
 #include "semex/map/occupancy_mapper.hpp"
 #include "semex/robot/robot.hpp"
-#include "semex/world/occupancy_grid.hpp"
 
 namespace semex::explore {
 
@@ -61,14 +61,14 @@ struct Frontier {
 };
 
 /// Frontiers of `grid` with at least `min_cells` cells, 8-connected.
-std::vector<Frontier> FindFrontiers(const world::OccupancyGrid& grid, const Eigen::Vector2d& robot, int min_cells);
+std::vector<Frontier> FindFrontiers(const grid::OccupancyGrid& grid, const Eigen::Vector2d& robot, int min_cells);
 
 struct FrontierResult {
   std::string terminated;      ///< no_frontiers, time_budget, goal_budget, stalled (1000 rounds without the clock moving)
   int goals = 0;               ///< goals driven to
   int blacklisted = 0;
   double path_length_m = 0.0;  ///< by odometry
-  world::OccupancyGrid grid;   ///< the robot's final map (odometry frame)
+  grid::OccupancyGrid grid;   ///< the robot's final map (odometry frame)
   std::vector<std::string> log;
 };
 

@@ -13,8 +13,8 @@ namespace semex::explore {
 namespace {
 
 // Whether the unknown cells 4-connected to `seed` (unknown itself) number at least `cells`.
-bool UnknownReaches(const world::OccupancyGrid& g, const Eigen::Vector2i& seed, size_t cells) {
-  if (!g.InBounds(seed.x(), seed.y()) || g.at(seed.x(), seed.y()) != world::Cell::kUnknown) return false;
+bool UnknownReaches(const grid::OccupancyGrid& g, const Eigen::Vector2i& seed, size_t cells) {
+  if (!g.InBounds(seed.x(), seed.y()) || g.at(seed.x(), seed.y()) != grid::Cell::kUnknown) return false;
   std::set<std::pair<int, int>> seen{{seed.x(), seed.y()}};
   std::vector<Eigen::Vector2i> todo{seed};
   while (!todo.empty() && seen.size() < cells) {
@@ -24,7 +24,7 @@ bool UnknownReaches(const world::OccupancyGrid& g, const Eigen::Vector2i& seed, 
       const Eigen::Vector2i n = c + d;
       // The grid's border is no wall: beyond it lies more never seen space.
       if (!g.InBounds(n.x(), n.y())) return true;
-      if (g.at(n.x(), n.y()) == world::Cell::kUnknown && seen.insert({n.x(), n.y()}).second) todo.push_back(n);
+      if (g.at(n.x(), n.y()) == grid::Cell::kUnknown && seen.insert({n.x(), n.y()}).second) todo.push_back(n);
     }
   }
   return seen.size() >= cells;
@@ -47,17 +47,17 @@ bool LaserSaw(const map::NodeScan& s, const Pose2& T_odom_robot, const Eigen::Ve
 
 namespace internal {
 
-world::OccupancyGrid FrontierSearch::FillSpecks(world::OccupancyGrid g) {
+grid::OccupancyGrid FrontierSearch::FillSpecks(grid::OccupancyGrid g) {
   for (int pass = 0; pass < 2; ++pass) {
-    world::OccupancyGrid out = g;
+    grid::OccupancyGrid out = g;
     for (int y = 1; y + 1 < g.height(); ++y) {
       for (int x = 1; x + 1 < g.width(); ++x) {
-        if (g.at(x, y) != world::Cell::kUnknown) continue;
+        if (g.at(x, y) != grid::Cell::kUnknown) continue;
         int free = 0;
         for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) free += g.at(x + dx, y + dy) == world::Cell::kFree;
+          for (int dx = -1; dx <= 1; ++dx) free += g.at(x + dx, y + dy) == grid::Cell::kFree;
         }
-        if (free >= 5) out.set(x, y, world::Cell::kFree);
+        if (free >= 5) out.set(x, y, grid::Cell::kFree);
       }
     }
     g = std::move(out);
@@ -65,7 +65,7 @@ world::OccupancyGrid FrontierSearch::FillSpecks(world::OccupancyGrid g) {
   return g;
 }
 
-bool FrontierSearch::WideAlong(const world::GridPlanner& planner, const std::vector<Eigen::Vector2d>& path, double half_width) {
+bool FrontierSearch::WideAlong(const grid::GridPlanner& planner, const std::vector<Eigen::Vector2d>& path, double half_width) {
   double along = 0.0;
   for (size_t i = 1; i < path.size(); ++i) {
     const Eigen::Vector2d step = path[i] - path[i - 1];
@@ -84,15 +84,15 @@ bool FrontierSearch::WideAlong(const world::GridPlanner& planner, const std::vec
   return true;
 }
 
-bool FrontierSearch::UnseenBehind(const world::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, double min_m2) {
+bool FrontierSearch::UnseenBehind(const grid::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, double min_m2) {
   for (int k = 1; k <= 10; ++k) {
     const Eigen::Vector2d p = edge + 0.1 * k * dir;
-    if (g.Is(p, world::Cell::kUnknown)) return UnknownReaches(g, g.WorldToCell(p), static_cast<size_t>(min_m2 / (g.resolution() * g.resolution())));
+    if (g.Is(p, grid::Cell::kUnknown)) return UnknownReaches(g, g.WorldToCell(p), static_cast<size_t>(min_m2 / (g.resolution() * g.resolution())));
   }
   return false;
 }
 
-int FrontierSearch::CellsAlong(const world::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, world::Cell cell) {
+int FrontierSearch::CellsAlong(const grid::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, grid::Cell cell) {
   int n = 0;
   for (int k = 1; k <= 10; ++k) n += g.Is(edge + 0.1 * k * dir, cell);
   return n;
@@ -113,18 +113,18 @@ bool FrontierSearch::NodeSawWithin(const Eigen::Vector2d& p, double radius) cons
 
 std::optional<FrontierSearch::Start> FrontierSearch::Reachable(const std::vector<Eigen::Vector2d>& tried, const Query& q) {
   // Seen cells are known (walls hit and missed in turn stay walls, not unknown).
-  const world::OccupancyGrid g = s_.gaps.WithLines(s_.mapper.SeenGrid(), q.confined, s_.motion.trail());
+  const grid::OccupancyGrid g = s_.gaps.WithLines(s_.mapper.SeenGrid(), q.confined, s_.motion.trail());
   const Eigen::Vector2d here = s_.motion.Position();
   const int min_cells = static_cast<int>(std::ceil(q.min_m / g.resolution()));
   std::vector<Frontier> frontiers = FindFrontiers(g, here, min_cells);
   std::sort(frontiers.begin(), frontiers.end(),
             [&](const Frontier& a, const Frontier& b) { return (a.nearest - here).norm() < (b.nearest - here).norm(); });
   // Plans through unknown; its clearance is the distance to the nearest wall seen.
-  const world::GridPlanner open(g, s_.nav.OpenConfig());
+  const grid::GridPlanner open(g, s_.nav.OpenConfig());
   // Plans on everything seen (a cell one beam crossed, at the end of its range, is free
   // here; the explorer's planner waits for more evidence): the way to the branch.
   // Never-seen specks in the free space (between beams at the end of their range) filled.
-  const world::GridPlanner seen(FillSpecks(g), s_.nav.Config());
+  const grid::GridPlanner seen(FillSpecks(g), s_.nav.Config());
   const double fits = s_.nav.Config().robot_radius_m;
   for (const Frontier& f : frontiers) {
     // The open end of a corridor is far from walls; a gap in a wall seen edge-on is not.
@@ -147,13 +147,13 @@ std::optional<FrontierSearch::Start> FrontierSearch::Reachable(const std::vector
         if ((p - edge).norm() > 0.3) continue;
         for (int dy = -1; dy <= 1; ++dy) {
           for (int dx = -1; dx <= 1; ++dx) {
-            if (g.Is(p + g.resolution() * Eigen::Vector2d(dx, dy), world::Cell::kUnknown)) dir += Eigen::Vector2d(dx, dy);
+            if (g.Is(p + g.resolution() * Eigen::Vector2d(dx, dy), grid::Cell::kUnknown)) dir += Eigen::Vector2d(dx, dy);
           }
         }
       }
       if (dir.norm() < 1e-9) continue;
       dir.normalize();
-      if (CellsAlong(g, edge, dir, world::Cell::kUnknown) < 6) continue;
+      if (CellsAlong(g, edge, dir, grid::Cell::kUnknown) < 6) continue;
       // A node this near saw what is there (the room strategy's rule); with
       // node_must_have_seen, only a node whose laser had the frontier in view.
       if (q.min_node_distance_m > 0.0 &&
@@ -173,12 +173,12 @@ std::optional<FrontierSearch::Start> FrontierSearch::Reachable(const std::vector
       // No path is shorter than the straight line: a start that far needs no plan.
       if (q.max_path_m > 0.0 && (*start - here).norm() > q.max_path_m) continue;
       const auto to_start = seen.Plan(here, *start, s_.nav.workspace());
-      if (!to_start || (q.max_path_m > 0.0 && world::GridPlanner::PathLength(*to_start) > q.max_path_m)) continue;
+      if (!to_start || (q.max_path_m > 0.0 && grid::GridPlanner::PathLength(*to_start) > q.max_path_m)) continue;
       // Fits into the unknown from this side: a path to 0.6 m beyond the frontier, planned
       // through unknown, no longer than the one to the start plus 2 m. A hole a grazing beam
       // left in a wall has the outside of the building behind it.
       const auto into = open.Plan(here, edge + 0.6 * dir, s_.nav.workspace());
-      if (!into || world::GridPlanner::PathLength(*into) > world::GridPlanner::PathLength(*to_start) + 2.0) continue;
+      if (!into || grid::GridPlanner::PathLength(*into) > grid::GridPlanner::PathLength(*to_start) + 2.0) continue;
       // A branch of the corridor is about as wide as the corridor all the way in; a doorway
       // (0.8-1.2 m) whose gap no scan has picked up yet is not, and what lies behind it is a
       // room, not this corridor's.
@@ -194,7 +194,7 @@ int FrontierSearch::ConstructOfSpace(const Eigen::Vector2d& p) {
   std::vector<std::pair<double, const map::ImageNode*>> near;
   for (const map::ImageNode& n : s_.result.map.nodes) near.push_back({(n.T_odom_node.translation() - p).norm(), &n});
   std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-  const world::GridPlanner confined(FillSpecks(s_.gaps.WithLines(s_.mapper.SeenGrid(), true, s_.motion.trail())), s_.nav.Config());
+  const grid::GridPlanner confined(FillSpecks(s_.gaps.WithLines(s_.mapper.SeenGrid(), true, s_.motion.trail())), s_.nav.Config());
   for (size_t i = 0; i < near.size() && i < 8; ++i) {
     if (confined.Plan(p, near[i].second->T_odom_node.translation(), s_.nav.workspace())) return near[i].second->construct;
   }

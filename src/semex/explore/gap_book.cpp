@@ -103,7 +103,7 @@ bool GapBook::Driven(size_t k, const Trail& trail) const {
   return crossed;
 }
 
-world::OccupancyGrid GapBook::WithLines(world::OccupancyGrid g, bool confined, const Trail& trail) const {
+grid::OccupancyGrid GapBook::WithLines(grid::OccupancyGrid g, bool confined, const Trail& trail) const {
   for (size_t k = 0; k < size(); ++k) {
     if (rejected(k) || open_floor(k) || (!confined && passable(k))) continue;
     if (Driven(k, trail)) continue;
@@ -113,7 +113,7 @@ world::OccupancyGrid GapBook::WithLines(world::OccupancyGrid g, bool confined, c
       const Eigen::Vector2i c = g.WorldToCell(seg.a + (seg.b - seg.a) * (static_cast<double>(i) / n));
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
-          if (g.InBounds(c.x() + dx, c.y() + dy)) g.set(c.x() + dx, c.y() + dy, world::Cell::kOccupied);
+          if (g.InBounds(c.x() + dx, c.y() + dy)) g.set(c.x() + dx, c.y() + dy, grid::Cell::kOccupied);
         }
       }
     }

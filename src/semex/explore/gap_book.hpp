@@ -12,8 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include "semex/grid/occupancy_grid.hpp"
 #include "semex/perception/gaps.hpp"
-#include "semex/world/occupancy_grid.hpp"
 
 namespace semex::explore {
 
@@ -94,7 +94,7 @@ class GapBook {
   /// `grid` with every gap line drawn as a wall, but for rejected gaps, open floor, gaps
   /// driven across, and (unless `confined`) known passages: `confined` leaves only the
   /// construct the robot is in (what lies behind a visited door is another construct's).
-  world::OccupancyGrid WithLines(world::OccupancyGrid grid, bool confined, const Trail& trail) const;
+  grid::OccupancyGrid WithLines(grid::OccupancyGrid grid, bool confined, const Trail& trail) const;
 
  private:
   perception::GapTracker tracker_;

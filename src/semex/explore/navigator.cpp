@@ -4,22 +4,22 @@
 
 namespace semex::explore {
 
-world::PlannerConfig Navigator::Config() const {
-  world::PlannerConfig pc;
+grid::PlannerConfig Navigator::Config() const {
+  grid::PlannerConfig pc;
   pc.robot_radius_m = robot_radius_m_ + 0.12;
   pc.preferred_clearance_m = 0.7;
   return pc;
 }
 
-world::GridPlanner& Navigator::Planner() {
+grid::GridPlanner& Navigator::Planner() {
   if (dirty_ || !planner_) {
-    const world::OccupancyGrid grid = gaps_.WithLines(mapper_.Grid(), false, trail_);
+    const grid::OccupancyGrid grid = gaps_.WithLines(mapper_.Grid(), false, trail_);
     if (planner_) {
       planner_->Update(grid);  // only around what changed: the same plans, less work on a large map
     } else {
-      world::PlannerConfig pc = Config();
+      grid::PlannerConfig pc = Config();
       pc.max_clearance_m = pc.PlanningClearance();
-      planner_ = std::make_unique<world::GridPlanner>(grid, pc);
+      planner_ = std::make_unique<grid::GridPlanner>(grid, pc);
     }
     dirty_ = false;
   }
@@ -28,7 +28,7 @@ world::GridPlanner& Navigator::Planner() {
 
 double Navigator::PathDistance(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const auto path = Plan(a, b);
-  return path ? world::GridPlanner::PathLength(*path) : 2.0 * (b - a).norm();
+  return path ? grid::GridPlanner::PathLength(*path) : 2.0 * (b - a).norm();
 }
 
 double Navigator::ApproachDistance(int a, int b, const Eigen::Vector2d& pa, const Eigen::Vector2d& pb) {

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "semex/explore/gap_book.hpp"
+#include "semex/grid/grid_planning.hpp"
 #include "semex/map/occupancy_mapper.hpp"
-#include "semex/world/grid_planning.hpp"
 
 namespace semex::explore {
 
@@ -26,7 +26,7 @@ class Navigator {
 
   /// The grid or the gap lines changed: the planner is brought up to date before the next plan.
   void Invalidate() { dirty_ = true; }
-  world::GridPlanner& Planner();
+  grid::GridPlanner& Planner();
   std::optional<std::vector<Eigen::Vector2d>> Plan(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return Planner().Plan(a, b, &workspace_);
   }
@@ -39,15 +39,15 @@ class Navigator {
   double ApproachDistance(int a, int b, const Eigen::Vector2d& pa, const Eigen::Vector2d& pb);
 
   /// The planner's settings: the robot radius plus a margin, 0.7 m preferred clearance.
-  world::PlannerConfig Config() const;
+  grid::PlannerConfig Config() const;
   /// The same, planning through unknown cells.
-  world::PlannerConfig OpenConfig() const {
-    world::PlannerConfig pc = Config();
+  grid::PlannerConfig OpenConfig() const {
+    grid::PlannerConfig pc = Config();
     pc.unknown_is_free = true;
     return pc;
   }
   /// A*'s scratch arrays, for other planners on grids of the same size.
-  world::PlanWorkspace* workspace() { return &workspace_; }
+  grid::PlanWorkspace* workspace() { return &workspace_; }
 
  private:
   struct Cached {
@@ -59,8 +59,8 @@ class Navigator {
   const GapBook& gaps_;
   const Trail& trail_;
   double robot_radius_m_;
-  std::unique_ptr<world::GridPlanner> planner_;
-  world::PlanWorkspace workspace_;
+  std::unique_ptr<grid::GridPlanner> planner_;
+  grid::PlanWorkspace workspace_;
   bool dirty_ = true;
   std::map<std::pair<int, int>, Cached> approach_;  ///< by TR ids (lower first)
 };

@@ -134,8 +134,8 @@ bool PaperPolicy::ResumeAtFrontier(int* construct, int* node) {
   // corner it had not seen into. Nothing to explore then. Space that is still unseen, or
   // now seen free beyond the frontier, is explored on.
   {
-    const world::OccupancyGrid g = s_.mapper.SeenGrid();
-    if (FrontierSearch::CellsAlong(g, f->edge, f->dir, world::Cell::kFree) < 8 && !FrontierSearch::UnseenBehind(g, f->edge, f->dir, rc.min_unknown_m2)) {
+    const grid::OccupancyGrid g = s_.mapper.SeenGrid();
+    if (FrontierSearch::CellsAlong(g, f->edge, f->dir, grid::Cell::kFree) < 8 && !FrontierSearch::UnseenBehind(g, f->edge, f->dir, rc.min_unknown_m2)) {
       s_.Log("the frontier at (" + Context::Fmt(f->edge) + ") seen from close by: nothing behind it");
       return true;
     }

@@ -33,7 +33,7 @@ std::vector<FarPoint> RoomStrategy::Unexplained(int node) const {
 
 Eigen::Vector2d RoomStrategy::AdmissibleStepEnd(const Eigen::Vector2d& from, const Eigen::Vector2d& target) {
   if (!s_.cfg.room.step_to_admissible) return target;
-  world::GridPlanner& planner = s_.nav.Planner();
+  grid::GridPlanner& planner = s_.nav.Planner();
   if (planner.Admissible(target)) return target;
   const Eigen::Vector2d d = target - from;
   const double len = d.norm(), heading = std::atan2(d.y(), d.x());

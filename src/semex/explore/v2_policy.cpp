@@ -18,7 +18,7 @@ namespace {
 // Whether at least `min_m2` of never seen space lies next to frontier `f` of `g`: the unknown
 // cells 4-connected to the unknown neighbours of its cells (the grid's border counts as
 // unknown going on).
-bool UnknownNextTo(const world::OccupancyGrid& g, const Frontier& f, double min_m2) {
+bool UnknownNextTo(const grid::OccupancyGrid& g, const Frontier& f, double min_m2) {
   const size_t need = static_cast<size_t>(std::ceil(min_m2 / (g.resolution() * g.resolution())));
   if (need == 0) return true;
   std::set<std::pair<int, int>> seen;
@@ -28,7 +28,7 @@ bool UnknownNextTo(const world::OccupancyGrid& g, const Frontier& f, double min_
     for (const Eigen::Vector2i& d : {Eigen::Vector2i(1, 0), Eigen::Vector2i(-1, 0), Eigen::Vector2i(0, 1), Eigen::Vector2i(0, -1)}) {
       const Eigen::Vector2i n = c + d;
       if (!g.InBounds(n.x(), n.y())) return true;
-      if (g.at(n.x(), n.y()) == world::Cell::kUnknown && seen.insert({n.x(), n.y()}).second) todo.push_back(n);
+      if (g.at(n.x(), n.y()) == grid::Cell::kUnknown && seen.insert({n.x(), n.y()}).second) todo.push_back(n);
     }
   }
   while (!todo.empty() && seen.size() < need) {
@@ -37,7 +37,7 @@ bool UnknownNextTo(const world::OccupancyGrid& g, const Frontier& f, double min_
     for (const Eigen::Vector2i& d : {Eigen::Vector2i(1, 0), Eigen::Vector2i(-1, 0), Eigen::Vector2i(0, 1), Eigen::Vector2i(0, -1)}) {
       const Eigen::Vector2i n = c + d;
       if (!g.InBounds(n.x(), n.y())) return true;
-      if (g.at(n.x(), n.y()) == world::Cell::kUnknown && seen.insert({n.x(), n.y()}).second) todo.push_back(n);
+      if (g.at(n.x(), n.y()) == grid::Cell::kUnknown && seen.insert({n.x(), n.y()}).second) todo.push_back(n);
     }
   }
   return seen.size() >= need;
@@ -201,13 +201,13 @@ void V2Policy::RefreshGrid() {
   // The robot drives through the TRs it has visited (a room's work may be best reached round
   // through the corridor, and a robot stopped on a door line must be able to plan off it);
   // what is the construct's is told by the confined grid instead (Inside).
-  const world::OccupancyGrid drive = s_.gaps.WithLines(seen_, false, s_.motion.trail());
-  world::PlannerConfig pc = s_.nav.OpenConfig();
+  const grid::OccupancyGrid drive = s_.gaps.WithLines(seen_, false, s_.motion.trail());
+  grid::PlannerConfig pc = s_.nav.OpenConfig();
   pc.max_clearance_m = pc.PlanningClearance();
   if (planner_) {
     planner_->Update(drive);
   } else {
-    planner_ = std::make_unique<world::GridPlanner>(drive, pc);
+    planner_ = std::make_unique<grid::GridPlanner>(drive, pc);
   }
   planner_->DistanceField(s_.motion.Position(), std::numeric_limits<double>::infinity(), &field_);
   // The construct's space: the free cells the confined grid connects to the robot's cell.
@@ -222,7 +222,7 @@ void V2Policy::RefreshGrid() {
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         const int x = c.x() + dx, y = c.y() + dy;
-        if (!grid_.InBounds(x, y) || inside_[grid_.Index(x, y)] || grid_.at(x, y) != world::Cell::kFree) continue;
+        if (!grid_.InBounds(x, y) || inside_[grid_.Index(x, y)] || grid_.at(x, y) != grid::Cell::kFree) continue;
         inside_[grid_.Index(x, y)] = 1;
         todo.push_back({x, y});
       }
@@ -375,7 +375,7 @@ bool V2Policy::LegTowards(const Eigen::Vector2d& goal, int construct, int* node)
     GiveUp(goal, "no path to");
     return false;
   }
-  const double remaining = world::GridPlanner::PathLength(*path);
+  const double remaining = grid::GridPlanner::PathLength(*path);
   if (remaining < best_remaining_ - 0.1) {
     best_remaining_ = remaining;
     last_progress_s_ = s_.robot.Now();
@@ -398,14 +398,14 @@ bool V2Policy::LegTowards(const Eigen::Vector2d& goal, int construct, int* node)
 void V2Policy::EdgeOut(const std::vector<Work>& work) {
   // A planner that keeps only a few centimetres more than the robot's radius from walls (the
   // controller's own margin): a leg of the shortest way so to the nearest work.
-  world::PlannerConfig tight = s_.nav.OpenConfig();
+  grid::PlannerConfig tight = s_.nav.OpenConfig();
   tight.robot_radius_m = s_.robot.Info().radius_m + 0.03;
   tight.preferred_clearance_m = tight.robot_radius_m;
-  const world::GridPlanner squeeze(s_.gaps.WithLines(seen_, false, s_.motion.trail()), tight);
+  const grid::GridPlanner squeeze(s_.gaps.WithLines(seen_, false, s_.motion.trail()), tight);
   std::optional<std::vector<Eigen::Vector2d>> best;
   for (const Work& w : work) {
     const auto path = squeeze.Plan(s_.motion.Position(), w.goal, &workspace_);
-    if (path && path->size() >= 2 && (!best || world::GridPlanner::PathLength(*path) < world::GridPlanner::PathLength(*best))) best = path;
+    if (path && path->size() >= 2 && (!best || grid::GridPlanner::PathLength(*path) < grid::GridPlanner::PathLength(*best))) best = path;
   }
   if (!best) return;
   const std::vector<Eigen::Vector2d> leg = SplitPolyline(*best, s_.cfg.v2.leg_m).front();
@@ -458,7 +458,7 @@ map::TransitionRegion* V2Policy::NextTr() {
 double V2Policy::UnseenBehind(const map::TransitionRegion& t) const {
   const slam::TrLoopDetector::Estimate& e = s_.loops.estimate(t.id);
   const Eigen::Vector2d from = e.midpoint + 1.0 * e.normal;
-  if (!grid_.Is(from, world::Cell::kFree) && !grid_.Is(from, world::Cell::kOccupied)) return std::numeric_limits<double>::infinity();
+  if (!grid_.Is(from, grid::Cell::kFree) && !grid_.Is(from, grid::Cell::kOccupied)) return std::numeric_limits<double>::infinity();
   // A fan of rays; each step of a ray through an unknown cell stands for the ring sector it
   // sweeps (r dtheta dr), so the sum is the unknown area in view. Cells behind walls or gap
   // lines are not in view.
@@ -473,9 +473,9 @@ double V2Policy::UnseenBehind(const map::TransitionRegion& t) const {
         area += 0.5 * dtheta * (s_.cfg.v2.unseen_radius_m * s_.cfg.v2.unseen_radius_m - r * r);  // beyond the grid: all unseen
         break;
       }
-      const world::Cell cell = grid_.at(c.x(), c.y());
-      if (cell == world::Cell::kOccupied) break;
-      if (cell == world::Cell::kUnknown) area += r * dtheta * step;
+      const grid::Cell cell = grid_.at(c.x(), c.y());
+      if (cell == grid::Cell::kOccupied) break;
+      if (cell == grid::Cell::kUnknown) area += r * dtheta * step;
     }
   }
   return area;
@@ -492,8 +492,8 @@ int V2Policy::KnownSpaceAt(const Eigen::Vector2d& p, int except) {
   }
   std::sort(nodes.begin(), nodes.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   if (nodes.empty()) return -1;
-  const world::GridPlanner confined(FrontierSearch::FillSpecks(s_.gaps.WithLines(s_.mapper.SeenGrid(), true, s_.motion.trail())),
-                                    s_.nav.Config());
+  const grid::GridPlanner confined(FrontierSearch::FillSpecks(s_.gaps.WithLines(s_.mapper.SeenGrid(), true, s_.motion.trail())),
+                                   s_.nav.Config());
   for (size_t i = 0; i < nodes.size() && i < 6; ++i) {
     if (confined.Plan(p, nodes[i].second->T_odom_node.translation(), s_.nav.workspace())) return nodes[i].second->construct;
   }

@@ -39,12 +39,12 @@ double TrProbability(const map::NodeView& v, const std::vector<std::string>& cla
 }
 
 // No occupied cell of `g` on the straight line a -> b (stopping `short_m` before b).
-bool ClearOnGrid(const world::OccupancyGrid& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b, double short_m = 0.0) {
+bool ClearOnGrid(const grid::OccupancyGrid& g, const Eigen::Vector2d& a, const Eigen::Vector2d& b, double short_m = 0.0) {
   const double length = std::max(0.0, (b - a).norm() - short_m);
   const int steps = static_cast<int>(std::ceil(length / (0.5 * g.resolution()))) + 1;
   const Eigen::Vector2d d = (b - a).normalized();
   for (int i = 0; i < steps; ++i) {
-    if (g.Is(a + d * (length * i / steps), world::Cell::kOccupied)) return false;
+    if (g.Is(a + d * (length * i / steps), grid::Cell::kOccupied)) return false;
   }
   return true;
 }
@@ -132,7 +132,7 @@ bool V2Policy::InView(const perception::Gap& g) const {
   const Eigen::Vector2d end = g.midpoint - 0.15 * g.normal.normalized();
   const int steps = static_cast<int>(std::ceil((end - p).norm() / (0.5 * seen_.resolution()))) + 1;
   for (int i = 0; i <= steps; ++i) {
-    if (seen_.Is(p + (end - p) * (static_cast<double>(i) / steps), world::Cell::kOccupied)) return false;
+    if (seen_.Is(p + (end - p) * (static_cast<double>(i) / steps), grid::Cell::kOccupied)) return false;
   }
   return true;
 }

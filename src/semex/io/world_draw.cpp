@@ -31,7 +31,7 @@ void LabelColour(const std::string& label, std::uint8_t rgb[3]) {
 }
 
 robot::Image DrawWorld(const world::World& world, const WorldDrawOptions& options) {
-  const world::OccupancyGrid& g = world.grid;
+  const grid::OccupancyGrid& g = world.grid;
   const double scale = std::min(4.0, static_cast<double>(options.max_side_px) / std::max(g.width(), g.height()));
   const int legend_h = options.legend ? 28 : 0;
   const int W = std::max(1, static_cast<int>(g.width() * scale)), H = std::max(1, static_cast<int>(g.height() * scale));
@@ -46,10 +46,10 @@ robot::Image DrawWorld(const world::World& world, const WorldDrawOptions& option
   for (int iy = 0; iy < g.height(); ++iy) {
     cv::Vec3b* row = base.ptr<cv::Vec3b>(g.height() - 1 - iy);
     for (int ix = 0; ix < g.width(); ++ix) {
-      const world::Cell c = g.at(ix, iy);
+      const grid::Cell c = g.at(ix, iy);
       cv::Vec3b px(255, 255, 255);
-      if (c == world::Cell::kOccupied) px = cv::Vec3b(20, 20, 20);
-      else if (c == world::Cell::kUnknown) px = cv::Vec3b(150, 150, 150);
+      if (c == grid::Cell::kOccupied) px = cv::Vec3b(20, 20, 20);
+      else if (c == grid::Cell::kUnknown) px = cv::Vec3b(150, 150, 150);
       else {
         const int r = world.RegionAtCell(ix, iy);
         const auto it = colours.find(r);

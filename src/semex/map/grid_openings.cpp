@@ -9,7 +9,7 @@
 namespace semex::map {
 namespace {
 
-using world::Cell;
+using grid::Cell;
 
 enum class StopAt { kOccupied, kAnyNonFree, kFree };
 
@@ -22,7 +22,7 @@ struct March {
 // never stepped over, whatever the direction), up to `limit_m`: the distance at which the
 // first occupied cell (kOccupied) or any cell not free (kAnyNonFree; off the grid counts as
 // unknown) is entered.
-March Walk(const world::OccupancyGrid& g, const Eigen::Vector2d& p, const Eigen::Vector2d& d, double limit_m, StopAt stop) {
+March Walk(const grid::OccupancyGrid& g, const Eigen::Vector2d& p, const Eigen::Vector2d& d, double limit_m, StopAt stop) {
   const double r = g.resolution();
   const Eigen::Vector2d q = (p - g.origin()) / r;  // in cells
   int x = static_cast<int>(std::floor(q.x())), y = static_cast<int>(std::floor(q.y()));
@@ -50,14 +50,14 @@ March Walk(const world::OccupancyGrid& g, const Eigen::Vector2d& p, const Eigen:
 }
 
 // The free run through `p` along +-`d`, each way up to `limit_m`.
-double Run(const world::OccupancyGrid& g, const Eigen::Vector2d& p, const Eigen::Vector2d& d, double limit_m) {
+double Run(const grid::OccupancyGrid& g, const Eigen::Vector2d& p, const Eigen::Vector2d& d, double limit_m) {
   return Walk(g, p, -d, limit_m, StopAt::kAnyNonFree).distance_m + Walk(g, p, d, limit_m, StopAt::kAnyNonFree).distance_m;
 }
 
 // Whether the free space on side `sign` of the line through `p` (unit `t` across it, width
 // `width` along `n`) widens within `within_m`: somewhere on that side the free run along the
 // line is `widen_by_m` longer. A line slanted across a corridor stays as long when shifted.
-bool Widens(const world::OccupancyGrid& g, const Eigen::Vector2d& p, const Eigen::Vector2d& n, const Eigen::Vector2d& t, double sign,
+bool Widens(const grid::OccupancyGrid& g, const Eigen::Vector2d& p, const Eigen::Vector2d& n, const Eigen::Vector2d& t, double sign,
             double width, const GridOpeningConfig& c) {
   const double wider = width + c.widen_by_m;
   for (double s = g.resolution(); s <= c.widen_within_m; s += g.resolution()) {
@@ -69,7 +69,7 @@ bool Widens(const world::OccupancyGrid& g, const Eigen::Vector2d& p, const Eigen
 }
 
 // The opening through free cell centre `p` across direction `n`, if `p` is its middle.
-bool OpeningAt(const world::OccupancyGrid& g, const Eigen::Vector2d& p, const Eigen::Vector2d& n, const GridOpeningConfig& c,
+bool OpeningAt(const grid::OccupancyGrid& g, const Eigen::Vector2d& p, const Eigen::Vector2d& n, const GridOpeningConfig& c,
                GridOpening* out) {
   const March back = Walk(g, p, -n, c.max_width_m, StopAt::kAnyNonFree);
   if (back.stopped_at != Cell::kOccupied) return false;
@@ -126,7 +126,7 @@ void Check(const GridOpeningConfig& c) {
 
 }  // namespace
 
-std::vector<GridOpening> FindGridOpenings(const world::OccupancyGrid& grid, const Eigen::Vector2d& centre, double radius_m,
+std::vector<GridOpening> FindGridOpenings(const grid::OccupancyGrid& grid, const Eigen::Vector2d& centre, double radius_m,
                                           const GridOpeningConfig& config) {
   Check(config);
   std::vector<GridOpening> found;

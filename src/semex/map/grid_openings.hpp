@@ -21,7 +21,7 @@
 
 #include "semex/base/config.hpp"
 #include "semex/geometry/segment2.hpp"
-#include "semex/world/occupancy_grid.hpp"
+#include "semex/grid/occupancy_grid.hpp"
 
 namespace semex::map {
 
@@ -61,7 +61,7 @@ struct GridOpening {
 /// within each merged group, ordered by distance from `centre`. Unknown cells count as neither
 /// wall nor floor: a jamb must be an occupied cell, a passage may run on into unknown space.
 /// Throws std::invalid_argument for a setting out of range.
-std::vector<GridOpening> FindGridOpenings(const world::OccupancyGrid& grid, const Eigen::Vector2d& centre, double radius_m,
+std::vector<GridOpening> FindGridOpenings(const grid::OccupancyGrid& grid, const Eigen::Vector2d& centre, double radius_m,
                                           const GridOpeningConfig& config);
 
 }  // namespace semex::map

@@ -119,24 +119,24 @@ void OccupancyMapper::Integrate(const robot::LaserScan& scan, const Pose2& T) {
   }
 }
 
-world::OccupancyGrid OccupancyMapper::Grid() const {
-  world::OccupancyGrid g(width_, height_, config_.resolution, origin_, world::Cell::kUnknown);
+grid::OccupancyGrid OccupancyMapper::Grid() const {
+  grid::OccupancyGrid g(width_, height_, config_.resolution, origin_, grid::Cell::kUnknown);
   for (int y = 0; y < height_; ++y) {
     for (int x = 0; x < width_; ++x) {
       const float v = log_odds_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)];
-      if (v < config_.free_below) g.set(x, y, world::Cell::kFree);
-      else if (v > config_.occupied_above) g.set(x, y, world::Cell::kOccupied);
+      if (v < config_.free_below) g.set(x, y, grid::Cell::kFree);
+      else if (v > config_.occupied_above) g.set(x, y, grid::Cell::kOccupied);
     }
   }
   return g;
 }
 
-world::OccupancyGrid OccupancyMapper::SeenGrid() const {
-  world::OccupancyGrid g(width_, height_, config_.resolution, origin_, world::Cell::kUnknown);
+grid::OccupancyGrid OccupancyMapper::SeenGrid() const {
+  grid::OccupancyGrid g(width_, height_, config_.resolution, origin_, grid::Cell::kUnknown);
   for (int y = 0; y < height_; ++y) {
     for (int x = 0; x < width_; ++x) {
       const float v = log_odds_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)];
-      if (v != 0.0f) g.set(x, y, v < 0.0f ? world::Cell::kFree : world::Cell::kOccupied);
+      if (v != 0.0f) g.set(x, y, v < 0.0f ? grid::Cell::kFree : grid::Cell::kOccupied);
     }
   }
   return g;

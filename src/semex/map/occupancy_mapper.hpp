@@ -8,8 +8,8 @@
 
 #include "semex/base/config.hpp"
 #include "semex/geometry/pose2.hpp"
+#include "semex/grid/occupancy_grid.hpp"
 #include "semex/robot/sensor_data.hpp"
-#include "semex/world/occupancy_grid.hpp"
 
 namespace semex::map {
 
@@ -46,12 +46,12 @@ class OccupancyMapper {
   /// without this the strip under the robot stays unknown and no plan can start from it.
   void ClearFootprint(const Eigen::Vector2d& centre, double radius_m);
   /// Trinary snapshot (free / occupied / unknown) covering everything seen so far.
-  world::OccupancyGrid Grid() const;
+  grid::OccupancyGrid Grid() const;
   /// Every cell the laser has seen is known: free when missed more than hit, occupied
   /// otherwise, even inside the uncertain band Grid() leaves unknown; only never-seen cells
   /// are unknown. Frontier search needs this: wall cells hit and missed in turn as the pose
   /// estimate drifts would otherwise border "unknown" cells for ever.
-  world::OccupancyGrid SeenGrid() const;
+  grid::OccupancyGrid SeenGrid() const;
   /// Log-odds of the cell holding `p` (0 when never seen).
   double LogOdds(const Eigen::Vector2d& p) const;
   /// Area of the cells known to be free [m^2].

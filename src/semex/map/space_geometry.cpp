@@ -13,13 +13,13 @@ namespace semex::map {
 namespace {
 
 // The nearest free cell to `p` within `reach` cells (ring by ring), if any.
-bool NearestFree(const world::OccupancyGrid& g, const Eigen::Vector2d& p, int reach, Eigen::Vector2i* out) {
+bool NearestFree(const grid::OccupancyGrid& g, const Eigen::Vector2d& p, int reach, Eigen::Vector2i* out) {
   const Eigen::Vector2i c = g.WorldToCell(p);
   double best = std::numeric_limits<double>::infinity();
   for (int dy = -reach; dy <= reach; ++dy) {
     for (int dx = -reach; dx <= reach; ++dx) {
       const int x = c.x() + dx, y = c.y() + dy;
-      if (!g.InBounds(x, y) || g.at(x, y) != world::Cell::kFree) continue;
+      if (!g.InBounds(x, y) || g.at(x, y) != grid::Cell::kFree) continue;
       const double d = (g.CellCenter(x, y) - p).squaredNorm();
       if (d < best) {
         best = d;
@@ -32,7 +32,7 @@ bool NearestFree(const world::OccupancyGrid& g, const Eigen::Vector2d& p, int re
 
 }  // namespace
 
-std::vector<std::uint8_t> ConnectedFree(const world::OccupancyGrid& grid, const std::vector<Eigen::Vector2d>& seeds, double seed_reach_m,
+std::vector<std::uint8_t> ConnectedFree(const grid::OccupancyGrid& grid, const std::vector<Eigen::Vector2d>& seeds, double seed_reach_m,
                                         size_t max_cells) {
   std::vector<std::uint8_t> inside(grid.cells().size(), 0);
   const int reach = std::max(0, static_cast<int>(std::ceil(seed_reach_m / grid.resolution())));
@@ -51,7 +51,7 @@ std::vector<std::uint8_t> ConnectedFree(const world::OccupancyGrid& grid, const 
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         const int x = c.x() + dx, y = c.y() + dy;
-        if (!grid.InBounds(x, y) || grid.at(x, y) != world::Cell::kFree || inside[grid.Index(x, y)]) continue;
+        if (!grid.InBounds(x, y) || grid.at(x, y) != grid::Cell::kFree || inside[grid.Index(x, y)]) continue;
         inside[grid.Index(x, y)] = 1;
         ++filled;
         todo.push_back({x, y});
@@ -61,7 +61,7 @@ std::vector<std::uint8_t> ConnectedFree(const world::OccupancyGrid& grid, const 
   return inside;
 }
 
-perception::SpaceCues MeasureSpace(const world::OccupancyGrid& grid, const std::vector<std::uint8_t>& inside,
+perception::SpaceCues MeasureSpace(const grid::OccupancyGrid& grid, const std::vector<std::uint8_t>& inside,
                                    const std::vector<Segment2>& openings, double opening_reach_m) {
   if (inside.size() != grid.cells().size()) throw std::invalid_argument("MeasureSpace: the mask is not sized like the grid");
   perception::SpaceCues out;

@@ -10,15 +10,15 @@
 #include <vector>
 
 #include "semex/geometry/segment2.hpp"
+#include "semex/grid/occupancy_grid.hpp"
 #include "semex/perception/space_cues.hpp"
-#include "semex/world/occupancy_grid.hpp"
 
 namespace semex::map {
 
 /// A mask over `grid`'s cells (1 = in the space): the free cells 8-connected to any seed's
 /// cell. A seed off a free cell starts from the nearest free cell within `seed_reach_m`;
 /// one with none there adds nothing. `max_cells` bounds the fill (0: none).
-std::vector<std::uint8_t> ConnectedFree(const world::OccupancyGrid& grid, const std::vector<Eigen::Vector2d>& seeds,
+std::vector<std::uint8_t> ConnectedFree(const grid::OccupancyGrid& grid, const std::vector<Eigen::Vector2d>& seeds,
                                         double seed_reach_m = 0.3, size_t max_cells = 0);
 
 /// The cues of the space `inside` (a mask sized like `grid`'s cells): its free area, the
@@ -28,7 +28,7 @@ std::vector<std::uint8_t> ConnectedFree(const world::OccupancyGrid& grid, const 
 /// the main axis through its centroid) and its openings: the segments of `openings` whose
 /// midpoint lies within `opening_reach_m` of a cell of the space. Not valid when the space is
 /// empty. Throws std::invalid_argument when the mask is not sized like the grid.
-perception::SpaceCues MeasureSpace(const world::OccupancyGrid& grid, const std::vector<std::uint8_t>& inside,
+perception::SpaceCues MeasureSpace(const grid::OccupancyGrid& grid, const std::vector<std::uint8_t>& inside,
                                    const std::vector<Segment2>& openings, double opening_reach_m = 0.3);
 
 }  // namespace semex::map

@@ -71,11 +71,11 @@ void SimRobot::ApplyTimedFaults() {
       // The opening becomes wall: every cell within half a wall of the door's segment
       // (and a little beyond its ends, to meet the jambs).
       closed_world_ = std::make_unique<world::World>(world_);
-      world::OccupancyGrid& g = closed_world_->grid;
+      grid::OccupancyGrid& g = closed_world_->grid;
       const Segment2 s{d.segment.a - 0.1 * d.segment.Direction(), d.segment.b + 0.1 * d.segment.Direction()};
       for (int iy = 0; iy < g.height(); ++iy) {
         for (int ix = 0; ix < g.width(); ++ix) {
-          if (DistanceToSegment(g.CellCenter(ix, iy), s) <= 0.1) g.set(ix, iy, world::Cell::kOccupied);
+          if (DistanceToSegment(g.CellCenter(ix, iy), s) <= 0.1) g.set(ix, iy, grid::Cell::kOccupied);
         }
       }
       grid_ = RayGrid(*closed_world_);

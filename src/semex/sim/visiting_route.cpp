@@ -6,15 +6,15 @@
 #include <stdexcept>
 
 #include "semex/base/error.hpp"
-#include "semex/world/grid_planning.hpp"
+#include "semex/grid/grid_planning.hpp"
 
 namespace semex::sim {
 
-world::OccupancyGrid ObstacleGrid(const world::World& world) {
-  world::OccupancyGrid g = world.grid;
+grid::OccupancyGrid ObstacleGrid(const world::World& world) {
+  grid::OccupancyGrid g = world.grid;
   for (int iy = 0; iy < g.height(); ++iy) {
     for (int ix = 0; ix < g.width(); ++ix) {
-      if (world.IsBlockedCell(ix, iy) && g.at(ix, iy) == world::Cell::kFree) g.set(ix, iy, world::Cell::kOccupied);
+      if (world.IsBlockedCell(ix, iy) && g.at(ix, iy) == grid::Cell::kFree) g.set(ix, iy, grid::Cell::kOccupied);
     }
   }
   return g;
@@ -55,10 +55,10 @@ Pose2 DefaultStartPose(const world::World& world) {
 }
 
 std::vector<Eigen::Vector2d> RegionVisitingRoute(const world::World& world, const Eigen::Vector2d& start, double radius_m) {
-  world::PlannerConfig pc;
+  grid::PlannerConfig pc;
   pc.robot_radius_m = radius_m + 0.05;
-  const world::GridPlanner planner(ObstacleGrid(world), pc);
-  world::PlanWorkspace workspace;
+  const grid::GridPlanner planner(ObstacleGrid(world), pc);
+  grid::PlanWorkspace workspace;
   std::vector<std::pair<int, Eigen::Vector2d>> targets;
   const std::vector<std::optional<Eigen::Vector2d>> interior = world::InteriorPoints(world);
   for (const world::Region& r : world.regions) {

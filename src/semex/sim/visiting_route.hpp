@@ -21,6 +21,6 @@ Pose2 DefaultStartPose(const world::World& world);
 std::vector<Eigen::Vector2d> RegionVisitingRoute(const world::World& world, const Eigen::Vector2d& start, double radius_m);
 
 /// The world's obstacles (walls, unknown and furniture) as one occupancy grid.
-world::OccupancyGrid ObstacleGrid(const world::World& world);
+grid::OccupancyGrid ObstacleGrid(const world::World& world);
 
 }  // namespace semex::sim

@@ -12,6 +12,6 @@ add_custom_command(
 
 semex_add_module(world
   SOURCES world.cpp world_spec.cpp semantics.cpp raster_maps.cpp houseexpo.cpp load.cpp
-          generator.cpp grid_planning.cpp ${SEMEX_BUILTIN_CPP}
-  DEPS semex::base semex::geometry
+          generator.cpp ${SEMEX_BUILTIN_CPP}
+  DEPS semex::base semex::geometry semex::grid
   PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs yaml-cpp nlohmann_json::nlohmann_json)

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "semex/geometry/random.hpp"
-#include "semex/world/grid_planning.hpp"
+#include "semex/grid/grid_planning.hpp"
 
 namespace semex::world {
 namespace {
@@ -328,7 +328,7 @@ WorldSpec GenerateOfficeWorld(const GeneratorConfig& config) {
       const RoomBox& b = boxes[i];
       // Reachable when some cell of the room's interior is reachable.
       int hits = 0;
-      const OccupancyGrid& g = w.grid;
+      const grid::OccupancyGrid& g = w.grid;
       const Eigen::Vector2i c0 = g.WorldToCell({b.x0 + 0.4, b.y0 + 0.4});
       const Eigen::Vector2i c1 = g.WorldToCell({b.x1 - 0.4, b.y1 - 0.4});
       for (int iy = c0.y(); iy <= c1.y() && hits == 0; ++iy) {

@@ -120,18 +120,19 @@ World LoadHouseExpoText(const std::string& text, const std::string& path, const 
   World world;
   world.name = std::filesystem::path(path).stem().string();
   world.source = path;
-  world.grid = OccupancyGrid(static_cast<int>(std::ceil((hi.x() - lo.x()) / res)),
-                             static_cast<int>(std::ceil((hi.y() - lo.y()) / res)), res, lo, Cell::kUnknown);
-  OccupancyGrid& g = world.grid;
+  world.grid = grid::OccupancyGrid(static_cast<int>(std::ceil((hi.x() - lo.x()) / res)),
+                                   static_cast<int>(std::ceil((hi.y() - lo.y()) / res)), res, lo,
+                                   grid::Cell::kUnknown);
+  grid::OccupancyGrid& g = world.grid;
   cv::Mat cells(g.height(), g.width(), CV_8U, g.mutable_cells().data());
   std::vector<cv::Point> pts;
   for (const auto& p : outline) {
     const Eigen::Vector2d q = (p - g.origin()) / res - Eigen::Vector2d(0.5, 0.5);
     pts.emplace_back(static_cast<int>(std::lround(q.x() * 256)), static_cast<int>(std::lround(q.y() * 256)));
   }
-  cv::fillPoly(cells, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(static_cast<int>(Cell::kFree)), cv::LINE_8, 8);
+  cv::fillPoly(cells, std::vector<std::vector<cv::Point>>{pts}, cv::Scalar(static_cast<int>(grid::Cell::kFree)), cv::LINE_8, 8);
   // The outline is the wall line (PseudoSLAM draws it the same way): two cells thick.
-  cv::polylines(cells, std::vector<std::vector<cv::Point>>{pts}, true, cv::Scalar(static_cast<int>(Cell::kOccupied)), 2, cv::LINE_8, 8);
+  cv::polylines(cells, std::vector<std::vector<cv::Point>>{pts}, true, cv::Scalar(static_cast<int>(grid::Cell::kOccupied)), 2, cv::LINE_8, 8);
 
   // Regions: each free cell joins the smallest box that holds it; stray pieces of a box (beyond
   // a wall) are handed to the neighbouring region they touch most.
@@ -157,7 +158,7 @@ World LoadHouseExpoText(const std::string& text, const std::string& path, const 
     const double area = (b.x1 - b.x0) * (b.y1 - b.y0);
     for (int iy = y0; iy <= y1; ++iy) {
       for (int ix = x0; ix <= x1; ++ix) {
-        if (g.at(ix, iy) != Cell::kFree) continue;
+        if (g.at(ix, iy) != grid::Cell::kFree) continue;
         const Eigen::Vector2d c = g.CellCenter(ix, iy);
         if (!(c.x() >= b.x0 && c.x() <= b.x1 && c.y() >= b.y0 && c.y() <= b.y1)) continue;
         const size_t i = g.Index(ix, iy);

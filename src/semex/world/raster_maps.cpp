@@ -79,21 +79,21 @@ cv::Mat ToGrey(const cv::Mat& img) {
 }
 
 // Occupancy from an 8-bit grey image, image row 0 = top (largest y).
-OccupancyGrid GridFromImage(const cv::Mat& grey8, double resolution, const Eigen::Vector2d& origin,
-                            const Thresholds& t) {
-  OccupancyGrid g(grey8.cols, grey8.rows, resolution, origin, Cell::kUnknown);
+grid::OccupancyGrid GridFromImage(const cv::Mat& grey8, double resolution, const Eigen::Vector2d& origin,
+                                  const Thresholds& t) {
+  grid::OccupancyGrid g(grey8.cols, grey8.rows, resolution, origin, grid::Cell::kUnknown);
   for (int r = 0; r < grey8.rows; ++r) {
     const std::uint8_t* row = grey8.ptr<std::uint8_t>(r);
     const int iy = grey8.rows - 1 - r;
     for (int ix = 0; ix < grey8.cols; ++ix) {
       const int v = row[ix];
-      Cell c = Cell::kUnknown;
+      grid::Cell c = grid::Cell::kUnknown;
       if (t.mode == "raw") {
-        c = v == 0 ? Cell::kFree : (v == 100 ? Cell::kOccupied : Cell::kUnknown);
+        c = v == 0 ? grid::Cell::kFree : (v == 100 ? grid::Cell::kOccupied : grid::Cell::kUnknown);
       } else {
         const double p = t.negate ? v / 255.0 : (255.0 - v) / 255.0;
-        if (p > t.occupied) c = Cell::kOccupied;
-        else if (p < t.free) c = Cell::kFree;
+        if (p > t.occupied) c = grid::Cell::kOccupied;
+        else if (p < t.free) c = grid::Cell::kFree;
       }
       g.set(ix, iy, c);
     }
@@ -102,7 +102,7 @@ OccupancyGrid GridFromImage(const cv::Mat& grey8, double resolution, const Eigen
 }
 
 // Region ids from an image (8- or 16-bit, value = id), flipped to grid rows.
-std::vector<std::uint16_t> RegionIdsFromImage(const cv::Mat& img, const OccupancyGrid& g,
+std::vector<std::uint16_t> RegionIdsFromImage(const cv::Mat& img, const grid::OccupancyGrid& g,
                                               const std::string& source) {
   if (img.cols != g.width() || img.rows != g.height()) {
     throw Error(source, "semantics.regions_image",
@@ -115,7 +115,7 @@ std::vector<std::uint16_t> RegionIdsFromImage(const cv::Mat& img, const Occupanc
     const int iy = grey.rows - 1 - r;
     for (int ix = 0; ix < grey.cols; ++ix) {
       const int v = grey.depth() == CV_16U ? grey.at<std::uint16_t>(r, ix) : grey.at<std::uint8_t>(r, ix);
-      if (g.at(ix, iy) == Cell::kFree) ids[g.Index(ix, iy)] = static_cast<std::uint16_t>(v);
+      if (g.at(ix, iy) == grid::Cell::kFree) ids[g.Index(ix, iy)] = static_cast<std::uint16_t>(v);
     }
   }
   return ids;
@@ -130,7 +130,7 @@ bool EndsWith(const std::string& s, const std::string& suffix) {
 // Regions = connected components of a mask; components smaller than min_cells are dropped.
 void AddComponentRegions(World* world, const std::vector<std::uint8_t>& mask, const std::string& label,
                          int min_cells) {
-  const OccupancyGrid& g = world->grid;
+  const grid::OccupancyGrid& g = world->grid;
   int n = 0;
   const std::vector<int> comp = ConnectedComponents(g.width(), g.height(), mask, &n);
   std::vector<int> sizes(static_cast<size_t>(n) + 1, 0);
@@ -193,9 +193,11 @@ World LoadIpaGroundTruth(const std::string& path, double resolution, const Input
   t.occupied = 5.0 / 255.0;
   world.grid = GridFromImage(orig8.empty() ? gt8 : orig8, resolution, Eigen::Vector2d::Zero(), t);
   for (auto& c : world.grid.mutable_cells()) {
-    if (c == static_cast<std::uint8_t>(Cell::kUnknown)) c = static_cast<std::uint8_t>(Cell::kOccupied);
+    if (c == static_cast<std::uint8_t>(grid::Cell::kUnknown)) {
+      c = static_cast<std::uint8_t>(grid::Cell::kOccupied);
+    }
   }
-  const OccupancyGrid& g = world.grid;
+  const grid::OccupancyGrid& g = world.grid;
   world.region_ids.assign(g.cells().size(), 0);
   std::vector<std::uint8_t> seg_free(g.cells().size(), 0), cut(g.cells().size(), 0);
   for (int r = 0; r < gt8.rows; ++r) {
@@ -224,8 +226,9 @@ World LoadIpaTraining(const std::string& path, const cv::Mat& grey8, double reso
   World world;
   world.name = Stem(path);
   world.source = path;
-  world.grid = OccupancyGrid(grey8.cols, grey8.rows, resolution, Eigen::Vector2d::Zero(), Cell::kOccupied);
-  const OccupancyGrid& g = world.grid;
+  world.grid = grid::OccupancyGrid(grey8.cols, grey8.rows, resolution, Eigen::Vector2d::Zero(),
+                                   grid::Cell::kOccupied);
+  const grid::OccupancyGrid& g = world.grid;
   world.region_ids.assign(g.cells().size(), 0);
   std::vector<std::uint8_t> room(g.cells().size(), 0), hall(g.cells().size(), 0), door(g.cells().size(), 0);
   for (int r = 0; r < grey8.rows; ++r) {
@@ -235,7 +238,7 @@ World LoadIpaTraining(const std::string& path, const cv::Mat& grey8, double reso
       const size_t i = g.Index(ix, iy);
       const bool is_room = std::abs(v - 77) <= 3, is_hall = std::abs(v - 115) <= 3;
       const bool is_door = std::abs(v - 179) <= 3;
-      if (is_room || is_hall || is_door || v > 250) world.grid.set(ix, iy, Cell::kFree);
+      if (is_room || is_hall || is_door || v > 250) world.grid.set(ix, iy, grid::Cell::kFree);
       room[i] = is_room;
       hall[i] = is_hall;
       door[i] = is_door;

@@ -43,11 +43,11 @@ std::vector<int> ConnectedComponents(int width, int height, const std::vector<st
 }
 
 std::vector<Door> InferDoorsWhereRegionsTouch(const World& world, double min_width_m) {
-  const OccupancyGrid& g = world.grid;
+  const grid::OccupancyGrid& g = world.grid;
   // Mark, per region pair, the cells on either side of a touching boundary.
   std::map<std::pair<int, int>, std::vector<std::uint8_t>> masks;
   auto free_region = [&](int ix, int iy) {
-    if (!g.InBounds(ix, iy) || g.at(ix, iy) != Cell::kFree) return 0;
+    if (!g.InBounds(ix, iy) || g.at(ix, iy) != grid::Cell::kFree) return 0;
     return world.RegionAtCell(ix, iy);
   };
   for (int iy = 0; iy < g.height(); ++iy) {
@@ -94,7 +94,7 @@ std::vector<Door> InferDoorsWhereRegionsTouch(const World& world, double min_wid
 
 std::vector<Door> DoorsFromMask(const World& world, const std::vector<std::uint8_t>& door_mask,
                                 double min_width_m) {
-  const OccupancyGrid& g = world.grid;
+  const grid::OccupancyGrid& g = world.grid;
   int n = 0;
   const std::vector<int> labels = ConnectedComponents(g.width(), g.height(), door_mask, &n);
   std::vector<std::vector<Eigen::Vector2d>> pts(static_cast<size_t>(n) + 1);
@@ -132,7 +132,7 @@ std::vector<Door> DoorsFromMask(const World& world, const std::vector<std::uint8
 }
 
 void LabelRegionsByShape(World* world, double corridor_elongation) {
-  const OccupancyGrid& g = world->grid;
+  const grid::OccupancyGrid& g = world->grid;
   for (Region& r : world->regions) {
     if (!r.label.empty()) continue;
     cv::Mat mine(g.height(), g.width(), CV_8U, cv::Scalar(0));

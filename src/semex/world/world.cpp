@@ -48,7 +48,7 @@ std::vector<const Door*> World::DoorsOf(int region_id) const {
 }
 
 void RasterizeFurniture(World* world) {
-  const OccupancyGrid& g = world->grid;
+  const grid::OccupancyGrid& g = world->grid;
   world->furniture_ids.assign(g.cells().size(), 0);
   cv::Mat ids(g.height(), g.width(), CV_16U, world->furniture_ids.data());
   for (size_t i = 0; i < world->furniture.size(); ++i) {
@@ -69,7 +69,7 @@ void RasterizeFurniture(World* world) {
 }
 
 void FinalizeWorld(World* world) {
-  const OccupancyGrid& g = world->grid;
+  const grid::OccupancyGrid& g = world->grid;
   const std::string& src = world->source;
   // Names travel into map.json and summary.json: they must be text JSON can hold.
   auto utf8 = [&](const std::string& text, const std::string& field) {
@@ -127,7 +127,7 @@ void FinalizeWorld(World* world) {
 
 std::vector<std::uint8_t> ReachableMask(const World& world, const Eigen::Vector2d& start,
                                         double radius_m) {
-  const OccupancyGrid& g = world.grid;
+  const grid::OccupancyGrid& g = world.grid;
   cv::Mat blocked(g.height(), g.width(), CV_8U);
   for (int iy = 0; iy < g.height(); ++iy) {
     for (int ix = 0; ix < g.width(); ++ix) {
@@ -159,7 +159,7 @@ std::vector<std::uint8_t> ReachableMask(const World& world, const Eigen::Vector2
 }
 
 std::vector<std::optional<Eigen::Vector2d>> InteriorPoints(const World& world) {
-  const OccupancyGrid& g = world.grid;
+  const grid::OccupancyGrid& g = world.grid;
   cv::Mat free(g.height(), g.width(), CV_8U);
   for (int iy = 0; iy < g.height(); ++iy) {
     for (int ix = 0; ix < g.width(); ++ix) free.at<std::uint8_t>(iy, ix) = world.IsBlockedCell(ix, iy) ? 0 : 255;

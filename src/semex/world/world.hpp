@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "semex/geometry/segment2.hpp"
-#include "semex/world/occupancy_grid.hpp"
+#include "semex/grid/occupancy_grid.hpp"
 
 namespace semex::world {
 
@@ -59,7 +59,7 @@ struct Appearance {
 struct World {
   std::string name;
   std::string source;  ///< the file it came from, or "builtin:NAME" / "generated"
-  OccupancyGrid grid;  ///< walls and unknown space; furniture is kept apart
+  grid::OccupancyGrid grid;  ///< walls and unknown space; furniture is kept apart
   std::vector<std::uint16_t> region_ids;     ///< per cell, 0 = none
   std::vector<std::uint16_t> furniture_ids;  ///< per cell, index+1 into furniture, 0 = none
   std::vector<Region> regions;
@@ -78,7 +78,7 @@ struct World {
   bool IsBlockedCell(int ix, int iy) const {
     if (!grid.InBounds(ix, iy)) return true;
     const size_t i = grid.Index(ix, iy);
-    return grid.cells()[i] != static_cast<std::uint8_t>(Cell::kFree) || furniture_ids[i] != 0;
+    return grid.cells()[i] != static_cast<std::uint8_t>(grid::Cell::kFree) || furniture_ids[i] != 0;
   }
   bool IsBlocked(const Eigen::Vector2d& p) const {
     const Eigen::Vector2i c = grid.WorldToCell(p);

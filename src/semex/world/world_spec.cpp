@@ -246,12 +246,12 @@ std::string WorldSpecToYaml(const WorldSpec& spec) {
 namespace {
 
 // Pixel coordinates (cell centres at integers) with 8 fractional bits for cv::fillPoly.
-cv::Point ToFixed(const OccupancyGrid& g, const Eigen::Vector2d& p) {
+cv::Point ToFixed(const grid::OccupancyGrid& g, const Eigen::Vector2d& p) {
   const Eigen::Vector2d q = (p - g.origin()) / g.resolution() - Eigen::Vector2d(0.5, 0.5);
   return {static_cast<int>(std::lround(q.x() * 256)), static_cast<int>(std::lround(q.y() * 256))};
 }
 
-std::vector<cv::Point> SegmentQuad(const OccupancyGrid& g, const Segment2& s, double half_width,
+std::vector<cv::Point> SegmentQuad(const grid::OccupancyGrid& g, const Segment2& s, double half_width,
                                    double extend) {
   const Eigen::Vector2d d = s.Direction(), n = s.Normal();
   const Eigen::Vector2d a = s.a - extend * d, b = s.b + extend * d;
@@ -321,9 +321,9 @@ World RasterizeWorld(const WorldSpec& spec, const std::string& source, const Inp
   World world;
   world.name = spec.name;
   world.source = source;
-  world.grid = OccupancyGrid(w, h, spec.resolution, lo, Cell::kUnknown);
+  world.grid = grid::OccupancyGrid(w, h, spec.resolution, lo, grid::Cell::kUnknown);
   world.region_ids.assign(world.grid.cells().size(), 0);
-  const OccupancyGrid& g = world.grid;
+  const grid::OccupancyGrid& g = world.grid;
   cv::Mat cells(h, w, CV_8U, world.grid.mutable_cells().data());
   cv::Mat ids(h, w, CV_16U, world.region_ids.data());
 
@@ -349,7 +349,7 @@ World RasterizeWorld(const WorldSpec& spec, const std::string& source, const Inp
       twice_roi |= mine & claimed_roi;
       claimed_roi |= mine;
     }
-    cv::fillPoly(cells, polys, cv::Scalar(static_cast<int>(Cell::kFree)), cv::LINE_8, 8);
+    cv::fillPoly(cells, polys, cv::Scalar(static_cast<int>(grid::Cell::kFree)), cv::LINE_8, 8);
     cv::fillPoly(ids, polys, cv::Scalar(r.id), cv::LINE_8, 8);
     world.regions.push_back({r.id, r.label, r.name});
   }
@@ -382,7 +382,7 @@ World RasterizeWorld(const WorldSpec& spec, const std::string& source, const Inp
   const double half_t = 0.5 * spec.wall_thickness_m;
   auto draw_wall = [&](const Segment2& s) {
     const std::vector<std::vector<cv::Point>> quad{SegmentQuad(g, s, half_t, half_t)};
-    cv::fillPoly(cells, quad, cv::Scalar(static_cast<int>(Cell::kOccupied)), cv::LINE_8, 8);
+    cv::fillPoly(cells, quad, cv::Scalar(static_cast<int>(grid::Cell::kOccupied)), cv::LINE_8, 8);
   };
   for (const RoomSpec& r : spec.rooms) {
     for (size_t i = 0; i < r.polygon.size(); ++i) {
@@ -392,7 +392,7 @@ World RasterizeWorld(const WorldSpec& spec, const std::string& source, const Inp
   for (const Segment2& s : spec.walls) draw_wall(s);
   // Wall cells carry no region.
   for (size_t i = 0; i < world.region_ids.size(); ++i) {
-    if (world.grid.cells()[i] != static_cast<std::uint8_t>(Cell::kFree)) world.region_ids[i] = 0;
+    if (world.grid.cells()[i] != static_cast<std::uint8_t>(grid::Cell::kFree)) world.region_ids[i] = 0;
   }
   // Doors: carve the opening through the wall; each carved cell joins the region on its side.
   for (size_t i = 0; i < spec.doors.size(); ++i) {
@@ -421,8 +421,8 @@ World RasterizeWorld(const WorldSpec& spec, const std::string& source, const Inp
         const int ix = roi.rect.x + rx;
         if (row[rx] == 0) continue;
         const size_t k = g.Index(ix, iy);
-        if (world.grid.cells()[k] == static_cast<std::uint8_t>(Cell::kOccupied)) ++carved;
-        world.grid.mutable_cells()[k] = static_cast<std::uint8_t>(Cell::kFree);
+        if (world.grid.cells()[k] == static_cast<std::uint8_t>(grid::Cell::kOccupied)) ++carved;
+        world.grid.mutable_cells()[k] = static_cast<std::uint8_t>(grid::Cell::kFree);
         const double side = (g.CellCenter(ix, iy) - mid).dot(n);
         world.region_ids[k] = static_cast<std::uint16_t>(side >= 0 ? door.region_a : door.region_b);
       }

@@ -139,16 +139,16 @@ class FrontierSearch {
   bool NodeWithin(const Eigen::Vector2d& p, double radius) const;
 
   /// Unknown cells with at least 5 free 8-neighbours become free (twice over).
-  static world::OccupancyGrid FillSpecks(world::OccupancyGrid g);
+  static grid::OccupancyGrid FillSpecks(grid::OccupancyGrid g);
   /// Whether the passage `path` runs through, beyond its first 0.5 m (the robot may stand in
   /// a corner), is at least 2 x `half_width` wide: at every point, the widest clearance from
   /// the walls seen across the path (within 0.7 m to either side) reaches `half_width`.
-  static bool WideAlong(const world::GridPlanner& planner, const std::vector<Eigen::Vector2d>& path, double half_width);
+  static bool WideAlong(const grid::GridPlanner& planner, const std::vector<Eigen::Vector2d>& path, double half_width);
   /// Whether at least `min_m2` of never seen space lies behind the frontier cell `edge`,
   /// looking along `dir`: the unknown cells 4-connected to the first unknown one within 1 m.
-  static bool UnseenBehind(const world::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, double min_m2);
+  static bool UnseenBehind(const grid::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, double min_m2);
   /// How many of the points 0.1, ..., 1.0 m beyond `edge` along `dir` are cells of kind `cell`.
-  static int CellsAlong(const world::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, world::Cell cell);
+  static int CellsAlong(const grid::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, grid::Cell cell);
 
  private:
   Context& s_;

@@ -139,12 +139,12 @@ class V2Policy {
   FrontierSearch frontiers_;
   CorridorStrategy corridor_;   ///< corridors first go along their axis to both ends (paper Sec. IV)
 
-  world::OccupancyGrid seen_;   ///< what the laser has seen (SeenGrid)
-  world::OccupancyGrid grid_;   ///< seen_ with every gap line a wall
+  grid::OccupancyGrid seen_;   ///< what the laser has seen (SeenGrid)
+  grid::OccupancyGrid grid_;   ///< seen_ with every gap line a wall
   std::vector<std::uint8_t> inside_;  ///< grid_'s cells connected to the robot's: the construct's space
   /// On seen_ with the gap lines a wall but those of visited TRs, through unknown cells
-  std::unique_ptr<world::GridPlanner> planner_;
-  world::PlanWorkspace workspace_;
+  std::unique_ptr<grid::GridPlanner> planner_;
+  grid::PlanWorkspace workspace_;
   std::vector<float> field_;    ///< planned distances from the robot on planner_
 
   /// (construct, track): gaps the construct made TRs of, rejected, checked for a loop, or

@@ -1,13 +1,14 @@
 #pragma once
 // A 2D occupancy grid in the ROS map convention: cell (0, 0) is the lower-left corner at
 // `origin`, x to the right, y up (REP-103), square cells of `resolution` metres.
+// Both the world's ground truth and the map the robot builds from its scans are such grids.
 
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
 #include <vector>
 
-namespace semex::world {
+namespace semex::grid {
 
 enum class Cell : std::uint8_t { kFree = 0, kOccupied = 1, kUnknown = 2 };
 
@@ -63,4 +64,4 @@ class OccupancyGrid {
   std::vector<std::uint8_t> cells_;
 };
 
-}  // namespace semex::world
+}  // namespace semex::grid

@@ -1,4 +1,4 @@
-#include "semex/world/grid_planning.hpp"
+#include "semex/grid/grid_planning.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <queue>
 
-namespace semex::world {
+namespace semex::grid {
 
 GridPlanner::GridPlanner(const OccupancyGrid& grid, const PlannerConfig& config)
     : grid_(grid), config_(config) {
@@ -282,4 +282,4 @@ std::optional<std::vector<Eigen::Vector2d>> GridPlanner::Plan(const Eigen::Vecto
   return path;
 }
 
-}  // namespace semex::world
+}  // namespace semex::grid

@@ -9,9 +9,9 @@
 #include <optional>
 #include <vector>
 
-#include "semex/world/occupancy_grid.hpp"
+#include "semex/grid/occupancy_grid.hpp"
 
-namespace semex::world {
+namespace semex::grid {
 
 struct PlannerConfig {
   double robot_radius_m = 0.25;        ///< cells closer than this to an obstacle are forbidden [m]
@@ -84,4 +84,4 @@ class GridPlanner {
   std::vector<float> clearance_m_;
 };
 
-}  // namespace semex::world
+}  // namespace semex::grid

@@ -1,4 +1,4 @@
-#include "semex/world/grid_planning.hpp"
+#include "semex/grid/grid_planning.hpp"
 
 #include <gtest/gtest.h>
 
@@ -6,7 +6,7 @@
 #include <cmath>
 #include <vector>
 
-namespace semex::world {
+namespace semex::grid {
 namespace {
 
 // 10 x 6 m free box with a wall across x = 5 from y = 0 to 4.5 (a gap at the top).
@@ -178,4 +178,4 @@ TEST(GridPlanner, ReusedWorkspaceGivesTheSamePlans) {
 }
 
 }  // namespace
-}  // namespace semex::world
+}  // namespace semex::grid
