@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <limits>
+#include <optional>
 #include <set>
 
 #include "semex/eval/place_eval.hpp"
@@ -25,19 +27,83 @@ namespace {
 
 perception::PlaceClassifier SmallModel(bool swap_lab_and_corridor = false) { return testing::SmallPlaceModel(swap_lab_and_corridor); }
 
+// One run of the explorer in a simulated world, as a test varies it: by default from the
+// world's default start, noise seed 1, the default policy (v2), with the small place model
+// and without keeping the images.
+struct RunOptions {
+  RunOptions& From(const Pose2& p) { start = p; return *this; }
+  RunOptions& Seed(std::uint64_t s) { seed = s; return *this; }
+  RunOptions& With(const ExplorerConfig& c) { config = c; return *this; }
+  /// Another model than the small one.
+  RunOptions& Classifier(const perception::PlaceClassifier& m) { model = &m; return *this; }
+  RunOptions& LocalizationViews(int n) { localization_views = n; return *this; }
+  /// Through a scan-matched robot (slam::ScanMatchedRobot over the simulated one).
+  RunOptions& ScanMatched() { scan_matched = true; return *this; }
+  RunOptions& KeepImages() { keep_images = true; return *this; }
+
+  std::optional<Pose2> start;  ///< none: sim::DefaultStartPose of the world
+  std::uint64_t seed = 1;
+  ExplorerConfig config;
+  const perception::PlaceClassifier* model = nullptr;
+  int localization_views = sim::CameraConfig{}.localization_views;
+  bool scan_matched = false;
+  bool keep_images = false;
+};
+
+// What a run gives: the explorer's result and the simulated robot's own record of it.
+struct Outcome {
+  ExploreResult result;
+  int collisions = 0;
+  double true_path_m = 0.0;
+  std::vector<sim::TrajectorySample> trajectory;  ///< the robot's true trajectory
+};
+
+struct LCorridorRun;
+
+// The explorer's tests: the small place model, trained on first use in each test, and runs.
+class Explorer : public ::testing::Test {
+ protected:
+  const perception::PlaceClassifier& Model() {
+    if (!model_) model_.emplace(SmallModel());
+    return *model_;
+  }
+
+  Outcome ExploreIn(const world::World& w, const RunOptions& run) {
+    sim::SimConfig sc;
+    sc.seed = run.seed;
+    sc.camera.localization_views = run.localization_views;
+    sim::SimRobot robot(w, run.start ? *run.start : sim::DefaultStartPose(w), sc);
+    const perception::PlaceClassifier& model = run.model != nullptr ? *run.model : Model();
+    Outcome out;
+    if (run.scan_matched) {
+      slam::ScanMatchedRobot matched(robot, slam::ScanMatcherConfig{});
+      out.result = Explore(matched, model, run.config, perception::GapConfig{}, run.keep_images);
+    } else {
+      out.result = Explore(robot, model, run.config, perception::GapConfig{}, run.keep_images);
+    }
+    out.collisions = robot.Collisions();
+    out.true_path_m = robot.TruePathLength();
+    out.trajectory = robot.Trajectory();
+    return out;
+  }
+
+  /// The L-shaped corridor of two tests, explored from the far end of its first arm (noise
+  /// seed 4) as `how` says otherwise.
+  LCorridorRun ExploreLCorridor(const RunOptions& how);
+
+ private:
+  std::optional<perception::PlaceClassifier> model_;
+};
+
+// The default policy's own tests.
+class ExplorerV2 : public Explorer {};
+
 // The localization views are stored and nothing else: with or without them the explorer
 // drives, classifies and maps the same (the classified views are the same images).
-TEST(Explorer, LocalizationViewsChangeNothingButTheStoredViews) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(Explorer, LocalizationViewsChangeNothingButTheStoredViews) {
   const world::World w = world::LoadWorld("two-rooms");
-  ExploreResult with, without;
-  for (const int extra : {3, 0}) {
-    sim::SimConfig sc;
-    sc.seed = 2;
-    sc.camera.localization_views = extra;
-    sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
-    (extra ? with : without) = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, false);
-  }
+  const ExploreResult with = ExploreIn(w, RunOptions().Seed(2).LocalizationViews(3)).result;
+  const ExploreResult without = ExploreIn(w, RunOptions().Seed(2).LocalizationViews(0)).result;
   EXPECT_EQ(with.log, without.log);
   ASSERT_EQ(with.map.nodes.size(), without.map.nodes.size());
   for (size_t i = 0; i < with.map.nodes.size(); ++i) {
@@ -54,15 +120,12 @@ TEST(Explorer, LocalizationViewsChangeNothingButTheStoredViews) {
 // The whole loop on the smallest world: a lab and a corridor joined by one door. The robot
 // explores the lab, verifies its gaps by image, crosses the door, explores the corridor and
 // stops with every TR visited, without touching anything, and the map is consistent.
-TEST(Explorer, TwoRoomsEndToEnd) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(Explorer, TwoRoomsEndToEnd) {
   const world::World w = world::LoadWorld("two-rooms");
-  sim::SimConfig sc;
-  sc.seed = 2;
-  sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
-  const ExploreResult r = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, true);
+  const Outcome run = ExploreIn(w, RunOptions().Seed(2).KeepImages());
+  const ExploreResult& r = run.result;
   EXPECT_TRUE(EndedExplored(r.terminated));
-  EXPECT_EQ(robot.Collisions(), 0);
+  EXPECT_EQ(run.collisions, 0);
   EXPECT_EQ(r.map.Validate(), std::vector<std::string>{});
   ASSERT_GE(r.map.constructs.size(), 2u);
   // The door is a verified, visited TR joining the first two constructs, near the true door.
@@ -136,19 +199,6 @@ ExplorerConfig Paper() {
   return c;
 }
 
-// One run of the explorer on `w` from `start` (noise seed 1), which must not touch anything;
-// the robot's true trajectory goes to `trajectory` when given.
-ExploreResult RunFrom(const world::World& w, const Pose2& start, const perception::PlaceClassifier& model, const ExplorerConfig& ec,
-                      std::vector<sim::TrajectorySample>* trajectory = nullptr) {
-  sim::SimConfig sc;
-  sc.seed = 1;
-  sim::SimRobot robot(w, start, sc);
-  ExploreResult r = Explore(robot, model, ec, perception::GapConfig{}, false);
-  EXPECT_EQ(robot.Collisions(), 0);
-  if (trajectory != nullptr) *trajectory = robot.Trajectory();
-  return r;
-}
-
 // The L-shaped corridor of the two tests below, explored from the far end of its first arm.
 struct LCorridorRun {
   world::World world;
@@ -164,7 +214,7 @@ struct LCorridorRun {
   bool Logged(const std::string& what) const { return semex::explore::Logged(result, what); }
 };
 
-LCorridorRun ExploreLCorridor(const perception::PlaceClassifier& model, const ExplorerConfig& config = {}) {
+LCorridorRun Explorer::ExploreLCorridor(const RunOptions& how) {
   LCorridorRun run;
   run.world = WorldFromYaml(R"(
 semex_world: 1
@@ -178,18 +228,16 @@ furniture:
   - {kind: desk, center: [6.5, 11.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
   - {kind: shelf, center: [7.6, 8.5], size: [0.5, 1.6], yaw: 0, height: 1.8}
 )");
-  sim::SimConfig sc;
-  sc.seed = 4;
-  sim::SimRobot robot(run.world, Pose2(11.0, 1.1, 0.0), sc);
-  run.result = Explore(robot, model, config, perception::GapConfig{}, false);
-  run.collisions = robot.Collisions();
+  const Outcome o = ExploreIn(run.world, RunOptions(how).From(Pose2(11.0, 1.1, 0.0)).Seed(4));
+  run.result = o.result;
+  run.collisions = o.collisions;
   return run;
 }
 
 // An L-shaped corridor whose only door is in the arm the robot does not start in: driving
 // both ends of the first arm is not enough; the branch must be followed to find the door.
-TEST(Explorer, FollowsTheBranchOfAnLShapedCorridor) {
-  const LCorridorRun run = ExploreLCorridor(SmallModel());
+TEST_F(Explorer, FollowsTheBranchOfAnLShapedCorridor) {
+  const LCorridorRun run = ExploreLCorridor(RunOptions());
   const ExploreResult& r = run.result;
   ASSERT_GE(r.map.constructs.size(), 1u);
   EXPECT_EQ(r.map.constructs[0].label, "corridor");
@@ -204,11 +252,12 @@ TEST(Explorer, FollowsTheBranchOfAnLShapedCorridor) {
 // takes the L-shaped corridor for a lab, the room strategy (held to 3 nodes here, and no
 // frontier resume) stays in the first arm and finds no door; explored again as a corridor,
 // its branch and the door are found.
-TEST(Explorer, ExploresAStartWithoutATrAgainTheOtherWay) {
+TEST_F(Explorer, ExploresAStartWithoutATrAgainTheOtherWay) {
   ExplorerConfig ec = Paper();
   ec.room.max_nodes_per_construct = 3;
   ec.resume.enabled = false;
-  const LCorridorRun run = ExploreLCorridor(SmallModel(true), ec);
+  const perception::PlaceClassifier swapped = SmallModel(true);
+  const LCorridorRun run = ExploreLCorridor(RunOptions().With(ec).Classifier(swapped));
   ASSERT_GE(run.result.map.constructs.size(), 1u);
   EXPECT_EQ(run.result.map.constructs[0].label, "lab");  // the wrong label
   EXPECT_TRUE(run.Logged("explored again as a corridor"));
@@ -219,8 +268,7 @@ TEST(Explorer, ExploresAStartWithoutATrAgainTheOtherWay) {
 // A straight 20 m corridor entered from a room 4 m from its west end, with the other door near
 // the east end: through the door the west end is in view and the east end is not, so the first
 // leg goes west and the corridor is covered in about 2 x 4 + 20 m, not 2 x 16 + 4 m.
-TEST(Explorer, DrivesToTheNearerEndOfACorridorFirst) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(Explorer, DrivesToTheNearerEndOfACorridorFirst) {
   const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: long-corridor
@@ -238,15 +286,13 @@ furniture:
   std::vector<ExploreResult> runs;
   std::vector<double> paths;
   for (const bool nearer_first : {true, false}) {
-    sim::SimConfig sc;
-    sc.seed = 5;
-    sim::SimRobot robot(w, Pose2(4.0, -2.0, M_PI / 2), sc);
     ExplorerConfig ec = Paper();
     ec.corridor.nearer_end_first = nearer_first;
-    runs.push_back(Explore(robot, model, ec, perception::GapConfig{}, false));
-    EXPECT_EQ(robot.Collisions(), 0);
+    const Outcome run = ExploreIn(w, RunOptions().From(Pose2(4.0, -2.0, M_PI / 2)).Seed(5).With(ec));
+    runs.push_back(run.result);
+    EXPECT_EQ(run.collisions, 0);
     EXPECT_TRUE(EndedExplored(runs.back().terminated));
-    paths.push_back(robot.TruePathLength());
+    paths.push_back(run.true_path_m);
   }
   EXPECT_TRUE(Logged(runs[0], "the nearer end first"));
   EXPECT_FALSE(Logged(runs[1], "the nearer end first"));
@@ -264,8 +310,7 @@ furniture:
 // corridor_verify_in_passing the robot measures each door up close as it drives past it, and
 // does not drive the corridor a third time to stand before each one. Both ways every door is
 // a verified, visited TR; in passing, the last of them is measured long before.
-TEST(Explorer, MeasuresACorridorsDoorsAsItDrivesPast) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(Explorer, MeasuresACorridorsDoorsAsItDrivesPast) {
   const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: corridor-with-rooms
@@ -286,13 +331,11 @@ furniture:
   std::vector<ExploreResult> runs;
   std::vector<double> done;
   for (const bool in_passing : {true, false}) {
-    sim::SimConfig sc;
-    sc.seed = 1;
-    sim::SimRobot robot(w, Pose2(1.5, 1.1, 0.0), sc);
     ExplorerConfig ec = Paper();
     ec.corridor.verify_in_passing = in_passing;
-    runs.push_back(Explore(robot, model, ec, perception::GapConfig{}, false));
-    EXPECT_EQ(robot.Collisions(), 0);
+    const Outcome run = ExploreIn(w, RunOptions().From(Pose2(1.5, 1.1, 0.0)).With(ec));
+    runs.push_back(run.result);
+    EXPECT_EQ(run.collisions, 0);
     EXPECT_TRUE(EndedExplored(runs.back().terminated));
     // Every door a TR crossed once (within the drift along the corridor: 0.6 m).
     for (const world::Door& d : w.doors) EXPECT_EQ(VisitedTrsAt(runs.back(), d.segment.Midpoint(), 0.6), 1) << d.name << (in_passing ? ", in passing" : "");
@@ -316,8 +359,7 @@ furniture:
 // (whose walls fix its width, not its length) a leg between two nodes is far more uncertain
 // along the corridor than across it; with the reported drift off, the drift model alone is
 // the same both ways.
-TEST(Explorer, CorridorLegsAreUncertainAlongTheCorridorOnly) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(Explorer, CorridorLegsAreUncertainAlongTheCorridorOnly) {
   const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: long-corridor
@@ -331,13 +373,10 @@ furniture:
 )");
   std::vector<double> ratios;
   for (const bool reported : {true, false}) {
-    sim::SimConfig sc;
-    sc.seed = 5;
-    sim::SimRobot sim(w, Pose2(4.0, -2.0, M_PI / 2), sc);
-    slam::ScanMatchedRobot robot(sim, slam::ScanMatcherConfig{});
     ExplorerConfig ec = Paper();
     ec.graph.reported_drift = reported;
-    const ExploreResult r = Explore(robot, model, ec, perception::GapConfig{}, false);
+    const RunOptions run = RunOptions().From(Pose2(4.0, -2.0, M_PI / 2)).Seed(5).ScanMatched().With(ec);
+    const ExploreResult r = ExploreIn(w, run).result;
     const map::Construct* corridor = CorridorOf(r);
     ASSERT_NE(corridor, nullptr);
     const std::set<int> in_corridor(corridor->nodes.begin(), corridor->nodes.end());
@@ -362,8 +401,7 @@ furniture:
 // Two doors facing each other across a corridor, 1.9 m apart and offset by half a door: each is
 // its own TR (one is seen through towards +y, the other towards -y), not the same TR seen
 // twice.
-TEST(Explorer, DoorsFacingEachOtherAcrossACorridorAreTwoTrs) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(Explorer, DoorsFacingEachOtherAcrossACorridorAreTwoTrs) {
   const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: facing-doors
@@ -378,12 +416,10 @@ furniture:
   - {kind: desk, center: [4.5, 6.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
   - {kind: shelf, center: [5.5, -3.5], size: [0.5, 1.6], yaw: 0, height: 1.8}
 )");
-  sim::SimConfig sc;
-  sc.seed = 1;
-  sim::SimRobot robot(w, Pose2(10.0, 0.95, M_PI), sc);
-  const ExploreResult r = Explore(robot, model, Paper(), perception::GapConfig{}, false);
+  const Outcome run = ExploreIn(w, RunOptions().From(Pose2(10.0, 0.95, M_PI)).With(Paper()));
+  const ExploreResult& r = run.result;
   EXPECT_TRUE(EndedExplored(r.terminated));
-  EXPECT_EQ(robot.Collisions(), 0);
+  EXPECT_EQ(run.collisions, 0);
   for (const world::Door& d : w.doors) {
     int found = 0;
     for (const map::TransitionRegion& t : r.map.trs) {
@@ -398,8 +434,7 @@ furniture:
 // robot, back at a mapped door from its other side, goes through it, compares its view with
 // that TR's verification image and closes the loop there, on a shorter path than the peek at
 // every TR takes.
-TEST(Explorer, ChecksALoopFromTheFarSideOnDemand) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(Explorer, ChecksALoopFromTheFarSideOnDemand) {
   const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: two-labs-loop
@@ -418,16 +453,14 @@ furniture:
   std::vector<ExploreResult> runs;
   std::vector<double> paths;
   for (const bool on_demand : {true, false}) {
-    sim::SimConfig sc;
-    sc.seed = 1;
-    sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
     ExplorerConfig ec = Paper();
     ec.verify.peek_far_side = !on_demand;
     ec.verify.far_side_on_demand = on_demand;
-    runs.push_back(Explore(robot, model, ec, perception::GapConfig{}, false));
-    EXPECT_EQ(robot.Collisions(), 0);
+    const Outcome run = ExploreIn(w, RunOptions().With(ec));
+    runs.push_back(run.result);
+    EXPECT_EQ(run.collisions, 0);
     EXPECT_TRUE(EndedExplored(runs.back().terminated));
-    paths.push_back(robot.TruePathLength());
+    paths.push_back(run.true_path_m);
   }
   const ExploreResult& r = runs[0];
   EXPECT_TRUE(Logged(r, "seen from its far side"));
@@ -449,8 +482,7 @@ furniture:
 // the same (clear of the opening), the second room is opened and the TR visited. Before, the
 // crossing failed, the TR was marked unreachable and the robot stayed in the doorway, from
 // where the planner (the gap line drawn) found no path to anything.
-TEST(Explorer, CrossesADoorWithAScreenJustBehindIt) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(Explorer, CrossesADoorWithAScreenJustBehindIt) {
   const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: screen-behind-the-door
@@ -463,11 +495,9 @@ furniture:
   - {kind: shelf, center: [5.75, 2.5], size: [0.1, 1.2], yaw: 0, height: 1.8}
   - {kind: desk, center: [1.0, 4.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
 )");
-  sim::SimConfig sc;
-  sc.seed = 1;
-  sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
-  const ExploreResult r = Explore(robot, model, Paper(), perception::GapConfig{}, false);
-  EXPECT_EQ(robot.Collisions(), 0);
+  const Outcome run = ExploreIn(w, RunOptions().With(Paper()));
+  const ExploreResult& r = run.result;
+  EXPECT_EQ(run.collisions, 0);
   EXPECT_TRUE(EndedExplored(r.terminated));
   EXPECT_TRUE(Logged(r, "m beyond it"));
   ASSERT_EQ(r.map.constructs.size(), 2u);
@@ -479,13 +509,14 @@ furniture:
 // of failing and leaving the room after its first node. Every door is then found and crossed
 // (the living room's two inner doors are seen only from inside it); without, the kitchen and
 // the living room were left after one node each and two doors never seen.
-TEST(Explorer, ARoomStepEndingInFurnitureEndsWhereTheRobotFits) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(Explorer, ARoomStepEndingInFurnitureEndsWhereTheRobotFits) {
   const world::World w = world::LoadWorld("small-house");
   auto doors_visited = [&](bool step_to_admissible) {
     ExplorerConfig ec = Paper();
     ec.room.step_to_admissible = step_to_admissible;
-    const ExploreResult r = RunFrom(w, sim::DefaultStartPose(w), model, ec);
+    const Outcome run = ExploreIn(w, RunOptions().With(ec));
+    EXPECT_EQ(run.collisions, 0);
+    const ExploreResult& r = run.result;
     int visited = 0;
     for (const world::Door& d : w.doors) visited += VisitedTrsAt(r, d.segment.Midpoint()) > 0;
     return visited;
@@ -498,8 +529,7 @@ TEST(Explorer, ARoomStepEndingInFurnitureEndsWhereTheRobotFits) {
 // gaps never find it, by either strategy, and the run would end in the start room. As the last
 // resort the explorer looks for openings at corners, in its nodes' scans and all round from
 // its nodes, and goes on through the door.
-TEST(Explorer, LooksForADoorAtACornerWhenTheStartHasNoTr) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(Explorer, LooksForADoorAtACornerWhenTheStartHasNoTr) {
   const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: corner-door
@@ -514,7 +544,9 @@ furniture:
   auto run = [&](bool last_resort) {
     ExplorerConfig ec = Paper();
     ec.verify.corner_gaps_last_resort = last_resort;
-    return RunFrom(w, Pose2(3.5, 2.0, 0.0), model, ec);
+    const Outcome o = ExploreIn(w, RunOptions().From(Pose2(3.5, 2.0, 0.0)).With(ec));
+    EXPECT_EQ(o.collisions, 0);
+    return o.result;
   };
   const ExploreResult without = run(false);
   EXPECT_TRUE(without.map.trs.empty());
@@ -534,8 +566,7 @@ furniture:
 // from the far side soon after measures it (depth_window_s; here the room beyond extends past
 // the door on both sides, so the robot looks back at it); without that window it stays
 // unknown, and the far side's observations stay loose along the normal.
-TEST(Explorer, MeasuresAThickWallFromANodeBeyondIt) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(Explorer, MeasuresAThickWallFromANodeBeyondIt) {
   const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: thick-walls
@@ -552,7 +583,9 @@ furniture:
   auto crossed_depth = [&](double window_s) {
     ExplorerConfig ec = Paper();
     ec.graph.depth_window_s = window_s;
-    const ExploreResult r = RunFrom(w, Pose2(2.5, 2.5, 0.0), model, ec);
+    const Outcome run = ExploreIn(w, RunOptions().From(Pose2(2.5, 2.5, 0.0)).With(ec));
+    EXPECT_EQ(run.collisions, 0);
+    const ExploreResult& r = run.result;
     EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
     for (const map::TransitionRegion& t : r.map.trs) {
       if (t.visited && (t.midpoint - w.doors[0].segment.Midpoint()).norm() < 0.3) return t.depth_m;
@@ -569,8 +602,7 @@ furniture:
 // the new construct's first node there: that node observes the TR too (crossing_observation),
 // so in the pose graph the new construct hangs on the door's sighting as well as on the
 // crossing's odometry edge. Its observation puts the door where the near side's does.
-TEST(Explorer, TheFirstNodeBeyondACrossedTrObservesIt) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(Explorer, TheFirstNodeBeyondACrossedTrObservesIt) {
   const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: two-labs
@@ -589,7 +621,9 @@ furniture:
   auto from_the_first_node_beyond = [&](bool on) {
     ExplorerConfig ec = Paper();
     ec.graph.crossing_observation = on;
-    const ExploreResult r = RunFrom(w, Pose2(2.5, 2.5, 0.0), model, ec);
+    const Outcome run = ExploreIn(w, RunOptions().From(Pose2(2.5, 2.5, 0.0)).With(ec));
+    EXPECT_EQ(run.collisions, 0);
+    const ExploreResult& r = run.result;
     EXPECT_EQ(VisitedTrsAt(r, door), 1);
     std::vector<Eigen::Vector2d> seen;
     for (const map::TransitionRegion& t : r.map.trs) {
@@ -615,8 +649,7 @@ furniture:
 // every TR is visited, yet the robot's grid shows the lab's far end, reachable and never
 // seen. With resume_at_frontiers the robot drives there and explores on, as part of that
 // construct (no TR lies between them); without, it stops with the far end unseen.
-TEST(Explorer, ExploresOnFromAReachableFrontierWhenEveryTrIsVisited) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(Explorer, ExploresOnFromAReachableFrontierWhenEveryTrIsVisited) {
   const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: long-lab
@@ -636,7 +669,9 @@ furniture:
     ec.resume.enabled = resume;
     ec.resume.min_node_distance_m = node_distance_m;
     ec.resume.node_must_have_seen = node_must_have_seen;
-    const ExploreResult r = RunFrom(w, Pose2(2.5, 2.5, 0.0), model, ec);
+    const Outcome o = ExploreIn(w, RunOptions().From(Pose2(2.5, 2.5, 0.0)).With(ec));
+    EXPECT_EQ(o.collisions, 0);
+    const ExploreResult r = o.result;
     EXPECT_TRUE(EndedExplored(r.terminated));
     EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
     EXPECT_EQ(r.map.constructs.size(), 2u);
@@ -668,8 +703,7 @@ furniture:
 // robot can walk into round either end. The camera looks over the desk (its far points are
 // the wall behind), so the room strategy saturates without the laser ever seeing the strip;
 // with room_frontiers the robot drives to look at it before it leaves the room.
-TEST(Explorer, LooksBehindADeskTheCameraSeesOverBeforeLeavingTheRoom) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(Explorer, LooksBehindADeskTheCameraSeesOverBeforeLeavingTheRoom) {
   const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: desk-lab
@@ -686,13 +720,14 @@ furniture:
   auto run = [&](bool room_frontiers, bool* saw_behind) {
     ExplorerConfig ec = Paper();
     ec.room.frontiers = room_frontiers;
-    std::vector<sim::TrajectorySample> trajectory;
-    const ExploreResult r = RunFrom(w, Pose2(2.0, 1.5, 0.0), model, ec, &trajectory);
+    const Outcome explored = ExploreIn(w, RunOptions().From(Pose2(2.0, 1.5, 0.0)).With(ec));
+    EXPECT_EQ(explored.collisions, 0);
+    const ExploreResult r = explored.result;
     EXPECT_TRUE(EndedExplored(r.terminated));
     EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
     // Whether the robot ever stood in plain view of the strip, within the laser's range.
     *saw_behind = false;
-    for (const sim::TrajectorySample& t : trajectory) {
+    for (const sim::TrajectorySample& t : explored.trajectory) {
       const Eigen::Vector2d o = t.T_world_robot.translation(), d = behind - o;
       if (d.norm() < 8.0 && grid.Cast(o, d.normalized(), d.norm()).range_m >= d.norm() - 1e-6) *saw_behind = true;
     }
@@ -708,14 +743,13 @@ furniture:
   EXPECT_EQ(with.map.nodes.size(), without.map.nodes.size());  // it looks, it makes no node
 }
 
-TEST(Explorer, RefusesANegativeRoomFrontierSetting) {
-  const perception::PlaceClassifier model;  // refused before anything is classified
+TEST_F(Explorer, RefusesANegativeRoomFrontierSetting) {
+  const perception::PlaceClassifier untrained;  // refused before anything is classified
   const world::World w = world::LoadWorld("two-rooms");
-  sim::SimRobot robot(w, sim::DefaultStartPose(w), sim::SimConfig{});
   ExplorerConfig ec = Paper();
   ec.room.frontier_max_path_m = -1.0;
   try {
-    Explore(robot, model, ec, perception::GapConfig{}, false);
+    ExploreIn(w, RunOptions().With(ec).Classifier(untrained));
     ADD_FAILURE() << "a negative room_frontier_max_path_m was accepted";
   } catch (const semex::Error& e) {
     EXPECT_NE(std::string(e.what()).find("explore.room.frontier_max_path_m"), std::string::npos) << e.what();
@@ -725,8 +759,7 @@ TEST(Explorer, RefusesANegativeRoomFrontierSetting) {
 // Two doors side by side on a corridor, 0.6 m of wall between them, into two rooms: the second
 // room's first node is within reenter_radius_m of the first room's nodes, but through a wall,
 // so it is a construct of its own, not "back in" the first.
-TEST(Explorer, ARoomBesideAnotherThroughAWallIsAConstructOfItsOwn) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(Explorer, ARoomBesideAnotherThroughAWallIsAConstructOfItsOwn) {
   const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: side-by-side
@@ -741,7 +774,9 @@ furniture:
   - {kind: desk, center: [1.0, 5.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
   - {kind: shelf, center: [7.5, 4.0], size: [0.5, 1.6], yaw: 0, height: 1.8}
 )");
-  const ExploreResult r = RunFrom(w, Pose2(11.0, 1.0, M_PI), model, Paper());
+  const Outcome run = ExploreIn(w, RunOptions().From(Pose2(11.0, 1.0, M_PI)).With(Paper()));
+  EXPECT_EQ(run.collisions, 0);
+  const ExploreResult& r = run.result;
   EXPECT_TRUE(EndedExplored(r.terminated));
   EXPECT_FALSE(Logged(r, "back in"));
   EXPECT_EQ(r.map.constructs.size(), 3u);
@@ -753,24 +788,19 @@ furniture:
 // opening", the TR unreachable); crossed by its estimate, the robot gets through. The test
 // keeps the paper policy's older room steps (room.step_to_admissible off), whose way to the
 // door makes the situation it is about.
-TEST(Explorer, CrossesADoorNotSeenAgainByItsEstimate) {
+TEST_F(Explorer, CrossesADoorNotSeenAgainByItsEstimate) {
   const std::string path = semex::testing::SharedData("ipa_room_segmentation/test_maps/office_e_gt_segmentation.png");
   SKIP_IF_NO_SHARED(path);
-  const perception::PlaceClassifier model = SmallModel();
   const world::World w = world::LoadWorld(path);
   auto run = [&](bool by_estimate) {
-    sim::SimConfig sc;
-    sc.seed = 1;
-    sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
-    slam::ScanMatchedRobot matched(robot, slam::ScanMatcherConfig{});
     ExplorerConfig ec = Paper();
     ec.cross.by_estimate = by_estimate;
     ec.room.step_to_admissible = false;
     ec.resume.enabled = false;
     ec.max_sim_time_s = 400;
-    const ExploreResult r = Explore(matched, model, ec, perception::GapConfig{}, false);
-    EXPECT_EQ(robot.Collisions(), 0);
-    return r;
+    const Outcome o = ExploreIn(w, RunOptions().ScanMatched().With(ec));
+    EXPECT_EQ(o.collisions, 0);
+    return o.result;
   };
   const ExploreResult without = run(false), with = run(true);
   EXPECT_TRUE(Logged(without, "not through the opening"));
@@ -778,14 +808,10 @@ TEST(Explorer, CrossesADoorNotSeenAgainByItsEstimate) {
   EXPECT_FALSE(Logged(with, "not through the opening"));
 }
 
-TEST(Explorer, DeterministicForASeed) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(Explorer, DeterministicForASeed) {
   const world::World w = world::LoadWorld("two-rooms");
-  sim::SimConfig sc;
-  sc.seed = 5;
-  sim::SimRobot a(w, sim::DefaultStartPose(w), sc), b(w, sim::DefaultStartPose(w), sc);
-  const ExploreResult ra = Explore(a, model, ExplorerConfig{}, perception::GapConfig{}, false);
-  const ExploreResult rb = Explore(b, model, ExplorerConfig{}, perception::GapConfig{}, false);
+  const ExploreResult ra = ExploreIn(w, RunOptions().Seed(5)).result;
+  const ExploreResult rb = ExploreIn(w, RunOptions().Seed(5)).result;
   EXPECT_EQ(io::MapToJson(ra.map), io::MapToJson(rb.map));
 }
 
@@ -900,8 +926,7 @@ TEST(CorridorStrategy, RunsAlongTheGridAndGoesToTheNearerEndFirst) {
 // wider than any gap (gaps.max_width_m 2 m): no TR describes the far lab, so no rule of
 // "every TR visited" can tell that it is left. v2 is complete only when no reachable frontier
 // has never-seen space behind it: it drives on until it has seen the far lab's end.
-TEST(ExplorerV2, ExploresARoomBehindAnOpeningNoGapDescribes) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(ExplorerV2, ExploresARoomBehindAnOpeningNoGapDescribes) {
   const world::World w = WorldFromYaml(R"(
 semex_world: 1
 name: wide-opening
@@ -914,11 +939,12 @@ furniture:
   - {kind: shelf, center: [13.0, 4.6], size: [1.6, 0.5], yaw: 0, height: 1.8}
   - {kind: desk, center: [1.0, 4.4], size: [1.4, 0.7], yaw: 0, height: 0.75}
 )");
-  std::vector<sim::TrajectorySample> path;
-  const ExploreResult r = RunFrom(w, Pose2(2.5, 2.5, 0.0), model, ExplorerConfig{}, &path);
+  const Outcome run = ExploreIn(w, RunOptions().From(Pose2(2.5, 2.5, 0.0)));
+  EXPECT_EQ(run.collisions, 0);
+  const ExploreResult& r = run.result;
   EXPECT_EQ(r.terminated, Termination::kComplete);
   double farthest = 0.0;
-  for (const sim::TrajectorySample& t : path) farthest = std::max(farthest, t.T_world_robot.x());
+  for (const sim::TrajectorySample& t : run.trajectory) farthest = std::max(farthest, t.T_world_robot.x());
   // The far wall (x = 32) is out of the laser's 10 m reach from anywhere west of x = 22.
   EXPECT_GT(farthest, 22.0);
   for (const map::TransitionRegion& t : r.map.trs) EXPECT_NE(t.status, map::TrStatus::kVerified);
@@ -926,13 +952,14 @@ furniture:
 
 // v2 verifies a gap from a node's view that already shows it near, centred and square, with
 // no stop before it; the paper verifies every gap standing before it.
-TEST(ExplorerV2, VerifiesAGapFromAViewWithoutAStop) {
-  const perception::PlaceClassifier model = SmallModel();
+TEST_F(ExplorerV2, VerifiesAGapFromAViewWithoutAStop) {
   const world::World w = world::LoadWorld("two-rooms");
-  ExplorerConfig paper;
-  paper.policy = Policy::kPaper;
-  const ExploreResult p = RunFrom(w, sim::DefaultStartPose(w), model, paper);
-  const ExploreResult r = RunFrom(w, sim::DefaultStartPose(w), model, ExplorerConfig{});
+  const Outcome paper = ExploreIn(w, RunOptions().With(Paper()));
+  EXPECT_EQ(paper.collisions, 0);
+  const Outcome v2 = ExploreIn(w, RunOptions());
+  EXPECT_EQ(v2.collisions, 0);
+  const ExploreResult& p = paper.result;
+  const ExploreResult& r = v2.result;
   EXPECT_FALSE(Logged(p, "in view"));
   EXPECT_TRUE(Logged(r, "in view"));
   EXPECT_EQ(VisitedTrsAt(r, w.doors[0].segment.Midpoint()), 1);
