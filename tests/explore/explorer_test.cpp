@@ -971,5 +971,40 @@ TEST_F(ExplorerV2, VerifiesAGapFromAViewWithoutAStop) {
   EXPECT_LT(stand(r), stand(p));
 }
 
+// The openings of the robot's grid (explore.v2.grid_openings, docs/gaps.md 7): two doors side
+// by side off a corridor, with only the end of the partition between the rooms behind them,
+// which no single scan shows as two gaps. A corridor 14 m x 1.6 m; below it two rooms 4 m
+// deep, split by a partition that ends at the corridor's wall, each entered by a 1 m door
+// right beside the partition's end (walls 0.15 m thick on the regions' outlines).
+TEST_F(ExplorerV2, FindsAndCrossesTwoDoorsSideBySideOnItsGrid) {
+  const world::World w = WorldFromYaml(R"(
+semex_world: 1
+name: two-doors-side-by-side
+regions:
+  - {id: 1, label: corridor, name: C, rect: [0, 4.0, 14, 5.6]}
+  - {id: 2, label: lab, name: A, rect: [3, 0, 7, 4]}
+  - {id: 3, label: lab, name: B, rect: [7, 0, 11, 4]}
+doors:
+  - {name: DA, from: [5.9, 4], to: [6.9, 4]}
+  - {name: DB, from: [7.1, 4], to: [8.1, 4]}
+furniture:
+  - {kind: desk, center: [4.0, 0.6], size: [1.4, 0.7], yaw: 0, height: 0.75}
+  - {kind: shelf, center: [10.0, 0.4], size: [1.6, 0.5], yaw: 0, height: 1.8}
+)");
+  const auto from_the_corridor = [&](bool grid_openings) {
+    ExplorerConfig ec;
+    ec.v2.grid_openings = grid_openings;
+    return ExploreIn(w, RunOptions().From(Pose2(1.5, 4.8, 0.0)).With(ec));
+  };
+  const Outcome on = from_the_corridor(true);
+  EXPECT_EQ(on.collisions, 0);
+  EXPECT_EQ(VisitedTrsAt(on.result, {6.4, 4.0}, 0.4), 1);
+  EXPECT_EQ(VisitedTrsAt(on.result, {7.6, 4.0}, 0.4), 1);
+  EXPECT_TRUE(Logged(on.result, "opening of the grid"));
+  // Without them the laser's gaps miss at least one of the two (one opening 2.3 m wide).
+  const Outcome off = from_the_corridor(false);
+  EXPECT_LT(VisitedTrsAt(off.result, {6.4, 4.0}, 0.4) + VisitedTrsAt(off.result, {7.6, 4.0}, 0.4), 2);
+}
+
 }  // namespace
 }  // namespace semex::explore
