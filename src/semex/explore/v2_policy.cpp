@@ -153,8 +153,8 @@ ExploreResult V2Policy::Run() {
     // A verified TR the robot found no way to, with space never seen behind it, leaves that
     // space unexplored: the run did not see everything it knows of, and says so (stalled)
     // rather than complete. One whose far side the laser has already seen hides nothing (a
-    // door into a room seen whole through another, a false TR before a cupboard).
-    RefreshGrid();
+    // door into a room seen whole through another, a false TR before a cupboard). The grid
+    // is the one refreshed before NextTr: nothing has moved since.
     const auto unexplored = std::count_if(s_.result.map.trs.begin(), s_.result.map.trs.end(), [this](const map::TransitionRegion& t) {
       return t.status == map::TrStatus::kUnreachable && UnseenBehind(t) >= s_.cfg.v2.complete_min_unknown_m2;
     });
