@@ -950,6 +950,46 @@ furniture:
   for (const map::TransitionRegion& t : r.map.trs) EXPECT_NE(t.status, map::TrStatus::kVerified);
 }
 
+// The end rule with a TR the robot cannot get through (docs/exploration.md, step 8): two labs
+// side by side, a door 0.62 m wide between them (a gap, but narrower than the planner's
+// footprint) and, in the second world, a 1 m door too. Behind the narrow door alone lies a lab
+// never seen: the run is not complete and says so. With the wide door the robot explores the
+// second lab through it, and the narrow door hides nothing: complete, though the lab's walls
+// have cells the laser never hit (those are no view into unseen space).
+TEST_F(ExplorerV2, EndsStalledOnlyWhenAnUnreachableTrHidesUnseenSpace) {
+  const auto labs = [&](bool wide_door) {
+    const std::string yaml = std::string(R"(
+semex_world: 1
+name: narrow-door
+regions:
+  - {id: 1, label: lab, name: A, rect: [0, 0, 5, 4]}
+  - {id: 2, label: lab, name: B, rect: [5, 0, 9, 4]}
+doors:
+  - {name: N, from: [5, 2.7], to: [5, 3.32]}
+)") + (wide_door ? "  - {name: W, from: [5, 0.4], to: [5, 1.4]}\n" : "") + R"(furniture:
+  - {kind: desk, center: [1.0, 0.6], size: [1.4, 0.7], yaw: 0, height: 0.75}
+  - {kind: shelf, center: [8.0, 3.5], size: [1.6, 0.5], yaw: 0, height: 1.8}
+)";
+    return ExploreIn(WorldFromYaml(yaml), RunOptions().From(Pose2(2.5, 2.0, 0.0)));
+  };
+  const auto unreachable_at_narrow = [](const ExploreResult& r) {
+    return std::count_if(r.map.trs.begin(), r.map.trs.end(), [](const map::TransitionRegion& t) {
+      return t.status == map::TrStatus::kUnreachable && std::abs(t.midpoint.y() - 3.01) < 0.3;
+    });
+  };
+  const Outcome alone = labs(false);
+  EXPECT_EQ(alone.collisions, 0);
+  EXPECT_EQ(unreachable_at_narrow(alone.result), 1);
+  EXPECT_EQ(alone.result.terminated, Termination::kStalled);
+  EXPECT_TRUE(Logged(alone.result, "unreachable TRs with space never seen behind them"));
+
+  const Outcome both = labs(true);
+  EXPECT_EQ(both.collisions, 0);
+  EXPECT_EQ(VisitedTrsAt(both.result, {5.0, 0.9}, 0.4), 1);
+  EXPECT_EQ(both.result.terminated, Termination::kComplete);
+  EXPECT_FALSE(Logged(both.result, "unreachable TRs with space never seen behind them"));
+}
+
 // v2 verifies a gap from a node's view that already shows it near, centred and square, with
 // no stop before it; the paper verifies every gap standing before it.
 TEST_F(ExplorerV2, VerifiesAGapFromAViewWithoutAStop) {

@@ -155,11 +155,14 @@ ExploreResult V2Policy::Run() {
     // rather than complete. One whose far side the laser has already seen hides nothing (a
     // door into a room seen whole through another, a false TR before a cupboard). The grid
     // is the one refreshed before NextTr: nothing has moved since.
-    const auto unexplored = std::count_if(s_.result.map.trs.begin(), s_.result.map.trs.end(), [this](const map::TransitionRegion& t) {
-      return t.status == map::TrStatus::kUnreachable && UnseenBehind(t) >= s_.cfg.v2.complete_min_unknown_m2;
-    });
-    if (unexplored > 0) {
-      s_.Log(std::to_string(unexplored) + " unreachable TRs with space never seen behind them: the run ends stalled, not complete");
+    std::string unexplored;
+    for (const map::TransitionRegion& t : s_.result.map.trs) {
+      if (t.status != map::TrStatus::kUnreachable) continue;
+      const double unseen = UnseenBehind(t);
+      if (unseen >= s_.cfg.v2.complete_min_unknown_m2) unexplored += " TR" + std::to_string(t.id) + " " + Context::Fmt(unseen) + " m^2";
+    }
+    if (!unexplored.empty()) {
+      s_.Log("unreachable TRs with space never seen behind them:" + unexplored + ": the run ends stalled, not complete");
       ended_ = Termination::kStalled;
       break;
     }
@@ -202,6 +205,7 @@ void V2Policy::RefreshGrid() {
   seen_ = s_.mapper.SeenGrid();
   AddGridOpenings();
   grid_ = s_.gaps.WithLines(seen_, true, s_.motion.trail());
+  near_open_frontier_.clear();
   // The robot drives through the TRs it has visited (a room's work may be best reached round
   // through the corridor, and a robot stopped on a door line must be able to plan off it);
   // what is the construct's is told by the confined grid instead (Inside).
@@ -470,21 +474,48 @@ double V2Policy::UnseenBehind(const map::TransitionRegion& t) const {
   // lines are not in view.
   constexpr int kRays = 180;
   const double step = 0.5 * grid_.resolution(), dtheta = 2.0 * M_PI / kRays;
+  const std::vector<std::uint8_t>& open = NearOpenFrontier();
   double area = 0.0;
   for (int k = 0; k < kRays; ++k) {
     const Eigen::Vector2d dir(std::cos(k * dtheta), std::sin(k * dtheta));
+    std::optional<Eigen::Vector2i> last_free;  // the ray's last floor cell while it is on the floor
     for (double r = step; r <= s_.cfg.v2.unseen_radius_m; r += step) {
       const Eigen::Vector2i c = grid_.WorldToCell(from + r * dir);
-      if (!grid_.InBounds(c.x(), c.y())) {
+      const bool in = grid_.InBounds(c.x(), c.y());
+      const grid::Cell cell = in ? grid_.at(c.x(), c.y()) : grid::Cell::kUnknown;
+      if (cell == grid::Cell::kOccupied) break;
+      if (cell == grid::Cell::kFree) {
+        last_free = c;
+        continue;
+      }
+      // From the floor into the unknown: only across an open frontier.
+      if (last_free && !open[grid_.Index(last_free->x(), last_free->y())]) break;
+      last_free.reset();
+      if (!in) {
         area += 0.5 * dtheta * (s_.cfg.v2.unseen_radius_m * s_.cfg.v2.unseen_radius_m - r * r);  // beyond the grid: all unseen
         break;
       }
-      const grid::Cell cell = grid_.at(c.x(), c.y());
-      if (cell == grid::Cell::kOccupied) break;
-      if (cell == grid::Cell::kUnknown) area += r * dtheta * step;
+      area += r * dtheta * step;
     }
   }
   return area;
+}
+
+const std::vector<std::uint8_t>& V2Policy::NearOpenFrontier() const {
+  if (!near_open_frontier_.empty() || grid_.cells().empty()) return near_open_frontier_;
+  near_open_frontier_.assign(grid_.cells().size(), 0);
+  const int min_cells = std::max(1, static_cast<int>(std::ceil(s_.cfg.v2.frontier_min_m / grid_.resolution())));
+  for (const Frontier& f : FindFrontiers(grid_, s_.motion.Position(), min_cells)) {
+    for (const Eigen::Vector2d& p : f.cells) {
+      const Eigen::Vector2i c = grid_.WorldToCell(p);
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (grid_.InBounds(c.x() + dx, c.y() + dy)) near_open_frontier_[grid_.Index(c.x() + dx, c.y() + dy)] = 1;
+        }
+      }
+    }
+  }
+  return near_open_frontier_;
 }
 
 int V2Policy::KnownSpaceAt(const Eigen::Vector2d& p, int except) {

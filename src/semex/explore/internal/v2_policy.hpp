@@ -117,8 +117,14 @@ class V2Policy {
   /// The space never seen behind TR `t` (beyond its line, from the side it was mapped from)
   /// that the robot would see standing 1 m beyond it: the unknown cells of its grid in line of
   /// sight from there within v2.unseen_radius_m (walls and gap lines block the view) [m^2];
-  /// infinite when that point itself was never seen.
+  /// infinite when that point itself was never seen. A sight line goes on from seen floor into
+  /// unknown cells only across a frontier of v2.frontier_min_m or more: a few wall cells the
+  /// laser never hit (in the shadow of a jamb, say) are no view into unseen space, and past
+  /// them lies the unknown outside the building.
   double UnseenBehind(const map::TransitionRegion& t) const;
+  /// grid_'s cells next to a cell of a frontier of v2.frontier_min_m or more (8-neighbours),
+  /// worked out on first use after each RefreshGrid.
+  const std::vector<std::uint8_t>& NearOpenFrontier() const;
   /// Every TR visited: a reachable frontier of the grid with unseen space behind it, driven
   /// to; its space is explored on as the construct it lies in. False when there is none; one
   /// left after v2.max_frontier_resumes ends the run stalled, not complete.
@@ -142,6 +148,7 @@ class V2Policy {
   grid::OccupancyGrid seen_;   ///< what the laser has seen (SeenGrid)
   grid::OccupancyGrid grid_;   ///< seen_ with every gap line a wall
   std::vector<std::uint8_t> inside_;  ///< grid_'s cells connected to the robot's: the construct's space
+  mutable std::vector<std::uint8_t> near_open_frontier_;  ///< NearOpenFrontier's, empty until asked for
   /// On seen_ with the gap lines a wall but those of visited TRs, through unknown cells
   std::unique_ptr<grid::GridPlanner> planner_;
   grid::PlanWorkspace workspace_;
