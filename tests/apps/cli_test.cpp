@@ -544,6 +544,8 @@ TEST(Cli, ASettingOutsideItsRangeIsRefusedNamingFileAndKey) {
       {"explore:\n  loops:\n    similarity: 1.5\n", "explore.loops.similarity: must be in [0, 1], not 1.5"},
       {"explore:\n  graph:\n    optimizer:\n      relaxation_omega: 2\n", "explore.graph.optimizer.relaxation_omega: must be in (0, 2), not 2"},
       {"explore:\n  policy: frontier\n", "explore.policy: must be v2 or paper, not \"frontier\""},
+      {"localize:\n  retrieval: flann\n", "localize.retrieval: must be tree or classifier, not \"flann\""},
+      {"localize:\n  ransac_solver: p3p\n", "localize.ransac_solver: must be planar2 or ap3p, not \"p3p\""},
       {"classifier:\n  c_grid: [1, -10]\n", "classifier.c_grid: element 1 must be > 0, not -10"},
   };
   for (size_t i = 0; i < cases.size(); ++i) {

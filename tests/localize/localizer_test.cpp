@@ -9,6 +9,24 @@ namespace {
 
 using namespace semex::localize::scenes;
 
+// The modes go by the names a config file gives them.
+TEST(LocalizerConfig, RetrievalAndSolverGoByTheirNames) {
+  EXPECT_STREQ(EnumName(LocalizerConfig{}.retrieval), "tree");
+  EXPECT_STREQ(EnumName(LocalizerConfig{}.ransac_solver), "planar2");
+  EXPECT_EQ(EnumChoices(Retrieval{}), "tree or classifier");
+  EXPECT_EQ(EnumChoices(PnpSolver{}), "planar2 or ap3p");
+  Retrieval r = Retrieval::kTree;
+  EXPECT_TRUE(EnumFromName("classifier", &r));
+  EXPECT_EQ(r, Retrieval::kClassifier);
+  EXPECT_FALSE(EnumFromName("flann", &r));
+  EXPECT_EQ(r, Retrieval::kClassifier);
+  PnpSolver s = PnpSolver::kPlanar2;
+  EXPECT_TRUE(EnumFromName("ap3p", &s));
+  EXPECT_EQ(s, PnpSolver::kAp3p);
+  EXPECT_FALSE(EnumFromName("p3p", &s));
+  EXPECT_EQ(s, PnpSolver::kAp3p);
+}
+
 TEST(CheckLocalizerConfig, NamesTheFieldThatCannotWork) {
   EXPECT_NO_THROW(CheckLocalizerConfig(LocalizerConfig{}));
   LocalizerConfig c;
@@ -26,24 +44,18 @@ TEST(CheckLocalizerConfig, NamesTheFieldThatCannotWork) {
     try {
       CheckLocalizerConfig(bad);
       ADD_FAILURE() << field << ": no error";
-    } catch (const std::exception& e) {  // semex::Error for a number, std::invalid_argument for a name
+    } catch (const std::exception& e) {  // semex::Error for a number, std::invalid_argument for the tree's settings
       EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
     }
   };
   c = LocalizerConfig{};
-  c.retrieval = "flann";
-  expect_named(c, "localize.retrieval");
-  c = LocalizerConfig{};
   c.vocabulary_tree.branching = 1;
   expect_named(c, "localize.vocabulary_tree.branching");
-  c.retrieval = "classifier";  // the tree is not used
+  c.retrieval = Retrieval::kClassifier;  // the tree is not used
   EXPECT_NO_THROW(CheckLocalizerConfig(c));
   c = LocalizerConfig{};
   c.max_places = 0;
   expect_named(c, "localize.max_places");
-  c = LocalizerConfig{};
-  c.ransac_solver = "p3p";
-  expect_named(c, "localize.ransac_solver");
 }
 
 // End to end on a small map of exact node poses in the first lab of paper-floor (3 x 3 nodes,
@@ -58,7 +70,7 @@ INSTANTIATE_TEST_SUITE_P(Retrieval, LocalizerEndToEnd, ::testing::Values("tree",
 TEST_P(LocalizerEndToEnd, LocalizesRenderedQueriesInASmallMap) {
   const sim::CameraConfig camera_config;
   LocalizerConfig config;
-  config.retrieval = GetParam();
+  ASSERT_TRUE(EnumFromName(GetParam(), &config.retrieval)) << GetParam();
   map::HybridMap m;
   m.camera = Camera();
   RenderedViews views;

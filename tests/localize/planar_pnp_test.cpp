@@ -54,7 +54,7 @@ TEST(PlanarPoseFromTwoPoints, RecoversALevelCameraFromTwoPoints) {
 // Both minimal solvers find the pose through a third of wrong correspondences; the two-point
 // one is the default.
 TEST(PlanarPoseByRansac, BothSolversFindThePoseAmongOutliers) {
-  EXPECT_EQ(LocalizerConfig{}.ransac_solver, "planar2");
+  EXPECT_EQ(LocalizerConfig{}.ransac_solver, PnpSolver::kPlanar2);
   const map::CameraModel cam = Camera();
   const Pose2 truth(-1.0, 3.0, 2.0);
   std::vector<cv::Point3d> object;
@@ -62,9 +62,9 @@ TEST(PlanarPoseByRansac, BothSolversFindThePoseAmongOutliers) {
   Correspondences(
       truth, cam, 90, [&](int i) { return PointAhead(truth, 1.5 + 0.11 * (i % 29), -1.4 + 0.031 * i, 0.05 + 0.027 * (i % 80)); },
       [](int i) { return cv::Point2d(i % 3 == 0 ? 30.0 + i % 50 : 0.3 * ((i % 5) - 2), i % 3 == 0 ? -20.0 : 0.0); }, &object, &image);
-  for (const std::string solver : {"planar2", "ap3p"}) {
+  for (const auto& [value, solver] : EnumNames(PnpSolver{})) {
     cv::setRNGSeed(3);
-    const RansacPlanarPose p = PlanarPoseByRansac(object, image, cam, 4.0, 1000, solver);
+    const RansacPlanarPose p = PlanarPoseByRansac(object, image, cam, 4.0, 1000, value);
     ASSERT_TRUE(p.found) << solver;
     EXPECT_NEAR(p.T_map_camera.x(), truth.x(), 0.01) << solver;
     EXPECT_NEAR(p.T_map_camera.y(), truth.y(), 0.01) << solver;
@@ -73,7 +73,7 @@ TEST(PlanarPoseByRansac, BothSolversFindThePoseAmongOutliers) {
   }
   // Too few correspondences for a sample: nothing found, no crash.
   cv::setRNGSeed(3);
-  EXPECT_FALSE(PlanarPoseByRansac({object[0]}, {image[0]}, cam, 4.0, 1000, "planar2").found);
+  EXPECT_FALSE(PlanarPoseByRansac({object[0]}, {image[0]}, cam, 4.0, 1000, PnpSolver::kPlanar2).found);
 }
 
 // A scene repeated 3 m to the side (a corridor's pilasters): half the query's correspondences go

@@ -25,8 +25,8 @@ Localizer::Localizer(const map::HybridMap& map, std::vector<MapImage> images, co
   CheckLocalizerConfig(config_);
   std::vector<cv::Mat> descriptors;
   for (const MapImage& im : images_) descriptors.push_back(perception::DescriptorsAsFloat(im.features));
-  if (config_.retrieval == "tree") tree_ = perception::VocabularyTree::Train(descriptors, config_.vocabulary_tree);
-  index_ = perception::ImageIndex(config_.retrieval == "tree" ? tree_.size() : vocabulary_.size());
+  if (config_.retrieval == Retrieval::kTree) tree_ = perception::VocabularyTree::Train(descriptors, config_.vocabulary_tree);
+  index_ = perception::ImageIndex(config_.retrieval == Retrieval::kTree ? tree_.size() : vocabulary_.size());
   for (const cv::Mat& d : descriptors) index_.Add(Words(d));
   index_.Finalize();
   for (const map::ImageNode& n : map.nodes) node_covariance_[n.id] = n.covariance;
@@ -36,7 +36,7 @@ Localizer::Localizer(const map::HybridMap& map, std::vector<MapImage> images, co
 
 std::vector<int> Localizer::Words(const cv::Mat& descriptors) const {
   if (descriptors.empty()) return {};
-  return config_.retrieval == "tree" ? tree_.Assign(descriptors) : vocabulary_.Assign(descriptors);
+  return config_.retrieval == Retrieval::kTree ? tree_.Assign(descriptors) : vocabulary_.Assign(descriptors);
 }
 
 std::map<int, cv::Point3d> Localizer::ViewPoints(int view) const {
@@ -364,15 +364,9 @@ void CheckLocalizerConfig(const LocalizerConfig& c) {
   // Every number in its range (LocalizerConfig's VisitConfig); the tree's settings only when a
   // tree is used.
   LocalizerConfig ranged = c;
-  if (c.retrieval != "tree") ranged.vocabulary_tree = perception::VocabularyTreeConfig{};
+  if (c.retrieval != Retrieval::kTree) ranged.vocabulary_tree = perception::VocabularyTreeConfig{};
   CheckConfig(ranged, "localize");
-  if (c.ransac_solver != "planar2" && c.ransac_solver != "ap3p") {
-    throw std::invalid_argument("localize.ransac_solver must be planar2 or ap3p, not '" + c.ransac_solver + "'");
-  }
-  if (c.retrieval != "tree" && c.retrieval != "classifier") {
-    throw std::invalid_argument("localize.retrieval must be tree or classifier, not '" + c.retrieval + "'");
-  }
-  if (c.retrieval == "tree") {
+  if (c.retrieval == Retrieval::kTree) {
     try {
       perception::CheckVocabularyTreeConfig(c.vocabulary_tree);
     } catch (const std::invalid_argument& e) {

@@ -16,6 +16,7 @@
 #include <opencv2/core.hpp>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "semex/base/config.hpp"
@@ -32,12 +33,19 @@
 
 namespace semex::localize {
 
+/// The words the index retrieves by: a vocabulary tree trained on the map's own images when
+/// the map is loaded (fine words: docs/localization.md), or the place classifier's vocabulary
+/// (1000 words trained for LAB / CORRIDOR / TR / HTC).
+enum class Retrieval { kTree, kClassifier };
+inline const std::vector<std::pair<Retrieval, const char*>>& EnumNames(Retrieval) {
+  static const std::vector<std::pair<Retrieval, const char*>> names = {
+      {Retrieval::kTree, "tree"}, {Retrieval::kClassifier, "classifier"}};
+  return names;
+}
+
 struct LocalizerConfig {
   // Step 1: the nearest image.
-  /// The words the index retrieves by: "tree", a vocabulary tree trained on the map's own
-  /// images when the map is loaded (fine words: docs/localization.md), or "classifier", the
-  /// place classifier's vocabulary (1000 words trained for LAB / CORRIDOR / TR / HTC).
-  std::string retrieval = "tree";
+  Retrieval retrieval = Retrieval::kTree;
   perception::VocabularyTreeConfig vocabulary_tree;
   int candidates = 16;              ///< images the index pre-selects for verification
   int min_matches = 12;             ///< the nearest image must share at least this many matches
@@ -76,10 +84,7 @@ struct LocalizerConfig {
   bool pooled_support = true;
   double ransac_reprojection_px = 4.0;  ///< inlier threshold (RANSAC and the final pose) [px]
   int ransac_iterations = 1000;
-  /// Minimal solver of the first hypothesis: "planar2" (two points of a level camera at the
-  /// known height, each placed in the camera's floor plane by its image row; docs) or "ap3p"
-  /// (OpenCV's 6-DoF AP3P, four points, then made level).
-  std::string ransac_solver = "planar2";
+  PnpSolver ransac_solver = PnpSolver::kPlanar2;  ///< minimal solver of the first hypothesis and its rival (docs)
   double max_height_error_m = 0.3;  ///< the solved camera must be this close to the camera height [m]
   double max_tilt_rad = 0.12;       ///< ...and this close to level (cameras are mounted level) [rad]
   double max_offset_from_nearest_m = 6.0;   ///< ...and this close to the nearest image's camera [m]
@@ -112,7 +117,7 @@ struct LocalizerConfig {
 
 template <typename V>
 void VisitConfig(LocalizerConfig& c, V&& v) {
-  v("retrieval", c.retrieval, "words the index retrieves by: tree (trained on the map's images at load) or classifier");
+  v("retrieval", c.retrieval, "words the index retrieves by: the map's vocabulary tree (trained on its images at load) or the classifier's");
   v.Section("vocabulary_tree", c.vocabulary_tree);
   v("candidates", c.candidates, "images the index pre-selects for verification", AtLeast(1));
   v("min_matches", c.min_matches, "matches the nearest image needs", NonNegative());
@@ -145,7 +150,7 @@ void VisitConfig(LocalizerConfig& c, V&& v) {
   v("pooled_support", c.pooled_support, "...counted over every place's whole-image matches, once per query keypoint (false: the place's own)");
   v("ransac_reprojection_px", c.ransac_reprojection_px, "PnP RANSAC inlier threshold [px]", Positive());
   v("ransac_iterations", c.ransac_iterations, "PnP RANSAC iterations", AtLeast(1));
-  v("ransac_solver", c.ransac_solver, "PnP RANSAC minimal solver: planar2 (two points, level camera) or ap3p (OpenCV, 6-DoF)");
+  v("ransac_solver", c.ransac_solver, "PnP RANSAC minimal solver: two points of a level camera, or OpenCV's 6-DoF AP3P");
   v("max_height_error_m", c.max_height_error_m, "solved camera height must be this close [m]", NonNegative());
   v("max_tilt_rad", c.max_tilt_rad, "solved camera must be this close to level [rad]", NonNegative());
   v("max_offset_from_nearest_m", c.max_offset_from_nearest_m, "solved camera must be this close to the nearest image's [m]", NonNegative());
@@ -260,7 +265,7 @@ class Localizer {
   map::CameraModel camera_;
   std::vector<MapImage> images_;
   const perception::Vocabulary& vocabulary_;
-  perception::VocabularyTree tree_;  ///< trained on the map's images (retrieval "tree")
+  perception::VocabularyTree tree_;  ///< trained on the map's images (Retrieval::kTree)
   perception::ImageIndex index_;
   LocalizerConfig config_;
   std::vector<cv::Point3d> points_;

@@ -100,10 +100,10 @@ bool TwoPointPlanarRansac(const std::vector<cv::Point3d>& object, const std::vec
 }  // namespace
 
 RansacPlanarPose PlanarPoseByRansac(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const map::CameraModel& camera,
-                                    double threshold_px, int iterations, const std::string& solver) {
+                                    double threshold_px, int iterations, PnpSolver solver) {
   RansacPlanarPose p;
   std::vector<int> inliers;
-  if (solver == "planar2") {
+  if (solver == PnpSolver::kPlanar2) {
     p.found = TwoPointPlanarRansac(object, image, camera, threshold_px, iterations, &p.T_map_camera, &inliers);
     p.height_m = camera.height_m;
   } else {
@@ -130,7 +130,7 @@ RansacPlanarPose PlanarPoseByRansac(const std::vector<cv::Point3d>& object, cons
 
 PoseHypothesis SecondHypothesis(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const std::vector<int>& keypoint,
                                 const std::vector<int>& first_inliers, const map::CameraModel& camera, double threshold_px, int iterations,
-                                int min_inliers, double max_height_error_m, const std::string& solver) {
+                                int min_inliers, double max_height_error_m, PnpSolver solver) {
   PoseHypothesis h;
   const std::set<int> taken = KeypointsOf(first_inliers, keypoint);
   std::vector<cv::Point3d> o;

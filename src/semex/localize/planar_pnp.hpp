@@ -6,13 +6,22 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 #include <set>
-#include <string>
+#include <utility>
 #include <vector>
 
 #include "semex/geometry/pose2.hpp"
 #include "semex/map/hybrid_map.hpp"
 
 namespace semex::localize {
+
+/// The minimal solver of PnP-RANSAC: two points of a level camera at the camera height
+/// (PlanarPoseFromTwoPoints), or OpenCV's 6-DoF AP3P (four points), its solution made level.
+enum class PnpSolver { kPlanar2, kAp3p };
+inline const std::vector<std::pair<PnpSolver, const char*>>& EnumNames(PnpSolver) {
+  static const std::vector<std::pair<PnpSolver, const char*>> names = {
+      {PnpSolver::kPlanar2, "planar2"}, {PnpSolver::kAp3p, "ap3p"}};
+  return names;
+}
 
 /// Gauss-Newton over a level camera's planar pose (x, y, yaw) at the camera height, on the
 /// correspondences that reproject within `inlier_px` (re-selected every iteration). `inliers`,
@@ -29,9 +38,9 @@ std::vector<int> KeypointInliers(const std::vector<cv::Point3d>& object, const s
                                  const Pose2& T, const map::CameraModel& camera, double inlier_px);
 
 /// PnP-RANSAC on 2D-3D correspondences, giving a planar pose of a level camera refined on the
-/// RANSAC inliers with a narrowing threshold (3, 2, 1 x `threshold_px`). `solver` "planar2":
+/// RANSAC inliers with a narrowing threshold (3, 2, 1 x `threshold_px`). `solver` kPlanar2:
 /// two-point samples of a level camera at the camera height (PlanarPoseFromTwoPoints), scored
-/// by the planar reprojection error; "ap3p": OpenCV's solvePnPRansac with AP3P, its 6-DoF
+/// by the planar reprojection error; kAp3p: OpenCV's solvePnPRansac with AP3P, its 6-DoF
 /// solution made level. `found` is false when RANSAC finds no solution. RANSAC's random draws
 /// come from OpenCV's RNG (cv::setRNGSeed).
 struct RansacPlanarPose {
@@ -42,9 +51,9 @@ struct RansacPlanarPose {
   std::vector<cv::Point2d> image;
 };
 RansacPlanarPose PlanarPoseByRansac(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const map::CameraModel& camera,
-                                    double threshold_px, int iterations, const std::string& solver = "planar2");
+                                    double threshold_px, int iterations, PnpSolver solver = PnpSolver::kPlanar2);
 
-/// The minimal solver of "planar2": a level camera at the known height sees a point of known
+/// The minimal solver of kPlanar2: a level camera at the known height sees a point of known
 /// height at image row v at the distance fy (h - Z) / (v - cy) along its optical axis, and
 /// its column then gives the point's offset to the side: one correspondence places the point
 /// in the camera's horizontal frame, and two fix (x, y, yaw) as a 2D rigid motion. False when
@@ -66,7 +75,7 @@ struct PoseHypothesis {
 /// `min_inliers` or the camera is not at the camera height (`solver` as PlanarPoseByRansac's).
 PoseHypothesis SecondHypothesis(const std::vector<cv::Point3d>& object, const std::vector<cv::Point2d>& image, const std::vector<int>& keypoint,
                                 const std::vector<int>& first_inliers, const map::CameraModel& camera, double threshold_px, int iterations,
-                                int min_inliers, double max_height_error_m, const std::string& solver = "planar2");
+                                int min_inliers, double max_height_error_m, PnpSolver solver = PnpSolver::kPlanar2);
 
 /// The query keypoints (`keypoint[i]`) of the correspondences `inliers`.
 std::set<int> KeypointsOf(const std::vector<int>& inliers, const std::vector<int>& keypoint);
