@@ -125,7 +125,8 @@ class PoseGraph {
   std::vector<Eigen::Matrix2d> position_covariances_;
 };
 
-/// The g2o SE(2) error of one edge.
+/// The g2o SE(2) error of one edge: the one implementation, which Chi2 and the
+/// Gauss-Newton / LM iterations compute too (in the same operations, so to the last bit).
 Eigen::Vector3d EdgeError(const Pose2& Xi, const Pose2& Xj, const Pose2& Z);
 
 }  // namespace semex::slam
