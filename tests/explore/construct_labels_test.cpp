@@ -35,6 +35,20 @@ appearance:
   seed: 9
 )";
 
+// The region most of construct c's nodes stand in (the map frame is the world's here).
+int RegionOf(const world::World& w, const map::HybridMap& m, const map::Construct& c) {
+  std::map<int, int> votes;
+  for (const int id : c.nodes) ++votes[w.RegionAt(m.FindNode(id)->T_map_node.translation())];
+  int region = 0, most = 0;
+  for (const auto& [g, n] : votes) {
+    if (g > 0 && n > most) {
+      most = n;
+      region = g;
+    }
+  }
+  return region;
+}
+
 // One construct per space: the lab is entered through one of its doors and left, and the
 // robot, coming back through the other door, is in the lab again, not in a second lab. Every
 // construct's label holds, and each is revised at every one of its nodes.
@@ -50,18 +64,9 @@ TEST(ConstructLabels, ARoomEnteredThroughItsSecondDoorIsTheSameConstruct) {
   const ExploreResult r = Explore(robot, model, ec, perception::GapConfig{}, false);
   EXPECT_TRUE(EndedExplored(r.terminated)) << ToString(r.terminated);
   EXPECT_EQ(r.map.Validate(), std::vector<std::string>{});
-  // The region most of each construct's nodes stand in (the map frame is the world's here).
   std::map<int, int> constructs_of_region;
   for (const map::Construct& c : r.map.constructs) {
-    std::map<int, int> votes;
-    for (const int id : c.nodes) ++votes[w.RegionAt(r.map.FindNode(id)->T_map_node.translation())];
-    int region = 0, most = 0;
-    for (const auto& [g, n] : votes) {
-      if (g > 0 && n > most) {
-        most = n;
-        region = g;
-      }
-    }
+    const int region = RegionOf(w, r.map, c);
     ++constructs_of_region[region];
     EXPECT_EQ(c.label, region == 1 ? "corridor" : "lab") << c.name << " in region " << region;
     EXPECT_EQ(c.label_history.size(), c.nodes.size()) << c.name;
@@ -78,6 +83,25 @@ TEST(ConstructLabels, ARoomEnteredThroughItsSecondDoorIsTheSameConstruct) {
     }
   }
   EXPECT_EQ(lab_doors, 2);
+}
+
+// The built-in small-house: the living room, explored from the kitchen, is entered again from
+// the hall through a door with a screen 0.8 m behind it. The robot, stopped in the band between
+// the screen and the door line (narrower than the planner's margin asks), is back in the
+// living room; the hall's door lines stay the border of its space however often the robot has
+// driven through them since. One construct per room.
+TEST(ConstructLabels, EveryRoomOfTheSmallHouseIsOneConstruct) {
+  const perception::PlaceClassifier model = SmallModel();
+  const world::World w = world::LoadWorld("small-house");
+  sim::SimConfig sc;
+  sc.seed = 1;
+  sim::SimRobot robot(w, sim::DefaultStartPose(w), sc);
+  const ExploreResult r = Explore(robot, model, ExplorerConfig{}, perception::GapConfig{}, false);
+  EXPECT_TRUE(EndedExplored(r.terminated)) << ToString(r.terminated);
+  std::map<int, int> constructs_of_region;
+  for (const map::Construct& c : r.map.constructs) ++constructs_of_region[RegionOf(w, r.map, c)];
+  for (const world::Region& g : w.regions) EXPECT_LE(constructs_of_region[g.id], 1) << g.name;
+  EXPECT_EQ(constructs_of_region.count(0), 0u);  // no construct without a node in a room
 }
 
 }  // namespace

@@ -106,7 +106,10 @@ bool GapBook::Driven(size_t k, const Trail& trail) const {
 grid::OccupancyGrid GapBook::WithLines(grid::OccupancyGrid g, bool confined, const Trail& trail) const {
   for (size_t k = 0; k < size(); ++k) {
     if (rejected(k) || open_floor(k) || (!confined && passable(k))) continue;
-    if (Driven(k, trail)) continue;
+    // A visited TR's line stays drawn in the confined grid however often the robot has
+    // driven through it since (out of the room by a planned path, not a crossing): it is an
+    // opening in a wall, the border of two constructs' spaces.
+    if (!passable(k) && Driven(k, trail)) continue;
     const Segment2& seg = best(k).endpoints;
     const int n = static_cast<int>(std::ceil(seg.Length() / (0.5 * g.resolution()))) + 1;
     for (int i = 0; i <= n; ++i) {

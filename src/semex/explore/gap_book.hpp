@@ -92,7 +92,8 @@ class GapBook {
   bool Driven(size_t k, const Trail& trail) const;
 
   /// `grid` with every gap line drawn as a wall, but for rejected gaps, open floor, gaps
-  /// driven across, and (unless `confined`) known passages: `confined` leaves only the
+  /// driven across (other than visited TRs'), and (unless `confined`) known passages, the
+  /// visited TRs' gaps: `confined` leaves only the
   /// construct the robot is in (what lies behind a visited door is another construct's).
   grid::OccupancyGrid WithLines(grid::OccupancyGrid grid, bool confined, const Trail& trail) const;
 

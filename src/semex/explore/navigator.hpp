@@ -46,6 +46,15 @@ class Navigator {
     pc.unknown_is_free = true;
     return pc;
   }
+  /// Only a few centimetres more than the robot's radius from walls (the controller's own
+  /// margin), through unknown cells: where the robot can still go when the planner's margin
+  /// leaves no way (just through a door with a screen behind it, say).
+  grid::PlannerConfig TightConfig() const {
+    grid::PlannerConfig pc = OpenConfig();
+    pc.robot_radius_m = robot_radius_m_ + 0.03;
+    pc.preferred_clearance_m = pc.robot_radius_m;
+    return pc;
+  }
   /// A*'s scratch arrays, for other planners on grids of the same size.
   grid::PlanWorkspace* workspace() { return &workspace_; }
 

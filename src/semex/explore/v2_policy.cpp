@@ -406,12 +406,8 @@ bool V2Policy::LegTowards(const Eigen::Vector2d& goal, int construct, int* node)
 }
 
 void V2Policy::EdgeOut(const std::vector<Work>& work) {
-  // A planner that keeps only a few centimetres more than the robot's radius from walls (the
-  // controller's own margin): a leg of the shortest way so to the nearest work.
-  grid::PlannerConfig tight = s_.nav.OpenConfig();
-  tight.robot_radius_m = s_.robot.Info().radius_m + 0.03;
-  tight.preferred_clearance_m = tight.robot_radius_m;
-  const grid::GridPlanner squeeze(s_.gaps.WithLines(seen_, false, s_.motion.trail()), tight);
+  // A leg of the shortest way to the nearest work on the tight planner.
+  const grid::GridPlanner squeeze(s_.gaps.WithLines(seen_, false, s_.motion.trail()), s_.nav.TightConfig());
   std::optional<std::vector<Eigen::Vector2d>> best;
   for (const Work& w : work) {
     const auto path = squeeze.Plan(s_.motion.Position(), w.goal, &workspace_);
@@ -523,14 +519,19 @@ int V2Policy::KnownSpaceAt(const Eigen::Vector2d& p, int except) {
   if (near >= 0) return near;
   // The space beyond the door as the grid shows it, every gap line a wall: a node of an
   // explored construct reachable in it (the nearest few, by straight line) is that construct's.
+  // Connected for a footprint half the robot's: the robot may stand where no planner's margin
+  // would let it start (stopped by a screen just behind the door, in a band little wider than
+  // itself), and the question is which space it is in, not how well it can drive there.
   std::vector<std::pair<double, const map::ImageNode*>> nodes;
   for (const map::ImageNode& n : s_.result.map.nodes) {
     if (n.construct != except && explored_.count(n.construct)) nodes.push_back({(n.T_odom_node.translation() - p).norm(), &n});
   }
   std::sort(nodes.begin(), nodes.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   if (nodes.empty()) return -1;
-  const grid::GridPlanner confined(FrontierSearch::FillSpecks(s_.gaps.WithLines(s_.mapper.SeenGrid(), true, s_.motion.trail())),
-                                   s_.nav.Config());
+  grid::PlannerConfig pc = s_.nav.TightConfig();
+  pc.unknown_is_free = false;
+  pc.robot_radius_m = pc.preferred_clearance_m = s_.robot.Info().radius_m;
+  const grid::GridPlanner confined(FrontierSearch::FillSpecks(s_.gaps.WithLines(s_.mapper.SeenGrid(), true, s_.motion.trail())), pc);
   for (size_t i = 0; i < nodes.size() && i < 6; ++i) {
     if (confined.Plan(p, nodes[i].second->T_odom_node.translation(), s_.nav.workspace())) return nodes[i].second->construct;
   }
