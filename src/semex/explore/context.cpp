@@ -103,6 +103,20 @@ std::string Context::PlaceLabel(const std::vector<std::vector<double>>& probs) c
   return l;
 }
 
+int Context::Begin(int* node) {
+  const robot::Frame first = robot.Sense();
+  if (!first.views.empty()) {
+    const robot::CameraIntrinsics& K = first.views.front().intrinsics;
+    result.map.camera = {K.width, K.height, K.fx, K.fy, K.cx, K.cy, robot.Info().camera_height_m};
+  }
+  chain.Start(first.odometry.T_odom_robot.yaw());
+  std::vector<perception::ImageFeatures> features = ClassifiedFeatures(first);
+  const int construct = OpenConstruct(features, -1);
+  here_construct = construct;
+  *node = MakeNode(construct, first, std::move(features));
+  return construct;
+}
+
 int Context::OpenConstruct(const std::vector<perception::ImageFeatures>& features, int via_tr) {
   const int same = map::ConstructBeyond(result.map, via_tr, cfg.labels);  // one construct per space
   if (same >= 0) {

@@ -10,27 +10,6 @@
 #include "semex/explore/frontier_explorer.hpp"
 
 namespace semex::explore {
-namespace {
-
-// Whether the unknown cells 4-connected to `seed` (unknown itself) number at least `cells`.
-bool UnknownReaches(const grid::OccupancyGrid& g, const Eigen::Vector2i& seed, size_t cells) {
-  if (!g.InBounds(seed.x(), seed.y()) || g.at(seed.x(), seed.y()) != grid::Cell::kUnknown) return false;
-  std::set<std::pair<int, int>> seen{{seed.x(), seed.y()}};
-  std::vector<Eigen::Vector2i> todo{seed};
-  while (!todo.empty() && seen.size() < cells) {
-    const Eigen::Vector2i c = todo.back();
-    todo.pop_back();
-    for (const Eigen::Vector2i& d : {Eigen::Vector2i(1, 0), Eigen::Vector2i(-1, 0), Eigen::Vector2i(0, 1), Eigen::Vector2i(0, -1)}) {
-      const Eigen::Vector2i n = c + d;
-      // The grid's border is no wall: beyond it lies more never seen space.
-      if (!g.InBounds(n.x(), n.y())) return true;
-      if (g.at(n.x(), n.y()) == grid::Cell::kUnknown && seen.insert({n.x(), n.y()}).second) todo.push_back(n);
-    }
-  }
-  return seen.size() >= cells;
-}
-
-}  // namespace
 
 bool LaserSaw(const map::NodeScan& s, const Pose2& T_odom_robot, const Eigen::Vector2d& p) {
   if (s.empty() || !(s.angle_increment > 0.0)) return false;
@@ -84,10 +63,30 @@ bool FrontierSearch::WideAlong(const grid::GridPlanner& planner, const std::vect
   return true;
 }
 
+bool FrontierSearch::UnknownReaches(const grid::OccupancyGrid& g, const std::vector<Eigen::Vector2i>& seeds, size_t cells) {
+  std::set<std::pair<int, int>> seen;
+  std::vector<Eigen::Vector2i> todo;
+  for (const Eigen::Vector2i& c : seeds) {
+    if (g.InBounds(c.x(), c.y()) && g.at(c.x(), c.y()) == grid::Cell::kUnknown && seen.insert({c.x(), c.y()}).second) todo.push_back(c);
+  }
+  if (seen.empty()) return false;
+  while (!todo.empty() && seen.size() < cells) {
+    const Eigen::Vector2i c = todo.back();
+    todo.pop_back();
+    for (const Eigen::Vector2i& d : {Eigen::Vector2i(1, 0), Eigen::Vector2i(-1, 0), Eigen::Vector2i(0, 1), Eigen::Vector2i(0, -1)}) {
+      const Eigen::Vector2i n = c + d;
+      // The grid's border is no wall: beyond it lies more never seen space.
+      if (!g.InBounds(n.x(), n.y())) return true;
+      if (g.at(n.x(), n.y()) == grid::Cell::kUnknown && seen.insert({n.x(), n.y()}).second) todo.push_back(n);
+    }
+  }
+  return seen.size() >= cells;
+}
+
 bool FrontierSearch::UnseenBehind(const grid::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, double min_m2) {
   for (int k = 1; k <= 10; ++k) {
     const Eigen::Vector2d p = edge + 0.1 * k * dir;
-    if (g.Is(p, grid::Cell::kUnknown)) return UnknownReaches(g, g.WorldToCell(p), static_cast<size_t>(min_m2 / (g.resolution() * g.resolution())));
+    if (g.Is(p, grid::Cell::kUnknown)) return UnknownReaches(g, {g.WorldToCell(p)}, static_cast<size_t>(min_m2 / (g.resolution() * g.resolution())));
   }
   return false;
 }

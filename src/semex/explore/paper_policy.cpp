@@ -16,16 +16,8 @@ bool AnyVerifiedTr(const map::HybridMap& m) {
 }  // namespace
 
 ExploreResult PaperPolicy::Run() {
-  const robot::Frame first = s_.robot.Sense();
-  if (!first.views.empty()) {
-    const robot::CameraIntrinsics& K = first.views.front().intrinsics;
-    s_.result.map.camera = {K.width, K.height, K.fx, K.fy, K.cx, K.cy, s_.robot.Info().camera_height_m};
-  }
-  s_.chain.Start(first.odometry.T_odom_robot.yaw());
-  std::vector<perception::ImageFeatures> first_features = s_.ClassifiedFeatures(first);
-  int construct = s_.OpenConstruct(first_features, -1);
-  s_.here_construct = construct;
-  int node = s_.MakeNode(construct, first, std::move(first_features));
+  int node = -1;
+  int construct = s_.Begin(&node);
   std::optional<Termination> terminated;
   while (true) {
     if (s_.Budget()) break;

@@ -21,26 +21,15 @@ namespace {
 bool UnknownNextTo(const grid::OccupancyGrid& g, const Frontier& f, double min_m2) {
   const size_t need = static_cast<size_t>(std::ceil(min_m2 / (g.resolution() * g.resolution())));
   if (need == 0) return true;
-  std::set<std::pair<int, int>> seen;
-  std::vector<Eigen::Vector2i> todo;
+  std::vector<Eigen::Vector2i> next;
   for (const Eigen::Vector2d& p : f.cells) {
     const Eigen::Vector2i c = g.WorldToCell(p);
     for (const Eigen::Vector2i& d : {Eigen::Vector2i(1, 0), Eigen::Vector2i(-1, 0), Eigen::Vector2i(0, 1), Eigen::Vector2i(0, -1)}) {
-      const Eigen::Vector2i n = c + d;
-      if (!g.InBounds(n.x(), n.y())) return true;
-      if (g.at(n.x(), n.y()) == grid::Cell::kUnknown && seen.insert({n.x(), n.y()}).second) todo.push_back(n);
+      if (!g.InBounds(c.x() + d.x(), c.y() + d.y())) return true;
+      next.push_back(c + d);
     }
   }
-  while (!todo.empty() && seen.size() < need) {
-    const Eigen::Vector2i c = todo.back();
-    todo.pop_back();
-    for (const Eigen::Vector2i& d : {Eigen::Vector2i(1, 0), Eigen::Vector2i(-1, 0), Eigen::Vector2i(0, 1), Eigen::Vector2i(0, -1)}) {
-      const Eigen::Vector2i n = c + d;
-      if (!g.InBounds(n.x(), n.y())) return true;
-      if (g.at(n.x(), n.y()) == grid::Cell::kUnknown && seen.insert({n.x(), n.y()}).second) todo.push_back(n);
-    }
-  }
-  return seen.size() >= need;
+  return FrontierSearch::UnknownReaches(g, next, need);
 }
 
 }  // namespace
@@ -115,16 +104,8 @@ V2Policy::~V2Policy() {
 }
 
 ExploreResult V2Policy::Run() {
-  const robot::Frame first = s_.robot.Sense();
-  if (!first.views.empty()) {
-    const robot::CameraIntrinsics& K = first.views.front().intrinsics;
-    s_.result.map.camera = {K.width, K.height, K.fx, K.fy, K.cx, K.cy, s_.robot.Info().camera_height_m};
-  }
-  s_.chain.Start(first.odometry.T_odom_robot.yaw());
-  std::vector<perception::ImageFeatures> first_features = s_.ClassifiedFeatures(first);
-  int construct = s_.OpenConstruct(first_features, -1);
-  s_.here_construct = construct;
-  int node = s_.MakeNode(construct, first, std::move(first_features));
+  int node = -1;
+  int construct = s_.Begin(&node);
   // The laser sees its front half: one look all round before the first decision.
   for (int k = 0; k < 2; ++k) {
     s_.motion.Rotate(M_PI);

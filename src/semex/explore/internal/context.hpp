@@ -76,6 +76,10 @@ class Context {
   /// (-1: the start); the corridor it was entered from when `via_tr` is wider than a door
   /// (map::ConstructBeyond).
   int OpenConstruct(const std::vector<perception::ImageFeatures>& features, int via_tr);
+  /// The run's first step, either policy's: sense, note the camera in the map, start the node
+  /// chain, open the first construct from the three views and make its first node (into
+  /// `*node`). Returns the construct.
+  int Begin(int* node);
   /// The construct's label from its images: the most probable place class, TR and HTC aside.
   std::string PlaceLabel(const std::vector<std::vector<double>>& probs) const;
   /// The construct's label revised at node `node` from every classified view of its nodes and

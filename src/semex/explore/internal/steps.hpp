@@ -147,6 +147,9 @@ class FrontierSearch {
   /// Whether at least `min_m2` of never seen space lies behind the frontier cell `edge`,
   /// looking along `dir`: the unknown cells 4-connected to the first unknown one within 1 m.
   static bool UnseenBehind(const grid::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, double min_m2);
+  /// Whether the unknown cells 4-connected to the unknown ones of `seeds` number at least
+  /// `cells` (false when no seed is unknown); the grid's border counts as more unknown space.
+  static bool UnknownReaches(const grid::OccupancyGrid& g, const std::vector<Eigen::Vector2i>& seeds, size_t cells);
   /// How many of the points 0.1, ..., 1.0 m beyond `edge` along `dir` are cells of kind `cell`.
   static int CellsAlong(const grid::OccupancyGrid& g, const Eigen::Vector2d& edge, const Eigen::Vector2d& dir, grid::Cell cell);
 
