@@ -278,9 +278,7 @@ void V2Policy::ExploreConstruct(int construct, int* node) {
 std::vector<Work> V2Policy::ConstructWork(int construct) {
   std::vector<Work> work;
   const V2Config& c = s_.cfg.v2;
-  const Eigen::Vector2d here = s_.motion.Position();
-  const int min_cells = std::max(1, static_cast<int>(std::ceil(c.frontier_min_m / grid_.resolution())));
-  for (const Frontier& f : FindFrontiers(grid_, here, min_cells)) {
+  for (const Frontier& f : GridFrontiers()) {
     // The cell nearest the frontier's centroid that the robot fits on (as frontier
     // exploration drives to), with never-seen space behind it, not given up.
     std::optional<Eigen::Vector2d> goal;
@@ -478,11 +476,15 @@ double V2Policy::UnseenBehind(const map::TransitionRegion& t) const {
   return area;
 }
 
+std::vector<Frontier> V2Policy::GridFrontiers() const {
+  const int min_cells = std::max(1, static_cast<int>(std::ceil(s_.cfg.v2.frontier_min_m / grid_.resolution())));
+  return FindFrontiers(grid_, s_.motion.Position(), min_cells);
+}
+
 const std::vector<std::uint8_t>& V2Policy::NearOpenFrontier() const {
   if (!near_open_frontier_.empty() || grid_.cells().empty()) return near_open_frontier_;
   near_open_frontier_.assign(grid_.cells().size(), 0);
-  const int min_cells = std::max(1, static_cast<int>(std::ceil(s_.cfg.v2.frontier_min_m / grid_.resolution())));
-  for (const Frontier& f : FindFrontiers(grid_, s_.motion.Position(), min_cells)) {
+  for (const Frontier& f : GridFrontiers()) {
     for (const Eigen::Vector2d& p : f.cells) {
       const Eigen::Vector2i c = grid_.WorldToCell(p);
       for (int dy = -1; dy <= 1; ++dy) {
@@ -500,17 +502,17 @@ int V2Policy::KnownSpaceAt(const Eigen::Vector2d& p, int except) {
   if (near >= 0) return near;
   // The space beyond the door as the grid shows it, every gap line a wall: a node of an
   // explored construct reachable in it (the nearest few, by straight line) is that construct's.
-  // Connected for a footprint half the robot's: the robot may stand where no planner's margin
-  // would let it start (stopped by a screen just behind the door, in a band little wider than
-  // itself), and the question is which space it is in, not how well it can drive there.
+  // Connected for the robot's own footprint, without the planner's margin: the robot may
+  // stand where no planner's margin would let it start (stopped by a screen just behind the
+  // door, in a band little wider than itself), and the question is which space it is in, not
+  // how well it can drive there.
   std::vector<std::pair<double, const map::ImageNode*>> nodes;
   for (const map::ImageNode& n : s_.result.map.nodes) {
     if (n.construct != except && explored_.count(n.construct)) nodes.push_back({(n.T_odom_node.translation() - p).norm(), &n});
   }
   std::sort(nodes.begin(), nodes.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   if (nodes.empty()) return -1;
-  grid::PlannerConfig pc = s_.nav.TightConfig();
-  pc.unknown_is_free = false;
+  grid::PlannerConfig pc = s_.nav.Config();
   pc.robot_radius_m = pc.preferred_clearance_m = s_.robot.Info().radius_m;
   const grid::GridPlanner confined(FrontierSearch::FillSpecks(s_.gaps.WithLines(s_.mapper.SeenGrid(), true, s_.motion.trail())), pc);
   for (size_t i = 0; i < nodes.size() && i < 6; ++i) {

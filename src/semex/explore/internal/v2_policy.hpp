@@ -16,6 +16,7 @@
 #include <set>
 #include <vector>
 
+#include "semex/explore/frontier_explorer.hpp"
 #include "semex/explore/internal/paper_policy.hpp"
 #include "semex/explore/internal/steps.hpp"
 
@@ -122,6 +123,8 @@ class V2Policy {
   /// laser never hit (in the shadow of a jamb, say) are no view into unseen space, and past
   /// them lies the unknown outside the building.
   double UnseenBehind(const map::TransitionRegion& t) const;
+  /// The frontiers of grid_ at least v2.frontier_min_m long.
+  std::vector<Frontier> GridFrontiers() const;
   /// grid_'s cells next to a cell of a frontier of v2.frontier_min_m or more (8-neighbours),
   /// worked out on first use after each RefreshGrid.
   const std::vector<std::uint8_t>& NearOpenFrontier() const;
