@@ -17,6 +17,7 @@
 #include "semex/io/carmen.hpp"
 #include "semex/io/config_yaml.hpp"
 #include "semex/io/g2o.hpp"
+#include "semex/io/map_draw.hpp"
 #include "semex/io/map_io.hpp"
 #include "semex/perception/place_classifier.hpp"
 #include "semex/slam/pose_graph.hpp"
@@ -149,7 +150,7 @@ void MapJson(const std::uint8_t* data, size_t size) {
   // What semex writes it reads back, and what it reads it can draw.
   const map::HybridMap back = io::MapFromJson(io::MapToJson(m), "fuzz.json (written back)", FuzzLimits());
   if (back.nodes.size() != m.nodes.size() || back.trs.size() != m.trs.size()) throw std::logic_error("map.json round trip changed the map");
-  io::DrawMap(m, 200);
+  io::DrawMap(m, nullptr, 200);
   io::MapToSvg(m);
   io::MapToG2o(m);
 }

@@ -8,6 +8,7 @@
 #include <filesystem>
 
 #include "semex/io/files.hpp"
+#include "semex/io/image_io.hpp"
 #include "semex/io/svg_plot.hpp"
 
 namespace semex::app::bench {
@@ -31,24 +32,6 @@ double Mean(const std::vector<double>& v) {
 
 double Get(const nlohmann::json& j, const char* key, double fallback = std::nan("")) {
   return j.contains(key) && j[key].is_number() ? j[key].get<double>() : fallback;
-}
-
-std::string Base64(const std::string& in) {
-  static const char* t = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::string out;
-  size_t i = 0;
-  for (; i + 2 < in.size(); i += 3) {
-    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8) | static_cast<unsigned char>(in[i + 2]);
-    out += t[(v >> 18) & 63], out += t[(v >> 12) & 63], out += t[(v >> 6) & 63], out += t[v & 63];
-  }
-  if (i + 1 == in.size()) {
-    const unsigned v = static_cast<unsigned char>(in[i]) << 16;
-    out += t[(v >> 18) & 63], out += t[(v >> 12) & 63], out += "==";
-  } else if (i + 2 == in.size()) {
-    const unsigned v = (static_cast<unsigned char>(in[i]) << 16) | (static_cast<unsigned char>(in[i + 1]) << 8);
-    out += t[(v >> 18) & 63], out += t[(v >> 12) & 63], out += t[(v >> 6) & 63], out += '=';
-  }
-  return out;
 }
 
 const char* kLoopMethods[] = {"tr", "all_pairs", "inverted_index"};
@@ -438,7 +421,7 @@ std::string Html(const std::vector<Row>& rows, const nlohmann::json& summary, co
   for (const Row& r : rows) {
     if (r.map_png.empty()) continue;
     h += "<figure class=\"map\"><img class=\"map\" alt=\"" + io::XmlEscape(r.world) + " seed " + std::to_string(r.seed) + "\" src=\"data:image/png;base64," +
-         Base64(ReadAll(r.map_png)) + "\"><figcaption>" + io::XmlEscape(r.world) + ", seed " + std::to_string(r.seed) + "</figcaption></figure>\n";
+         io::Base64(ReadAll(r.map_png)) + "\"><figcaption>" + io::XmlEscape(r.world) + ", seed " + std::to_string(r.seed) + "</figcaption></figure>\n";
   }
   // Where each method's coverage falls short: reachable space never in the laser's range and
   // line of sight, in red, one picture per run.
@@ -447,7 +430,7 @@ std::string Html(const std::vector<Row>& rows, const nlohmann::json& summary, co
   for (const Row& r : rows) {
     if (r.coverage_png.empty()) continue;
     const std::string what = io::XmlEscape(r.world) + ", seed " + std::to_string(r.seed) + ", " + r.method;
-    h += "<figure class=\"map\"><img class=\"coverage\" alt=\"" + what + " coverage\" src=\"data:image/png;base64," + Base64(ReadAll(r.coverage_png)) +
+    h += "<figure class=\"map\"><img class=\"coverage\" alt=\"" + what + " coverage\" src=\"data:image/png;base64," + io::Base64(ReadAll(r.coverage_png)) +
          "\"><figcaption>" + what + ": " + Cell(r.coverage, 3) + "</figcaption></figure>\n";
   }
   h += "</body></html>\n";

@@ -18,6 +18,7 @@
 #include "semex/io/image_io.hpp"
 #include "semex/io/map_io.hpp"
 #include "semex/io/trajectory_io.hpp"
+#include "semex/map/scan_keyframes.hpp"
 #include "semex/sim/sim_robot.hpp"
 #include "semex/sim/visiting_route.hpp"
 #include "semex/world/load.hpp"
@@ -106,7 +107,12 @@ void AddExploreCommand(CLI::App& app) {
       std::fprintf(stderr, "\r  %-14s nodes %3d  TRs %2d  sim %5.0f s  %-24s", p.construct.c_str(), p.nodes, p.trs, p.sim_time_s, p.activity.c_str());
     });
     std::fprintf(stderr, "\n");
-    io::SaveMap(r.map, folder.path());
+    // The explored grid drawn again from the kept scans at the corrected poses (map.yaml +
+    // map.pgm), and at the odometry poses to say what loop closure changed.
+    const double radius = robot.Info().radius_m;
+    const grid::OccupancyGrid grid = map::RenderKeyframes(r.keyframes.keyframes(), r.map, true, {}, radius);
+    const grid::OccupancyGrid grid_odom = map::RenderKeyframes(r.keyframes.keyframes(), r.map, false, {}, radius);
+    io::SaveMap(r.map, folder.path(), &grid);
     io::EnsureDirectory(folder.path() + "/images");
     for (const auto& [path, image] : r.images) io::WritePng(folder.path() + "/" + path, image);
     // Score the TRs against the world's doors (ground truth, for the summary only).
@@ -137,6 +143,14 @@ void AddExploreCommand(CLI::App& app) {
     const eval::ConstructRegionScore dup = eval::ScoreConstructRegions(labels.true_regions);
     s["duplicate_constructs"] = dup.duplicates;
     s["duplicated_regions"] = dup.duplicated;
+    const Eigen::Vector2d start = robot.Trajectory().front().T_world_robot.translation();
+    const eval::GridAgreement agree = eval::ScoreGrid(w, grid, start);
+    const eval::GridAgreement before = eval::ScoreGrid(w, grid_odom, start);
+    s["grid"] = {{"reachable", agree.reachable}, {"reachable_occupied", agree.reachable_occupied}, {"walls", agree.walls},
+                 {"walls_within_cell", agree.walls_within_cell}, {"agreement", agree.agreement}, {"unknown", agree.unknown},
+                 {"reachable_cells", agree.reachable_cells}, {"wall_cells", agree.wall_cells},
+                 {"reachable_before_closure", before.reachable}, {"agreement_before_closure", before.agreement},
+                 {"keyframes", r.keyframes.size()}, {"keyframes_thinned", r.keyframes.thinned()}};
     s["path_by_activity_m"] = r.path_by_activity_m;
     for (const explore::ExploreResult::ActivityChange& c : r.activity_timeline) {
       s["activity_timeline"].push_back({c.at_m, c.activity, c.position.x(), c.position.y()});
@@ -153,7 +167,9 @@ void AddExploreCommand(CLI::App& app) {
     std::printf("loops closed %d (false %d), ATE %.2f m -> %.2f m, image comparisons %d (all-pairs: %lld)\n", r.loops_closed,
                 s["false_loops"].get<int>(), s["ate_before_m"].get<double>(), s["ate_after_m"].get<double>(), r.image_comparisons,
                 r.image_comparisons_all_pairs);
-    std::printf("wrote %s/ (map.json, map.png, summary.json, ...)\n", a->out.c_str());
+    std::printf("grid map.yaml: %.1f%% of the reachable cells free in it (%.1f%% before loop closure), %.1f%% of the walls' cells occupied\n",
+                100 * agree.reachable, 100 * before.reachable, 100 * agree.walls);
+    std::printf("wrote %s/ (map.json, map.png, map.yaml, summary.json, ...)\n", a->out.c_str());
     if (!explored) throw Degraded(exit_reason);
   });
 

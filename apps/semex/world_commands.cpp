@@ -2,12 +2,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "apps/semex/cli_util.hpp"
 #include "apps/semex/commands.hpp"
 #include "semex/base/error.hpp"
 #include "semex/io/files.hpp"
 #include "semex/io/image_io.hpp"
+#include "semex/io/map_draw.hpp"
 #include "semex/io/map_io.hpp"
 #include "semex/io/world_draw.hpp"
 #include "semex/world/generator.hpp"
@@ -136,13 +138,18 @@ void AddWorldCommands(CLI::App& app) {
   auto map_in = std::make_shared<std::string>();
   auto map_out = std::make_shared<std::string>("map.png");
   CLI::App* map_show = map_cmd->add_subcommand("show", "Re-draw a saved map (map.json) as PNG, or SVG when --out ends in .svg");
-  map_show->add_option("map", *map_in, "map.json")->required();
+  map_show->add_option("map", *map_in, "map.json (the explored grid, map.yaml beside it, is drawn underneath)")->required();
   map_show->add_option("--out", *map_out, "picture to write")->capture_default_str();
   map_show->callback([map_in, map_out]() {
     const map::HybridMap m = io::LoadMap(*map_in);
+    // The explored grid beside map.json (map.yaml), when the run saved one, goes underneath.
+    const std::filesystem::path grid_yaml = std::filesystem::path(*map_in).parent_path() / "map.yaml";
+    std::optional<grid::OccupancyGrid> grid;
+    if (std::filesystem::exists(grid_yaml)) grid = world::LoadRosMapYaml(grid_yaml.string()).grid;
+    const grid::OccupancyGrid* under = grid ? &*grid : nullptr;
     const std::string& out = *map_out;
-    if (out.size() > 4 && out.substr(out.size() - 4) == ".svg") io::WriteFileAtomic(out, io::MapToSvg(m));
-    else io::WritePng(out, io::DrawMap(m));
+    if (out.size() > 4 && out.substr(out.size() - 4) == ".svg") io::WriteFileAtomic(out, io::MapToSvg(m, under));
+    else io::WritePng(out, io::DrawMap(m, under));
     size_t visited = 0;
     for (const map::TransitionRegion& t : m.trs) visited += t.visited;
     std::printf("%s: %zu constructs, %zu nodes, %zu edges, %zu TRs (%zu visited); wrote %s\n", map_in->c_str(), m.constructs.size(),

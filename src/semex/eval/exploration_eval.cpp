@@ -100,6 +100,60 @@ Pose2 TruePoseAt(const std::vector<sim::TrajectorySample>& traj, double stamp) {
   return (it == traj.begin() ? traj.front() : *(it - 1)).T_world_robot;
 }
 
+GridAgreement ScoreGrid(const world::World& w, const grid::OccupancyGrid& g, const Eigen::Vector2d& start) {
+  GridAgreement a;
+  const std::vector<std::uint8_t> reach = world::ReachableMask(w, start, 1e-3);
+  const grid::OccupancyGrid& t = w.grid;
+  auto robot_cell = [&](const Eigen::Vector2d& p) {
+    const Eigen::Vector2i c = g.WorldToCell(p);
+    return g.InBounds(c.x(), c.y()) ? g.at(c.x(), c.y()) : grid::Cell::kUnknown;
+  };
+  auto touches_reach = [&](int ix, int iy) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (t.InBounds(ix + dx, iy + dy) && reach[t.Index(ix + dx, iy + dy)] != 0) return true;
+      }
+    }
+    return false;
+  };
+  auto occupied_near = [&](const Eigen::Vector2d& p) {
+    const double r = g.resolution();
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (robot_cell(p + r * Eigen::Vector2d(dx, dy)) == grid::Cell::kOccupied) return true;
+      }
+    }
+    return false;
+  };
+  long long free_ok = 0, free_occ = 0, wall_ok = 0, wall_near = 0, unknown = 0;
+  for (int iy = 0; iy < t.height(); ++iy) {
+    for (int ix = 0; ix < t.width(); ++ix) {
+      const bool blocked = w.IsBlockedCell(ix, iy);
+      if (blocked ? !touches_reach(ix, iy) : reach[t.Index(ix, iy)] == 0) continue;
+      const Eigen::Vector2d p = t.CellCenter(ix, iy);
+      const grid::Cell c = robot_cell(p);
+      unknown += c == grid::Cell::kUnknown;
+      if (blocked) {
+        ++a.wall_cells;
+        wall_ok += c == grid::Cell::kOccupied;
+        wall_near += c == grid::Cell::kOccupied || occupied_near(p);
+      } else {
+        ++a.reachable_cells;
+        free_ok += c == grid::Cell::kFree;
+        free_occ += c == grid::Cell::kOccupied;
+      }
+    }
+  }
+  const auto share = [](long long n, long long d) { return d > 0 ? static_cast<double>(n) / static_cast<double>(d) : 0.0; };
+  a.reachable = share(free_ok, a.reachable_cells);
+  a.reachable_occupied = share(free_occ, a.reachable_cells);
+  a.walls = share(wall_ok, a.wall_cells);
+  a.walls_within_cell = share(wall_near, a.wall_cells);
+  a.agreement = share(free_ok + wall_ok, a.reachable_cells + a.wall_cells);
+  a.unknown = share(unknown, a.reachable_cells + a.wall_cells);
+  return a;
+}
+
 double Ate(const map::HybridMap& m, const std::vector<sim::TrajectorySample>& truth, bool optimised) {
   double sum = 0.0;
   for (const map::ImageNode& n : m.nodes) {

@@ -36,6 +36,22 @@ struct CoverageFigures {
 CoverageFigures Coverage(const world::World& world, const sim::RayGrid& grid, const std::vector<sim::TrajectorySample>& truth,
                          double range_m);
 
+/// How well the robot's grid (map frame = world frame, see Ate) agrees with the world over
+/// the space of the building the robot was in: the free cells reachable from the start
+/// (world::ReachableMask with no radius) and the surfaces bounding them, every obstacle cell
+/// (wall or furniture) with a reachable 8-neighbour -- what a laser there can see. The grid
+/// is read at each world cell's centre; unknown or outside the grid agrees with nothing.
+struct GridAgreement {
+  double reachable = 0.0;           ///< reachable free cells the grid calls free
+  double reachable_occupied = 0.0;  ///< ...that it calls occupied (walls drawn into free space)
+  double walls = 0.0;               ///< surface cells the grid calls occupied
+  double walls_within_cell = 0.0;   ///< ...or has an occupied cell within one cell of (drift of a cell forgiven)
+  double agreement = 0.0;           ///< both together: agreeing cells / scored cells
+  double unknown = 0.0;             ///< scored cells the grid leaves unknown (or does not reach)
+  long long reachable_cells = 0, wall_cells = 0;
+};
+GridAgreement ScoreGrid(const world::World& world, const grid::OccupancyGrid& grid, const Eigen::Vector2d& start);
+
 /// The true pose at `stamp_s`: the last sample at or before it (the robot may start turning
 /// in the very next step). `truth` must not be empty.
 Pose2 TruePoseAt(const std::vector<sim::TrajectorySample>& truth, double stamp_s);

@@ -59,6 +59,7 @@ Context::Context(robot::Robot& robot, const perception::PlaceClassifier& classif
       progress_(progress) {
   gap_cfg.laser_x_m = robot.Info().laser_x_m;
   result.map.classes = classifier.classes();
+  result.keyframes = map::KeyframeStore(cfg.keyframes);
 }
 
 void Context::Log(const std::string& s) { result.log.push_back(std::to_string(static_cast<int>(robot.Now())) + " s: " + s); }
@@ -156,6 +157,7 @@ void Context::Integrate(const robot::LaserScan& scan, const Pose2& T_odom_robot,
   const Pose2 T_laser = T_odom_robot * Pose2(robot.Info().laser_x_m, 0, 0);
   mapper.Integrate(scan, T_laser);
   mapper.ClearFootprint(T_odom_robot.translation(), robot.Info().radius_m);
+  result.keyframes.Offer(scan, T_odom_robot, node, robot.Info().laser_x_m, at_node);
   TrackGaps(scan, T_odom_robot, node, at_node);
 }
 

@@ -15,6 +15,7 @@
 #include "semex/explore/explorer_config.hpp"
 #include "semex/grid/occupancy_grid.hpp"
 #include "semex/map/hybrid_map.hpp"
+#include "semex/map/scan_keyframes.hpp"
 #include "semex/perception/gaps.hpp"
 #include "semex/perception/place_classifier.hpp"
 #include "semex/robot/robot.hpp"
@@ -72,6 +73,8 @@ struct ExploreResult {
     std::string activity;
   };
   std::vector<ActivityChange> activity_timeline;
+  /// The scans taken, kept to draw the grid at the corrected poses (map::RenderKeyframes).
+  map::KeyframeStore keyframes;
 };
 
 /// Whether gap `g`, measured now, can be the opening expected at `expected` (its midpoint as

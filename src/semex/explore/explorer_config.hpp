@@ -8,6 +8,7 @@
 #include "semex/base/config.hpp"
 #include "semex/explore/view_check.hpp"
 #include "semex/map/grid_openings.hpp"
+#include "semex/map/scan_keyframes.hpp"
 #include "semex/perception/construct_label.hpp"
 #include "semex/slam/pose_graph.hpp"
 #include "semex/slam/tr_loop_detector.hpp"
@@ -266,6 +267,7 @@ struct ExplorerConfig {
   GraphConfig graph;
   V2Config v2;
   perception::ConstructLabelConfig labels;  ///< a construct's label from all its evidence
+  map::KeyframeConfig keyframes;     ///< the scans kept to draw the saved grid at the corrected poses
 };
 
 template <typename V>
@@ -282,6 +284,7 @@ void VisitConfig(ExplorerConfig& c, V&& v) {
   v.Section("graph", c.graph);
   v.Section("v2", c.v2);
   v.Section("labels", c.labels);
+  v.Section("keyframes", c.keyframes);
 }
 
 }  // namespace semex::explore

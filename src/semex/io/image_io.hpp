@@ -14,5 +14,7 @@ void WriteDepthPng(const std::string& path, const robot::DepthImage& depth);
 robot::Image ReadImage(const std::string& path);
 /// Encodes an image as PNG bytes.
 std::string EncodePng(const robot::Image& image);
+/// Bytes as base64 (RFC 4648, with padding): images inlined in HTML and SVG as data URIs.
+std::string Base64(const std::string& bytes);
 
 }  // namespace semex::io

@@ -7,18 +7,16 @@
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "semex/base/error.hpp"
 #include "semex/base/text_file.hpp"
-#include "semex/geometry/gaussian.hpp"
 #include "semex/io/files.hpp"
 #include "semex/io/g2o.hpp"
 #include "semex/io/image_io.hpp"
-#include "semex/io/world_draw.hpp"
+#include "semex/io/map_draw.hpp"
+#include "semex/io/ros_map.hpp"
 #include "semex/slam/map_pose_graph.hpp"
-#include "semex/io/cv_convert.hpp"
 
 namespace semex::io {
 namespace {
@@ -410,135 +408,9 @@ std::string TopologicalDot(const map::HybridMap& m) {
   return os.str();
 }
 
-namespace {
-
-// Map extent and a world -> pixel transform shared by the PNG and SVG drawings.
-struct Frame2 {
-  Eigen::Vector2d lo, hi;
-  double scale;
-  int w, h;
-  Eigen::Vector2d Px(const Eigen::Vector2d& p) const { return {(p.x() - lo.x()) * scale + 20, (hi.y() - p.y()) * scale + 20}; }
-};
-
-Frame2 MakeFrame(const map::HybridMap& m, int max_side) {
-  Eigen::Vector2d lo(1e18, 1e18), hi(-1e18, -1e18);
-  auto grow = [&](const Eigen::Vector2d& p) {
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  };
-  for (const map::ImageNode& n : m.nodes) grow(n.T_map_node.translation());
-  for (const map::TransitionRegion& t : m.trs) {
-    grow(t.endpoints.a);
-    grow(t.endpoints.b);
-  }
-  if (lo.x() > hi.x()) lo = hi = Eigen::Vector2d::Zero();
-  lo -= Eigen::Vector2d(1, 1);
-  hi += Eigen::Vector2d(1, 1);
-  const double scale = (max_side - 40) / std::max(hi.x() - lo.x(), hi.y() - lo.y());
-  return {lo, hi, scale, static_cast<int>((hi.x() - lo.x()) * scale) + 40, static_cast<int>((hi.y() - lo.y()) * scale) + 40};
-}
-
-Eigen::Vector2d NodeCentroid(const map::HybridMap& m, const map::Construct& c) {
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  for (const int id : c.nodes) sum += m.FindNode(id)->T_map_node.translation();
-  return sum / static_cast<double>(c.nodes.size());
-}
-
-std::array<std::uint8_t, 3> ConstructColour(const map::HybridMap& m, int construct) {
-  std::array<std::uint8_t, 3> c{{128, 128, 128}};
-  if (const map::Construct* k = m.FindConstruct(construct)) {
-    std::string label = k->label;
-    std::transform(label.begin(), label.end(), label.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-    LabelColour(label, c.data());
-  }
-  return c;
-}
-
-}  // namespace
-
-robot::Image DrawMap(const map::HybridMap& m, int max_side_px) {
-  const Frame2 f = MakeFrame(m, max_side_px);
-  cv::Mat img(f.h, f.w, CV_8UC3, cv::Scalar(255, 255, 255));
-  auto P = [&](const Eigen::Vector2d& p) {
-    const Eigen::Vector2d q = f.Px(p);
-    return cv::Point(static_cast<int>(q.x()), static_cast<int>(q.y()));
-  };
-  for (const map::MapEdge& e : m.edges) {
-    const map::ImageNode* a = m.FindNode(e.from);
-    const map::ImageNode* b = m.FindNode(e.to);
-    if (!a || !b) continue;
-    const bool loop = e.kind == map::EdgeKind::kLoop;
-    cv::line(img, P(a->T_map_node.translation()), P(b->T_map_node.translation()), loop ? cv::Scalar(0, 0, 220) : cv::Scalar(90, 90, 90),
-             loop ? 2 : 1, cv::LINE_AA);
-  }
-  for (const map::ImageNode& n : m.nodes) {
-    const auto c = ConstructColour(m, n.construct);
-    cv::circle(img, P(n.T_map_node.translation()), 5, cv::Scalar(c[2], c[1], c[0]), cv::FILLED, cv::LINE_AA);
-    cv::circle(img, P(n.T_map_node.translation()), 5, cv::Scalar(40, 40, 40), 1, cv::LINE_AA);
-  }
-  for (const map::TransitionRegion& t : m.trs) {
-    const bool rejected = t.status == map::TrStatus::kRejected;
-    const cv::Scalar col = rejected ? cv::Scalar(160, 160, 160) : (t.visited ? cv::Scalar(0, 140, 0) : cv::Scalar(0, 120, 230));
-    cv::line(img, P(t.endpoints.a), P(t.endpoints.b), col, rejected ? 1 : 3, cv::LINE_AA);
-    const Ellipse2 e = CovarianceEllipse(t.covariance, 3.0);
-    cv::ellipse(img, P(t.midpoint), cv::Size(std::max(1, static_cast<int>(e.major * f.scale)), std::max(1, static_cast<int>(e.minor * f.scale))),
-                -e.angle * 180.0 / M_PI, 0, 360, col, 1, cv::LINE_AA);
-    cv::putText(img, "TR" + std::to_string(t.id), P(t.midpoint) + cv::Point(6, -6), cv::FONT_HERSHEY_SIMPLEX, 0.4, col, 1, cv::LINE_AA);
-  }
-  for (const map::Construct& c : m.constructs) {
-    if (c.nodes.empty()) continue;
-    cv::putText(img, c.name + " (" + c.label + ")", P(NodeCentroid(m, c)) + cv::Point(8, 16),
-                cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
-  }
-  return ImageFromBgr(img);
-}
-
-std::string MapToSvg(const map::HybridMap& m) {
-  const Frame2 f = MakeFrame(m, 1400);
-  std::ostringstream os;
-  os.precision(6);
-  os << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << f.w << "\" height=\"" << f.h << "\" viewBox=\"0 0 " << f.w << " " << f.h
-     << "\" font-family=\"sans-serif\" font-size=\"12\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  for (const map::MapEdge& e : m.edges) {
-    const map::ImageNode* a = m.FindNode(e.from);
-    const map::ImageNode* b = m.FindNode(e.to);
-    if (!a || !b) continue;
-    const Eigen::Vector2d p = f.Px(a->T_map_node.translation()), q = f.Px(b->T_map_node.translation());
-    const bool loop = e.kind == map::EdgeKind::kLoop;
-    os << "<line x1=\"" << p.x() << "\" y1=\"" << p.y() << "\" x2=\"" << q.x() << "\" y2=\"" << q.y() << "\" stroke=\""
-       << (loop ? "#d00" : "#555") << "\"" << (loop ? " stroke-dasharray=\"6,4\" stroke-width=\"2\"" : "") << "/>\n";
-  }
-  for (const map::ImageNode& n : m.nodes) {
-    const auto c = ConstructColour(m, n.construct);
-    const Eigen::Vector2d p = f.Px(n.T_map_node.translation());
-    char fill[16];
-    std::snprintf(fill, sizeof(fill), "#%02x%02x%02x", c[0], c[1], c[2]);
-    os << "<circle cx=\"" << p.x() << "\" cy=\"" << p.y() << "\" r=\"5\" fill=\"" << fill << "\" stroke=\"#333\"><title>node " << n.id
-       << "</title></circle>\n";
-  }
-  for (const map::TransitionRegion& t : m.trs) {
-    const bool rejected = t.status == map::TrStatus::kRejected;
-    const char* col = rejected ? "#aaa" : (t.visited ? "#080" : "#e70");
-    const Eigen::Vector2d a = f.Px(t.endpoints.a), b = f.Px(t.endpoints.b), mid = f.Px(t.midpoint);
-    const Ellipse2 e = CovarianceEllipse(t.covariance, 3.0);
-    os << "<line x1=\"" << a.x() << "\" y1=\"" << a.y() << "\" x2=\"" << b.x() << "\" y2=\"" << b.y() << "\" stroke=\"" << col
-       << "\" stroke-width=\"" << (rejected ? 1 : 3) << "\"/>\n";
-    os << "<ellipse cx=\"" << mid.x() << "\" cy=\"" << mid.y() << "\" rx=\"" << std::max(0.5, e.major * f.scale) << "\" ry=\""
-       << std::max(0.5, e.minor * f.scale) << "\" transform=\"rotate(" << -e.angle * 180.0 / M_PI << " " << mid.x() << " " << mid.y()
-       << ")\" fill=\"none\" stroke=\"" << col << "\"/>\n";
-    os << "<text x=\"" << mid.x() + 6 << "\" y=\"" << mid.y() - 6 << "\" fill=\"" << col << "\">TR" << t.id << "</text>\n";
-  }
-  for (const map::Construct& c : m.constructs) {
-    if (c.nodes.empty()) continue;
-    const Eigen::Vector2d p = f.Px(NodeCentroid(m, c));
-    os << "<text x=\"" << p.x() + 8 << "\" y=\"" << p.y() + 16 << "\">" << c.name << " (" << c.label << ")</text>\n";
-  }
-  os << "</svg>\n";
-  return os.str();
-}
-
-void SaveMap(const map::HybridMap& m, const std::string& dir) {
+void SaveMap(const map::HybridMap& m, const std::string& dir, const grid::OccupancyGrid* grid) {
   EnsureDirectory(dir);
+  if (grid) WriteRosMap(*grid, dir + "/map.yaml");
   WriteFileAtomic(dir + "/map.json", MapToJson(m) + "\n");
   WriteFileAtomic(dir + "/pose_graph.g2o", MapToG2o(m));
   std::vector<StampedPose> traj;
@@ -546,8 +418,8 @@ void SaveMap(const map::HybridMap& m, const std::string& dir) {
   WriteTum(dir + "/trajectory_estimated.tum", traj);
   WriteFileAtomic(dir + "/semantic.dot", SemanticDot(m));
   WriteFileAtomic(dir + "/topological.dot", TopologicalDot(m));
-  WriteFileAtomic(dir + "/map.svg", MapToSvg(m));
-  WritePng(dir + "/map.png", DrawMap(m));
+  WriteFileAtomic(dir + "/map.svg", MapToSvg(m, grid));
+  WritePng(dir + "/map.png", DrawMap(m, grid));
 }
 
 }  // namespace semex::io

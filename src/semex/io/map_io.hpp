@@ -1,12 +1,13 @@
 #pragma once
 // Files of a hybrid map (docs/formats.md): map.json (lossless), pose_graph.g2o,
-// trajectory_estimated.tum, semantic.dot, topological.dot, map.svg and map.png.
-// Every file is written atomically.
+// trajectory_estimated.tum, semantic.dot, topological.dot, map.svg and map.png (io/map_draw),
+// and with the explored grid map.yaml + map.pgm (io/ros_map). Every file is written atomically.
 
 #include <string>
 #include <vector>
 
 #include "semex/base/limits.hpp"
+#include "semex/grid/occupancy_grid.hpp"
 #include "semex/io/trajectory_io.hpp"
 #include "semex/map/hybrid_map.hpp"
 #include "semex/robot/sensor_data.hpp"
@@ -28,10 +29,9 @@ bool IsMapRelativePath(const std::string& path);
 std::string MapToG2o(const map::HybridMap& m);
 std::string SemanticDot(const map::HybridMap& m);
 std::string TopologicalDot(const map::HybridMap& m);
-std::string MapToSvg(const map::HybridMap& m);
-robot::Image DrawMap(const map::HybridMap& m, int max_side_px = 1400);
 
-/// Writes all of the above into `dir` (created if needed).
-void SaveMap(const map::HybridMap& m, const std::string& dir);
+/// Writes all of the above into `dir` (created if needed); with `grid` (the explored
+/// occupancy grid, map frame) also map.yaml + map.pgm, and the pictures draw it.
+void SaveMap(const map::HybridMap& m, const std::string& dir, const grid::OccupancyGrid* grid = nullptr);
 
 }  // namespace semex::io
