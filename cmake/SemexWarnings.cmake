@@ -33,4 +33,8 @@ function(semex_add_module name)
                                                   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(semex_${name} PUBLIC ${ARG_DEPS} PRIVATE $<BUILD_INTERFACE:semex_warnings> ${ARG_PRIVATE_DEPS})
   set_property(GLOBAL APPEND PROPERTY SEMEX_MODULE_TARGETS semex_${name})
+  # The Python extension (a shared object) links every module library.
+  if(SEMEX_PYTHON)
+    set_target_properties(semex_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  endif()
 endfunction()
