@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libsuitesparse-dev libopencv-dev libsvm-dev libceres-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libspdlog-dev libfmt-dev
   libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev zlib1g-dev
+  python3-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib  # the Python module (docs/python.md)
   chromium
   clang libclang-rt-14-dev  # libFuzzer and the sanitizers' runtimes (scripts/fuzz.sh)
 )

@@ -73,3 +73,22 @@ add_dependencies(reliability_tests semex)
 # Faults injected into the simulator, each explored through (sim::FaultConfig).
 semex_add_test(sim_fault_tests SOURCES sim/sim_faults_test.cpp DEPS semex::explore semex::eval semex::sim
   PROPERTIES FIXTURES_REQUIRED default_model)
+
+# The Python module's pytest suite (tests/python/, docs/python.md), with the module of this
+# build first on the path. Skipped (exit 77, said in the output) when the module is not built
+# or the interpreter lacks pytest or numpy.
+set(semex_pytest_ready OFF)
+if(SEMEX_PYTHON)
+  execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest, numpy" RESULT_VARIABLE semex_pytest_missing OUTPUT_QUIET ERROR_QUIET)
+  if(semex_pytest_missing EQUAL 0)
+    set(semex_pytest_ready ON)
+  endif()
+endif()
+if(semex_pytest_ready)
+  add_test(NAME python.pytest COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python)
+  set_tests_properties(python.pytest PROPERTIES TIMEOUT 900 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg;SEMEX_BINARY=$<TARGET_FILE:semex>")
+else()
+  add_test(NAME python.pytest COMMAND sh -c "echo 'skipped: the Python module is not built (SEMEX_PYTHON off) or ${Python3_EXECUTABLE} has no pytest and numpy'; exit 77")
+  set_tests_properties(python.pytest PROPERTIES SKIP_RETURN_CODE 77)
+endif()
