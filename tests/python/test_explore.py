@@ -25,7 +25,7 @@ def test_exploring_two_rooms_builds_a_map(two_rooms_run):
 
 
 def test_a_bad_setting_stops_before_the_run(small_model):
-    with pytest.raises(semex.Error, match="^config: explore: no_such_setting: unknown setting"):
+    with pytest.raises(semex.Error, match="^config: explore.no_such_setting: unknown setting"):
         semex.explore("two-rooms", config={"explore": {"no_such_setting": 1}}, model=small_model)
 
 

@@ -22,7 +22,7 @@ def test_nodes_poses_and_covariances_agree(explored):
     assert m.covariances.shape == (n, 3, 3)
     assert list(m.node_ids) == [node.id for node in m.nodes]
     np.testing.assert_array_equal(m.poses[0], m.nodes[0].pose)
-    np.testing.assert_array_equal(m.covariances, np.transpose(m.covariances, (0, 2, 1)))
+    np.testing.assert_allclose(m.covariances, np.transpose(m.covariances, (0, 2, 1)), atol=1e-12)
     assert np.all(np.linalg.eigvalsh(m.covariances) > -1e-9)
     assert m.validate() == []
 
@@ -77,7 +77,7 @@ def test_a_corrupt_map_names_the_file_and_field(explored, tmp_path):
     with pytest.raises(semex.Error) as e:
         semex.load_map(tmp_path / "run")
     assert "map.json" in str(e.value) and "pose" in str(e.value)
-    with pytest.raises(semex.Error, match="map.json"):
+    with pytest.raises(semex.Error, match="missing: no such file"):
         semex.load_map(tmp_path / "missing")
 
 

@@ -41,7 +41,7 @@ def test_a_doorway_in_a_scan_is_one_gap():
 def test_gap_settings_and_bad_scans():
     ranges, angle_min, step = doorway_scan()
     assert semex.detect_gaps(ranges, angle_min, step, config={"gaps": {"max_width_m": 0.8}})["gaps"] == []
-    with pytest.raises(semex.Error, match="gaps: min_width_m"):
+    with pytest.raises(semex.Error, match=r"^config: gaps.min_width_m: must be > 0"):
         semex.detect_gaps(ranges, angle_min, step, config={"gaps": {"min_width_m": -1}})
     with pytest.raises(ValueError, match="ranges"):
         semex.detect_gaps(np.zeros((3, 3)), angle_min, step)

@@ -45,6 +45,7 @@ def test_relaxation_corrects_positions():
 def test_g2o_round_trip(tmp_path):
     _, g = square_loop(0.1)
     g.add_vertex(7, (5.0, 5.0, 0.0), fixed=True)
+    g.add_edge(3, 7, (3.0, -5.0, math.pi / 2))  # anchors the square to the fixed vertex
     path = tmp_path / "square.g2o"
     path.write_text(g.to_g2o())
     back = semex.read_g2o(path)
@@ -52,6 +53,7 @@ def test_g2o_round_trip(tmp_path):
     assert back.fixed[4]
     np.testing.assert_allclose(back.poses, g.poses, atol=1e-9)
     np.testing.assert_allclose(back.measurements, g.measurements, atol=1e-9)
+    assert back.chi2() == pytest.approx(g.chi2(), rel=1e-9)
     report = semex.optimize(path, method="gn")
     assert report["converged"]
 

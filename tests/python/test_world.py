@@ -17,8 +17,8 @@ def test_two_rooms_has_its_regions_door_and_size():
     assert w.name == "two-rooms"
     assert w.source == "builtin:two-rooms"
     assert w.resolution == pytest.approx(0.05)
-    # Regions span x in [-1, 12], y in [-2.2, 5] with a 0.5 m margin on each side.
-    np.testing.assert_allclose(w.size_m, [14.0, 8.2], atol=0.051)
+    # Regions span x in [-1, 12], y in [-2.2, 5]; walls of 0.15 m and a 0.5 m margin on each side.
+    np.testing.assert_allclose(w.size_m, [14.3, 8.5], atol=0.051)
     assert w.occupancy.shape == w.shape == (round(w.size_m[1] / 0.05), round(w.size_m[0] / 0.05))
     assert set(np.unique(w.occupancy)) <= {0, 1, 2}
     assert [(r["id"], r["label"], r["name"]) for r in w.regions] == [(1, "lab", "Lab-1"), (2, "corridor", "Corridor")]
@@ -85,7 +85,7 @@ def test_an_unknown_setting_gives_the_cli_message(tmp_path, semex_binary):
     with pytest.raises(semex.Error) as e:
         semex.load_world("two-rooms").render((3.0, 2.5, 0.0), config=str(path))
     assert str(e.value) == cli_error(semex_binary, "config", "--check", str(path))
-    with pytest.raises(semex.Error, match=r"^config: sim: camera: widht: unknown setting"):
+    with pytest.raises(semex.Error, match=r"^config: sim.camera.widht: unknown setting"):
         semex.load_world("two-rooms").render((3.0, 2.5, 0.0), config={"sim": {"camera": {"widht": 64}}})
     with pytest.raises(TypeError, match="config"):
         semex.load_world("two-rooms").render((3.0, 2.5, 0.0), config=42)
