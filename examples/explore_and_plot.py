@@ -22,6 +22,8 @@ import numpy as np  # noqa: E402
 import semex  # noqa: E402
 
 TR_COLOURS = {"verified": "tab:green", "rejected": "tab:orange"}
+# Construct colours: none of the TRs' (green, orange) or the loop edges' (red).
+CONSTRUCT_COLOURS = ["tab:blue", "tab:purple", "tab:cyan", "tab:brown", "tab:pink", "tab:olive", "gold", "navy"]
 
 
 def world_picture(world):
@@ -47,14 +49,19 @@ def draw_map(ax, m):
         ax.plot([p[0], q[0]], [p[1], q[1]], color="tab:red" if loop else "0.45", lw=2.0 if loop else 1.0,
                 zorder=3 if loop else 2)
     construct_of = np.array([node.construct for node in m.nodes])
-    cmap = plt.get_cmap("tab10")
     for k, c in enumerate(m.constructs):
         at = poses[construct_of == c.id]
-        ax.scatter(at[:, 0], at[:, 1], s=28, color=cmap(k % 10), edgecolors="black", linewidths=0.5, zorder=4,
+        ax.scatter(at[:, 0], at[:, 1], s=28, color=CONSTRUCT_COLOURS[k % len(CONSTRUCT_COLOURS)], edgecolors="black", linewidths=0.5, zorder=4,
                    label=f"{c.name} ({c.label}, {len(c.nodes)} nodes)")
         # Each node's heading as a short tick.
-        ax.quiver(at[:, 0], at[:, 1], np.cos(at[:, 2]), np.sin(at[:, 2]), color=cmap(k % 10), scale=40, width=0.003,
+        ax.quiver(at[:, 0], at[:, 1], np.cos(at[:, 2]), np.sin(at[:, 2]), color=CONSTRUCT_COLOURS[k % len(CONSTRUCT_COLOURS)], scale=40, width=0.003,
                   zorder=4)
+    # Legend entries for the edges and the TRs drawn.
+    ax.plot([], [], color="0.45", lw=1.0, label="odometry edge")
+    if "loop" in m.edge_kinds:
+        ax.plot([], [], color="tab:red", lw=2.0, label="loop edge")
+    for status in sorted({t.status for t in m.trs}):
+        ax.plot([], [], color=TR_COLOURS.get(status, "0.5"), lw=4, label=f"TR ({status})")
     for t in m.trs:
         a, b = t.endpoints
         colour = TR_COLOURS.get(t.status, "0.5")
@@ -94,7 +101,7 @@ def main(argv=None):
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_aspect("equal")
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=3, fontsize=8, frameon=False)
+    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3, fontsize=8, frameon=False)
     fig.tight_layout()
     fig.savefig(args.out, dpi=120)
     print(f"explored {world.name}: {s['nodes']} nodes, TRs {s['trs_found']}/{s['trs_true']}, coverage "
