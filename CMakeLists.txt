@@ -18,8 +18,14 @@ option(SEMEX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(SEMEX_FUZZ "Build the libFuzzer harnesses of fuzz/ (clang only; scripts/fuzz.sh runs them)" OFF)
 # The Python module (python/, docs/python.md): on when pybind11 and the Python headers are
 # found, quietly off otherwise. Its libraries are then built position-independent.
+# Debian's interpreter first (its python3-* packages are the dependencies); another one with
+# -DPython3_EXECUTABLE=... The sanitizer build leaves the module out: an instrumented
+# extension would need the sanitizer runtime preloaded into python3.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
 find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
-if(Python3_FOUND)
+if(Python3_FOUND AND NOT SEMEX_SANITIZE)
   find_package(pybind11 CONFIG QUIET)
 endif()
 set(SEMEX_PYTHON_DEFAULT OFF)

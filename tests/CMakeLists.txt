@@ -30,13 +30,15 @@ semex_add_test(perception_tests
   SOURCES perception/gaps_test.cpp perception/descriptor_distances_test.cpp perception/image_matching_test.cpp perception/image_index_test.cpp perception/vocabulary_tree_test.cpp perception/histogram_kernels_test.cpp perception/construct_label_test.cpp
   DEPS semex::perception semex::sim)
 semex_add_test(eval_tests SOURCES eval/gap_eval_test.cpp perception/place_classifier_test.cpp eval/exploration_bound_test.cpp eval/loop_baselines_test.cpp eval/similarity_eval_test.cpp eval/exploration_eval_test.cpp DEPS semex::eval)
-semex_add_test(map_tests SOURCES map/hybrid_map_test.cpp map/occupancy_mapper_test.cpp map/space_geometry_test.cpp map/construct_labels_test.cpp map/grid_openings_test.cpp DEPS semex::map semex::io semex::sim)
+semex_add_test(map_tests SOURCES map/hybrid_map_test.cpp map/occupancy_mapper_test.cpp map/space_geometry_test.cpp map/construct_labels_test.cpp map/grid_openings_test.cpp
+          map/scan_keyframes_test.cpp map/construct_cells_test.cpp DEPS semex::map semex::io semex::sim)
 semex_add_test(explore_tests SOURCES explore/explorer_test.cpp explore/frontier_explorer_test.cpp explore/view_check_test.cpp explore/v2_work_test.cpp explore/gap_book_test.cpp DEPS semex::explore semex::eval semex::io)
 semex_add_test(explore_label_tests SOURCES explore/construct_labels_test.cpp DEPS semex::explore semex::eval)
 semex_add_test(slam_tests SOURCES slam/pose_graph_test.cpp slam/scan_matcher_test.cpp slam/map_pose_graph_test.cpp slam/node_chain_test.cpp
           slam/tr_loop_detector_test.cpp DEPS semex::slam semex::sim semex::io)
 semex_add_test(io_tests
   SOURCES io/trajectory_io_test.cpp io/scan_io_test.cpp io/config_yaml_test.cpp io/files_test.cpp io/world_draw_test.cpp io/carmen_test.cpp io/g2o_test.cpp
+          io/ros_map_test.cpp io/map_draw_test.cpp
   DEPS semex::io semex::sim semex::perception ZLIB::ZLIB)
 # The CLI's commands use the default place model, trained into the user's cache on first use.
 # On a cold cache every test process would train it at once (and time out): one setup test

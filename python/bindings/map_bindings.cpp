@@ -12,6 +12,7 @@
 #include "semex/base/error.hpp"
 #include "semex/io/files.hpp"
 #include "semex/io/image_io.hpp"
+#include "semex/io/map_draw.hpp"
 #include "semex/io/map_io.hpp"
 #include "semex/slam/map_pose_graph.hpp"
 
@@ -206,7 +207,7 @@ void BindMapClass(py::module_& m) {
         if (view < 0 || view >= static_cast<int>(n->views.size())) throw py::index_error("node " + std::to_string(node) + " has no view " + std::to_string(view));
         return ImageArray(ImageOf(h, n->views[static_cast<size_t>(view)].image));
       }, py::arg("node"), py::arg("view") = 0, "The `view`-th camera view of node `node` as an HxWx3 uint8 array.")
-      .def("draw", [](const MapHandle& h, int max_side_px) { return ImageArray(io::DrawMap(h.map, max_side_px)); },
+      .def("draw", [](const MapHandle& h, int max_side_px) { return ImageArray(io::DrawMap(h.map, nullptr, max_side_px)); },
            py::arg("max_side_px") = 1400, "map.png's drawing as an HxWx3 uint8 array.")
       .def("to_g2o", [](const MapHandle& h) { return io::MapToG2o(h.map); }, "pose_graph.g2o's text: nodes, TR vertices, edges.")
       .def("pose_graph", [](const MapHandle& h) { return slam::MapPoseGraph(h.map); },

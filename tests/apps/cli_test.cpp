@@ -263,6 +263,14 @@ TEST(Cli, ExploreWritesTheMapAndSummary) {
   EXPECT_GT(s["coverage"].get<double>(), 0.9);
   const CliResult show = Semex("map show " + (dir / "map.json") + " --out " + (dir / "again.png"));
   EXPECT_EQ(show.code, 0) << show.out;
+  // The explored grid as a map_server map that semex reads back as a world, scored in the summary.
+  EXPECT_TRUE(std::filesystem::exists(dir / "map.pgm"));
+  const CliResult grid = Semex("world show " + (dir / "map.yaml") + " --out " + (dir / "grid.png"));
+  EXPECT_EQ(grid.code, 0) << grid.out;
+  ASSERT_TRUE(s.contains("grid"));
+  EXPECT_GT(s["grid"]["reachable"].get<double>(), 0.9);
+  EXPECT_GT(s["grid"]["walls_within_cell"].get<double>(), 0.5);
+  EXPECT_GT(s["grid"]["keyframes"].get<int>(), 10);
 }
 
 // The frontier baseline through the CLI: it ends by itself on the smallest world and reports

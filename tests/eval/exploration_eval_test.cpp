@@ -42,6 +42,37 @@ map::ImageNode Node(int id, int construct, double stamp_s, const Pose2& T_map_no
   return n;
 }
 
+// The world's own obstacles as the robot's grid agree everywhere; a grid that saw nothing
+// agrees nowhere; one a cell off (drift) misses walls only where a cell of slack forgives it.
+TEST(ScoreGrid, TheWorldsOwnGridAgreesEverywhereAnUnseenOneNowhereADriftedOneAtTheWallsWithinACell) {
+  const world::World w = TwoRooms();
+  grid::OccupancyGrid truth = w.grid;
+  for (int iy = 0; iy < truth.height(); ++iy) {
+    for (int ix = 0; ix < truth.width(); ++ix) truth.set(ix, iy, w.IsBlockedCell(ix, iy) ? grid::Cell::kOccupied : grid::Cell::kFree);
+  }
+  const GridAgreement same = ScoreGrid(w, truth, {2, 2});
+  EXPECT_DOUBLE_EQ(same.reachable, 1.0);
+  EXPECT_DOUBLE_EQ(same.walls, 1.0);
+  EXPECT_DOUBLE_EQ(same.agreement, 1.0);
+  EXPECT_DOUBLE_EQ(same.unknown, 0.0);
+  EXPECT_NEAR(same.reachable_cells * 0.0025, 30.0, 1.5);  // 32 m^2 less the walls' share
+  EXPECT_GT(same.wall_cells, 500);
+
+  const GridAgreement none = ScoreGrid(w, grid::OccupancyGrid(truth.width(), truth.height(), 0.05, truth.origin()), {2, 2});
+  EXPECT_DOUBLE_EQ(none.reachable, 0.0);
+  EXPECT_DOUBLE_EQ(none.walls, 0.0);
+  EXPECT_DOUBLE_EQ(none.unknown, 1.0);
+
+  grid::OccupancyGrid shifted(truth.width(), truth.height(), 0.05, truth.origin() + Eigen::Vector2d(0.05, 0));
+  shifted.mutable_cells() = truth.cells();
+  const GridAgreement off = ScoreGrid(w, shifted, {2, 2});
+  EXPECT_LT(off.walls, 0.9);
+  EXPECT_GT(off.walls_within_cell, 0.99);
+  EXPECT_LT(off.reachable, 1.0);
+  EXPECT_GT(off.reachable, 0.95);
+  EXPECT_GT(off.reachable_occupied, 0.0);
+}
+
 TEST(TruePoseAt, TakesTheLastSampleAtOrBeforeTheStamp) {
   const auto truth = TwoStops(Pose2(1, 1, 0), Pose2(6, 2, 1));
   EXPECT_DOUBLE_EQ(TruePoseAt(truth, 9.5).x(), 1.0);

@@ -31,6 +31,34 @@ struct Frame2 {
   Eigen::Vector2d At(int u, int v) const { return {(u + 0.5 - 20) / scale + lo.x(), hi.y() - (v + 0.5 - 20) / scale}; }
 };
 
+struct TrStyle {
+  Rgb colour;
+  int width;
+};
+TrStyle StyleOf(const map::TransitionRegion& t) {
+  if (t.status == map::TrStatus::kRejected) return {{{160, 160, 160}}, 1};
+  if (t.visited) return {{{0, 140, 0}}, 3};
+  return {{{230, 120, 0}}, 3};
+}
+
+// What each mark means, as drawn (kind, colour, label).
+struct LegendItem {
+  enum Kind { kNode, kLine, kDashed } kind;
+  Rgb colour;
+  const char* text;
+};
+std::vector<LegendItem> Legend() {
+  return {{LegendItem::kNode, {{120, 170, 230}}, "image node (colour: its construct's label)"},
+          {LegendItem::kLine, {{0, 140, 0}}, "TR crossed or closed as a loop"},
+          {LegendItem::kLine, {{230, 120, 0}}, "TR verified, not crossed"},
+          {LegendItem::kLine, {{160, 160, 160}}, "gap rejected"},
+          {LegendItem::kDashed, {{220, 0, 0}}, "loop closure edge"}};
+}
+
+// The legend's box: a line per item, below the map.
+constexpr int kLegendLineH = 16;
+int LegendHeight() { return kLegendLineH * static_cast<int>(Legend().size()) + 8; }
+
 Frame2 MakeFrame(const map::HybridMap& m, const grid::OccupancyGrid* g, int max_side) {
   Eigen::Vector2d lo(1e18, 1e18), hi(-1e18, -1e18);
   auto grow = [&](const Eigen::Vector2d& p) {
@@ -53,7 +81,9 @@ Frame2 MakeFrame(const map::HybridMap& m, const grid::OccupancyGrid* g, int max_
   lo -= Eigen::Vector2d(1, 1);
   hi += Eigen::Vector2d(1, 1);
   const double scale = (max_side - 40) / std::max(hi.x() - lo.x(), hi.y() - lo.y());
-  return {lo, hi, scale, static_cast<int>((hi.x() - lo.x()) * scale) + 40, static_cast<int>((hi.y() - lo.y()) * scale) + 40};
+  // The legend gets a strip of its own under the map, so that it hides nothing.
+  return {lo, hi, scale, std::max(static_cast<int>((hi.x() - lo.x()) * scale) + 40, 310),
+          static_cast<int>((hi.y() - lo.y()) * scale) + 40 + LegendHeight() + 4};
 }
 
 Eigen::Vector2d NodeCentroid(const map::HybridMap& m, const map::Construct& c) {
@@ -109,30 +139,6 @@ cv::Mat Underlay(const map::HybridMap& m, const grid::OccupancyGrid* g, const Fr
   return img;
 }
 
-struct TrStyle {
-  Rgb colour;
-  int width;
-};
-TrStyle StyleOf(const map::TransitionRegion& t) {
-  if (t.status == map::TrStatus::kRejected) return {{{160, 160, 160}}, 1};
-  if (t.visited) return {{{0, 140, 0}}, 3};
-  return {{{230, 120, 0}}, 3};
-}
-
-// What each mark means, as drawn (kind, colour, label).
-struct LegendItem {
-  enum Kind { kNode, kLine, kDashed } kind;
-  Rgb colour;
-  const char* text;
-};
-std::vector<LegendItem> Legend() {
-  return {{LegendItem::kNode, {{120, 170, 230}}, "image node (colour: its construct's label)"},
-          {LegendItem::kLine, {{0, 140, 0}}, "TR crossed or closed as a loop"},
-          {LegendItem::kLine, {{230, 120, 0}}, "TR verified, not crossed"},
-          {LegendItem::kLine, {{160, 160, 160}}, "gap rejected"},
-          {LegendItem::kDashed, {{220, 0, 0}}, "loop closure edge"}};
-}
-
 cv::Scalar Bgr(const Rgb& c) { return cv::Scalar(c[2], c[1], c[0]); }
 
 }  // namespace
@@ -171,7 +177,7 @@ robot::Image DrawMap(const map::HybridMap& m, const grid::OccupancyGrid* grid, i
   }
   // The legend, on a white box in the lower-left corner.
   const std::vector<LegendItem> legend = Legend();
-  const int line_h = 16, box_w = 300, box_h = line_h * static_cast<int>(legend.size()) + 8;
+  const int line_h = kLegendLineH, box_w = 300, box_h = LegendHeight();
   const cv::Point corner(4, f.h - box_h - 4);
   cv::rectangle(img, cv::Rect(corner.x, corner.y, box_w, box_h), cv::Scalar(255, 255, 255), cv::FILLED);
   cv::rectangle(img, cv::Rect(corner.x, corner.y, box_w, box_h), cv::Scalar(120, 120, 120), 1);
@@ -235,7 +241,7 @@ std::string MapToSvg(const map::HybridMap& m, const grid::OccupancyGrid* grid) {
     os << "<text x=\"" << p.x() + 8 << "\" y=\"" << p.y() + 16 << "\">" << XmlEscape(c.name) << " (" << XmlEscape(c.label) << ")</text>\n";
   }
   const std::vector<LegendItem> legend = Legend();
-  const int line_h = 16, box_h = line_h * static_cast<int>(legend.size()) + 8, y0 = f.h - box_h - 4;
+  const int line_h = kLegendLineH, box_h = LegendHeight(), y0 = f.h - box_h - 4;
   os << "<g font-size=\"11\"><rect x=\"4\" y=\"" << y0 << "\" width=\"300\" height=\"" << box_h << "\" fill=\"white\" stroke=\"#888\"/>\n";
   for (size_t i = 0; i < legend.size(); ++i) {
     const LegendItem& it = legend[i];
