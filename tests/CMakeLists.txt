@@ -33,7 +33,7 @@ semex_add_test(eval_tests SOURCES eval/gap_eval_test.cpp perception/place_classi
 semex_add_test(map_tests SOURCES map/hybrid_map_test.cpp map/occupancy_mapper_test.cpp map/space_geometry_test.cpp map/construct_labels_test.cpp map/grid_openings_test.cpp
           map/scan_keyframes_test.cpp map/construct_cells_test.cpp DEPS semex::map semex::io semex::sim)
 semex_add_test(explore_tests SOURCES explore/explorer_test.cpp explore/frontier_explorer_test.cpp explore/view_check_test.cpp explore/v2_work_test.cpp explore/gap_book_test.cpp DEPS semex::explore semex::eval semex::io)
-semex_add_test(explore_label_tests SOURCES explore/construct_labels_test.cpp DEPS semex::explore semex::eval)
+semex_add_test(explore_label_tests SOURCES explore/construct_labels_test.cpp explore/return_to_start_test.cpp DEPS semex::explore semex::eval)
 semex_add_test(slam_tests SOURCES slam/pose_graph_test.cpp slam/scan_matcher_test.cpp slam/map_pose_graph_test.cpp slam/node_chain_test.cpp
           slam/tr_loop_detector_test.cpp DEPS semex::slam semex::sim semex::io)
 semex_add_test(io_tests

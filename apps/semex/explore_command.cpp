@@ -17,6 +17,7 @@
 #include "semex/io/files.hpp"
 #include "semex/io/image_io.hpp"
 #include "semex/io/map_io.hpp"
+#include "semex/io/ros_map.hpp"
 #include "semex/io/trajectory_io.hpp"
 #include "semex/map/scan_keyframes.hpp"
 #include "semex/sim/sim_robot.hpp"
@@ -29,6 +30,7 @@ namespace {
 struct RunArgs {
   std::string world = "paper-floor", out = "explore_out", config, json;
   std::uint64_t seed = 1;
+  bool return_to_start = false;  ///< explore: --return-to-start (or explore.return_to_start in the config)
 };
 
 void AddRunOptions(CLI::App* cmd, RunArgs* a, const char* config_help) {
@@ -58,6 +60,16 @@ nlohmann::json RunFigures(const world::World& w, const sim::SimRobot& robot, con
   return s;
 }
 
+// The saved grid against the world (summary.json "grid"); `before`: the same scans at the
+// odometry poses, when there was a loop closure to compare with.
+nlohmann::json GridFigures(const eval::GridAgreement& a, const eval::GridAgreement* before) {
+  nlohmann::json j = {{"reachable", a.reachable}, {"reachable_occupied", a.reachable_occupied}, {"walls", a.walls},
+                      {"walls_within_cell", a.walls_within_cell}, {"agreement", a.agreement}, {"unknown", a.unknown},
+                      {"reachable_cells", a.reachable_cells}, {"wall_cells", a.wall_cells}};
+  if (before) j.update({{"reachable_before_closure", before->reachable}, {"agreement_before_closure", before->agreement}});
+  return j;
+}
+
 // summary.json into the run folder `dir` (a name that is not UTF-8 is written with U+FFFD
 // rather than failing the run at its end).
 void WriteSummary(const nlohmann::json& s, const std::string& dir) {
@@ -69,6 +81,7 @@ void WriteSummary(const nlohmann::json& s, const std::string& dir) {
 world::World PrepareRun(const RunArgs& a, AppConfig* config) {
   *config = LoadAppConfig(a.config);
   config->sim.seed = a.seed;
+  if (a.return_to_start) config->explore.return_to_start = true;
   CheckAppConfig(*config, a.config);
   if (!a.json.empty()) CheckWritableFile(a.json, "--json");
   world::LoadOptions options;
@@ -82,6 +95,7 @@ void AddExploreCommand(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand("explore", "Explore a world construct by construct and build the hybrid map");
   AddRunOptions(cmd, a.get(), "YAML config");
+  cmd->add_flag("--return-to-start", a->return_to_start, "after exploring, drive back to the start pose (explore.return_to_start)");
   cmd->callback([a]() {
     const auto wall0 = std::chrono::steady_clock::now();
     AppConfig config;
@@ -143,14 +157,17 @@ void AddExploreCommand(CLI::App& app) {
     const eval::ConstructRegionScore dup = eval::ScoreConstructRegions(labels.true_regions);
     s["duplicate_constructs"] = dup.duplicates;
     s["duplicated_regions"] = dup.duplicated;
-    const Eigen::Vector2d start = robot.Trajectory().front().T_world_robot.translation();
+    const Eigen::Vector2d start = sim::DefaultStartPose(w).translation();
     const eval::GridAgreement agree = eval::ScoreGrid(w, grid, start);
     const eval::GridAgreement before = eval::ScoreGrid(w, grid_odom, start);
-    s["grid"] = {{"reachable", agree.reachable}, {"reachable_occupied", agree.reachable_occupied}, {"walls", agree.walls},
-                 {"walls_within_cell", agree.walls_within_cell}, {"agreement", agree.agreement}, {"unknown", agree.unknown},
-                 {"reachable_cells", agree.reachable_cells}, {"wall_cells", agree.wall_cells},
-                 {"reachable_before_closure", before.reachable}, {"agreement_before_closure", before.agreement},
-                 {"keyframes", r.keyframes.size()}, {"keyframes_thinned", r.keyframes.thinned()}};
+    s["grid"] = GridFigures(agree, &before);
+    s["grid"].update({{"keyframes", r.keyframes.size()}, {"keyframes_thinned", r.keyframes.thinned()}});
+    if (config.explore.return_to_start) {
+      const Pose2 from = sim::DefaultStartPose(w), end = robot.Trajectory().back().T_world_robot;
+      s.update({{"returned_to_start", r.returned_to_start}, {"return_path_m", r.return_path_m},
+                {"end_distance_to_start_m", (end.translation() - from.translation()).norm()},
+                {"end_yaw_to_start_rad", std::abs(NormalizeAngle(end.yaw() - from.yaw()))}});
+    }
     s["path_by_activity_m"] = r.path_by_activity_m;
     for (const explore::ExploreResult::ActivityChange& c : r.activity_timeline) {
       s["activity_timeline"].push_back({c.at_m, c.activity, c.position.x(), c.position.y()});
@@ -190,6 +207,10 @@ void AddExploreCommand(CLI::App& app) {
     std::fprintf(stderr, "\n");
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     nlohmann::json s = RunFigures(w, robot, config, wall, folder.path());
+    // Its grid as a map_server map too, scored as semex's (no loop closure to correct it).
+    if (r.grid.width() > 0) io::WriteRosMap(r.grid, folder.path() + "/map.yaml");
+    const eval::GridAgreement agree = eval::ScoreGrid(w, r.grid, sim::DefaultStartPose(w).translation());
+    s["grid"] = GridFigures(agree, nullptr);
     const bool explored = r.terminated == "no_frontiers";
     const std::string exit_reason = explored ? "complete" : "frontier exploration ended by " + r.terminated + ", not by running out of frontiers";
     s.update({{"method", "frontier"}, {"seed", f->seed}, {"terminated", r.terminated}, {"goals", r.goals},

@@ -19,7 +19,7 @@ std::string TempDir(const std::string& name) {
   return d;
 }
 
-TEST(RosMap, WhatIsWrittenReadsBackCellForCell) {
+TEST(RosMapWriter, WhatIsWrittenReadsBackCellForCell) {
   grid::OccupancyGrid g(7, 4, 0.05, {-1.25, 2.5}, grid::Cell::kUnknown);
   g.set(0, 0, grid::Cell::kOccupied);  // lower-left: the PGM's last row, first column
   g.set(6, 3, grid::Cell::kFree);      // upper-right: its first row, last column
@@ -42,7 +42,7 @@ TEST(RosMap, WhatIsWrittenReadsBackCellForCell) {
   EXPECT_NE(text.str().find("image: map.pgm"), std::string::npos);
 }
 
-TEST(RosMap, AnEmptyGridOrAnUnwritableFolderIsAnErrorNamingTheFile) {
+TEST(RosMapWriter, AnEmptyGridOrAnUnwritableFolderIsAnErrorNamingTheFile) {
   try {
     WriteRosMap(grid::OccupancyGrid{}, "/tmp/semex_ros_map_empty.yaml");
     FAIL() << "no error";

@@ -43,7 +43,7 @@ TEST(KeyframeStore, KeepsAScanAfterEnoughMotionOrTurnOrWhenForced) {
   const world::World w = Box();
   const sim::RayGrid grid(w);
   KeyframeConfig c;
-  c.step_m = 0.2;
+  c.step_m = 0.19;  // scans 0.05 m apart: every fourth
   c.turn_rad = 0.3;
   KeyframeStore store(c);
   int kept = 0;
@@ -62,14 +62,14 @@ TEST(KeyframeStore, AtItsCapDropsEverySecondScanAndDoublesTheSpacing) {
   const world::World w = Box();
   const sim::RayGrid grid(w);
   KeyframeConfig c;
-  c.step_m = 0.1;
+  c.step_m = 0.09;  // scans 0.1 m apart: every one
   c.max_keyframes = 10;
   KeyframeStore store(c);
   for (int i = 0; i < 10; ++i) store.Offer(ScanAt(grid, Pose2(1 + 0.1 * i, 3, 0), i), Pose2(1 + 0.1 * i, 3, 0), 0, 0.0);
   EXPECT_EQ(store.thinned(), 1);
   EXPECT_EQ(store.size(), 6u);  // 0, 2, 4, 6, 8 and the newest, 9
   EXPECT_DOUBLE_EQ(store.keyframes().back().stamp_s, 9);
-  // 0.1 m on is no longer enough: the spacing is 0.2 m now.
+  // 0.15 m on is no longer enough: the spacing is 0.18 m now.
   EXPECT_FALSE(store.Offer(ScanAt(grid, Pose2(2.05, 3, 0), 10), Pose2(2.05, 3, 0), 0, 0.0));
   EXPECT_TRUE(store.Offer(ScanAt(grid, Pose2(2.15, 3, 0), 11), Pose2(2.15, 3, 0), 0, 0.0));
   EXPECT_THROW(KeyframeStore(KeyframeConfig{0.2, 0.3, 1}), Error);

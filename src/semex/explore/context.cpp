@@ -287,6 +287,20 @@ bool Context::GoTo(const Eigen::Vector2d& goal) {
   return r.status == robot::MotionStatus::kReached;
 }
 
+void Context::ReturnToStart() {
+  if (result.map.nodes.empty()) return;
+  const Pose2 start = result.map.nodes.front().T_odom_node;
+  const double from_m = motion.distance_m();
+  Report(here_construct >= 0 ? result.map.FindConstruct(here_construct)->name : "", "returning");
+  bool back = false;
+  for (int attempt = 0; attempt < 3 && !back; ++attempt) back = GoTo(start.translation());
+  if (back) motion.Rotate(NormalizeAngle(start.yaw() - motion.Pose().yaw()));
+  result.returned_to_start = back;
+  result.return_path_m = motion.distance_m() - from_m;
+  Log(back ? "back at the start after " + Fmt(result.return_path_m) + " m"
+           : "no way back to the start found (" + Fmt(result.return_path_m) + " m driven trying)");
+}
+
 robot::MotionResult Context::FollowScanning(const std::vector<Eigen::Vector2d>& path) {
   robot::MotionResult r;
   for (const std::vector<Eigen::Vector2d>& piece : SplitPolyline(path, cfg.corridor.scan_spacing_m)) {

@@ -73,6 +73,10 @@ struct ExploreResult {
     std::string activity;
   };
   std::vector<ActivityChange> activity_timeline;
+  /// With `return_to_start`: whether the robot got back to the start pose, and the distance
+  /// driven (odometry) on the way back [m] (also in path_by_activity_m as "returning").
+  bool returned_to_start = false;
+  double return_path_m = 0.0;
   /// The scans taken, kept to draw the grid at the corrected poses (map::RenderKeyframes).
   map::KeyframeStore keyframes;
 };

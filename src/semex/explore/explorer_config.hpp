@@ -257,6 +257,7 @@ void VisitConfig(V2Config& c, V&& v) {
 struct ExplorerConfig {
   Policy policy = Policy::kV2;
   int max_nodes = 400;               ///< node budget of the whole exploration
+  bool return_to_start = false;      ///< after the exploration ends, drive back to the start pose on the explored map
   double max_sim_time_s = 0.0;       ///< time budget of the whole exploration (0: none) [s]
   RoomConfig room;
   CorridorConfig corridor;
@@ -274,6 +275,7 @@ template <typename V>
 void VisitConfig(ExplorerConfig& c, V&& v) {
   v("policy", c.policy, "which explorer drives: v2 (one planner of pending work) or the paper's strategies");
   v("max_nodes", c.max_nodes, "node budget of the whole exploration", AtLeast(1));
+  v("return_to_start", c.return_to_start, "after the exploration ends (however it ends), drive back to the start pose on the explored map");
   v("max_sim_time_s", c.max_sim_time_s, "time budget of the whole exploration (0: none; v2 ends a run that stalls) [s]", NonNegative());
   v.Section("room", c.room);
   v.Section("corridor", c.corridor);

@@ -48,6 +48,7 @@ ExploreResult PaperPolicy::Run() {
     }
   }
   s_.LogTracks();
+  if (s_.cfg.return_to_start) s_.ReturnToStart();
   if (s_.result.loops_closed > 0 || s_.cfg.graph.tr_sightings) loops_.OptimizeMap();  // with everything seen since
   s_.result.terminated = terminated ? *terminated
                          : s_.result.map.nodes.size() >= static_cast<size_t>(s_.cfg.max_nodes) ? Termination::kNodeBudget

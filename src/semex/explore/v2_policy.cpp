@@ -151,6 +151,7 @@ ExploreResult V2Policy::Run() {
   }
   streaming_ = false;
   s_.LogTracks();
+  if (s_.cfg.return_to_start) s_.ReturnToStart();
   if (s_.result.loops_closed > 0 || s_.cfg.graph.tr_sightings) loops_.OptimizeMap();
   s_.result.terminated = *ended_;
   s_.result.image_comparisons = s_.loops.comparisons();

@@ -123,6 +123,10 @@ class Context {
 
   /// To `goal` on a planned path; the scan on arrival joins the grid and the gap book.
   bool GoTo(const Eigen::Vector2d& goal);
+  /// The run's last step with `return_to_start`: back to the first node's pose (where the
+  /// robot started) along the explored grid, through the TRs it crossed, turned as it started.
+  /// A leg cut short is tried again from where the robot stopped (three tries in all).
+  void ReturnToStart();
   /// Follows `path` (its first point is where the robot is) in pieces of at most the corridor
   /// scan spacing, a scan into the grid and the gap book after each.
   robot::MotionResult FollowScanning(const std::vector<Eigen::Vector2d>& path);
