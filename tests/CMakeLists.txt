@@ -38,8 +38,8 @@ semex_add_test(slam_tests SOURCES slam/pose_graph_test.cpp slam/scan_matcher_tes
           slam/tr_loop_detector_test.cpp DEPS semex::slam semex::sim semex::io)
 semex_add_test(io_tests
   SOURCES io/trajectory_io_test.cpp io/scan_io_test.cpp io/config_yaml_test.cpp io/files_test.cpp io/world_draw_test.cpp io/carmen_test.cpp io/g2o_test.cpp
-          io/ros_map_test.cpp io/map_draw_test.cpp
-  DEPS semex::io semex::sim semex::perception ZLIB::ZLIB)
+          io/ros_map_test.cpp io/map_draw_test.cpp io/map_viewer_test.cpp
+  DEPS semex::io semex::sim semex::perception ZLIB::ZLIB nlohmann_json::nlohmann_json)
 # The CLI's commands use the default place model, trained into the user's cache on first use.
 # On a cold cache every test process would train it at once (and time out): one setup test
 # trains it first, the CLI tests wait for it.
@@ -54,6 +54,11 @@ semex_add_test(localize_tests SOURCES localize/localizer_test.cpp localize/camer
 # semex bench's report page in headless Chromium (skipped, exit 77, without Chromium/playwright).
 add_test(NAME cli.ReportInChromium COMMAND ${PROJECT_SOURCE_DIR}/tests/apps/report_in_chromium.sh $<TARGET_FILE:semex>)
 set_tests_properties(cli.ReportInChromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 FIXTURES_REQUIRED default_model)
+# semex view's page in headless Chromium (skipped, exit 77, without Chromium/playwright); the
+# screenshot is left in the build folder for a person to look at.
+add_test(NAME cli.ViewerInChromium COMMAND ${PROJECT_SOURCE_DIR}/tests/apps/viewer_in_chromium.sh $<TARGET_FILE:semex>
+                                          ${PROJECT_BINARY_DIR}/viewer_two_rooms.png)
+set_tests_properties(cli.ViewerInChromium PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300 FIXTURES_REQUIRED default_model)
 
 # `cmake --install` of this build tree, then a project outside it that finds semex with
 # find_package(semex) and links four modules (tests/install/consumer).

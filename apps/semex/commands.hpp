@@ -17,5 +17,6 @@ void AddSimilarityCommand(CLI::App& app);
 void AddLoopsCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 void AddLabelCommands(CLI::App& app);
+void AddViewCommand(CLI::App& app);
 
 }  // namespace semex::app

@@ -47,6 +47,7 @@ int main(int argc, char** argv) {
   semex::app::AddLoopsCommand(app);
   semex::app::AddBenchCommand(app);
   semex::app::AddLabelCommands(app);
+  semex::app::AddViewCommand(app);
   semex::app::AddConfigCommand(app);
   using semex::app::ExitCode;
   try {
