@@ -30,12 +30,21 @@ try {
   const url = 'file://' + (file.startsWith('/') ? file : process.cwd() + '/' + file);
   const response = await page.goto(url, { waitUntil: 'load' });
   check(response && response.ok(), 'page did not load: ' + url);
-  const timing = await page.evaluate(() => {
-    const paint = performance.getEntriesByName('first-contentful-paint')[0];
-    const drawn = performance.getEntriesByName('semex-map-drawn')[0];
-    const nav = performance.getEntriesByType('navigation')[0];
-    return { first_contentful_paint_ms: paint ? paint.startTime : null, map_drawn_ms: drawn ? drawn.startTime : null, load_ms: nav ? nav.loadEventEnd : null };
-  });
+  // Paint times from the page's own clock (navigation start = 0); the first paint may be
+  // recorded a frame after the load event.
+  const timing = await page.evaluate(() => new Promise((resolve) => {
+    const done = (paint) => {
+      const drawn = performance.getEntriesByName('semex-map-drawn')[0];
+      const nav = performance.getEntriesByType('navigation')[0];
+      resolve({ first_contentful_paint_ms: paint, map_drawn_ms: drawn ? drawn.startTime : null, load_ms: nav ? nav.loadEventEnd : null });
+    };
+    const seen = performance.getEntriesByName('first-contentful-paint')[0];
+    if (seen) return done(seen.startTime);
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) if (e.name === 'first-contentful-paint') done(e.startTime);
+    }).observe({ type: 'paint', buffered: true });
+    setTimeout(() => done(null), 5000);
+  }));
   check(timing.map_drawn_ms !== null, 'the script did not finish drawing');
 
   const data = await page.evaluate(() => JSON.parse(document.getElementById('semex-data').textContent));

@@ -213,7 +213,7 @@ json GridPictures(const grid::OccupancyGrid& g, const map::HybridMap& m) {
       const std::uint8_t grey = c == grid::Cell::kOccupied ? 45 : c == grid::Cell::kFree ? 250 : 205;
       cells.at<cv::Vec3b>(v, u) = cv::Vec3b(grey, grey, grey);
       const auto it = tints.find(owner[g.Index(ix, iy)]);
-      if (it != tints.end()) tint.at<cv::Vec4b>(v, u) = cv::Vec4b(it->second[2], it->second[1], it->second[0], 110);
+      if (it != tints.end()) tint.at<cv::Vec4b>(v, u) = cv::Vec4b(it->second[2], it->second[1], it->second[0], 80);
     }
   }
   std::vector<std::uint8_t> cells_png, tint_png;

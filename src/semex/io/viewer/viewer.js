@@ -248,15 +248,30 @@
       H('span', { class: 'v' + cls }, box, p.toFixed(2));
     });
   }
-  function figure(parent, index, caption, right, probs) {
-    const fig = H('figure', { class: 'view' }, parent);
-    const img = H('img', { alt: caption, decoding: 'async', title: index >= 0 ? data.images[index] : '' }, fig);
+  // A view: the picture (a click enlarges it), its label and its class probabilities.
+  function figure(parent, index, caption, right, probs, compact) {
+    const fig = H('figure', { class: 'view' + (compact ? ' compact' : '') }, parent);
+    const img = H('img', { alt: caption, decoding: 'async', title: (index >= 0 ? data.images[index] + ' · ' : '') + 'click to enlarge' }, fig);
     img.src = imageSrc(index);
+    img.addEventListener('click', () => fig.classList.toggle('big'));
     const cap = H('figcaption', {}, fig);
     H('b', {}, cap, caption);
     H('span', {}, cap, right || '');
-    probabilities(fig, probs);
+    if (compact) compactProbabilities(fig, probs); else probabilities(fig, probs);
     return fig;
+  }
+  // Class probabilities for a narrow column: a name and value line over a thin bar per class.
+  function compactProbabilities(parent, probs) {
+    if (!probs || !probs.length) return;
+    const box = H('div', { class: 'cprobs' }, parent);
+    const best = probs.indexOf(Math.max(...probs));
+    probs.forEach((p, i) => {
+      const row = H('div', { class: i === best ? 'win' : '' }, box);
+      const line = H('div', { class: 'line' }, row);
+      H('span', {}, line, data.classes[i] || 'class ' + i);
+      H('span', {}, line, p.toFixed(2));
+      H('i', { style: `width:${(100 * p).toFixed(1)}%` }, H('div', { class: 'bar' }, row));
+    });
   }
   function kv(parent, rows) {
     const t = H('table', { class: 'kv' }, parent);
@@ -298,6 +313,10 @@
     const c = constructById.get(n.c);
     h.appendChild(chip(c ? `${c.name} · ${c.label}` : 'no construct', colourOf(n.c)));
     const sd = (v) => Math.sqrt(Math.max(v, 0));
+    H('h4', {}, details, `Views (${n.views.length}): label, direction in the robot frame, class probabilities`);
+    const views = H('div', { class: 'views three' }, details);
+    for (const v of n.views) figure(views, v.img, v.label || 'not classified', deg(v.yaw), v.probs, true);
+    H('h4', {}, details, 'Pose and uncertainty');
     kv(details, [
       ['pose (x, y, yaw)', `${f3(n.p[0])} m, ${f3(n.p[1])} m, ${deg(n.p[2])}`],
       ['odometry pose', `${f3(n.o[0])} m, ${f3(n.o[1])} m, ${deg(n.o[2])}`],
@@ -306,9 +325,6 @@
     ]);
     H('h4', {}, details, 'Covariance (x, y, yaw; m, rad)');
     covarianceTable(details, n.cov);
-    H('h4', {}, details, `Views (${n.views.length})`);
-    const views = H('div', { class: 'views' }, details);
-    for (const v of n.views) figure(views, v.img, v.label || 'not classified', 'at ' + deg(v.yaw), v.probs);
     H('h4', {}, details, 'Node class probabilities (mean of its views)');
     probabilities(details, n.probs);
   }
