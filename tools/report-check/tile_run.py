@@ -77,7 +77,8 @@ def main():
             if not p:
                 return p
             q = p.replace('images/', 'images/c%d/' % k, 1)
-            os.link(os.path.join(src, p), os.path.join(out, q))
+            if not os.path.exists(os.path.join(out, q)):  # a TR's verification image is a node's view
+                os.link(os.path.join(src, p), os.path.join(out, q))
             return q
         for n in m['nodes']:
             n = json.loads(json.dumps(n))

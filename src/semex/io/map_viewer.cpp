@@ -32,8 +32,12 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // Map coordinates to a tenth of a millimetre, probabilities to 1e-4: the page needs no more,
-// and 2,000 nodes stay about a megabyte of JSON.
-double Round(double v, double step = 1e-4) { return std::isfinite(v) ? std::round(v / step) * step : 0.0; }
+// and 2,000 nodes stay about a megabyte of JSON. Dividing by the power of ten (rather than
+// multiplying by its inverse) gives the double nearest the decimal, which prints short.
+double Round(double v, int digits = 4) {
+  const double scale = std::pow(10.0, digits);
+  return std::isfinite(v) ? std::round(v * scale) / scale : 0.0;
+}
 
 json Xy(const Eigen::Vector2d& p) { return json::array({Round(p.x()), Round(p.y())}); }
 json Xyt(const Pose2& T) { return json::array({Round(T.x()), Round(T.y()), Round(T.yaw())}); }
@@ -42,7 +46,7 @@ template <typename Matrix>
 json Flat(const Matrix& m) {
   json out = json::array();
   for (int r = 0; r < m.rows(); ++r) {
-    for (int c = 0; c < m.cols(); ++c) out.push_back(Round(m(r, c), 1e-7));
+    for (int c = 0; c < m.cols(); ++c) out.push_back(Round(m(r, c), 7));
   }
   return out;
 }
@@ -103,7 +107,7 @@ json Nodes(const map::HybridMap& m, ImageTable& images) {
                    {"p", Xyt(n.T_map_node)},
                    {"o", Xyt(n.T_odom_node)},
                    {"cov", Flat(n.covariance)},
-                   {"t", Round(n.stamp_s, 1e-3)},
+                   {"t", Round(n.stamp_s, 3)},
                    {"probs", Probabilities(n.probabilities)},
                    {"views", Views(n, images)}});
   }
@@ -152,18 +156,20 @@ json Trs(const map::HybridMap& m, ImageTable& images) {
   return out;
 }
 
-// Poses as [t, x, y, yaw], thinned to one per 5 cm or 0.1 rad of motion (and the last).
+// Poses as [t, x, y, yaw] (to 10 ms, 1 mm, 1 mrad), thinned to one per 20 cm or 0.35 rad of
+// motion (and the last): a long run's ground truth at the simulator's rate would otherwise be
+// most of the page.
 json Trajectory(const std::vector<StampedPose>& poses) {
   json out = json::array();
   const StampedPose* kept = nullptr;
   for (size_t i = 0; i < poses.size(); ++i) {
     const StampedPose& p = poses[i];
     const bool last = i + 1 == poses.size();
-    if (kept && !last && (p.second.translation() - kept->second.translation()).norm() < 0.05 &&
-        std::abs(std::remainder(p.second.yaw() - kept->second.yaw(), 2 * M_PI)) < 0.1) {
+    if (kept && !last && (p.second.translation() - kept->second.translation()).norm() < 0.2 &&
+        std::abs(std::remainder(p.second.yaw() - kept->second.yaw(), 2 * M_PI)) < 0.35) {
       continue;
     }
-    out.push_back({Round(p.first, 1e-3), Round(p.second.x()), Round(p.second.y()), Round(p.second.yaw())});
+    out.push_back({Round(p.first, 2), Round(p.second.x(), 3), Round(p.second.y(), 3), Round(p.second.yaw(), 3)});
     kept = &p;
   }
   return out;

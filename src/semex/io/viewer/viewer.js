@@ -162,6 +162,9 @@
   function apply() {
     world.setAttribute('transform', `translate(${view.tx} ${view.ty}) scale(${view.s})`);
     svg.style.setProperty('--px', String(1 / view.s));
+    // Zoomed far out, names would cover the map: construct names below 8 px/m, TR names below 14.
+    svg.classList.toggle('far', view.s < 8);
+    svg.classList.toggle('mid', view.s < 14);
     for (const t of data.trs) if (t.label) t.label.setAttribute('dx', String(8 / view.s));
     for (const c of data.constructs) if (c.sub) c.sub.setAttribute('dy', String(15 / view.s));
     drawScale();
