@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -81,7 +82,7 @@ TEST(Cli, RelaxWithARobustKernel) {
 
 TEST(Cli, HelpOnEverySubcommand) {
   for (const char* sub : {"", "world", "world show", "world generate", "render", "simulate", "config", "gaps", "dataset",
-                          "train", "classify", "eval-classifier", "relax", "map", "map show", "explore", "frontier", "bench"}) {
+                          "train", "classify", "eval-classifier", "relax", "map", "map show", "view", "explore", "frontier", "bench"}) {
     const CliResult r = Semex(std::string(sub) + " --help");
     EXPECT_EQ(r.code, 0) << sub << "\n" << r.out;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
@@ -231,6 +232,33 @@ TEST(Cli, GapsOnACarmenLog) {
   const nlohmann::json j = nlohmann::json::parse(in);
   EXPECT_EQ(j["scans"], 5);
   EXPECT_TRUE(std::filesystem::exists(dir / "o/gaps_per_scan.csv"));
+}
+
+TEST(Cli, ViewWritesOneSelfContainedPageOfARunFolderAndRefusesBadInput) {
+  semex::testing::TempDir dir;
+  ASSERT_EQ(Semex("explore two-rooms --seed 1 --out " + (dir / "run")).code, 0);
+  const CliResult r = Semex("view " + (dir / "run"));
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("images embedded"), std::string::npos) << r.out;
+  std::ifstream in(dir / "run/viewer.html");
+  const std::string page((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(page.find("id=\"semex-data\""), std::string::npos);
+  EXPECT_NE(page.find("data:image/jpeg;base64,"), std::string::npos);  // the script's prefix for embedded views
+  EXPECT_EQ(page.find("http://"), std::string::npos);
+  EXPECT_EQ(page.find("https://"), std::string::npos);
+  // Linked from another folder: the images' paths lead back to the run folder.
+  const CliResult linked = Semex("view " + (dir / "run") + " --images link --out " + (dir / "pages/v.html"));
+  ASSERT_EQ(linked.code, 0) << linked.out;
+  std::ifstream lin(dir / "pages/v.html");
+  const std::string lpage((std::istreambuf_iterator<char>(lin)), std::istreambuf_iterator<char>());
+  EXPECT_NE(lpage.find("\"../run/images/node_0_view_0.png\""), std::string::npos);
+  // No map.json, or an --out that cannot be written: exit 2 naming the file.
+  const CliResult none = Semex("view " + (dir / "nothing"));
+  EXPECT_EQ(none.code, 2);
+  EXPECT_NE(none.out.find("nothing/map.json"), std::string::npos) << none.out;
+  const CliResult unwritable = Semex("view " + (dir / "run") + " --out /proc/semex_none/v.html");
+  EXPECT_EQ(unwritable.code, 2);
+  EXPECT_NE(unwritable.out.find("--out"), std::string::npos) << unwritable.out;
 }
 
 TEST(Cli, ExploreWritesTheMapAndSummary) {
