@@ -159,6 +159,7 @@ void AddExploreCommand(CLI::App& app) {
     s["duplicated_regions"] = dup.duplicated;
     const Eigen::Vector2d start = sim::DefaultStartPose(w).translation();
     const eval::GridAgreement agree = eval::ScoreGrid(w, grid, start);
+    if (!agree.picture.empty()) io::WritePng(folder.path() + "/grid_agreement.png", agree.picture);
     const eval::GridAgreement before = eval::ScoreGrid(w, grid_odom, start);
     s["grid"] = GridFigures(agree, &before);
     s["grid"].update({{"keyframes", r.keyframes.size()}, {"keyframes_thinned", r.keyframes.thinned()}});
@@ -210,6 +211,7 @@ void AddExploreCommand(CLI::App& app) {
     // Its grid as a map_server map too, scored as semex's (no loop closure to correct it).
     if (r.grid.width() > 0) io::WriteRosMap(r.grid, folder.path() + "/map.yaml");
     const eval::GridAgreement agree = eval::ScoreGrid(w, r.grid, sim::DefaultStartPose(w).translation());
+    if (!agree.picture.empty()) io::WritePng(folder.path() + "/grid_agreement.png", agree.picture);
     s["grid"] = GridFigures(agree, nullptr);
     const bool explored = r.terminated == "no_frontiers";
     const std::string exit_reason = explored ? "complete" : "frontier exploration ended by " + r.terminated + ", not by running out of frontiers";

@@ -126,12 +126,20 @@ GridAgreement ScoreGrid(const world::World& w, const grid::OccupancyGrid& g, con
     return false;
   };
   long long free_ok = 0, free_occ = 0, wall_ok = 0, wall_near = 0, unknown = 0;
+  a.picture.width = t.width();
+  a.picture.height = t.height();
+  a.picture.rgb.assign(3 * static_cast<size_t>(t.width()) * static_cast<size_t>(t.height()), 160);
   for (int iy = 0; iy < t.height(); ++iy) {
     for (int ix = 0; ix < t.width(); ++ix) {
       const bool blocked = w.IsBlockedCell(ix, iy);
       if (blocked ? !touches_reach(ix, iy) : reach[t.Index(ix, iy)] == 0) continue;
       const Eigen::Vector2d p = t.CellCenter(ix, iy);
       const grid::Cell c = robot_cell(p);
+      static const std::array<std::uint8_t, 3> kColours[2][3] = {{{255, 255, 255}, {240, 150, 30}, {120, 170, 240}},  // reachable: free, occupied, unknown
+                                                                 {{230, 30, 30}, {0, 0, 0}, {30, 50, 140}}};           // surface
+      const std::array<std::uint8_t, 3>& colour = kColours[blocked ? 1 : 0][static_cast<int>(c)];
+      std::copy(colour.begin(), colour.end(),
+                a.picture.rgb.begin() + static_cast<std::ptrdiff_t>(3 * (static_cast<size_t>(t.height() - 1 - iy) * static_cast<size_t>(t.width()) + static_cast<size_t>(ix))));
       unknown += c == grid::Cell::kUnknown;
       if (blocked) {
         ++a.wall_cells;

@@ -49,6 +49,10 @@ struct GridAgreement {
   double agreement = 0.0;           ///< both together: agreeing cells / scored cells
   double unknown = 0.0;             ///< scored cells the grid leaves unknown (or does not reach)
   long long reachable_cells = 0, wall_cells = 0;
+  /// One pixel per world cell, north up, like Coverage's: reachable cells the grid calls free
+  /// white, occupied orange, unknown blue; surface cells it calls occupied black, free red,
+  /// unknown dark blue; everything else grey.
+  robot::Image picture;
 };
 GridAgreement ScoreGrid(const world::World& world, const grid::OccupancyGrid& grid, const Eigen::Vector2d& start);
 
