@@ -38,14 +38,14 @@ semex_add_test(slam_tests SOURCES slam/pose_graph_test.cpp slam/scan_matcher_tes
           slam/tr_loop_detector_test.cpp DEPS semex::slam semex::sim semex::io)
 semex_add_test(io_tests
   SOURCES io/trajectory_io_test.cpp io/scan_io_test.cpp io/config_yaml_test.cpp io/files_test.cpp io/world_draw_test.cpp io/carmen_test.cpp io/g2o_test.cpp
-          io/ros_map_test.cpp io/map_draw_test.cpp io/map_viewer_test.cpp
+          io/ros_map_test.cpp io/map_draw_test.cpp io/svg_plot_test.cpp io/map_viewer_test.cpp
   DEPS semex::io semex::sim semex::perception ZLIB::ZLIB nlohmann_json::nlohmann_json)
 # The CLI's commands use the default place model, trained into the user's cache on first use.
 # On a cold cache every test process would train it at once (and time out): one setup test
 # trains it first, the CLI tests wait for it.
 add_test(NAME DefaultModel.TrainedIntoTheCache COMMAND $<TARGET_FILE:semex> train --default)
 set_tests_properties(DefaultModel.TrainedIntoTheCache PROPERTIES FIXTURES_SETUP default_model TIMEOUT 1500)
-semex_add_test(cli_tests SOURCES apps/cli_test.cpp DEPS semex::world semex::io nlohmann_json::nlohmann_json
+semex_add_test(cli_tests SOURCES apps/cli_test.cpp apps/bench_sweep_test.cpp DEPS semex::world semex::io nlohmann_json::nlohmann_json
   PROPERTIES FIXTURES_REQUIRED default_model)
 add_dependencies(cli_tests semex)
 semex_add_test(localize_tests SOURCES localize/localizer_test.cpp localize/camera_geometry_test.cpp localize/planar_pnp_test.cpp

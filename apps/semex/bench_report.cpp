@@ -100,6 +100,10 @@ Row ReadRow(const Job& j, const std::map<std::string, eval::ExplorationBound>& b
   const auto b = bounds.find(j.world_id);
   if (b != bounds.end()) r.bound95 = b->second.path_to_95_m;
   const std::string summary = j.dir + "/summary.json";
+  if (j.exit_code == -1) {
+    r.status = "missing (no status: not run yet, running, or killed)";
+    return r;
+  }
   if (!RunFinished(j.exit_code) || !fs::exists(summary)) {
     r.status = "failed (exit " + std::to_string(j.exit_code) + ", see " + j.dir + ".log)";
     return r;

@@ -7,8 +7,10 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "apps/semex/cli_util.hpp"
@@ -94,6 +96,121 @@ std::vector<BenchWorld> ResolveWorlds(const BenchArgs& a) {
     }
   }
   return out;
+}
+
+std::vector<Job> ListJobs(const BenchArgs& a, const std::vector<BenchWorld>& worlds) {
+  std::vector<Job> jobs;
+  for (const BenchWorld& w : worlds) {
+    for (int s = 1; s <= a.seeds; ++s) {
+      for (const char* m : kMethods) jobs.push_back({w.id, w.path, m, a.out + "/runs/" + w.id + "_seed" + std::to_string(s) + "_" + m, s});
+    }
+  }
+  // Table II needs >= 5 semex runs of paper-floor.
+  if (a.paper_tables) {
+    int have = 0;
+    for (const Job& j : jobs) have += j.world_id == "paper-floor" && j.method == "semex";
+    for (int s = a.seeds + 1; have < 5; ++s, ++have) jobs.push_back({"paper-floor", "paper-floor", "semex", a.out + "/runs/paper-floor_seed" + std::to_string(s) + "_semex", s});
+  }
+  return jobs;
+}
+
+void RunJob(Job* j, const std::string& self, const std::string& config) {
+  std::vector<std::string> args = {self, j->method == "semex" ? "explore" : "frontier", j->world_path, "--seed", std::to_string(j->seed), "--out", j->dir};
+  if (!config.empty()) args.insert(args.end(), {"--config", config});
+  const auto t0 = std::chrono::steady_clock::now();
+  j->exit_code = RunChild(args, j->dir + ".log");
+  j->wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (j->method == "semex" && RunFinished(j->exit_code)) {
+    std::vector<std::string> loops = {self, "eval-loops", j->dir, "--json", j->dir + "/loops.json"};
+    if (!config.empty()) loops.insert(loops.end(), {"--config", config});
+    RunChild(loops, j->dir + ".loops.log");
+  }
+}
+
+namespace {
+
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (const char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+}  // namespace
+
+void WritePlan(const Plan& p) {
+  const BenchArgs& a = p.args;
+  nlohmann::json j = {{"format", "semex bench plan"}, {"version", 1}, {"semex", p.self}, {"worlds_spec", a.worlds}, {"seeds", a.seeds},
+                      {"config", a.config}, {"shared_data", a.shared_data}, {"quick", a.quick}, {"paper_tables", a.paper_tables}};
+  j["worlds"] = nlohmann::json::array();
+  for (const BenchWorld& w : p.worlds) j["worlds"].push_back({{"id", w.id}, {"path", w.path}});
+  j["jobs"] = nlohmann::json::array();
+  std::string lines;
+  for (size_t k = 0; k < p.jobs.size(); ++k) {
+    const Job& r = p.jobs[k];
+    j["jobs"].push_back({{"world_id", r.world_id}, {"world_path", r.world_path}, {"method", r.method}, {"seed", r.seed}, {"dir", r.dir}});
+    lines += ShellQuote(p.self) + " bench job " + ShellQuote(a.out) + " " + std::to_string(k) + "\n";
+  }
+  WriteFileAtomic(a.out + "/plan.json", j.dump(2) + "\n");
+  WriteFileAtomic(a.out + "/jobs.txt", lines);
+  const std::string n = std::to_string(p.jobs.size());
+  WriteFileAtomic(a.out + "/slurm.sbatch",
+                  "#!/bin/bash\n"
+                  "# One array task per line of jobs.txt; then `semex bench collect " + a.out + "`.\n"
+                  "#SBATCH --job-name=semex-bench\n"
+                  "#SBATCH --array=0-" + std::to_string(p.jobs.empty() ? 0 : p.jobs.size() - 1) + "\n"
+                  "#SBATCH --cpus-per-task=1\n"
+                  "#SBATCH --output=" + a.out + "/runs/slurm-%A_%a.out\n"
+                  "line=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" " + ShellQuote(a.out + "/jobs.txt") + ")\n"
+                  "[ -n \"$line\" ] || { echo \"no job $SLURM_ARRAY_TASK_ID in jobs.txt (" + n + " jobs)\"; exit 2; }\n"
+                  "eval \"$line\"\n");
+}
+
+Plan ReadPlan(const std::string& dir) {
+  const std::string path = dir + "/plan.json";
+  if (!fs::exists(path)) throw Error(path, "", "no such file (make one with `semex bench plan ... --out " + dir + "`)");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(ReadAll(path));
+  } catch (const std::exception& e) {
+    throw Error(path, "", std::string("not JSON: ") + e.what());
+  }
+  if (j.value("format", "") != "semex bench plan") throw Error(path, "format", "not a semex bench plan");
+  Plan p;
+  try {
+    p.self = j.at("semex").get<std::string>();
+    p.args.out = dir;
+    p.args.worlds = j.at("worlds_spec").get<std::string>();
+    p.args.seeds = j.at("seeds").get<int>();
+    p.args.config = j.at("config").get<std::string>();
+    p.args.shared_data = j.at("shared_data").get<std::string>();
+    p.args.quick = j.at("quick").get<bool>();
+    p.args.paper_tables = j.at("paper_tables").get<bool>();
+    for (const auto& w : j.at("worlds")) p.worlds.push_back({w.at("id").get<std::string>(), w.at("path").get<std::string>()});
+    for (const auto& r : j.at("jobs")) {
+      p.jobs.push_back({r.at("world_id").get<std::string>(), r.at("world_path").get<std::string>(), r.at("method").get<std::string>(),
+                        r.at("dir").get<std::string>(), r.at("seed").get<int>()});
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(path, "", std::string("a field is missing or of the wrong type: ") + e.what());
+  }
+  return p;
+}
+
+void WriteStatus(const Job& j) {
+  WriteFileAtomic(j.dir + ".status.json", nlohmann::json({{"exit_code", j.exit_code}, {"wall_s", j.wall_s}}).dump() + "\n");
+}
+
+bool ReadStatus(Job* j) {
+  const std::string path = j->dir + ".status.json";
+  if (!fs::exists(path)) return false;
+  try {
+    const nlohmann::json s = nlohmann::json::parse(ReadAll(path));
+    j->exit_code = s.at("exit_code").get<int>();
+    j->wall_s = s.at("wall_s").get<double>();
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
 }
 
 // Runs `args` as a child process with stdout and stderr into `log`; returns its exit code

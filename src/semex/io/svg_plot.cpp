@@ -41,7 +41,7 @@ std::string XmlEscape(const std::string& s) {
 
 std::vector<double> NiceTicks(double lo, double hi, int count, bool log) {
   std::vector<double> t;
-  if (!(hi > lo)) return {lo};
+  if (!(hi > lo) || !std::isfinite(lo) || !std::isfinite(hi) || (log && !(lo > 0))) return {lo};
   if (log) {
     for (double p = std::floor(std::log10(lo)); p <= std::ceil(std::log10(hi)) + 1e-9; p += 1.0) t.push_back(std::pow(10.0, p));
     return t;
@@ -65,7 +65,10 @@ std::string SvgPlot(const PlotSpec& spec) {
     }
   }
   const bool empty = !(x1 >= x0);
-  if (empty) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
+  if (empty) {  // nothing to plot (every run failed or none has finished): an empty frame
+    x0 = spec.log_x ? 1 : 0, x1 = spec.log_x ? 10 : 1;
+    y0 = spec.log_y ? 1 : 0, y1 = spec.log_y ? 10 : 1;
+  }
   if (!spec.log_y && y0 > 0 && y0 < 0.5 * y1) y0 = 0;  // linear value axes start at zero when near it
   if (!spec.log_x && x0 > 0 && x0 < 0.5 * x1) x0 = 0;
   const std::vector<double> xt = NiceTicks(x0, x1 > x0 ? x1 : x0 + 1, 6, spec.log_x);
