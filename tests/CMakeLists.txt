@@ -29,17 +29,17 @@ semex_add_test(sim_tests
 semex_add_test(perception_tests
   SOURCES perception/gaps_test.cpp perception/descriptor_distances_test.cpp perception/image_matching_test.cpp perception/image_index_test.cpp perception/vocabulary_tree_test.cpp perception/histogram_kernels_test.cpp perception/construct_label_test.cpp
   DEPS semex::perception semex::sim)
-semex_add_test(eval_tests SOURCES eval/gap_eval_test.cpp perception/place_classifier_test.cpp eval/exploration_bound_test.cpp eval/loop_baselines_test.cpp eval/similarity_eval_test.cpp eval/exploration_eval_test.cpp DEPS semex::eval)
+semex_add_test(eval_tests SOURCES eval/gap_eval_test.cpp perception/place_classifier_test.cpp eval/exploration_bound_test.cpp eval/loop_baselines_test.cpp eval/similarity_eval_test.cpp eval/exploration_eval_test.cpp eval/segmentation_eval_test.cpp DEPS semex::eval)
 semex_add_test(map_tests SOURCES map/hybrid_map_test.cpp map/occupancy_mapper_test.cpp map/space_geometry_test.cpp map/construct_labels_test.cpp map/grid_openings_test.cpp
-          map/scan_keyframes_test.cpp map/construct_cells_test.cpp DEPS semex::map semex::io semex::sim)
+          map/scan_keyframes_test.cpp map/construct_cells_test.cpp map/construct_segmentation_test.cpp DEPS semex::map semex::io semex::sim)
 semex_add_test(explore_tests SOURCES explore/explorer_test.cpp explore/frontier_explorer_test.cpp explore/view_check_test.cpp explore/v2_work_test.cpp explore/gap_book_test.cpp DEPS semex::explore semex::eval semex::io)
 semex_add_test(explore_label_tests SOURCES explore/construct_labels_test.cpp explore/return_to_start_test.cpp DEPS semex::explore semex::eval)
 semex_add_test(slam_tests SOURCES slam/pose_graph_test.cpp slam/scan_matcher_test.cpp slam/map_pose_graph_test.cpp slam/node_chain_test.cpp
           slam/tr_loop_detector_test.cpp DEPS semex::slam semex::sim semex::io)
 semex_add_test(io_tests
   SOURCES io/trajectory_io_test.cpp io/scan_io_test.cpp io/config_yaml_test.cpp io/files_test.cpp io/world_draw_test.cpp io/carmen_test.cpp io/g2o_test.cpp
-          io/ros_map_test.cpp io/map_draw_test.cpp io/map_viewer_test.cpp
-  DEPS semex::io semex::sim semex::perception ZLIB::ZLIB nlohmann_json::nlohmann_json)
+          io/ros_map_test.cpp io/map_draw_test.cpp io/map_viewer_test.cpp io/label_image_test.cpp
+  DEPS semex::io semex::sim semex::perception ZLIB::ZLIB nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs)
 # The CLI's commands use the default place model, trained into the user's cache on first use.
 # On a cold cache every test process would train it at once (and time out): one setup test
 # trains it first, the CLI tests wait for it.
@@ -99,3 +99,8 @@ else()
   add_test(NAME python.pytest COMMAND sh -c "echo 'skipped: the Python module is not built (SEMEX_PYTHON off) or ${Python3_EXECUTABLE} has no pytest and numpy'; exit 77")
   set_tests_properties(python.pytest PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# semex segment and eval-segmentation through the binary (no place model needed).
+semex_add_test(segmentation_cli_tests SOURCES apps/segmentation_cli_test.cpp
+  DEPS semex::world semex::io nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
+add_dependencies(segmentation_cli_tests semex)
