@@ -18,5 +18,6 @@ void AddLoopsCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 void AddLabelCommands(CLI::App& app);
 void AddViewCommand(CLI::App& app);
+void AddSegmentationCommands(CLI::App& app);
 
 }  // namespace semex::app

@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   semex::app::AddBenchCommand(app);
   semex::app::AddLabelCommands(app);
   semex::app::AddViewCommand(app);
+  semex::app::AddSegmentationCommands(app);
   semex::app::AddConfigCommand(app);
   using semex::app::ExitCode;
   try {
