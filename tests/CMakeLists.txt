@@ -14,6 +14,7 @@ function(semex_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 ${ARG_PROPERTIES})
 endfunction()
 
+semex_add_test(base_tests SOURCES base/text_file_test.cpp DEPS semex::base)
 semex_add_test(geometry_tests
   SOURCES geometry/pose2_test.cpp geometry/segment2_test.cpp geometry/gaussian_test.cpp geometry/random_test.cpp geometry/tour_test.cpp
   DEPS semex::geometry)
@@ -29,7 +30,7 @@ semex_add_test(sim_tests
 semex_add_test(perception_tests
   SOURCES perception/gaps_test.cpp perception/descriptor_distances_test.cpp perception/image_matching_test.cpp perception/image_index_test.cpp perception/vocabulary_tree_test.cpp perception/histogram_kernels_test.cpp perception/construct_label_test.cpp
   DEPS semex::perception semex::sim)
-semex_add_test(eval_tests SOURCES eval/gap_eval_test.cpp perception/place_classifier_test.cpp eval/exploration_bound_test.cpp eval/loop_baselines_test.cpp eval/similarity_eval_test.cpp eval/exploration_eval_test.cpp eval/segmentation_eval_test.cpp DEPS semex::eval)
+semex_add_test(eval_tests SOURCES eval/gap_eval_test.cpp perception/place_classifier_test.cpp eval/exploration_bound_test.cpp eval/loop_baselines_test.cpp eval/similarity_eval_test.cpp eval/exploration_eval_test.cpp eval/segmentation_eval_test.cpp eval/construct_eval_test.cpp DEPS semex::eval)
 semex_add_test(map_tests SOURCES map/hybrid_map_test.cpp map/occupancy_mapper_test.cpp map/space_geometry_test.cpp map/construct_labels_test.cpp map/grid_openings_test.cpp
           map/scan_keyframes_test.cpp map/construct_cells_test.cpp map/construct_segmentation_test.cpp DEPS semex::map semex::io semex::sim)
 semex_add_test(explore_tests SOURCES explore/explorer_test.cpp explore/frontier_explorer_test.cpp explore/view_check_test.cpp explore/v2_work_test.cpp explore/gap_book_test.cpp DEPS semex::explore semex::eval semex::io)
