@@ -39,6 +39,12 @@ py::array_t<double> VectorArray(const Eigen::Vector2d& v) {
   return out;
 }
 
+py::dict GridDict(const grid::OccupancyGrid& g) {
+  py::array_t<std::uint8_t> a({g.height(), g.width()});
+  std::copy(g.cells().begin(), g.cells().end(), a.mutable_data());
+  return py::dict(py::arg("cells") = a, py::arg("resolution") = g.resolution(), py::arg("origin") = VectorArray(g.origin()));
+}
+
 template <int N>
 static py::array_t<double> SquareArray(const Eigen::Matrix<double, N, N>& m) {
   py::array_t<double> out({N, N});

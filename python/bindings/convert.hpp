@@ -11,6 +11,7 @@
 
 #include "apps/semex/app_config.hpp"
 #include "semex/geometry/pose2.hpp"
+#include "semex/grid/occupancy_grid.hpp"
 #include "semex/robot/sensor_data.hpp"
 
 namespace semex::python {
@@ -27,6 +28,10 @@ py::array_t<double> MatrixArray(const Eigen::Matrix2d& m);
 py::array_t<double> MatrixArray(const Eigen::Matrix3d& m);
 /// A 3x3 matrix from any nested sequence or array of that shape; ValueError naming `what`.
 Eigen::Matrix3d Matrix3From(const py::handle& value, const std::string& what);
+
+/// An occupancy grid as a dict: cells ((height, width) uint8 array, grid::Cell values: 0 free,
+/// 1 occupied, 2 unknown; row 0 at the bottom, REP-103), resolution [m], origin [m].
+py::dict GridDict(const grid::OccupancyGrid& grid);
 
 /// An image as a numpy HxWx3 uint8 array (a copy).
 py::array_t<std::uint8_t> ImageArray(const robot::Image& image);

@@ -16,6 +16,7 @@
 #include "semex/eval/place_eval.hpp"
 #include "semex/explore/explorer.hpp"
 #include "semex/explore/frontier_explorer.hpp"
+#include "semex/map/scan_keyframes.hpp"
 #include "semex/sim/sim_robot.hpp"
 #include "semex/sim/visiting_route.hpp"
 #include "semex/slam/scan_matcher.hpp"
@@ -33,7 +34,7 @@ struct RunResult {
   py::object summary;
   std::vector<sim::TrajectorySample> trajectory;
   std::vector<std::string> log;
-  grid::OccupancyGrid grid;  ///< the frontier baseline's final map (odometry frame)
+  grid::OccupancyGrid grid;  ///< the run's grid: semex's at the corrected poses, frontier's as built
 };
 
 WorldPtr WorldFrom(const py::object& world, const app::AppConfig& config) {
@@ -88,6 +89,13 @@ void AddExploreScores(const explore::ExploreResult& r, const sim::SimRobot& robo
   }
 }
 
+// summary.json's "grid": the run's grid against the world (eval::ScoreGrid).
+nlohmann::json GridScore(const world::World& w, const grid::OccupancyGrid& g) {
+  const eval::GridAgreement a = eval::ScoreGrid(w, g, sim::DefaultStartPose(w).translation());
+  return {{"reachable", a.reachable}, {"reachable_occupied", a.reachable_occupied}, {"walls", a.walls}, {"walls_within_cell", a.walls_within_cell},
+          {"agreement", a.agreement}, {"unknown", a.unknown}, {"reachable_cells", a.reachable_cells}, {"wall_cells", a.wall_cells}};
+}
+
 py::object SummaryDict(const nlohmann::json& s) { return JsonToPython(s.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)); }
 
 // on_progress(dict) with the GIL taken; Ctrl-C (or an exception in the callback) ends the run.
@@ -123,6 +131,9 @@ RunResult Explore(const py::object& world, std::uint64_t seed, const py::object&
     s["seed"] = seed;
     AddExploreScores(r, robot, matched, *w, &s);
     s["log"] = r.log;
+    out.grid = map::RenderKeyframes(r.keyframes.keyframes(), r.map, true, {}, robot.Info().radius_m);
+    s["grid"] = GridScore(*w, out.grid);
+    out.map->grid = out.grid;
     out.trajectory = robot.Trajectory();
     out.log = r.log;
     out.map->map = std::move(r.map);
@@ -155,6 +166,7 @@ RunResult Frontier(const py::object& world, std::uint64_t seed, const py::object
     s.update({{"method", "frontier"}, {"seed", seed}, {"terminated", r.terminated}, {"goals", r.goals}, {"blacklisted", r.blacklisted},
               {"log", r.log}, {"exit_code", explored ? 0 : 3},
               {"exit_reason", explored ? "complete" : "frontier exploration ended by " + r.terminated + ", not by running out of frontiers"}});
+    s["grid"] = GridScore(*w, r.grid);
     out.trajectory = robot.Trajectory();
     out.log = r.log;
     out.grid = std::move(r.grid);
@@ -189,13 +201,10 @@ void BindExplore(py::module_& m) {
                              "Nx4 array of the true path (t [s], x, y, yaw) in the world frame")
       .def_property_readonly("odometry", [](const RunResult& r) { return TrajectoryArray(r.trajectory, true); },
                              "Nx4 array of what odometry said (t [s], x, y, yaw)")
-      .def_property_readonly("grid", [](const RunResult& r) -> py::object {
-        if (r.grid.width() == 0) return py::none();
-        py::array_t<std::uint8_t> a({r.grid.height(), r.grid.width()});
-        std::copy(r.grid.cells().begin(), r.grid.cells().end(), a.mutable_data());
-        return py::dict(py::arg("cells") = a, py::arg("resolution") = r.grid.resolution(), py::arg("origin") = VectorArray(r.grid.origin()));
-      }, "frontier baseline only: its final map, a dict of cells ((height, width) uint8: 0 free, 1 occupied, 2 unknown; "
-         "row 0 at the bottom), resolution [m] and origin [m] (odometry frame); None for semex.explore");
+      .def_property_readonly("grid", [](const RunResult& r) -> py::object { if (r.grid.width() == 0) return py::none(); return GridDict(r.grid); },
+                             "the run's occupancy grid as a dict of cells ((height, width) uint8: 0 free, 1 occupied, 2 unknown; "
+                             "row 0 at the bottom), resolution [m] and origin [m]: semex.explore's drawn again at the corrected "
+                             "poses (also map.grid, saved as map.yaml), the frontier baseline's as it built it");
   m.def("explore", &Explore, py::arg("world"), py::arg("seed") = 1, py::arg("config") = py::none(), py::arg("on_progress") = py::none(),
         py::arg("model") = py::none(),
         "Explores `world` (a World, a built-in name or a world file) with the simulated robot, as `semex explore`: the "

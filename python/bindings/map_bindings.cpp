@@ -14,6 +14,7 @@
 #include "semex/io/image_io.hpp"
 #include "semex/io/map_draw.hpp"
 #include "semex/io/map_io.hpp"
+#include "semex/world/load.hpp"
 #include "semex/slam/map_pose_graph.hpp"
 
 namespace semex::python {
@@ -49,7 +50,7 @@ robot::Image ImageOf(const MapHandle& h, const std::string& path) {
 
 // The map folder as `semex explore` writes it: map.json and the other map files, images/.
 void Save(const MapHandle& h, const std::string& dir) {
-  io::SaveMap(h.map, dir);
+  io::SaveMap(h.map, dir, h.grid ? &*h.grid : nullptr);
   io::EnsureDirectory(dir + "/images");
   // Saved over the folder it came from: its images are there already.
   std::error_code ec;
@@ -188,6 +189,9 @@ void BindMapClass(py::module_& m) {
       .def_property_readonly("nodes", [](const MapHandle& h) { return h.map.nodes; }, "the image nodes (copies)")
       .def_property_readonly("constructs", [](const MapHandle& h) { return h.map.constructs; }, "the constructs (copies)")
       .def_property_readonly("edges", [](const MapHandle& h) { return h.map.edges; }, "the edges (copies)")
+      .def_property_readonly("grid", [](const MapHandle& h) -> py::object { if (!h.grid) return py::none(); return GridDict(*h.grid); },
+                             "the explored grid (map.yaml) as a dict of cells ((height, width) uint8: 0 free, 1 occupied, 2 unknown; "
+                             "row 0 at the bottom), resolution [m] and origin [m] (map frame); None when the map has none")
       .def_property_readonly("trs", [](const MapHandle& h) { return h.map.trs; }, "the transition regions (copies)")
       .def_readonly("folder", &MapHandle::dir, "the folder it was loaded from, '' when it came from an exploration")
       .def("validate", [](const MapHandle& h) { return h.map.Validate(); }, "Every broken invariant in words; empty when consistent.")
@@ -233,6 +237,8 @@ void BindMap(py::module_& m) {
     h->map = io::LoadMap(file);
     h->dir = std::filesystem::path(file).parent_path().string();
     if (h->dir.empty()) h->dir = ".";
+    const std::string grid_yaml = h->dir + "/map.yaml";
+    if (std::filesystem::exists(grid_yaml)) h->grid = world::LoadRosMapYaml(grid_yaml).grid;
     return h;
   }, py::arg("path"), "Loads a map folder written by semex explore (or its map.json); semex.Error names the file and field.");
 }

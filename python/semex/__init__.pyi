@@ -108,6 +108,7 @@ class HybridMap:
     constructs: List[Construct]
     edges: List[Edge]
     trs: List[TransitionRegion]
+    grid: Optional[Dict[str, Any]]
     folder: str
     node_ids: npt.NDArray[np.int32]
     poses: FloatArray

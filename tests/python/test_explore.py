@@ -19,7 +19,12 @@ def test_exploring_two_rooms_builds_a_map(two_rooms_run):
     assert len(s["constructs"]) == len(result.map.constructs)
     assert result.trajectory.shape[1] == 4 and len(result.trajectory) > 10
     assert result.odometry.shape == result.trajectory.shape
-    assert result.grid is None
+    # The explored grid, drawn again at the corrected poses, scored against the world.
+    cells = result.grid["cells"]
+    assert cells.ndim == 2 and set(np.unique(cells)) <= {0, 1, 2} and (cells == 0).sum() > 1000
+    assert result.grid["resolution"] == pytest.approx(0.05)
+    np.testing.assert_array_equal(result.map.grid["cells"], cells)
+    assert 0.9 < s["grid"]["reachable"] <= 1.0 and 0.0 < s["grid"]["walls"] <= 1.0
     assert progress and {"construct", "nodes", "trs", "sim_time_s", "activity"} <= set(progress[-1])
     assert progress[-1]["nodes"] <= s["nodes"]
 
@@ -49,4 +54,5 @@ def test_the_frontier_baseline_covers_two_rooms():
     assert r.map is None
     cells = r.grid["cells"]
     assert cells.ndim == 2 and (cells == 0).sum() > 100
+    assert 0.5 < s["grid"]["reachable"] <= 1.0
     assert goals and "goals" in goals[-1]

@@ -50,10 +50,12 @@ def test_node_images_come_from_memory(explored):
 
 def test_save_and_load_give_the_same_map(explored, tmp_path):
     explored.save(tmp_path / "run")
-    for name in ("map.json", "pose_graph.g2o", "map.png"):
+    for name in ("map.json", "pose_graph.g2o", "map.png", "map.yaml", "map.pgm"):
         assert (tmp_path / "run" / name).exists()
     loaded = semex.load_map(tmp_path / "run")
     assert loaded == explored
+    np.testing.assert_array_equal(loaded.grid["cells"], explored.grid["cells"])
+    np.testing.assert_allclose(loaded.grid["origin"], explored.grid["origin"])
     assert loaded.to_json() == explored.to_json()
     np.testing.assert_array_equal(loaded.poses, explored.poses)
     np.testing.assert_array_equal(loaded.covariances, explored.covariances)
