@@ -131,6 +131,12 @@ RunResult Explore(const py::object& world, std::uint64_t seed, const py::object&
     s["seed"] = seed;
     AddExploreScores(r, robot, matched, *w, &s);
     s["log"] = r.log;
+    if (c.explore.return_to_start) {
+      const Pose2 from = sim::DefaultStartPose(*w), end = robot.Trajectory().back().T_world_robot;
+      s.update({{"returned_to_start", r.returned_to_start}, {"return_path_m", r.return_path_m},
+                {"end_distance_to_start_m", (end.translation() - from.translation()).norm()},
+                {"end_yaw_to_start_rad", std::abs(NormalizeAngle(end.yaw() - from.yaw()))}});
+    }
     out.grid = map::RenderKeyframes(r.keyframes.keyframes(), r.map, true, {}, robot.Info().radius_m);
     s["grid"] = GridScore(*w, out.grid);
     out.map->grid = out.grid;

@@ -56,3 +56,11 @@ def test_the_frontier_baseline_covers_two_rooms():
     assert cells.ndim == 2 and (cells == 0).sum() > 100
     assert 0.5 < s["grid"]["reachable"] <= 1.0
     assert goals and "goals" in goals[-1]
+
+
+def test_return_to_start_brings_the_robot_back(small_model):
+    r = semex.explore("two-rooms", seed=1, config={"explore": {"return_to_start": True}}, model=small_model)
+    s = r.summary
+    assert s["returned_to_start"] is True
+    assert s["end_distance_to_start_m"] < 0.5 and s["return_path_m"] > 1.0
+    assert s["path_by_activity_m"]["returning"] == pytest.approx(s["return_path_m"])
