@@ -70,6 +70,15 @@ nlohmann::json GridFigures(const eval::GridAgreement& a, const eval::GridAgreeme
   return j;
 }
 
+// Mean, median and largest of the verified TRs' position errors (null when there is none).
+nlohmann::json PositionErrors(std::vector<double> e) {
+  if (e.empty()) return {{"mean", nullptr}, {"median", nullptr}, {"max", nullptr}, {"trs", 0}};
+  std::sort(e.begin(), e.end());
+  double sum = 0.0;
+  for (const double v : e) sum += v;
+  return {{"mean", sum / static_cast<double>(e.size())}, {"median", e[e.size() / 2]}, {"max", e.back()}, {"trs", e.size()}};
+}
+
 // summary.json into the run folder `dir` (a name that is not UTF-8 is written with U+FFFD
 // rather than failing the run at its end).
 void WriteSummary(const nlohmann::json& s, const std::string& dir) {
@@ -144,7 +153,7 @@ void AddExploreCommand(CLI::App& app) {
               {"false_loops", score.false_loops}, {"missed_loops", score.missed_loops}, {"ate_before_m", eval::Ate(r.map, robot.Trajectory(), false)},
               {"ate_after_m", eval::Ate(r.map, robot.Trajectory(), true)}, {"image_comparisons", r.image_comparisons},
               {"image_comparisons_all_pairs", r.image_comparisons_all_pairs},
-              {"doors_missed", score.missed},
+              {"doors_missed", score.missed}, {"tr_position_error_m", PositionErrors(score.position_errors_m)},
               {"scan_matches_accepted", matched.matches_accepted()}, {"scan_matches_refused", matched.matches_refused()}});
     const eval::LabelScore labels = eval::ScoreConstructLabels(r.map, robot.Trajectory(), w);
     for (size_t i = 0; i < r.map.constructs.size(); ++i) {

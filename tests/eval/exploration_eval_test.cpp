@@ -164,8 +164,15 @@ TEST(ScoreTrs, AVerifiedTrAtTheDoorIsFoundOneElsewhereIsFalseAndAnUnseenDoorIsMi
   m.trs = {rejected};
   EXPECT_EQ(ScoreTrs(m, truth, w).missed.at("D"), "rejected");
   // Verified twice at the same door (from its two sides): found, and a loop missed.
-  m.trs = {at_door, at_door};
+  // The map puts the second 0.3 m off the door's midpoint (4, 2): each one's error is kept.
+  at_door.midpoint = Eigen::Vector2d(4.0, 2.1);
+  map::TransitionRegion off = at_door;
+  off.midpoint = Eigen::Vector2d(4.3, 2.0);
+  m.trs = {at_door, off};
   s = ScoreTrs(m, truth, w);
+  ASSERT_EQ(s.position_errors_m.size(), 2u);
+  EXPECT_NEAR(s.position_errors_m[0], 0.1, 1e-9);
+  EXPECT_NEAR(s.position_errors_m[1], 0.3, 1e-9);
   EXPECT_EQ(s.found.count("D"), 1u);
   EXPECT_TRUE(s.missed.empty());
   EXPECT_EQ(s.missed_loops, 1);

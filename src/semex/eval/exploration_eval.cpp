@@ -187,6 +187,9 @@ TrScore ScoreTrs(const map::HybridMap& m, const std::vector<sim::TrajectorySampl
     }
     s.found.insert(door);
     ++trs_at[door];
+    for (const world::Door& d : w.doors) {
+      if (d.name == door) s.position_errors_m.push_back((t.midpoint - d.segment.Midpoint()).norm());
+    }
     if (t.loop_closed) {
       std::set<std::string> sides;
       for (const map::TrObservation& o : t.observations) sides.insert(DoorAt(m, truth, w, o, radius_m));

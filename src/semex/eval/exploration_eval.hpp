@@ -75,6 +75,9 @@ struct TrScore {
   /// door -> why it has no verified TR: the status of the last TR mapped at it (rejected,
   /// unreachable, candidate), or "not_seen".
   std::map<std::string, std::string> missed;
+  /// Per verified TR at a door: how far the map puts it (its midpoint, map frame = world
+  /// frame) from the door's midpoint [m] -- the SLAM error and the measurement's together.
+  std::vector<double> position_errors_m;
 };
 
 /// A TR is at the door within `door_radius_m` of its first observation placed with the true
