@@ -2,6 +2,8 @@
 
 Every test module starts with ``pytest.importorskip("semex")``: without the built module
 (SEMEX_PYTHON off, or PYTHONPATH not at <build>/python) the suite is skipped, not failed.
+The fixtures are made once for the whole directory (scope "package": tests/python is one
+directory, so the model is trained and two-rooms explored once per pytest run).
 """
 
 import os
@@ -10,12 +12,12 @@ import subprocess
 import pytest
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="package")
 def semex_module():
     return pytest.importorskip("semex")
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="package")
 def small_model(semex_module):
     """The small place model the C++ explorer tests use (tests/support/small_place_model.hpp):
     150 rendered views each of l-office and small-house, 300 words, one SVM setting. Trains in
@@ -24,14 +26,14 @@ def small_model(semex_module):
                                     c_grid=[10.0], gamma_grid=[1.0])
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="package")
 def small_model_file(small_model, tmp_path_factory):
     path = tmp_path_factory.mktemp("model") / "small.semex"
     small_model.save(str(path))
     return path
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="package")
 def two_rooms_run(semex_module, small_model):
     """One exploration of two-rooms (a lab and a corridor joined by one door), seed 1."""
     progress = []
@@ -39,7 +41,7 @@ def two_rooms_run(semex_module, small_model):
     return result, progress
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="package")
 def semex_binary():
     """The semex command of the same build (set by ctest), for comparing error messages."""
     path = os.environ.get("SEMEX_BINARY", "")
