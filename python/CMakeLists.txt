@@ -12,8 +12,8 @@ set(SEMEX_PYTHON_PACKAGE_DIR ${PROJECT_BINARY_DIR}/python/semex)
 set_target_properties(semex_python PROPERTIES OUTPUT_NAME _semex LIBRARY_OUTPUT_DIRECTORY ${SEMEX_PYTHON_PACKAGE_DIR})
 target_include_directories(semex_python PRIVATE ${PROJECT_SOURCE_DIR})
 # semex_app_checks: the settings checks the CLI runs, so a config is refused alike here.
-set_target_properties(semex_app_checks PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(semex_python PRIVATE semex_app_checks semex::world semex::sim semex::io semex::eval semex::slam
+set_target_properties(semex_app_checks semex_app_summary PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(semex_python PRIVATE semex_app_checks semex_app_summary semex::world semex::sim semex::io semex::eval semex::slam
                       semex::explore semex::localize semex::perception TBB::tbb nlohmann_json::nlohmann_json semex_warnings)
 
 # The pure-Python files beside the extension (copied at every build, so edits show up).

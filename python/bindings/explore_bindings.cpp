@@ -8,6 +8,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "apps/semex/run_summary.hpp"
 #include "python/bindings/bindings.hpp"
 #include "python/bindings/convert.hpp"
 #include "python/bindings/map_handle.hpp"
@@ -44,58 +45,6 @@ WorldPtr WorldFrom(const py::object& world, const app::AppConfig& config) {
   return std::make_shared<world::World>(world::LoadWorld(py::str(py::module_::import("os").attr("fspath")(world)), options));
 }
 
-// The run figures every exploration reports from ground truth, as the CLI's summary.json.
-nlohmann::json RunFigures(const world::World& w, const sim::SimRobot& robot, const app::AppConfig& config, double wall_s) {
-  const eval::CoverageFigures cov = eval::Coverage(w, robot.Grid(), robot.Trajectory(), config.sim.laser.range_max_m);
-  nlohmann::json s = {{"world", w.name}, {"world_source", w.source}, {"path_length_m", robot.TruePathLength()}, {"coverage", cov.coverage},
-                      {"path_to_90_m", cov.path_to_90_m}, {"path_to_95_m", cov.path_to_95_m}, {"sim_time_s", robot.Now()},
-                      {"wall_time_s", wall_s}, {"collisions", robot.Collisions()}};
-  for (const auto& [path, c] : cov.curve) s["coverage_curve"].push_back({path, c});
-  for (const auto& [t, p] : robot.CollisionLog()) s["collision_log"].push_back({{"t", t}, {"pose", {p.x(), p.y(), p.yaw()}}});
-  for (const auto& [t, what] : robot.FaultLog()) s["faults"].push_back({{"t", t}, {"what", what}});
-  return s;
-}
-
-// The semantic exploration's scores: TRs against doors, loops, ATE, construct labels.
-void AddExploreScores(const explore::ExploreResult& r, const sim::SimRobot& robot, const slam::ScanMatchedRobot& matched,
-                      const world::World& w, nlohmann::json* s) {
-  const eval::TrScore score = eval::ScoreTrs(r.map, robot.Trajectory(), w);
-  const bool explored = explore::EndedExplored(r.terminated);
-  const std::string exit_reason =
-      explored ? "complete" : std::string("the exploration ended by ") + explore::ToString(r.terminated) + " before the building was explored";
-  s->update({{"exit_code", explored ? 0 : 3}, {"exit_reason", exit_reason}, {"method", "semex"}, {"trs_found", score.found.size()},
-             {"trs_true", w.doors.size()}, {"false_gaps_rejected", r.false_gaps_rejected}, {"false_trs", score.false_trs},
-             {"nodes", r.map.nodes.size()}, {"constructs_found", r.map.constructs.size()}, {"trs", r.map.trs.size()},
-             {"terminated", explore::ToString(r.terminated)}, {"loops_closed", r.loops_closed}, {"false_loops", score.false_loops},
-             {"missed_loops", score.missed_loops}, {"ate_before_m", eval::Ate(r.map, robot.Trajectory(), false)},
-             {"ate_after_m", eval::Ate(r.map, robot.Trajectory(), true)}, {"image_comparisons", r.image_comparisons},
-             {"image_comparisons_all_pairs", r.image_comparisons_all_pairs}, {"doors_missed", score.missed},
-             {"scan_matches_accepted", matched.matches_accepted()}, {"scan_matches_refused", matched.matches_refused()}});
-  const eval::LabelScore labels = eval::ScoreConstructLabels(r.map, robot.Trajectory(), w);
-  for (size_t i = 0; i < r.map.constructs.size(); ++i) {
-    const map::Construct& c = r.map.constructs[i];
-    (*s)["constructs"].push_back({{"name", c.name}, {"label", c.label}, {"true_label", labels.true_labels[i]},
-                                  {"true_region", labels.true_regions[i]}, {"nodes", c.nodes.size()},
-                                  {"label_revisions", c.label_history.size()}});
-  }
-  (*s)["construct_labels_scored"] = labels.scored;
-  (*s)["construct_labels_correct"] = labels.correct;
-  const eval::ConstructRegionScore dup = eval::ScoreConstructRegions(labels.true_regions);
-  (*s)["duplicate_constructs"] = dup.duplicates;
-  (*s)["duplicated_regions"] = dup.duplicated;
-  (*s)["path_by_activity_m"] = r.path_by_activity_m;
-  for (const explore::ExploreResult::ActivityChange& c : r.activity_timeline) {
-    (*s)["activity_timeline"].push_back({c.at_m, c.activity, c.position.x(), c.position.y()});
-  }
-}
-
-// summary.json's "grid": the run's grid against the world (eval::ScoreGrid).
-nlohmann::json GridScore(const world::World& w, const grid::OccupancyGrid& g) {
-  const eval::GridAgreement a = eval::ScoreGrid(w, g, sim::DefaultStartPose(w).translation());
-  return {{"reachable", a.reachable}, {"reachable_occupied", a.reachable_occupied}, {"walls", a.walls}, {"walls_within_cell", a.walls_within_cell},
-          {"agreement", a.agreement}, {"unknown", a.unknown}, {"reachable_cells", a.reachable_cells}, {"wall_cells", a.wall_cells}};
-}
-
 py::object SummaryDict(const nlohmann::json& s) { return JsonToPython(s.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)); }
 
 // on_progress(dict) with the GIL taken; Ctrl-C (or an exception in the callback) ends the run.
@@ -127,19 +76,15 @@ RunResult Explore(const py::object& world, std::uint64_t seed, const py::object&
     slam::ScanMatchedRobot matched(robot, c.scan_matching);
     explore::ExploreResult r = explore::Explore(matched, *held, c.explore, c.gaps, c.gap_tracker, true, progress);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    s = RunFigures(*w, robot, c, wall);
-    s["seed"] = seed;
-    AddExploreScores(r, robot, matched, *w, &s);
+    // summary.json's fields, composed as the CLI composes them (apps/semex/run_summary.hpp),
+    // with the world's source as loaded and the map's counts.
+    const app::ExploredGrid grid = app::ScoreExploredGrid(r, *w, robot.Info().radius_m);
+    s = app::RunFigures(*w, robot, c.sim.laser.range_max_m, wall);
+    s.update(app::ExploreFigures(r, robot, matched, *w, grid, c.explore.return_to_start));
+    s.update({{"world_source", w->source}, {"seed", seed}, {"constructs_found", r.map.constructs.size()}, {"trs", r.map.trs.size()}});
     s["log"] = r.log;
-    if (c.explore.return_to_start) {
-      const Pose2 from = sim::DefaultStartPose(*w), end = robot.Trajectory().back().T_world_robot;
-      s.update({{"returned_to_start", r.returned_to_start}, {"return_path_m", r.return_path_m},
-                {"end_distance_to_start_m", (end.translation() - from.translation()).norm()},
-                {"end_yaw_to_start_rad", std::abs(NormalizeAngle(end.yaw() - from.yaw()))}});
-    }
-    out.grid = map::RenderKeyframes(r.keyframes.keyframes(), r.map, true, {}, robot.Info().radius_m);
-    s["grid"] = GridScore(*w, out.grid);
-    out.map->grid = out.grid;
+    out.grid = grid.corrected;
+    out.map->grid = grid.corrected;
     out.trajectory = robot.Trajectory();
     out.log = r.log;
     out.map->map = std::move(r.map);
@@ -167,12 +112,9 @@ RunResult Frontier(const py::object& world, std::uint64_t seed, const py::object
     slam::ScanMatchedRobot matched(robot, c.scan_matching);
     explore::FrontierResult r = explore::ExploreFrontiers(matched, c.frontier, progress);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    s = RunFigures(*w, robot, c, wall);
-    const bool explored = r.terminated == "no_frontiers";
-    s.update({{"method", "frontier"}, {"seed", seed}, {"terminated", r.terminated}, {"goals", r.goals}, {"blacklisted", r.blacklisted},
-              {"log", r.log}, {"exit_code", explored ? 0 : 3},
-              {"exit_reason", explored ? "complete" : "frontier exploration ended by " + r.terminated + ", not by running out of frontiers"}});
-    s["grid"] = GridScore(*w, r.grid);
+    s = app::RunFigures(*w, robot, c.sim.laser.range_max_m, wall);
+    s.update(app::FrontierFigures(r, eval::ScoreGrid(*w, r.grid, sim::DefaultStartPose(*w).translation())));
+    s.update({{"world_source", w->source}, {"seed", seed}});
     out.trajectory = robot.Trajectory();
     out.log = r.log;
     out.grid = std::move(r.grid);
